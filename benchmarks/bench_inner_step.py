@@ -10,7 +10,7 @@ Targets, for a 100-section tendril, per call from Python:
    100 capsule bodies touching the same cylinder, measured in the same run;
 3. time per section roughly constant and memory O(n) for n = 10 ... 100,000.
 
-The kernel timed is :func:`tendrilsim.behaviour._kernels.frames_and_clearance`, called from a
+The kernel timed is :func:`tendrilsim.behaviour._dispatch.frames_and_clearance`, called from a
 Python loop with preallocated outputs (the time includes numba's dispatch).
 
 The configuration is like the paper's case 1: sections of 0.5 mm (100 sections = 50 mm), a
@@ -267,7 +267,7 @@ def alloc_probe(ns: list[int]) -> dict[str, Any]:
     """Numba-runtime allocations per Python call of the kernel, for each n."""
     from numba.core.runtime import rtsys
 
-    from tendrilsim.behaviour._kernels import frames_and_clearance
+    from tendrilsim.behaviour._dispatch import frames_and_clearance
 
     out = {}
     for n in ns:
@@ -313,7 +313,7 @@ def main(argv: list[str] | None = None) -> int:
     t_start = time.perf_counter()
     import numba
 
-    from tendrilsim.behaviour._kernels import chords_clearance_into, frames_and_clearance
+    from tendrilsim.behaviour._dispatch import chords_clearance_into, frames_and_clearance
     from tendrilsim.kinematics._kernels import chain_frames_into
 
     rounds = 60 if opts.quick else 400

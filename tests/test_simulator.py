@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import json
 import math
 import tomllib
 from pathlib import Path
@@ -323,8 +324,30 @@ def test_save_load_round_trip(case1: Result, tmp_path: Path) -> None:
     np.testing.assert_array_equal(back.frames_at(t), case1.frames_at(t))
     # opens without tendrilsim
     data = np.load(out / "result.npz")
-    assert int(data["format_version"]) == 1
+    assert int(data["format_version"]) == 2
     assert "curvature" in data["units"].item()
+    # the circumnutation law by name (examples/paper_case1.toml: 3d, 35 deg, 60 s, ccw)
+    law = json.loads(data["search_law"].item())
+    assert law["mode"] == "3d" and law["direction"] == 1.0
+    assert law["cone_angle"] == pytest.approx(math.radians(35)) and law["period"] == 60.0
+    assert back.search == case1.search and back.growth == case1.growth
+
+
+def test_format_1_results_still_load(case1: Result, tmp_path: Path) -> None:
+    """A result written by format 1 (positional ``search_params``) loads with the same law."""
+    out = case1.save(tmp_path / "run")
+    arrays = dict(np.load(out / "result.npz"))
+    law, g = case1.search, case1.growth
+    arrays["search_params"] = np.array(
+        [0.0, law.cone_angle, law.cone_growth, law.period, law.start_azimuth, law.direction,  # type: ignore[attr-defined]
+         g.rate, g.initial, g.maximum]
+    )  # fmt: skip
+    del arrays["search_law"], arrays["growth"]
+    arrays["format_version"] = np.int64(1)
+    np.savez(out / "result.npz", **arrays)
+    back = tendrilsim.load_result(out)
+    assert back.search == case1.search and back.growth == case1.growth
+    np.testing.assert_array_equal(back.frames_at(3.0), case1.frames_at(3.0))
 
 
 def test_state_at_follows_the_phases(case1: Result) -> None:

@@ -8,22 +8,30 @@ The maths layer (:mod:`tendrilsim.kinematics`, :mod:`tendrilsim.geometry`,
 from __future__ import annotations
 
 import importlib
+import importlib.util
 from typing import Any
 
 __version__ = "0.1.0"
 
+#: subpackages that ``from tendrilsim import *`` and attribute access load on first use; a name
+#: listed here whose module is not installed (``robot`` is being written) is left out
 _SUBMODULES = {
-    "kinematics",
-    "geometry",
-    "mechanics",
-    "behaviour",
-    "robot",
-    "viz",
-    "export",
-    "units",
-    "errata",
-    "scenario",
-    "result",
+    name
+    for name in (
+        "kinematics",
+        "geometry",
+        "mechanics",
+        "trajectory",
+        "behaviour",
+        "robot",
+        "viz",
+        "export",
+        "units",
+        "errata",
+        "scenario",
+        "result",
+    )
+    if importlib.util.find_spec(f"tendrilsim.{name}") is not None
 }
 
 #: top-level functions, imported on first use: name -> module

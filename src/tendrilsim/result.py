@@ -27,9 +27,14 @@ A result folder holds two files that open without tendrilsim:
     ``event_kind``              (E,)        string
     ``final_clearance``         (n,)        each chord's clearance to the nearest shape in
                                             the final state, m
-    ``search_params``           (6,)        circumnutation law: mode (0 3d, 1 2d), cone
-                                            angle (rad), growth (rad/period), period (s),
-                                            start angle (rad), direction (+1 ccw, -1 cw)
+    ``search_law``              ()          the circumnutation law, a JSON string:
+                                            ``{"mode": "3d", "period": s, "cone_angle":
+                                            rad, "cone_growth": rad/period,
+                                            "start_azimuth": rad, "direction": +1 ccw /
+                                            -1 cw}`` (the fields of the mode's law class,
+                                            :mod:`tendrilsim.trajectory.circumnutation`)
+    ``growth``                  ()          growth while searching, a JSON string:
+                                            ``{"rate": m/s, "initial": m, "maximum": m}``
     ``search_end``              ()          when the search stopped, s
     ``base_after_search``       (4, 4)      stem pose from then until the free coiling
     ``fc``                      (7,)        free coiling: sections that shorten, start
@@ -41,6 +46,10 @@ A result folder holds two files that open without tendrilsim:
     ``curvature * clip((t - bend_start) / (bend_end - bend_start), 0, 1)`` (0 before it bends);
     ``phi`` is constant. During free coiling the sections from the stem to the first contact
     shorten together so that the grasp point stays fixed (see :meth:`Result.state_at`).
+
+    Format version 1 (tendrilsim 0.1) stored the law and the growth positionally as
+    ``search_params`` (9,): mode (0 3d, 1 2d), cone angle, growth, period, start angle, direction,
+    growth rate, initial length, maximum length; :func:`load_result` still reads it.
 
 ``summary.json``
     The outcome and the numbers of the run (see ``docs/scenario.md``), SI units, with a
@@ -62,10 +71,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from tendrilsim.errors import InputError
+from tendrilsim.trajectory import Cone3D, Growth, SearchLaw, Sweep2D, state_into
 
 __all__ = ["FORMAT_VERSION", "OUTCOMES", "PHASES", "Event", "Result", "load_result"]
 
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
 
 PHASES = ("search", "coiling", "free_coiling", "stopped")
 
@@ -79,6 +89,7 @@ OUTCOMES: dict[str, str] = {
     "not_found": "the search ended without contact",
     "obstructed": "the tendril hit an obstacle (not a support) and stopped",
     "tip_contact": "the first contact is on the last section: nothing is left to coil",
+    "stopped": "the coiling controller stopped the coiling",
 }
 
 UNITS: dict[str, str] = {
@@ -147,7 +158,8 @@ class Result:
     final_clearance: NDArray[np.float64]
     events: list[Event]
     summary: dict[str, Any]
-    search_params: NDArray[np.float64]  #: mode, cone angle, growth, period, start, sign
+    search: SearchLaw  #: the circumnutation law
+    growth: Growth  #: the growth while searching
     search_end: float  #: time the search stopped (s)
     base_after_search: NDArray[np.float64]  #: (4, 4) stem pose from then until free coiling
     fc_sections: int = 0  #: sections 0..fc_sections-1 shorten during free coiling
@@ -173,18 +185,17 @@ class Result:
         """The chain at time ``t``: ``(base (4, 4), curvature (n,), phi (n,), length (n,))``.
 
         Exact, not interpolated between samples: the search pose comes from the circumnutation
-        law (``search_params``), each section's curvature from its bending times, and the free
+        law (``search``), each section's curvature from its bending times, and the free
         coiling shortens sections ``0 .. fc_sections - 1`` together while the stem moves by
         ``fc_pull`` along ``fc_direction``. Feed the four arrays to
         :func:`tendrilsim.kinematics.chain_frames` to draw the tendril.
         """
-        from tendrilsim.behaviour._kernels import state_into
-
         base = np.empty((4, 4))
         k = np.empty(self.n_sections)
         length = np.empty(self.n_sections)
         state_into(
-            float(t), self.search_params, self.search_end, self.base_after_search,
+            float(t), self.search.pack(), self.growth.pack(), self.search_end,
+            self.base_after_search,
             self.curvature, self.section_length, self.bend_start, self.bend_end,
             self.fc_vector(), base, k, length,
         )  # fmt: skip
@@ -264,7 +275,8 @@ class Result:
                 -1, 3
             ),
             "event_support": np.array([e.support for e in self.events], dtype=np.int64),
-            "search_params": self.search_params,
+            "search_law": json.dumps(self.search.to_dict()),
+            "growth": json.dumps(self.growth.to_dict()),
             "search_end": np.float64(self.search_end),
             "base_after_search": self.base_after_search,
             "fc": self.fc_vector(),
@@ -356,6 +368,14 @@ def load_result(directory: str | os.PathLike[str]) -> Result:
         )
     ]
     fc = data["fc"]
+    try:
+        if version >= 2:
+            search = SearchLaw.from_dict(json.loads(str(data["search_law"])))
+            growth = Growth.from_dict(json.loads(str(data["growth"])))
+        else:
+            search, growth = _search_v1(data["search_params"], data["section_length"])
+    except (KeyError, ValueError, InputError) as exc:
+        raise InputError(f"{d}: unreadable circumnutation law ({exc})") from None
     return Result(
         time=data["time"],
         phase=data["phase"],
@@ -371,7 +391,8 @@ def load_result(directory: str | os.PathLike[str]) -> Result:
         final_clearance=data["final_clearance"],
         events=events,
         summary=summary,
-        search_params=data["search_params"],
+        search=search,
+        growth=growth,
         search_end=float(data["search_end"]),
         base_after_search=data["base_after_search"],
         fc_sections=int(fc[0]),
@@ -380,3 +401,18 @@ def load_result(directory: str | os.PathLike[str]) -> Result:
         fc_pull=float(fc[3]),
         fc_direction=np.asarray(fc[4:7], dtype=np.float64),
     )
+
+
+def _search_v1(
+    p: NDArray[np.float64], section_length: NDArray[np.float64]
+) -> tuple[SearchLaw, Growth]:
+    """The law and growth of a format-1 ``search_params`` array (see the module documentation)."""
+    law_cls = Cone3D if p[0] == 0.0 else Sweep2D
+    law = law_cls(
+        period=float(p[3]), cone_angle=float(p[1]), cone_growth=float(p[2]),
+        start_azimuth=float(p[4]), direction=float(p[5]),
+    )  # fmt: skip
+    if p.shape[0] > 8:
+        return law, Growth(float(p[6]), float(p[7]), float(p[8]))
+    length = float(np.sum(section_length))
+    return law, Growth(0.0, length, length)

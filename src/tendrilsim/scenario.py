@@ -182,7 +182,9 @@ class FreeCoiling(_Model):
 class Circumnutation(_Model):
     """The search motion of the base universal joint."""
 
-    mode: Literal["3d", "2d"] = "3d"
+    mode: str = Field(
+        default="3d", description="a registered circumnutation law (tendrilsim.trajectory)"
+    )
     cone_angle: Angle = Field(
         gt=0, lt=math.pi, description="3d: cone half-angle; 2d: sweep amplitude, rad"
     )
@@ -193,6 +195,16 @@ class Circumnutation(_Model):
         default=0.0, ge=0, description="added to cone_angle every period (spiral search), rad"
     )
     direction: Literal["ccw", "cw"] = "ccw"
+
+    @field_validator("mode")
+    @classmethod
+    def _registered_mode(cls, v: str) -> str:
+        from tendrilsim.trajectory.circumnutation import SEARCH_MODES
+
+        if v not in SEARCH_MODES:
+            allowed = ", ".join(repr(n) for n in SEARCH_MODES.names())
+            raise ValueError(f"unknown circumnutation mode; allowed: {allowed}")
+        return v
 
 
 class Coiling(_Model):
@@ -214,6 +226,19 @@ class Coiling(_Model):
         description="final chords within this of a support are reported as contact sections, "
         "m; a percentage in the file is of the section length; default 5 % of it",
     )
+    controller: str = Field(
+        default="reflex", description="a registered controller (tendrilsim.behaviour.control)"
+    )
+
+    @field_validator("controller")
+    @classmethod
+    def _registered_controller(cls, v: str) -> str:
+        from tendrilsim.behaviour.control import CONTROLLERS
+
+        if v not in CONTROLLERS:
+            allowed = ", ".join(repr(n) for n in CONTROLLERS.names())
+            raise ValueError(f"unknown controller; allowed: {allowed}")
+        return v
 
 
 class CylinderSpec(_Model):

@@ -1,32 +1,62 @@
 """The tendril simulator: the state machine of the paper's Fig. 7.
 
-search (circumnutation) -> touch -> support rules -> reflex coiling, section by section ->
-grasp -> free-coiling pull (Eq. 10). See ``docs/scenario.md`` for the rules and
+::
+
+    SEARCH ──touch──> RULES ──none applies──> COILING ──grasped──> FREE_COILING ──> DONE
+       │                │                        │
+       └─no touch──> DONE   └─a rule applies──> DONE  └─limit / obstructed / stopped──> DONE
+
+Each state is one method of :class:`Simulator` and one module of :mod:`tendrilsim.behaviour`:
+the search (:mod:`~tendrilsim.behaviour.search`, along a circumnutation law), the support rules
+(:mod:`~tendrilsim.behaviour.rules`), coiling (:mod:`~tendrilsim.behaviour.coiling`, driven by
+a controller of :mod:`~tendrilsim.behaviour.control`) and free coiling
+(:mod:`~tendrilsim.behaviour.free_coiling`). See ``docs/scenario.md`` for the rules and
 ``docs/paper-comparison.md`` for how they reproduce the paper's cases.
 """
 
 from __future__ import annotations
 
+import enum
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
-from typing import Any
+from dataclasses import dataclass, field
+from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
 
 from tendrilsim import mechanics as mech
-from tendrilsim.behaviour import _kernels as K
+from tendrilsim.behaviour import coiling as C
+from tendrilsim.behaviour._dispatch import frames_and_clearance
+from tendrilsim.behaviour._touch import Touch
+from tendrilsim.behaviour.control import CONTROLLERS, Bend, Contact, ControllerBase, Reflex, Stop
+from tendrilsim.behaviour.free_coiling import Pull, free_coiling_numbers, plan_pull
+from tendrilsim.behaviour.rules import RuleInput, first_rule
+from tendrilsim.behaviour.search import Search
+from tendrilsim.errors import InputError
 from tendrilsim.geometry import ClosestPoints, Cylinder, Plane, Sphere
 from tendrilsim.result import FORMAT_VERSION, OUTCOMES, PHASES, Event, Result
 from tendrilsim.scenario import CylinderSpec, PlaneSpec, Scenario, SphereSpec
+from tendrilsim.trajectory import SEARCH_MODES, Growth, tips_into
 
-__all__ = ["Simulator", "simulate"]
+__all__ = ["Simulator", "State", "simulate"]
 
 Shape = Cylinder | Sphere | Plane
 Progress = Callable[[str, float], None]
+F64 = NDArray[np.float64]
 
-SEARCH, COILING, FREE_COILING, STOPPED = range(4)
+# sample phases of Result.phase
+_SEARCH, _COILING, _FREE_COILING, _STOPPED = range(4)
+
+
+class State(enum.Enum):
+    """The simulator's states (paper Fig. 7)."""
+
+    SEARCH = "search"
+    RULES = "rules"
+    COILING = "coiling"
+    FREE_COILING = "free_coiling"
+    DONE = "done"
 
 
 def _shape(spec: CylinderSpec | SphereSpec | PlaneSpec) -> Shape:
@@ -37,34 +67,42 @@ def _shape(spec: CylinderSpec | SphereSpec | PlaneSpec) -> Shape:
     return Plane(spec.point, spec.normal)
 
 
-def _shape_table(shapes: Sequence[Shape], roles: Sequence[str]) -> NDArray[np.float64]:
+def _shape_table(shapes: Sequence[Shape], roles: Sequence[str]) -> F64:
+    from tendrilsim.behaviour._dispatch import CYLINDER, PLANE, SPHERE
+
     table = np.zeros((max(len(shapes), 0), 10))
     for i, (s, role) in enumerate(zip(shapes, roles, strict=True)):
         row = table[i]
         row[1] = 1.0 if role == "obstacle" else 0.0
         if isinstance(s, Cylinder):
-            row[0] = K.CYLINDER
+            row[0] = CYLINDER
             row[2:5], row[5:8], row[8], row[9] = s.center, s.axis, s.radius, s.half_length
         elif isinstance(s, Sphere):
-            row[0] = K.SPHERE
+            row[0] = SPHERE
             row[2:5], row[8] = s.center, s.radius
         else:
-            row[0] = K.PLANE
+            row[0] = PLANE
             row[2:5], row[5:8] = s.point, s.normal
     return table
 
 
 @dataclass
-class _Touch:
-    """A contact found by the search or the coiling."""
+class _Run:
+    """What a run changes (the model -- the scenario -- stays fixed)."""
 
-    time: float
-    section: int
-    shape: int
-    point: NDArray[np.float64]  # on the tendril
-    normal: NDArray[np.float64]  # outward normal of the surface
-    arclength: float
-    clearance: float = 0.0  # at the touch (negative: the support started inside the tendril)
+    k: F64
+    phi: F64
+    bend_start: F64
+    bend_end: F64
+    touch: Touch | None = None  # the first touch
+    touches: list[Touch] = field(default_factory=list)  # the first and every later one
+    outcome: str = ""
+    stop_reason: str = ""
+    t_search: float = 0.0  # when the search ended, s
+    t_end: float = 0.0  # when the run ended, s
+    base: F64 = field(default_factory=lambda: np.eye(4))  # stem pose after the search
+    fc_info: dict[str, Any] | None = None
+    pull: Pull = field(default_factory=Pull)
 
 
 class Simulator:
@@ -91,38 +129,22 @@ class Simulator:
         self.roles = [s.role for s in scenario.support]
         self.table = _shape_table(self.shapes, self.roles)
         cn = scenario.circumnutation
-        self.params = np.array(
-            [
-                0.0 if cn.mode == "3d" else 1.0,
-                cn.cone_angle,
-                cn.cone_growth,
-                cn.period,
-                cn.start_azimuth,
-                1.0 if cn.direction == "ccw" else -1.0,
-                td.growth_rate,
-                td.length,
-                td.max_length if td.max_length is not None else td.length,
-            ]
+        self.law = SEARCH_MODES[cn.mode].from_scenario(cn)
+        self.growth = Growth(
+            td.growth_rate, td.length, td.max_length if td.max_length is not None else td.length
         )
+        self.searcher = Search(
+            self.law, self.growth, cn.max_periods, self.n, td.length, scenario.coiling.method,
+            scenario.coiling.contact_tolerance, self.target, scenario.coiling.angle_step,
+        )  # fmt: skip
         self.origin = np.zeros(3)
         self.events: list[Event] = []
 
     # ---------------------------------------------------------------------------------------------
-    def _base(self, t: float) -> NDArray[np.float64]:
-        B = np.empty((4, 4))
-        p = self.params
-        K.base_pose(t, int(p[0]), p[1], p[2], p[3], p[4], p[5], B)
-        B[:3, 3] = self.origin
-        return B
-
-    def _closest(
-        self, shape: int, p0: NDArray[np.float64], p1: NDArray[np.float64]
-    ) -> ClosestPoints:
+    def _closest(self, shape: int, p0: F64, p1: F64) -> ClosestPoints:
         return self.shapes[shape].closest_points(p0, p1)
 
-    def _event(
-        self, time: float, kind: str, touch: _Touch | None = None, section: int = -1
-    ) -> None:
+    def _event(self, time: float, kind: str, touch: Touch | None = None, section: int = -1) -> None:
         if touch is None:
             self.events.append(Event(time, kind, section))
         else:
@@ -143,207 +165,240 @@ class Simulator:
             self.progress(phase, fraction)
 
     # ---------------------------------------------------------------------------------------------
-    def search(self) -> _Touch | None:
-        """Circumnutation until the straight tendril first comes within reach of a shape."""
-        cn = self.sc.circumnutation
-        t_max = cn.max_periods * cn.period
-        if self.table.shape[0] == 0:
-            return None
-        w = 2.0 * math.pi / cn.period
-        amp_max = cn.cone_angle + cn.cone_growth * cn.max_periods
-        rate = (
-            w + cn.cone_growth / cn.period
-            if cn.mode == "3d"
-            else amp_max * w + cn.cone_growth / cn.period
-        )
-        grows = self.sc.tendril.growth_rate > 0
-        L_max = self.params[8] if grows else self.L
-        if self.sc.coiling.method == "exact":
-            t, _, _ = K.split_first_root(
-                K.STRAIGHT, t_max, cn.period / 64.0, rate, 0.0, self.sc.tendril.growth_rate,
-                L_max, 4.0 * self.ls,
-                self.sc.coiling.contact_tolerance, self.target, self.params, self.table,
-                self.origin, np.eye(4), 0.0, self.ls,
-            )  # fmt: skip
-            if math.isnan(t):
-                return None
+    # the states
+
+    def _search(self, run: _Run) -> State:
+        """SEARCH: circumnutation until the straight tendril first comes within reach."""
+        touch, length = self.searcher.first_touch(self.table, self.shapes, self.origin)
+        self._grow_to(length)
+        self._progress("coiling", 0.25)
+        run.t_search = touch.time if touch is not None else self.searcher.t_max
+        run.base = self.searcher.base(run.t_search, self.origin)
+        run.t_end = run.t_search
+        if touch is None:
+            run.outcome = "not_found"
+            self._event(run.t_end, "not_found")
+            return State.DONE
+        self._event(touch.time, "contact", touch)
+        run.touch, run.touches = touch, [touch]
+        return State.RULES
+
+    def _rules(self, run: _Run) -> State:
+        """RULES: the support rules decide on the first touch whether to coil."""
+        assert run.touch is not None
+        touch = run.touch
+        spec = self.sc.support[touch.shape]
+        rule = first_rule(RuleInput(touch, spec, self.sc.tendril, self.n))
+        if rule is None:
+            return State.COILING
+        run.outcome = rule.outcome
+        self._event(touch.time, rule.event, touch)
+        return State.DONE
+
+    def _coiling(self, run: _Run) -> State:
+        """COILING: the controller bends the sections one by one from the first touch."""
+        assert run.touch is not None
+        first = run.touch
+        name = self.sc.coiling.controller
+        cls = CONTROLLERS[name]
+        if cls is Reflex:
+            status, table, m, t_end = self._reflex(first, run)
         else:
-            dt = self.sc.coiling.angle_step / w
-            t = K.step_search(dt, t_max, self.target, self.params, self.table, self.origin, self.L)
-            if math.isnan(t):
-                return None
-        B = self._base(t)
-        self._grow_to(float(K.length_at(t, self.params, self.L)))
-        p1 = self.origin + self.L * B[:3, 2]
-        _, _, shape = K.straight_clearance(
-            t, self.params, self.table, self.origin, self.L, np.empty((4, 4)), np.empty(3)
-        )
-        cp = self._closest(shape, self.origin, p1)
-        s = max(float(cp.t[0]) * self.L, 0.0)
-        section = min(int(s / self.ls), self.n - 1)
-        return _Touch(t, section, shape, cp.on_segment[0], cp.normal[0], s, float(cp.clearance[0]))
-
-    # ---------------------------------------------------------------------------------------------
-    def coil(
-        self, first: _Touch, base: NDArray[np.float64], k: NDArray[np.float64],
-        phi: NDArray[np.float64], bend_start: NDArray[np.float64], bend_end: NDArray[np.float64],
-    ) -> tuple[str, list[_Touch], float]:  # fmt: skip
-        """Reflex coiling from the first touch; fills ``k``, ``phi`` and the bending times.
-
-        Returns the outcome, the touches (first included) and the time coiling ended.
-        """
-        n, ls = self.n, self.ls
-        co = self.sc.coiling
-        F = base.copy()
-        F[:3, 3] += base[:3, 2] * (first.section + 1) * ls
-        table = np.empty((n + 1, len(K.TOUCH_COLUMNS)))
-        normal = first.normal.copy()
-        touched, t, m = first.section, first.time, 0
-        chunk = max(1000, n // 50)  # return to Python now and then to show progress
-        while True:
-            status, m, t, touched = K.coil_loop(
-                F, normal, touched, first.shape, n, ls, self.limit, self.target,
-                co.contact_tolerance, self.table, co.method == "stepping", co.angle_step,
-                self.sc.circumnutation.mode == "2d", co.rate, t,
-                k, phi, bend_start, bend_end, table, m, touched + 1 + chunk,
-            )  # fmt: skip
-            if status != K.PAUSED:
-                break
-            self._progress("coiling", 0.25 + 0.5 * (touched + 1) / n)
-        t_end = t
-        touches = [first]
+            status, table, m, t_end = self._drive(cls(), name, first, run)
+        n = self.n
+        run.t_end = t_end
         for row in table[:m]:
-            touch = _Touch(
+            touch = Touch(
                 float(row[0]), int(row[1]), int(row[2]), row[3:6].copy(), row[6:9].copy(),
                 float(row[9]),
             )  # fmt: skip
-            touches.append(touch)
+            run.touches.append(touch)
             other = self.roles[touch.shape] == "obstacle" or touch.shape != first.shape
-            kind = "obstructed" if other else "coil_contact"
-            self._event(touch.time, kind, touch)
-        if status == K.LIMIT_REACHED or (
-            status == K.GRASPED and not np.isnan(bend_end[n - 1]) and touches[-1].section < n - 1
+            self._event(touch.time, "obstructed" if other else "coil_contact", touch)
+        if status == C.LIMIT_REACHED or (
+            status == C.GRASPED
+            and not np.isnan(run.bend_end[n - 1])
+            and run.touches[-1].section < n - 1
         ):
-            last_bent = int(np.nanargmax(bend_end))
-            self._event(t_end, "limit", section=last_bent)
-        outcome = {
-            K.GRASPED: "grasped",
-            K.LIMIT_REACHED: "limit_reached",
-            K.OBSTRUCTED: "obstructed",
-        }
-        return outcome[status], touches, t_end
+            self._event(t_end, "limit", section=int(np.nanargmax(run.bend_end)))
+        if status == _STOP:
+            run.outcome = "stopped"
+            self._event(t_end, "stop", section=run.touches[-1].section)
+            return State.DONE
+        run.outcome = {
+            C.GRASPED: "grasped", C.LIMIT_REACHED: "limit_reached", C.OBSTRUCTED: "obstructed"
+        }[status]  # fmt: skip
+        if run.outcome != "grasped":
+            return State.DONE
+        self._event(t_end, "grasp", run.touches[-1])
+        return State.FREE_COILING
+
+    def _free_coiling(self, run: _Run) -> State:
+        """FREE_COILING: the FC part coils into a spring and pulls the stem (Eq. 10)."""
+        fc = self.sc.free_coiling
+        info = self._fc_numbers(run)
+        first = run.touches[0]
+        l0, l1 = info["l0"], info["l1"]
+        if fc.enabled and l0 > l1:
+            run.pull = plan_pull(first.section, l0, l1, run.t_end, fc.duration, run.base[:3, 2])
+            self._event(run.pull.start, "fc_start", section=first.section)
+            self._event(run.pull.end, "fc_end", section=first.section)
+            run.t_end = run.pull.end
+            info["done"] = True
+        return State.DONE
+
+    _STATES: ClassVar[dict[State, Callable[[Simulator, _Run], State]]] = {
+        State.SEARCH: _search,
+        State.RULES: _rules,
+        State.COILING: _coiling,
+        State.FREE_COILING: _free_coiling,
+    }
 
     # ---------------------------------------------------------------------------------------------
     def run(self) -> Result:
         """Run the scenario and return its result."""
-        sc = self.sc
-        n, ls = self.n, self.ls
-        k = np.zeros(n)
-        phi = np.zeros(n)
-        bend_start = np.full(n, np.nan)
-        bend_end = np.full(n, np.nan)
+        n = self.n
+        run = _Run(np.zeros(n), np.zeros(n), np.full(n, np.nan), np.full(n, np.nan))
         self.events = [Event(0.0, "start")]
         self._progress("search", 0.0)
-        touch = self.search()
-        if touch is None:
-            t_max = sc.circumnutation.max_periods * sc.circumnutation.period
-            self._grow_to(float(K.length_at(t_max, self.params, self.L)))
-        ls = self.ls  # the length the tendril grew to while it searched
-        self._progress("coiling", 0.25)
-        cn = sc.circumnutation
-        t_end_search = touch.time if touch is not None else cn.max_periods * cn.period
-        base = self._base(t_end_search)
-        touches: list[_Touch] = []
-        outcome: str
-        t_end = t_end_search
-        if touch is None:
-            outcome = "not_found"
-            self._event(t_end, "not_found")
-        else:
-            self._event(touch.time, "contact", touch)
-            touches = [touch]
-            spec = sc.support[touch.shape]
-            td = sc.tendril
-            if spec.role == "obstacle":
-                outcome = "obstructed"
-                self._event(touch.time, "obstructed", touch)
-            elif (
-                isinstance(spec, CylinderSpec)
-                and td.max_support_diameter is not None
-                and (2.0 * spec.radius > td.max_support_diameter)
-            ):
-                outcome = "slipped"
-                self._event(touch.time, "slip", touch)
-            elif isinstance(spec, CylinderSpec) and spec.radius < td.min_coilable_radius:
-                outcome = "too_thin"
-                self._event(touch.time, "too_thin", touch)
-            elif touch.arclength < td.min_free_length:
-                outcome = "too_close"
-                self._event(touch.time, "too_close", touch)
-            elif touch.section >= n - 1:
-                outcome = "tip_contact"
-                self._event(touch.time, "tip_contact", touch)
-            else:
-                outcome, touches, t_end = self.coil(touch, base, k, phi, bend_start, bend_end)
-                if outcome == "grasped":
-                    self._event(t_end, "grasp", touches[-1])
-        # free coiling
-        fc = sc.free_coiling
-        fc_info: dict[str, Any] | None = None
-        fc_sections, fc_start, fc_stop, pull = 0, math.nan, math.nan, 0.0
-        direction = np.zeros(3)
-        if touch is not None and touches:
-            first = touches[0]
-            l0 = first.arclength
-            n_c = l1 = 0.0  # a contact at the stem leaves no free-coiling part
-            if l0 > 0:
-                n_c = float(mech.coils_from_length(l0, fc.coil_diameter))
-                l1 = float(mech.coiled_length(n_c, fc.wire_diameter, fc.packing))  # Eq. (10)
-            fc_info = {
-                "l0": l0,
-                "n_c": n_c,
-                "l1": l1,
-                "pull_distance": max(l0 - l1, 0.0),
-                "coil_diameter": fc.coil_diameter,
-                "wire_diameter": fc.wire_diameter,
-                "packing": fc.packing,
-                "done": False,
-            }
-            if fc.shear_modulus is not None and l0 > 0:
-                stiffness = float(
-                    mech.spring_stiffness_from_length(
-                        fc.shear_modulus, fc.wire_diameter, fc.coil_diameter, l0
-                    )
-                )  # Eq. (2)
-                fc_info["stiffness"] = stiffness
-                # the spring, closed at l1, is stretched to l0 when the pull starts
-                fc_info["pull_force"] = float(mech.spring_force(stiffness, l0, l1))
-            if outcome == "grasped" and fc.enabled and l0 > l1:
-                pull = l0 - l1
-                fc_sections = first.section + 1
-                fc_start, fc_stop = t_end, t_end + fc.duration
-                direction = base[:3, 2].copy()
-                self._event(fc_start, "fc_start", section=first.section)
-                self._event(fc_stop, "fc_end", section=first.section)
-                t_end = fc_stop
-                fc_info["done"] = True
+        state = State.SEARCH
+        for _ in range(len(State)):  # every state is visited at most once
+            if state is State.DONE:
+                break
+            state = self._STATES[state](self, run)
+        if run.touch is not None:
+            self._fc_numbers(run)
+        return self._result(run)
+
+    def _fc_numbers(self, run: _Run) -> dict[str, Any]:
+        """The free-coiling numbers of the first touch (reported for every touched run)."""
+        if run.fc_info is None:
+            run.fc_info = free_coiling_numbers(run.touches[0].arclength, self.sc.free_coiling)
+        return run.fc_info
+
+    # ---------------------------------------------------------------------------------------------
+    # coiling: the compiled reflex, or any controller driven from Python
+
+    def _coil_args(self) -> tuple[Any, ...]:
+        co = self.sc.coiling
+        return (
+            self.n, self.ls, self.limit, self.target, co.contact_tolerance, self.table,
+            co.method == "stepping", co.angle_step, self.law.planar, co.rate, C.LAW_TOUCH,
+        )  # fmt: skip
+
+    def _start_frame(self, first: Touch, run: _Run) -> F64:
+        """Frame at the start of the section after the first touch (the tendril is straight)."""
+        F = run.base.copy()
+        F[:3, 3] += run.base[:3, 2] * (first.section + 1) * self.ls
+        return F
+
+    def _reflex(self, first: Touch, run: _Run) -> tuple[int, F64, int, float]:
+        """The paper's reflex, compiled (:func:`tendrilsim.behaviour.coiling.coil_loop`)."""
+        n = self.n
+        F = self._start_frame(first, run)
+        table = np.empty((n + 1, len(C.TOUCH_COLUMNS)))
+        normal = first.normal.copy()
+        touched, t, m = first.section, first.time, 0
+        chunk = max(1000, n // 50)  # return to Python now and then to show progress
+        n_, ls, limit, target, tol, shapes, stepping, dtheta, planar, rate, law = self._coil_args()
+        while True:
+            status, m, t, touched = C.coil_loop(
+                F, normal, touched, first.shape, n_, ls, limit, target, tol, shapes, stepping,
+                dtheta, planar, rate, law, t, run.k, run.phi, run.bend_start, run.bend_end,
+                table, m, touched + 1 + chunk,
+            )  # fmt: skip
+            if status != C.PAUSED:
+                return status, table, m, t
+            self._progress("coiling", 0.25 + 0.5 * (touched + 1) / n)
+
+    def _drive(
+        self, controller: ControllerBase, name: str, first: Touch, run: _Run
+    ) -> tuple[int, F64, int, float]:
+        """Any other controller: called once per contact; ``Bend`` bends that section with the
+        coiling law (:func:`tendrilsim.behaviour.coiling.coil_section`), ``Stop`` stops."""
+        n = self.n
+        F = self._start_frame(first, run)
+        table = np.empty((n + 1, len(C.TOUCH_COLUMNS)))
+        normal = first.normal.copy()
+        touched, t, m = first.section, first.time, 0
+        _, ls, limit, target, tol, shapes, stepping, dtheta, planar, rate, law = self._coil_args()
+        controller.reset(n)
+        contact = Contact(
+            first.time, first.section, first.shape, tuple(map(float, first.point)),  # type: ignore[arg-type]
+            tuple(map(float, first.normal)),  # type: ignore[arg-type]
+        )  # fmt: skip
+        last_bent = first.section
+        for _ in range(n + 1):  # every Bend moves on by one section at least
+            commands = list(controller.on_contact(contact))
+            bends = [c for c in commands if isinstance(c, Bend)]
+            stops = [c for c in commands if isinstance(c, Stop)]
+            others = [c for c in commands if not isinstance(c, Bend | Stop)]
+            if others:
+                kinds = sorted({type(c).__name__ for c in others})
+                raise InputError(
+                    f"controller {name!r} returned {', '.join(kinds)}: the tendril simulator "
+                    "carries out Bend and Stop only"
+                )
+            if stops:
+                run.stop_reason = stops[0].reason or f"controller {name!r} stopped"
+                return _STOP, table, m, t
+            if not bends:
+                if touched >= n - 1:
+                    return C.GRASPED, table, m, t
+                run.stop_reason = f"controller {name!r} gave no command"
+                return _STOP, table, m, t
+            if len(bends) > 1:
+                raise InputError(
+                    f"controller {name!r} returned {len(bends)} Bend commands for one contact: "
+                    "the tendril bends one section at a time"
+                )
+            u = bends[0].unit
+            if not last_bent < u < n:
+                raise InputError(
+                    f"controller {name!r}: Bend({u}) after a touch on section {touched}: only a "
+                    f"section after every bent or touched one can bend "
+                    f"({last_bent + 1}..{n - 1})"
+                )
+            F[:3, 3] += F[:3, 2] * (u - touched - 1) * self.ls  # the sections between: straight
+            status, m, t, now = C.coil_section(
+                F, normal, u, first.shape, n, ls, limit, target, tol, shapes, stepping, dtheta,
+                planar, rate, law, t, run.k, run.phi, run.bend_start, run.bend_end, table, m,
+            )  # fmt: skip
+            last_bent = max(u, now)
+            if status != C.TOUCHED:
+                return status, table, m, t
+            touched = now
+            row = table[m - 1]
+            contact = Contact(
+                float(row[0]), now, int(row[2]), (float(row[3]), float(row[4]), float(row[5])),
+                (float(row[6]), float(row[7]), float(row[8])),
+            )  # fmt: skip
+            self._progress("coiling", 0.25 + 0.5 * (touched + 1) / n)
+        raise AssertionError("unreachable: a Bend always moves on")  # pragma: no cover
+
+    # ---------------------------------------------------------------------------------------------
+    def _result(self, run: _Run) -> Result:
+        n, ls = self.n, self.ls
+        pull = run.pull
         result = Result(
             time=np.zeros(0), phase=np.zeros(0, dtype=np.int64), base_transform=np.zeros((0, 4, 4)),
             fc_length=np.zeros(0), stem_position=np.zeros((0, 3)), tip_position=np.zeros((0, 3)),
-            section_length=np.full(n, ls), curvature=k, phi=phi, bend_start=bend_start,
-            bend_end=bend_end, final_clearance=np.zeros(n), events=self.events, summary={},
-            search_params=self.params.copy(), search_end=t_end_search,
-            base_after_search=base.copy(), fc_sections=fc_sections, fc_start=fc_start,
-            fc_end=fc_stop, fc_pull=pull, fc_direction=direction,
+            section_length=np.full(n, ls), curvature=run.k, phi=run.phi,
+            bend_start=run.bend_start, bend_end=run.bend_end, final_clearance=np.zeros(n),
+            events=self.events, summary={}, search=self.law, growth=self.growth,
+            search_end=run.t_search, base_after_search=run.base.copy(),
+            fc_sections=pull.sections, fc_start=pull.start, fc_end=pull.end,
+            fc_pull=pull.distance, fc_direction=pull.direction.copy(),
         )  # fmt: skip
         self._progress("sampling", 0.75)
-        self._sample(result, t_end_search, t_end, touches)
+        self._sample(result, run.t_search, run.t_end, run.touches)
         self._progress("done", 1.0)
-        result.summary = self._summary(result, outcome, touches, fc_info, t_end)
+        result.summary = self._summary(result, run.outcome, run.touches, run.fc_info, run.t_end)
+        if run.outcome == "stopped":
+            result.summary["outcome_meaning"] = f"{OUTCOMES['stopped']}: {run.stop_reason}"
         return result
 
-    # ---------------------------------------------------------------------------------------------
-    def _sample(self, r: Result, t_search: float, t_end: float, touches: list[_Touch]) -> None:
+    def _sample(self, r: Result, t_search: float, t_end: float, touches: list[Touch]) -> None:
         sc = self.sc
         cn = sc.circumnutation
         n_search = max(2, math.ceil(sc.output.samples_per_period * t_search / cn.period) + 1)
@@ -358,16 +413,16 @@ class Simulator:
         times.append(np.array([e.time for e in self.events if e.kind != "coil_contact"] + [t_end]))
         t = np.unique(np.concatenate(times))
         N = t.shape[0]
-        phase = np.full(N, SEARCH, dtype=np.int64)
-        phase[t >= t_search] = COILING if np.any(bent) else STOPPED
+        phase = np.full(N, _SEARCH, dtype=np.int64)
+        phase[t >= t_search] = _COILING if np.any(bent) else _STOPPED
         if r.fc_sections > 0:
-            phase[t > r.fc_start] = FREE_COILING
-        phase[t >= t_end] = STOPPED
+            phase[t > r.fc_start] = _FREE_COILING
+        phase[t >= t_end] = _STOPPED
         base = np.empty((N, 4, 4))
         tip = np.empty((N, 3))
-        K.tips_into(
-            t, r.search_params, r.search_end, r.base_after_search, r.curvature, r.phi,
-            r.section_length, r.bend_start, r.bend_end, r.fc_vector(), base, tip,
+        tips_into(
+            t, r.search.pack(), r.growth.pack(), r.search_end, r.base_after_search, r.curvature,
+            r.phi, r.section_length, r.bend_start, r.bend_end, r.fc_vector(), base, tip,
         )  # fmt: skip
         l0 = touches[0].arclength if touches else self.L
         fc_len = np.full(N, l0)
@@ -382,13 +437,13 @@ class Simulator:
         clr = np.empty(self.n)
         idx = np.empty(self.n, dtype=np.int64)
         if self.table.shape[0] > 0:
-            K.frames_and_clearance(kk, ll, pp, B, self.table, fr, clr, idx)
+            frames_and_clearance(kk, ll, pp, B, self.table, fr, clr, idx)
         else:
             clr[:] = np.inf
         r.final_clearance = clr
 
     def _summary(
-        self, r: Result, outcome: str, touches: list[_Touch], fc_info: dict[str, Any] | None,
+        self, r: Result, outcome: str, touches: list[Touch], fc_info: dict[str, Any] | None,
         t_end: float,
     ) -> dict[str, Any]:  # fmt: skip
         sc = self.sc
@@ -398,14 +453,15 @@ class Simulator:
         rep = sc.coiling.report_tolerance
         rep = 0.05 * self.ls if rep is None else rep
         contact_sections: list[int] = []
-        if touches and outcome in ("grasped", "limit_reached", "obstructed"):
+        coiling_outcomes = ("grasped", "limit_reached", "obstructed", "stopped")
+        if touches and outcome in coiling_outcomes:
             # the final chords within the report tolerance of a support (free coiling does not
             # move the grasping part); see docs/scenario.md
             supports = self.table[self.table[:, 1] < 0.5]
             clr = np.empty(self.n)
             t_grasp = r.fc_start if r.fc_sections > 0 else t_end  # before the pull
             Bg, kg, pg, lg = r.state_at(t_grasp)
-            K.frames_and_clearance(
+            frames_and_clearance(
                 kg, lg, pg, Bg, supports, np.empty((self.n + 1, 4, 4)), clr,
                 np.empty(self.n, dtype=np.int64),
             )  # fmt: skip
@@ -419,7 +475,7 @@ class Simulator:
         circumferences: float | None = None
         support: dict[str, Any] | None = None
         on_first = [t for t in touches if first is not None and t.shape == first.shape]
-        coiled = outcome in ("grasped", "limit_reached", "obstructed") and len(on_first) > 1
+        coiled = outcome in coiling_outcomes and len(on_first) > 1
         if first is not None and self.roles[first.shape] == "support":
             spec = sc.support[first.shape]
             support = {"index": first.shape, "kind": spec.kind, "name": spec.name}
@@ -530,6 +586,10 @@ class Simulator:
         return summary
 
 
+#: status of the Python-driven coiling when the controller stops it
+_STOP = -1
+
+
 def _support_geometry(spec: CylinderSpec | SphereSpec | PlaneSpec) -> dict[str, Any]:
     """A shape of the scenario as plain data (SI, unit axis/normal) for views of the result."""
     d: dict[str, Any] = {"kind": spec.kind, "role": spec.role, "name": spec.name}
@@ -547,7 +607,7 @@ def _support_geometry(spec: CylinderSpec | SphereSpec | PlaneSpec) -> dict[str, 
     return d
 
 
-def _wrap_turns(frames: NDArray[np.float64], first: _Touch, last: _Touch, cyl: Cylinder) -> float:
+def _wrap_turns(frames: F64, first: Touch, last: Touch, cyl: Cylinder) -> float:
     """Turns about the cylinder's axis of the tendril from the first to the last contact point."""
     pts = [first.point]
     pts += [frames[i, :3, 3] for i in range(first.section + 1, last.section + 1)]

@@ -25,7 +25,11 @@ from tendrilsim.mechanics._capstan import (
     capstan_tension_profile,
     wrap_angle_from_coils,
 )
-from tendrilsim.mechanics._perversion import Perversion, perversion_centreline
+from tendrilsim.mechanics._perversion import (
+    Perversion,
+    perversion_centreline,
+    perversion_min_end_to_end,
+)
 from tendrilsim.mechanics._spring import (
     SPRING_INDEX_RANGE,
     SpringDesign,
@@ -56,6 +60,7 @@ __all__ = [
     "helix_pitch_angle",
     "materials",
     "perversion_centreline",
+    "perversion_min_end_to_end",
     "plots",
     "sma",
     "spring_force",

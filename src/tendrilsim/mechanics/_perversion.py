@@ -38,7 +38,7 @@ from numpy.typing import NDArray
 
 from tendrilsim.mechanics._common import positive
 
-__all__ = ["Perversion", "perversion_centreline"]
+__all__ = ["Perversion", "perversion_centreline", "perversion_min_end_to_end"]
 
 
 @dataclass(frozen=True)
@@ -112,6 +112,39 @@ def _end_to_end(a: float, l0: float, lt: float) -> float:
     from scipy.special import ellipe
 
     return (l0 - lt) * math.sqrt(max(1.0 - a * a, 0.0)) + 2.0 * lt / math.pi * float(ellipe(a * a))
+
+
+def perversion_min_end_to_end(
+    free_length: float,
+    coil_diameter: float,
+    *,
+    wire_diameter: float | None = None,
+    transition_length: float | None = None,
+) -> float:
+    """Shortest end-to-end distance (m) a perverted spring can have: ``end_to_end`` must exceed it.
+
+    Below it the coils would overlap (with ``wire_diameter``: axial advance per turn ``< d_t``) or
+    the helices would be flat. Same parameters as :func:`perversion_centreline`; ``inf`` when
+    ``coil_diameter <= wire_diameter`` or ``transition_length >= free_length`` (no spring fits).
+
+    Examples
+    --------
+    >>> e = perversion_min_end_to_end(24.6e-3, 5e-3, wire_diameter=1.5e-3)
+    >>> 0.0 < e < 24.6e-3
+    True
+    """
+    l0 = float(positive(free_length, "free_length"))
+    D = float(positive(coil_diameter, "coil_diameter"))
+    lt = min(math.pi * D, 0.25 * l0) if transition_length is None else float(transition_length)
+    if not 0.0 < lt < l0:
+        return math.inf
+    a_max = 1.0
+    if wire_diameter is not None:
+        d = float(positive(wire_diameter, "wire_diameter"))
+        if D <= d:
+            return math.inf
+        a_max = 1.0 / math.sqrt(1.0 + (d / (math.pi * D)) ** 2)
+    return _end_to_end(a_max, l0, lt)
 
 
 def perversion_centreline(

@@ -365,7 +365,7 @@ def figure_circumnutation(
     sc.draw_cone(ax)
     sc.draw_supports(ax)
     t_end = float(result.search_end)
-    period = float(result.search_params[3])
+    period = float(result.search.period)
     # poses over the last period of the search (a whole period shows the whole sweep)
     times = np.linspace(max(0.0, t_end - period), t_end, max(int(snapshots), 2))
     for i, t in enumerate(times[:-1]):
@@ -381,10 +381,12 @@ def figure_circumnutation(
     last = S.tendril_shape(result, t_end, sc.supports)
     sc.tendril(ax, last)
     sc.stem_marker(ax, result.stem_position[0])
-    mode, cone0, growth, period = (float(v) for v in result.search_params[:4])
-    kind = "cone half-angle" if mode == 0.0 else "swing amplitude"
+    law = result.search
+    cone0 = float(getattr(law, "cone_angle", math.nan))
+    growth = float(getattr(law, "cone_growth", 0.0))
+    kind = "swing amplitude" if law.planar else "cone half-angle"
     text = (
-        f"{'3D' if mode == 0.0 else '2D'} circumnutation\n{kind} {math.degrees(cone0):.1f}°"
+        f"{law.name.upper()} circumnutation\n{kind} {math.degrees(cone0):.1f}°"
         + (f" (+{math.degrees(growth):.1f}°/period)" if growth else "")
         + f"\nperiod {period:.4g} s\nsearch {t_end:.2f} s = {t_end / period:.3f} periods"
         + f"\nthen: {result.outcome}"
@@ -789,9 +791,8 @@ def figure_joint_angles(result: Result, *, samples: int = 500) -> Figure:
         base, k, _, length = result.state_at(float(ti))
         theta[i] = k * length
         zdir[i] = base[:3, 2]
-    mode = float(result.search_params[0])
     ax = axs[0]
-    if mode == 0.0:
+    if not result.search.planar:
         tilt = np.degrees(np.arccos(np.clip(zdir[:, 2], -1.0, 1.0)))
         az = np.degrees(np.unwrap(np.arctan2(zdir[:, 1], zdir[:, 0])))
         az[tilt < 1e-9] = np.nan

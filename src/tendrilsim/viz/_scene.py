@@ -287,12 +287,13 @@ def fc_spring(
     ``d_t`` are ``summary["free_coiling"]``'s ``coil_diameter`` and ``wire_diameter``. Two
     helices of opposite handedness joined by a perversion, zero net twist
     (:func:`tendrilsim.mechanics.perversion_centreline`). The helix axis is offset by ``D / 2``
-    from the stem-contact line, away from the grasped support.
+    from the stem-contact line, away from the grasped support. The shape is the behaviour's
+    (:func:`tendrilsim.behaviour.free_coiling.spring_centreline`); this reads it off the result.
 
     Returns None if there is no free coiling at ``t`` (before the pull, or none in the run) or
     the ends are as far apart as the wire is long (a straight wire).
     """
-    from tendrilsim.mechanics import perversion_centreline
+    from tendrilsim.behaviour.free_coiling import spring_centreline
 
     info = result.summary.get("free_coiling") or {}
     m = result.fc_sections
@@ -300,65 +301,12 @@ def fc_spring(
         return None
     if frames is None:
         frames = result.frames_at(t)
-    p0, p1 = frames[0, :3, 3], frames[m, :3, 3]
     wire = float(np.sum(result.section_length[:m]))
-    chord = p1 - p0
-    e = float(np.linalg.norm(chord))
-    if e >= wire * (1.0 - 1e-4) or e <= 0.0:
-        return None
-    D, d = float(info["coil_diameter"]), info.get("wire_diameter")
-    # The perversion's default length is one coil (capped at l0 / 4); near the end of the pull
-    # the closed spring is too short for it, so shorten the transition until the ends fit.
-    lt0 = min(math.pi * D, 0.25 * wire)
-    pv = None
-    for wd in (d, None):
-        for j in range(12):
-            try:
-                pv = perversion_centreline(
-                    wire, D, e, wire_diameter=wd, transition_length=lt0 * 0.6**j,
-                    n_points=n_points,
-                )  # fmt: skip
-                break
-            except ValueError:
-                continue
-        if pv is not None:
-            break
-    if pv is None:
-        return None
-    local = pv.points - np.array([0.5 * D, 0.0, 0.0])  # ends at 0 and (0, 0, e)
-    u = chord / e
-    away = _away_from_supports(p1, u, supports or [])
-    x = -away  # the helix axis is at local (-D / 2, 0): offset along `away`
-    y = np.cross(u, x)
-    R = np.column_stack((x, y, u))
-    pts: F64 = p0 + local @ R.T
-    return pts
-
-
-def _away_from_supports(p: F64, u: F64, supports: list[SupportGeometry]) -> F64:
-    """A unit vector normal to ``u`` pointing away from the support nearest to ``p``."""
-    best, direction = math.inf, None
-    for s in supports:
-        if s.kind == "cylinder":
-            w = p - s.center
-            radial = w - (w @ s.axis) * s.axis
-            dist = float(np.linalg.norm(radial)) - s.radius
-        elif s.kind == "sphere":
-            radial = p - s.center
-            dist = float(np.linalg.norm(radial)) - s.radius
-        else:
-            radial = s.axis.copy()
-            dist = abs(float((p - s.center) @ s.axis))
-        if dist < best and np.linalg.norm(radial) > 0:
-            best, direction = dist, radial
-    ref = direction if direction is not None else np.array([0.0, 0.0, 1.0])
-    v = ref - (ref @ u) * u
-    if np.linalg.norm(v) < 1e-9:
-        v = np.cross(u, [1.0, 0.0, 0.0])
-        if np.linalg.norm(v) < 1e-9:
-            v = np.cross(u, [0.0, 1.0, 0.0])
-    out: F64 = v / np.linalg.norm(v)
-    return out
+    d = info.get("wire_diameter")
+    return spring_centreline(
+        frames[0, :3, 3], frames[m, :3, 3], wire, float(info["coil_diameter"]),
+        None if d is None else float(d), supports or [], n_points=n_points,
+    )  # fmt: skip
 
 
 # -------------------------------------------------------------------------------------------------
@@ -495,29 +443,17 @@ def cone_mesh(
 
     3D circumnutation: the cone of half-angle ``cone_angle + growth * t / T`` about the stem
     frame's z axis (the angle reached at ``t_end``, by default the search's end), slant height
-    the tendril length. 2D: the fan in the x-z plane. None if the search did not move.
+    the tendril length. 2D: the fan in the x-z plane. Other laws: the directions they sweep
+    (:meth:`~tendrilsim.trajectory.SearchLaw.swept_directions`). None if the search did not move.
     """
-    mode, cone0, growth, period = (float(v) for v in result.search_params[:4])
+    law = result.search
     t1 = result.search_end if t_end is None else t_end
-    amp = cone0 + growth * t1 / period
     L = float(result.summary.get("length", np.sum(result.section_length)))
     apex = np.asarray(result.stem_position[0])
-    if amp <= 0:
-        return None
+    d = law.swept_directions(t1, n_theta)
+    if np.allclose(d, d[0], atol=1e-12):
+        return None  # the search did not move
     r = np.linspace(0.0, L, 2)
-    if mode == 0.0:
-        th = np.linspace(0.0, 2.0 * np.pi, n_theta)
-        d = np.stack(
-            [
-                np.sin(amp) * np.cos(th),
-                np.sin(amp) * np.sin(th),
-                np.full_like(th, np.cos(amp)),
-            ],
-            axis=1,
-        )
-    else:
-        al = np.linspace(-amp, amp, n_theta)
-        d = np.stack([np.sin(al), np.zeros_like(al), np.cos(al)], axis=1)
     P = apex + r[:, None, None] * d[None, :, :]
     return P[..., 0], P[..., 1], P[..., 2]
 

@@ -121,7 +121,7 @@ def _figure(result: Result, frames: int) -> tuple[Any, F64]:
         apex = np.stack([c[0, 0] for c in cone])
         V = np.vstack([apex, rim]) * C.MM
         m = rim.shape[0]
-        closed = bool(result.search_params[0] == 0.0)
+        closed = not result.search.planar
         i_, j_ = np.arange(1, m + 1), np.arange(2, m + 2)
         if closed:
             j_[-1] = 1
