@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 import tomllib
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, Union
 
 from pydantic import (
     BaseModel,
@@ -329,6 +329,30 @@ class Scenario(_Model):
     output: Output = Field(default_factory=Output)
 
 
+_BUILT_IN_SPECS: tuple[type[_Model], ...] = (CylinderSpec, SphereSpec, PlaneSpec)
+_support_kinds: tuple[str, ...] = ("cylinder", "sphere", "plane")
+
+
+def _refresh_support_kinds() -> None:
+    """Let ``[[support]]`` take every registered shape kind (:data:`tendrilsim.shapes.SHAPES`).
+
+    The built-in kinds' entries are the models above; a kind registered later brings its own
+    pydantic model (:attr:`tendrilsim.shapes.ShapeKind.spec`), added here to the union.
+    """
+    global _support_kinds
+    from tendrilsim.shapes import SHAPES
+
+    names = SHAPES.names()
+    if names == _support_kinds:
+        return
+    extra = tuple(k.spec for _, k in SHAPES.items() if k.spec is not None)
+    specs = _BUILT_IN_SPECS + tuple(m for m in extra if m not in _BUILT_IN_SPECS)
+    union: Any = Annotated[Union[specs], Field(discriminator="kind")]  # noqa: UP007
+    Scenario.model_fields["support"].annotation = list[union]
+    Scenario.model_rebuild(force=True)
+    _support_kinds = names
+
+
 def _format_errors(err: ValidationError, source: str) -> list[str]:
     problems = []
     for e in err.errors():
@@ -338,7 +362,7 @@ def _format_errors(err: ValidationError, source: str) -> list[str]:
         for i, p in enumerate(parts):
             if p.isdigit() and pretty:
                 pretty[-1] += f"[{p}]"
-            elif i > 0 and parts[i - 1].isdigit() and p in ("cylinder", "sphere", "plane"):
+            elif i > 0 and parts[i - 1].isdigit() and p in _support_kinds:
                 continue
             else:
                 pretty.append(p)
@@ -374,6 +398,7 @@ def scenario_from_dict(data: dict[str, Any], source: str = "scenario") -> Scenar
         One message per problem.
     """
     try:
+        _refresh_support_kinds()
         return Scenario.model_validate(data)
     except ValidationError as err:
         raise InputError(_format_errors(err, source)) from None

@@ -1,12 +1,12 @@
 """The compiled shape dispatch, written once: clearance of a segment to a table of shapes.
 
-Shapes are packed in a float64 table, one row each (:data:`SHAPE_COLUMNS`)::
-
-    kind (0 cylinder, 1 sphere, 2 plane), obstacle (0 support, 1 obstacle),
-    px, py, pz (centre / point), ux, uy, uz (unit axis / normal), radius, half_length
-
-:func:`shape_min` and :func:`shape_contact` are the only places that branch on the kind; every
-other kernel (the search, the root finder, the coiling) asks them.
+Shapes are packed in a float64 table (:func:`tendrilsim.shapes.shape_table`), one row each:
+column 0 the kind's code, column 1 whether it is an obstacle (1) or a support (0), then the
+kind's own columns (:attr:`tendrilsim.shapes.ShapeKind.columns`). :func:`shape_min` and
+:func:`shape_contact` are the only places that branch on the kind: the built-in kinds' compiled
+kernels (one module each in :mod:`tendrilsim.shapes`), and for any other registered kind a
+callback to its Python geometry. Every other kernel (the search, the root finder, the coiling)
+asks them.
 
 The key simplification is exact, not an approximation: in circumnutation the whole tendril is
 straight, and while section ``b`` bends every later section is still straight and aligned, so the
@@ -19,22 +19,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, objmode
 
-from tendrilsim.geometry._kernels import (
-    segment_cylinder_contact,
-    segment_cylinder_min,
-    segment_plane_contact,
-    segment_plane_min,
-    segment_sphere_contact,
-    segment_sphere_min,
-)
 from tendrilsim.kinematics._kernels import chain_frames_into
+from tendrilsim.shapes import cylinder, plane, python_contact, python_min, sphere
 
 __all__ = [
     "CYLINDER",
+    "HEADER_COLUMNS",
     "PLANE",
-    "SHAPE_COLUMNS",
     "SPHERE",
     "chords_clearance_into",
     "frames_and_clearance",
@@ -44,7 +37,8 @@ __all__ = [
     "shape_min",
 ]
 
-SHAPE_COLUMNS = ("kind", "obstacle", "px", "py", "pz", "ux", "uy", "uz", "radius", "half_length")
+#: the two columns every row starts with
+HEADER_COLUMNS = ("kind", "obstacle")
 CYLINDER, SPHERE, PLANE = 0, 1, 2
 
 _jit = njit(cache=True, error_model="numpy")
@@ -58,12 +52,14 @@ def shape_min(
     s = shapes[j]
     kind = int(s[0])
     if kind == CYLINDER:
-        return segment_cylinder_min(
-            ax, ay, az, bx, by, bz, s[2], s[3], s[4], s[5], s[6], s[7], s[8], s[9]
-        )
+        return cylinder.row_min(s, ax, ay, az, bx, by, bz)
     if kind == SPHERE:
-        return segment_sphere_min(ax, ay, az, bx, by, bz, s[2], s[3], s[4], s[8])
-    return segment_plane_min(ax, ay, az, bx, by, bz, s[2], s[3], s[4], s[5], s[6], s[7])
+        return sphere.row_min(s, ax, ay, az, bx, by, bz)
+    if kind == PLANE:
+        return plane.row_min(s, ax, ay, az, bx, by, bz)
+    with objmode(c="float64", t="float64"):
+        c, t = python_min(s, ax, ay, az, bx, by, bz)
+    return c, t
 
 
 @_jit
@@ -74,17 +70,13 @@ def shape_contact(
     s = shapes[j]
     kind = int(s[0])
     if kind == CYLINDER:
-        c, t, _, _, _, nx, ny, nz = segment_cylinder_contact(
-            ax, ay, az, bx, by, bz, s[2], s[3], s[4], s[5], s[6], s[7], s[8], s[9]
-        )
-    elif kind == SPHERE:
-        c, t, _, _, _, nx, ny, nz = segment_sphere_contact(
-            ax, ay, az, bx, by, bz, s[2], s[3], s[4], s[8]
-        )
-    else:
-        c, t, _, _, _, nx, ny, nz = segment_plane_contact(
-            ax, ay, az, bx, by, bz, s[2], s[3], s[4], s[5], s[6], s[7]
-        )
+        return cylinder.row_contact(s, ax, ay, az, bx, by, bz)
+    if kind == SPHERE:
+        return sphere.row_contact(s, ax, ay, az, bx, by, bz)
+    if kind == PLANE:
+        return plane.row_contact(s, ax, ay, az, bx, by, bz)
+    with objmode(c="float64", t="float64", nx="float64", ny="float64", nz="float64"):
+        c, t, nx, ny, nz = python_contact(s, ax, ay, az, bx, by, bz)
     return c, t, nx, ny, nz
 
 

@@ -10,7 +10,8 @@ rule               outcome          applies when
 ``obstacle``       ``obstructed``   the touched shape is an obstacle, not a support
 ``slip``           ``slipped``      the support is wider than ``tendril.max_support_diameter``
 ``too_thin``       ``too_thin``     its radius is below ``l_i / limit_angle`` (one section
-                                    cannot wrap it)
+                                    cannot wrap it); both read the shape's wrap radius
+                                    (:meth:`tendrilsim.shapes.ShapeKind.wrap_radius`)
 ``too_close``      ``too_close``    the touch is nearer the stem than ``tendril.min_free_length``
 ``tip_contact``    ``tip_contact``  the touch is on the last section: nothing is left to coil
 =================  ===============  ======================================================
@@ -35,6 +36,8 @@ class RuleInput:
     spec: Any  # the scenario's [[support]] entry that was touched
     tendril: Any  # the scenario's [tendril]
     sections: int
+    #: the radius a coiling tendril would wrap (m; ShapeKind.wrap_radius), None if none
+    wrap_radius: float | None = None
 
 
 @dataclass(frozen=True)
@@ -47,18 +50,13 @@ class Rule:
     applies: Callable[[RuleInput], bool]
 
 
-def _radius(spec: Any) -> float | None:
-    """The radius a tendril would wrap (cylinders only), m."""
-    return float(spec.radius) if spec.kind == "cylinder" else None
-
-
 def _slips(x: RuleInput) -> bool:
-    r, d_max = _radius(x.spec), x.tendril.max_support_diameter
+    r, d_max = x.wrap_radius, x.tendril.max_support_diameter
     return r is not None and d_max is not None and 2.0 * r > d_max
 
 
 def _too_thin(x: RuleInput) -> bool:
-    r = _radius(x.spec)
+    r = x.wrap_radius
     return r is not None and r < x.tendril.min_coilable_radius
 
 

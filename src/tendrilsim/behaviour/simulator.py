@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import enum
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
@@ -34,14 +34,14 @@ from tendrilsim.behaviour.free_coiling import Pull, free_coiling_numbers, plan_p
 from tendrilsim.behaviour.rules import RuleInput, first_rule
 from tendrilsim.behaviour.search import Search
 from tendrilsim.errors import InputError
-from tendrilsim.geometry import ClosestPoints, Cylinder, Plane, Sphere
+from tendrilsim.geometry import ClosestPoints
 from tendrilsim.result import FORMAT_VERSION, OUTCOMES, PHASES, Event, Result
-from tendrilsim.scenario import CylinderSpec, PlaneSpec, Scenario, SphereSpec
+from tendrilsim.scenario import Scenario
+from tendrilsim.shapes import SHAPES, shape_table
 from tendrilsim.trajectory import SEARCH_MODES, Growth, tips_into
 
 __all__ = ["Simulator", "State", "simulate"]
 
-Shape = Cylinder | Sphere | Plane
 Progress = Callable[[str, float], None]
 F64 = NDArray[np.float64]
 
@@ -57,33 +57,6 @@ class State(enum.Enum):
     COILING = "coiling"
     FREE_COILING = "free_coiling"
     DONE = "done"
-
-
-def _shape(spec: CylinderSpec | SphereSpec | PlaneSpec) -> Shape:
-    if isinstance(spec, CylinderSpec):
-        return Cylinder(spec.center, spec.axis, spec.radius, spec.length)
-    if isinstance(spec, SphereSpec):
-        return Sphere(spec.center, spec.radius)
-    return Plane(spec.point, spec.normal)
-
-
-def _shape_table(shapes: Sequence[Shape], roles: Sequence[str]) -> F64:
-    from tendrilsim.behaviour._dispatch import CYLINDER, PLANE, SPHERE
-
-    table = np.zeros((max(len(shapes), 0), 10))
-    for i, (s, role) in enumerate(zip(shapes, roles, strict=True)):
-        row = table[i]
-        row[1] = 1.0 if role == "obstacle" else 0.0
-        if isinstance(s, Cylinder):
-            row[0] = CYLINDER
-            row[2:5], row[5:8], row[8], row[9] = s.center, s.axis, s.radius, s.half_length
-        elif isinstance(s, Sphere):
-            row[0] = SPHERE
-            row[2:5], row[8] = s.center, s.radius
-        else:
-            row[0] = PLANE
-            row[2:5], row[5:8] = s.point, s.normal
-    return table
 
 
 @dataclass
@@ -125,9 +98,10 @@ class Simulator:
         self.L = td.length
         self.limit = td.limit_angle
         self.target = td.radius + scenario.coiling.contact_tolerance
-        self.shapes = [_shape(s) for s in scenario.support]
+        self.kinds = [SHAPES[s.kind] for s in scenario.support]
+        self.shapes = [k.from_spec(s) for k, s in zip(self.kinds, scenario.support, strict=True)]
         self.roles = [s.role for s in scenario.support]
-        self.table = _shape_table(self.shapes, self.roles)
+        self.table = shape_table(self.shapes, [k.name for k in self.kinds], self.roles)
         cn = scenario.circumnutation
         self.law = SEARCH_MODES[cn.mode].from_scenario(cn)
         self.growth = Growth(
@@ -188,7 +162,8 @@ class Simulator:
         assert run.touch is not None
         touch = run.touch
         spec = self.sc.support[touch.shape]
-        rule = first_rule(RuleInput(touch, spec, self.sc.tendril, self.n))
+        radius = self.kinds[touch.shape].wrap_radius(self.shapes[touch.shape])
+        rule = first_rule(RuleInput(touch, spec, self.sc.tendril, self.n, radius))
         if rule is None:
             return State.COILING
         run.outcome = rule.outcome
@@ -480,18 +455,19 @@ class Simulator:
             spec = sc.support[first.shape]
             support = {"index": first.shape, "kind": spec.kind, "name": spec.name}
             last = [t for t in touches if t.shape == first.shape][-1]  # on the coiled support
-            shape = self.shapes[first.shape]
+            shape, kind = self.shapes[first.shape], self.kinds[first.shape]
+            radius, axis = kind.wrap_radius(shape), kind.wrap_axis(shape)
             if coiled:
                 wrapped = max(last.arclength - first.arclength, 0.0)
-            if isinstance(spec, CylinderSpec) and isinstance(shape, Cylinder) and coiled:
+            if radius is not None and axis is not None and coiled:
                 frames = r.frames_at(t_end) if r.fc_sections == 0 else r.frames_at(r.fc_start)
-                coils = _wrap_turns(frames, first, last, shape)
+                coils = _wrap_turns(frames, first, last, *axis)
                 circumferences = max(last.arclength - first.arclength, 0.0) / (
-                    2.0 * math.pi * spec.radius
+                    2.0 * math.pi * radius
                 )
-            if isinstance(spec, CylinderSpec):
-                support["radius"] = spec.radius
-                support["diameter"] = 2 * spec.radius
+            if radius is not None:
+                support["radius"] = radius
+                support["diameter"] = 2 * radius
         summary: dict[str, Any] = {
             "format_version": FORMAT_VERSION,
             "scenario": sc.name,
@@ -502,7 +478,7 @@ class Simulator:
             "length": self.L,
             "duration": t_end,
             "support": support,
-            "supports": [_support_geometry(spec) for spec in sc.support],
+            "supports": [k.to_dict(s) for k, s in zip(self.kinds, sc.support, strict=True)],
             "first_contact": None
             if first is None
             else {
@@ -590,30 +566,13 @@ class Simulator:
 _STOP = -1
 
 
-def _support_geometry(spec: CylinderSpec | SphereSpec | PlaneSpec) -> dict[str, Any]:
-    """A shape of the scenario as plain data (SI, unit axis/normal) for views of the result."""
-    d: dict[str, Any] = {"kind": spec.kind, "role": spec.role, "name": spec.name}
-    if isinstance(spec, CylinderSpec):
-        axis = np.asarray(spec.axis, dtype=float)
-        d.update(
-            center=list(spec.center), axis=(axis / np.linalg.norm(axis)).tolist(),
-            radius=spec.radius, length=spec.length,
-        )  # fmt: skip
-    elif isinstance(spec, SphereSpec):
-        d.update(center=list(spec.center), radius=spec.radius)
-    else:
-        normal = np.asarray(spec.normal, dtype=float)
-        d.update(point=list(spec.point), normal=(normal / np.linalg.norm(normal)).tolist())
-    return d
-
-
-def _wrap_turns(frames: F64, first: Touch, last: Touch, cyl: Cylinder) -> float:
-    """Turns about the cylinder's axis of the tendril from the first to the last contact point."""
+def _wrap_turns(frames: F64, first: Touch, last: Touch, center: F64, a: F64) -> float:
+    """Turns about the support's axis (through ``center``, unit ``a``) of the tendril from the
+    first to the last contact point."""
     pts = [first.point]
     pts += [frames[i, :3, 3] for i in range(first.section + 1, last.section + 1)]
     pts.append(last.point)
-    P = np.asarray(pts) - cyl.center
-    a = cyl.axis
+    P = np.asarray(pts) - center
     e1 = np.cross(a, [1.0, 0.0, 0.0])
     if np.linalg.norm(e1) < 1e-6:
         e1 = np.cross(a, [0.0, 1.0, 0.0])

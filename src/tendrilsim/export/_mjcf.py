@@ -110,6 +110,8 @@ def _support_geom(world: ET.Element, j: int, s: dict[str, Any], state: ExportSta
     L = reach(state)
     attrs = {"name": name, "class": s["role"]}
     T = np.eye(4)
+    if s["kind"] not in ("cylinder", "sphere", "plane"):
+        raise InputError(f"MJCF export has no primitive for a {s['kind']!r} support")
     if s["kind"] == "cylinder":
         half = s["length"] / 2.0 if s["length"] is not None else None
         if half is None:  # infinite: long enough for any pose of the tendril about its base

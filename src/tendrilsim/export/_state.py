@@ -22,6 +22,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from tendrilsim._validation import check_finite, check_nonnegative, check_transform
 from tendrilsim.errors import InputError
+from tendrilsim.shapes import SHAPES
 
 if TYPE_CHECKING:
     from tendrilsim.result import Result
@@ -101,31 +102,10 @@ def _support_dict(d: Mapping[str, Any], where: str) -> dict[str, Any]:
         raise InputError(f"{where}: role must be 'support' or 'obstacle', got {role!r}")
     out: dict[str, Any] = {"kind": kind, "role": role, "name": d.get("name")}
     try:
-        if kind == "cylinder":
-            axis = check_finite(d.get("axis", (0.0, 0.0, 1.0)), "axis").reshape(3)
-            norm = float(np.linalg.norm(axis))
-            if norm == 0.0:
-                raise ValueError("axis must not be the zero vector")
-            length = d.get("length")
-            out.update(
-                center=check_finite(d["center"], "center").reshape(3),
-                axis=axis / norm,
-                radius=float(check_nonnegative(d["radius"], "radius", strict=True)),
-                length=None if length is None else float(check_nonnegative(length, "length")),
-            )
-        elif kind == "sphere":
-            out.update(
-                center=check_finite(d["center"], "center").reshape(3),
-                radius=float(check_nonnegative(d["radius"], "radius", strict=True)),
-            )
-        elif kind == "plane":
-            normal = check_finite(d["normal"], "normal").reshape(3)
-            norm = float(np.linalg.norm(normal))
-            if norm == 0.0:
-                raise ValueError("normal must not be the zero vector")
-            out.update(point=check_finite(d["point"], "point").reshape(3), normal=normal / norm)
-        else:
-            raise ValueError(f"kind must be 'cylinder', 'sphere' or 'plane', got {kind!r}")
+        if kind not in SHAPES:
+            allowed = ", ".join(repr(k) for k in SHAPES.names())
+            raise ValueError(f"kind must be one of {allowed}, got {kind!r}")
+        out.update(SHAPES[str(kind)].checked(d))
     except (KeyError, ValueError) as exc:
         msg = f"missing {exc}" if isinstance(exc, KeyError) else str(exc)
         raise InputError(f"{where}: {msg}") from None

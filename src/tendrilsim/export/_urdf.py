@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from tendrilsim.errors import InputError
 from tendrilsim.export._chain import END, FIXED, rotation_to, rpy_from_matrix
 from tendrilsim.export._io import fmt, fmt_vec, xml_text
 from tendrilsim.export._state import JOINTS, Chord, ExportState, FloatArray
@@ -60,6 +61,8 @@ def _support_link(robot: ET.Element, j: int, s: dict[str, Any], state: ExportSta
     R = np.eye(3)
     base_pos = state.base[:3, 3]
     L = reach(state)
+    if s["kind"] not in ("cylinder", "sphere", "plane"):
+        raise InputError(f"URDF export has no primitive for a {s['kind']!r} support")
     if s["kind"] == "cylinder":
         R = rotation_to(s["axis"])
         t = s["center"]

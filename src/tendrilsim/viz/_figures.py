@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from tendrilsim.shapes import SHAPES
 from tendrilsim.viz import _scene as S
 from tendrilsim.viz import _style as C
 
@@ -154,21 +155,20 @@ class Scene3D:
         ls = LightSource(azdeg=self.azim + 60.0, altdeg=45.0)
         for s in self.supports:
             color = C.SUPPORT if s.role == "support" else C.OBSTACLE
-            if s.kind == "cylinder":
-                X, Y, Z = S.cylinder_mesh(s, self.lo, self.hi, n_theta=64, n_axial=2)
-                for cap in S.cylinder_caps(s, self.lo, self.hi):
-                    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
-
-                    ax.add_collection3d(
-                        Poly3DCollection(
-                            [cap * C.MM], color=color, alpha=alpha, zorder=Z_SOLID, linewidth=0
-                        )
-                    )
-            elif s.kind == "sphere":
-                X, Y, Z = S.sphere_mesh(s, 40)
-            else:
-                X, Y, Z = S.plane_mesh(s, self.lo, self.hi)
+            mesh = S.support_surface(s, self.lo, self.hi, 64)
+            if mesh is None:
+                continue
+            X, Y, Z = mesh
+            if not SHAPES[s.kind].bounded:
                 alpha = min(alpha, 0.25)
+            for cap in S.support_caps(s, self.lo, self.hi):
+                from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+                ax.add_collection3d(
+                    Poly3DCollection(
+                        [cap * C.MM], color=color, alpha=alpha, zorder=Z_SOLID, linewidth=0
+                    )
+                )
             ax.plot_surface(
                 X * C.MM, Y * C.MM, Z * C.MM, color=color, alpha=alpha, shade=True,
                 lightsource=ls, linewidth=0, antialiased=True, zorder=Z_SOLID,

@@ -17,6 +17,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from tendrilsim.shapes import SHAPES, ShapeView
+from tendrilsim.shapes.cylinder import axial_range as _axial_range
+from tendrilsim.shapes.cylinder import perpendicular_basis as _basis
+
 if TYPE_CHECKING:
     from tendrilsim.result import Result
 
@@ -33,6 +37,8 @@ __all__ = [
     "plane_mesh",
     "scene_bounds",
     "sphere_mesh",
+    "support_caps",
+    "support_surface",
     "supports_of",
     "tendril_centreline",
     "tendril_shape",
@@ -47,43 +53,8 @@ F64 = NDArray[np.float64]
 
 
 # -------------------------------------------------------------------------------------------------
-@dataclass(frozen=True)
-class SupportGeometry:
-    """A support or obstacle of the run, as stored in ``summary["supports"]`` (SI units).
-
-    Attributes
-    ----------
-    kind : str
-        ``"cylinder"``, ``"sphere"`` or ``"plane"``.
-    role : str
-        ``"support"`` or ``"obstacle"``.
-    name : str or None
-    center : ndarray, shape (3,)
-        Cylinder or sphere centre (for a plane: its point).
-    axis : ndarray, shape (3,)
-        Unit cylinder axis (for a plane: its unit normal; unused for a sphere).
-    radius : float
-        m (0 for a plane).
-    length : float
-        Cylinder length, m (``inf`` for an infinite cylinder).
-    """
-
-    kind: str
-    role: str
-    name: str | None
-    center: F64
-    axis: F64
-    radius: float = 0.0
-    length: float = math.inf
-
-    @property
-    def label(self) -> str:
-        """A legend label, e.g. ``"support: cylinder, D = 2 mm"``."""
-        what = self.name or self.kind
-        if self.kind == "plane":
-            return f"{self.role}: {what}"
-        size = f"D = {2e3 * self.radius:.3g} mm"
-        return f"{self.role}: {what}, {size}"
+#: a support or obstacle as the views read it (one type for every shape kind)
+SupportGeometry = ShapeView
 
 
 def supports_of(result: Result) -> list[SupportGeometry]:
@@ -101,37 +72,7 @@ def supports_of(result: Result) -> list[SupportGeometry]:
             stacklevel=2,
         )
         return []
-    out = []
-    for s in raw:
-        kind = str(s["kind"])
-        if kind == "plane":
-            n = np.asarray(s["normal"], dtype=np.float64)
-            out.append(
-                SupportGeometry(
-                    kind,
-                    str(s["role"]),
-                    s.get("name"),
-                    np.asarray(s["point"], dtype=np.float64),
-                    n / np.linalg.norm(n),
-                    0.0,
-                    math.inf,
-                )
-            )
-        else:
-            axis = np.asarray(s.get("axis", [0.0, 0.0, 1.0]), dtype=np.float64)
-            length = s.get("length")
-            out.append(
-                SupportGeometry(
-                    kind,
-                    str(s["role"]),
-                    s.get("name"),
-                    np.asarray(s["center"], dtype=np.float64),
-                    axis / np.linalg.norm(axis),
-                    float(s["radius"]),
-                    math.inf if length is None else float(length),
-                )
-            )
-    return out
+    return [SHAPES[str(s["kind"])].view(s) for s in raw]
 
 
 # -------------------------------------------------------------------------------------------------
@@ -361,26 +302,6 @@ def _near(s: SupportGeometry, P: F64, reach: float) -> bool:
     return bool(np.min(np.linalg.norm(w, axis=1)) - s.radius <= reach)
 
 
-def _axial_range(s: SupportGeometry, lo: F64, hi: F64, pad: float = 0.15) -> tuple[float, float]:
-    """Axial extent of a cylinder to draw: the box's projection on its axis, within its length."""
-    corners = np.array(
-        [[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
-    )
-    a = (corners - s.center) @ s.axis
-    span = float(a.max() - a.min())
-    a0, a1 = float(a.min()) - pad * span, float(a.max()) + pad * span
-    h = 0.5 * s.length
-    return max(a0, -h), min(a1, h)
-
-
-def _basis(axis: F64) -> tuple[F64, F64]:
-    e1 = np.cross(axis, [1.0, 0.0, 0.0])
-    if np.linalg.norm(e1) < 1e-6:
-        e1 = np.cross(axis, [0.0, 1.0, 0.0])
-    e1 = e1 / np.linalg.norm(e1)
-    return e1, np.cross(axis, e1)
-
-
 def _circle(s: SupportGeometry, a0: float, a1: float, n: int) -> F64:
     e1, e2 = _basis(s.axis)
     th = np.linspace(0.0, 2.0 * np.pi, n)
@@ -388,52 +309,45 @@ def _circle(s: SupportGeometry, a0: float, a1: float, n: int) -> F64:
     return np.stack([s.center + a * s.axis + ring for a in (a0, a1)])
 
 
+def support_surface(
+    s: SupportGeometry, lo: ArrayLike, hi: ArrayLike, n: int = 48
+) -> tuple[F64, F64, F64] | None:
+    """The surface grid ``(X, Y, Z)`` of any shape within the box (its kind's
+    :meth:`~tendrilsim.shapes.ShapeKind.surface`), ``n`` points around; None if none."""
+    return SHAPES[s.kind].surface(s, lo, hi, n)
+
+
+def support_caps(s: SupportGeometry, lo: ArrayLike, hi: ArrayLike, n: int = 48) -> list[F64]:
+    """The flat polygons drawn with a shape's surface (a finite cylinder's end caps)."""
+    return SHAPES[s.kind].caps(s, lo, hi, n)
+
+
 def cylinder_mesh(
     s: SupportGeometry, lo: ArrayLike, hi: ArrayLike, n_theta: int = 48, n_axial: int = 2
 ) -> tuple[F64, F64, F64]:
     """Grid ``(X, Y, Z)``, each (n_axial, n_theta), of a cylinder's side within a box."""
-    a0, a1 = _axial_range(s, np.asarray(lo, float), np.asarray(hi, float), pad=0.0)
-    e1, e2 = _basis(s.axis)
-    th = np.linspace(0.0, 2.0 * np.pi, n_theta)
-    a = np.linspace(a0, a1, n_axial)
-    P = (
-        s.center
-        + a[:, None, None] * s.axis
-        + s.radius * (np.cos(th)[None, :, None] * e1 + np.sin(th)[None, :, None] * e2)
-    )
-    return P[..., 0], P[..., 1], P[..., 2]
+    from tendrilsim.shapes.cylinder import CylinderKind
+
+    return CylinderKind().surface(s, lo, hi, n_theta, n_axial)
 
 
 def cylinder_caps(s: SupportGeometry, lo: ArrayLike, hi: ArrayLike, n_theta: int = 48) -> list[F64]:
     """The flat end caps of a finite cylinder that fall inside the drawn range (polygons)."""
-    a0, a1 = _axial_range(s, np.asarray(lo, float), np.asarray(hi, float), pad=0.0)
-    h = 0.5 * s.length
-    e1, e2 = _basis(s.axis)
-    th = np.linspace(0.0, 2.0 * np.pi, n_theta)
-    ring = s.radius * (np.cos(th)[:, None] * e1 + np.sin(th)[:, None] * e2)
-    return [s.center + a * s.axis + ring for a in (a0, a1) if abs(abs(a) - h) < 1e-12]
+    return support_caps(s, lo, hi, n_theta)
 
 
 def sphere_mesh(s: SupportGeometry, n: int = 32) -> tuple[F64, F64, F64]:
     """Grid ``(X, Y, Z)``, each (n, n), of a sphere."""
-    u = np.linspace(0.0, 2.0 * np.pi, n)
-    v = np.linspace(0.0, np.pi, n)
-    X = s.center[0] + s.radius * np.outer(np.cos(u), np.sin(v))
-    Y = s.center[1] + s.radius * np.outer(np.sin(u), np.sin(v))
-    Z = s.center[2] + s.radius * np.outer(np.ones_like(u), np.cos(v))
-    return X, Y, Z
+    out = SHAPES["sphere"].surface(s, s.center, s.center, n)
+    assert out is not None
+    return out
 
 
 def plane_mesh(s: SupportGeometry, lo: ArrayLike, hi: ArrayLike) -> tuple[F64, F64, F64]:
     """A square patch ``(X, Y, Z)``, each (2, 2), of a plane, sized to the box."""
-    lo_, hi_ = np.asarray(lo, float), np.asarray(hi, float)
-    c = 0.5 * (lo_ + hi_)
-    half = 0.5 * float(np.max(hi_ - lo_))
-    o = s.center + ((c - s.center) - ((c - s.center) @ s.axis) * s.axis)
-    e1, e2 = _basis(s.axis)
-    g = np.array([-half, half])
-    P = o + g[:, None, None] * e1 + g[None, :, None] * e2
-    return P[..., 0], P[..., 1], P[..., 2]
+    out = SHAPES["plane"].surface(s, lo, hi, 2)
+    assert out is not None
+    return out
 
 
 def cone_mesh(

@@ -108,12 +108,10 @@ def _figure(result: Result, frames: int) -> tuple[Any, F64]:
     data: list[Any] = []
     for s in supports:
         color = C.SUPPORT if s.role == "support" else C.OBSTACLE
-        if s.kind == "cylinder":
-            X, Y, Z = S.cylinder_mesh(s, lo, hi, n_theta=48, n_axial=2)
-        elif s.kind == "sphere":
-            X, Y, Z = S.sphere_mesh(s, 32)
-        else:
-            X, Y, Z = S.plane_mesh(s, lo, hi)
+        mesh = S.support_surface(s, lo, hi, 48)
+        if mesh is None:
+            continue
+        X, Y, Z = mesh
         data.append(_surface(go, X, Y, Z, color, 0.6, s.label))
     cone = S.cone_mesh(result)
     if cone is not None:
