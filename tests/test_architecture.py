@@ -160,3 +160,68 @@ def test_lower_modules_do_not_load_the_simulator(module: str) -> None:
     )  # fmt: skip
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert proc.stdout.strip() == "False"
+
+
+# -------------------------------------------------------------------------------------------------
+# the floors of docs/architecture.md: a module imports only from its own floor or below
+
+FLOORS: list[tuple[int, tuple[str, ...]]] = [
+    (0, ("tendrilsim.errors", "tendrilsim.units", "tendrilsim._registry", "tendrilsim._validation")),
+    (1, ("tendrilsim.kinematics", "tendrilsim.geometry", "tendrilsim.mechanics", "tendrilsim.errata")),
+    (2, ("tendrilsim.shapes", "tendrilsim.trajectory")),
+    (3, ("tendrilsim.behaviour.", "tendrilsim.behaviour")),  # all but the simulator
+    (4, ("tendrilsim.scenario", "tendrilsim.result")),
+    (5, ("tendrilsim.behaviour.simulator",)),
+    (6, ("tendrilsim.viz", "tendrilsim.export", "tendrilsim._cli", "tendrilsim.cli",
+         "tendrilsim.__main__", "tendrilsim")),
+]  # fmt: skip
+
+#: upward imports allowed, each with its reason (docs/architecture.md)
+EXCEPTIONS = {
+    ("tendrilsim.result", "tendrilsim.viz"): "Result.plot, imported lazily",
+    ("tendrilsim.behaviour", "tendrilsim.behaviour.simulator"): "lazy re-export of simulate",
+}
+
+
+def floor_of(module: str) -> int:
+    best, best_len = -1, -1
+    for floor, prefixes in FLOORS:
+        for p in prefixes:
+            exact = p == module
+            under = p.endswith(".") and module.startswith(p) or module.startswith(p + ".")
+            if (exact or under) and (len(p) > best_len or exact):
+                best, best_len = floor, len(p) + (1000 if exact else 0)
+    assert best >= 0, f"{module} has no floor: add it to FLOORS and docs/architecture.md"
+    return best
+
+
+def test_every_module_has_a_floor() -> None:
+    for m in MODULES:
+        floor_of(m)
+    assert floor_of("tendrilsim.behaviour.search") == 3
+    assert floor_of("tendrilsim.behaviour.simulator") == 5
+    assert floor_of("tendrilsim.geometry._shapes") == 1
+
+
+def upward_imports(graph: dict[str, set[str]]) -> list[str]:
+    bad = []
+    for m, deps in graph.items():
+        for d in deps:
+            if floor_of(d) > floor_of(m) and (m, d) not in EXCEPTIONS:
+                bad.append(f"{m} (floor {floor_of(m)}) imports {d} (floor {floor_of(d)})")
+    return sorted(bad)
+
+
+def test_nothing_imports_upward() -> None:
+    assert upward_imports(GRAPH) == []
+
+
+def test_the_floor_check_can_fail() -> None:
+    g = {
+        "tendrilsim.kinematics._dh": {"tendrilsim.behaviour.coiling"},
+        "tendrilsim.behaviour.coiling": {"tendrilsim.result"},
+    }
+    assert upward_imports(g) == [
+        "tendrilsim.behaviour.coiling (floor 3) imports tendrilsim.result (floor 4)",
+        "tendrilsim.kinematics._dh (floor 1) imports tendrilsim.behaviour.coiling (floor 3)",
+    ]
