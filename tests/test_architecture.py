@@ -166,8 +166,10 @@ def test_lower_modules_do_not_load_the_simulator(module: str) -> None:
 # the floors of docs/architecture.md: a module imports only from its own floor or below
 
 FLOORS: list[tuple[int, tuple[str, ...]]] = [
-    (0, ("tendrilsim.errors", "tendrilsim.units", "tendrilsim._registry", "tendrilsim._validation")),
-    (1, ("tendrilsim.kinematics", "tendrilsim.geometry", "tendrilsim.mechanics", "tendrilsim.errata")),
+    (0, ("tendrilsim.errors", "tendrilsim.units", "tendrilsim._registry",
+         "tendrilsim._validation")),
+    (1, ("tendrilsim.kinematics", "tendrilsim.geometry", "tendrilsim.mechanics",
+         "tendrilsim.errata")),
     (2, ("tendrilsim.shapes", "tendrilsim.trajectory")),
     (3, ("tendrilsim.behaviour.", "tendrilsim.behaviour")),  # all but the simulator
     (4, ("tendrilsim.scenario", "tendrilsim.result")),
@@ -188,7 +190,7 @@ def floor_of(module: str) -> int:
     for floor, prefixes in FLOORS:
         for p in prefixes:
             exact = p == module
-            under = p.endswith(".") and module.startswith(p) or module.startswith(p + ".")
+            under = (p.endswith(".") and module.startswith(p)) or module.startswith(p + ".")
             if (exact or under) and (len(p) > best_len or exact):
                 best, best_len = floor, len(p) + (1000 if exact else 0)
     assert best >= 0, f"{module} has no floor: add it to FLOORS and docs/architecture.md"
