@@ -316,3 +316,17 @@ class TestPlanar:
     def test_out_of_plane_rejected(self) -> None:
         with pytest.raises(ValueError, match="phi"):
             planar_chain([1.0], [0.01], [0.5])
+
+
+@pytest.mark.parametrize("variant", ["paper", "wj"])
+def test_dh_from_arcs_is_dh_from_arc_of_each_section(variant: str) -> None:
+    from tendrilsim.kinematics import dh_from_arc, dh_from_arcs
+
+    rng = np.random.default_rng(10)
+    k = rng.uniform(-300.0, 300.0, 50)
+    k[:3] = 0.0  # straight sections: d3 is the length
+    l = rng.uniform(0.0, 1e-3, 50)
+    p = rng.uniform(-np.pi, np.pi, 50)
+    q = dh_from_arcs(k, l, p, variant)  # type: ignore[arg-type]
+    ref = np.array([dh_from_arc(a, b, c, variant) for a, b, c in zip(k, l, p, strict=True)])  # type: ignore[arg-type]
+    np.testing.assert_allclose(q, ref, rtol=0, atol=1e-15)

@@ -22,6 +22,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from tendrilsim._validation import check_finite, check_nonnegative, check_transform
 from tendrilsim.errors import InputError
+from tendrilsim.kinematics import dh_from_arcs
 from tendrilsim.shapes import SHAPES
 
 if TYPE_CHECKING:
@@ -43,7 +44,7 @@ _LIMIT_SLACK = 1e-9
 def joint_values(curvature: ArrayLike, length: ArrayLike, phi: ArrayLike) -> FloatArray:
     """Joint values of each section's rigid-chain equivalent (paper Table 1, ``"wj"`` variant).
 
-    Vectorised :func:`tendrilsim.kinematics.dh_from_arc` with ``variant="wj"``: with
+    :func:`tendrilsim.kinematics.dh_from_arcs` with ``variant="wj"``: with
     ``h = k l / 2``, ``theta1 = atan2(-cos h, sin h cos phi)``, ``theta2 = asin(sin h sin phi)``,
     ``d3 = l sinc(h)`` (the chord), ``theta3 = theta2``, ``theta4 = -theta1``. The product of the
     seven DH rows with these values equals :func:`tendrilsim.kinematics.section_transform`.
@@ -62,26 +63,7 @@ def joint_values(curvature: ArrayLike, length: ArrayLike, phi: ArrayLike) -> Flo
     q : ndarray, shape (n, 5)
         Per section ``theta1, theta2, d3, theta3, theta4`` (rad, rad, m, rad, rad).
     """
-    k = check_finite(curvature, "curvature")
-    l = check_nonnegative(length, "length")
-    p = check_finite(phi, "phi")
-    try:
-        k, l, p = np.broadcast_arrays(k, l, p)
-    except ValueError as exc:
-        raise ValueError(
-            "curvature, length and phi must broadcast to one shape, got shapes "
-            f"{np.shape(curvature)}, {np.shape(length)} and {np.shape(phi)}"
-        ) from exc
-    if k.ndim > 1:
-        raise ValueError(f"curvature, length and phi must be 1-d, got shape {k.shape}")
-    k, l, p = (np.atleast_1d(a).astype(np.float64) for a in (k, l, p))
-    h = 0.5 * k * l
-    sh, ch = np.sin(h), np.cos(h)
-    safe = np.where(h == 0.0, 1.0, h)
-    d3 = l * np.where(h == 0.0, 1.0, sh / safe)
-    theta2 = np.arcsin(np.clip(sh * np.sin(p), -1.0, 1.0))
-    theta1 = np.arctan2(-ch, sh * np.cos(p))
-    return np.stack([theta1, theta2, d3, theta2, -theta1], axis=1)
+    return dh_from_arcs(curvature, length, phi, "wj")
 
 
 def joint_names(n: int, chord: Chord = "prismatic") -> list[str]:

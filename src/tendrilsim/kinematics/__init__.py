@@ -14,6 +14,7 @@ from tendrilsim.kinematics._constant_curvature import (
 from tendrilsim.kinematics._dh import (
     DH_VARIANTS,
     dh_from_arc,
+    dh_from_arcs,
     dh_rows_from_joints,
     dh_table,
     dh_transform,
@@ -26,6 +27,7 @@ __all__ = [
     "arc_from_transform",
     "chain_frames",
     "dh_from_arc",
+    "dh_from_arcs",
     "dh_rows_from_joints",
     "dh_table",
     "dh_transform",

@@ -34,7 +34,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from tendrilsim._validation import check_finite, check_nonnegative
 
-__all__ = ["DH_VARIANTS", "dh_from_arc", "dh_table", "dh_transform"]
+__all__ = ["DH_VARIANTS", "dh_from_arc", "dh_from_arcs", "dh_table", "dh_transform"]
 
 DH_VARIANTS = ("paper", "wj")
 Variant = Literal["paper", "wj"]
@@ -80,6 +80,48 @@ def dh_from_arc(
         return np.array([theta1, theta2, d3, theta2 + np.pi, theta1 + np.pi])
     theta1 = float(np.arctan2(-ch, sh * np.cos(p)))
     return np.array([theta1, theta2, d3, theta2, -theta1])
+
+
+def dh_from_arcs(
+    curvature: ArrayLike, length: ArrayLike, phi: ArrayLike, variant: Variant = "paper"
+) -> NDArray[np.float64]:
+    """:func:`dh_from_arc` of many sections at once.
+
+    Parameters
+    ----------
+    curvature, length, phi : array-like, shape (n,) or scalar
+        1/m, m (``>= 0``), rad; broadcast to one shape.
+    variant : {"paper", "wj"}
+
+    Returns
+    -------
+    q : ndarray, shape (n, 5)
+        Per section ``theta1, theta2, d3, theta3, theta4`` (rad, rad, m, rad, rad).
+    """
+    _check_variant(variant)
+    k = check_finite(curvature, "curvature")
+    l = check_nonnegative(length, "length")
+    p = check_finite(phi, "phi")
+    try:
+        k, l, p = np.broadcast_arrays(k, l, p)
+    except ValueError as exc:
+        raise ValueError(
+            "curvature, length and phi must broadcast to one shape, got shapes "
+            f"{np.shape(curvature)}, {np.shape(length)} and {np.shape(phi)}"
+        ) from exc
+    if k.ndim > 1:
+        raise ValueError(f"curvature, length and phi must be 1-d, got shape {k.shape}")
+    k, l, p = (np.atleast_1d(a).astype(np.float64) for a in (k, l, p))
+    h = 0.5 * k * l
+    sh, ch = np.sin(h), np.cos(h)
+    safe = np.where(h == 0.0, 1.0, h)
+    d3 = l * np.where(h == 0.0, 1.0, sh / safe)
+    theta2 = np.arcsin(np.clip(sh * np.sin(p), -1.0, 1.0))
+    if variant == "paper":
+        theta1 = np.arctan2(ch, -sh * np.cos(p))
+        return np.stack([theta1, theta2, d3, theta2 + np.pi, theta1 + np.pi], axis=1)
+    theta1 = np.arctan2(-ch, sh * np.cos(p))
+    return np.stack([theta1, theta2, d3, theta2, -theta1], axis=1)
 
 
 def dh_rows_from_joints(q: ArrayLike, variant: Variant = "paper") -> NDArray[np.float64]:
