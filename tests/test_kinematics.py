@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -330,3 +332,27 @@ def test_dh_from_arcs_is_dh_from_arc_of_each_section(variant: str) -> None:
     q = dh_from_arcs(k, l, p, variant)  # type: ignore[arg-type]
     ref = np.array([dh_from_arc(a, b, c, variant) for a, b, c in zip(k, l, p, strict=True)])  # type: ignore[arg-type]
     np.testing.assert_allclose(q, ref, rtol=0, atol=1e-15)
+
+
+def test_helix_chain_follows_a_helix() -> None:
+    from tendrilsim.kinematics import chain_frames, helix_chain
+
+    L, n, a, turns = 0.05, 2000, 1e-3, 4.0
+    h = helix_chain(L, n, a, turns)
+    # cos(alpha) = 2 pi a turns / L (the 50 mm wrap 4 times); kappa = cos^2 / a
+    assert math.cos(h.pitch_angle) == pytest.approx(2 * math.pi * a * turns / L, rel=1e-12)
+    assert h.kappa == pytest.approx(math.cos(h.pitch_angle) ** 2 / a, rel=1e-12)
+    F = chain_frames(h.curvature, h.length, h.phi)
+    T = F[:, :3, 2]
+    u = T[:-1].mean(axis=0)  # over whole turns the tangents average to the helix axis
+    u /= np.linalg.norm(u)
+    # a helix's tangent keeps the pitch angle with the plane normal to its axis
+    np.testing.assert_allclose(T @ u, math.sin(h.pitch_angle), atol=2e-3)
+    # and its points keep the radius from the axis (through the centroid of whole turns)
+    P = F[:, :3, 3]
+    c = P[:-1].mean(axis=0)
+    w = P - c
+    radial = w - np.outer(w @ u, u)
+    np.testing.assert_allclose(np.linalg.norm(radial, axis=1), a, rtol=2e-2)
+    with pytest.raises(ValueError, match="cannot wind"):
+        helix_chain(0.005, 10, 1e-3, 4.0)

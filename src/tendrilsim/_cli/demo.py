@@ -20,26 +20,15 @@ def register(sub: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the demo; return the exit code."""
-    import numpy as np
-
     from tendrilsim.errors import InputError
-    from tendrilsim.kinematics import chain_frames
+    from tendrilsim.kinematics import chain_frames, helix_chain
 
     if args.every < 1:
         raise InputError(f"--every: must be >= 1, got {args.every}")
-    n, L = 100, 0.05
-    r_support, turns = 1.0e-3, 4.0
-    # A helix of radius a and pitch angle chosen so that the 50 mm wrap 4 times: the tendril's
-    # centreline curvature k = cos^2(alpha) / a and torsion tau = sin(alpha) cos(alpha) / a.
-    a = r_support
-    cos_alpha = turns * 2 * np.pi * a / L
-    alpha = np.arccos(cos_alpha)
-    kappa = cos_alpha**2 / a
-    tau = np.sin(alpha) * cos_alpha / a
-    ds = L / n
-    # With no-twist section frames, torsion appears as a phi that advances by tau * ds per section.
-    phi = np.arange(n) * tau * ds
-    frames = chain_frames(np.full(n, kappa), np.full(n, ds), phi)
+    n, L, a, turns = 100, 0.05, 1.0e-3, 4.0
+    h = helix_chain(L, n, a, turns)
+    kappa, tau = h.kappa, h.tau
+    frames = chain_frames(h.curvature, h.length, h.phi)
     print(
         f"tendril: L = {L * 1e3:.1f} mm in {n} sections; helix radius {a * 1e3:.2f} mm, "
         f"{turns:g} turns, curvature {kappa:.1f} 1/m, torsion {tau:.1f} 1/m"

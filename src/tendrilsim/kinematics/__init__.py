@@ -19,11 +19,13 @@ from tendrilsim.kinematics._dh import (
     dh_table,
     dh_transform,
 )
+from tendrilsim.kinematics._helix import HelixChain, helix_chain
 from tendrilsim.kinematics._jacobian import tip_jacobian
 from tendrilsim.kinematics._planar import planar_chain
 
 __all__ = [
     "DH_VARIANTS",
+    "HelixChain",
     "arc_from_transform",
     "chain_frames",
     "dh_from_arc",
@@ -31,6 +33,7 @@ __all__ = [
     "dh_rows_from_joints",
     "dh_table",
     "dh_transform",
+    "helix_chain",
     "paper_section_transform",
     "planar_chain",
     "section_transform",
