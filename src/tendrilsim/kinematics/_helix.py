@@ -65,5 +65,5 @@ def helix_chain(length: float, sections: int, radius: float, turns: float) -> He
     kappa = cos_alpha**2 / radius
     tau = math.sin(alpha) * cos_alpha / radius
     ds = length / sections
-    phi = np.arange(sections) * tau * ds
+    phi = np.arange(sections, dtype=np.float64) * (tau * ds)
     return HelixChain(np.full(sections, kappa), np.full(sections, ds), phi, kappa, tau, alpha)
