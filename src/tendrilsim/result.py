@@ -71,7 +71,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from tendrilsim.errors import InputError
-from tendrilsim.trajectory import Cone3D, Growth, SearchLaw, Sweep2D, state_into
+from tendrilsim.trajectory import ChainState, Cone3D, Growth, SearchLaw, Sweep2D, state_into
 
 __all__ = ["FORMAT_VERSION", "OUTCOMES", "PHASES", "Event", "Result", "load_result"]
 
@@ -179,16 +179,14 @@ class Result:
         """Number of sections."""
         return int(self.curvature.shape[0])
 
-    def state_at(
-        self, t: float
-    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-        """The chain at time ``t``: ``(base (4, 4), curvature (n,), phi (n,), length (n,))``.
+    def state_at(self, t: float) -> ChainState:
+        """The chain at time ``t``: a :class:`~tendrilsim.trajectory.ChainState` ``(base (4, 4),
+        curvature (n,), phi (n,), length (n,))``.
 
         Exact, not interpolated between samples: the search pose comes from the circumnutation
         law (``search``), each section's curvature from its bending times, and the free
         coiling shortens sections ``0 .. fc_sections - 1`` together while the stem moves by
-        ``fc_pull`` along ``fc_direction``. Feed the four arrays to
-        :func:`tendrilsim.kinematics.chain_frames` to draw the tendril.
+        ``fc_pull`` along ``fc_direction``. ``state_at(t).frames()`` gives the world frames.
         """
         base = np.empty((4, 4))
         k = np.empty(self.n_sections)
@@ -199,7 +197,7 @@ class Result:
             self.curvature, self.section_length, self.bend_start, self.bend_end,
             self.fc_vector(), base, k, length,
         )  # fmt: skip
-        return base, k, self.phi.copy(), length
+        return ChainState(base, k, self.phi.copy(), length)
 
     def fc_vector(self) -> NDArray[np.float64]:
         """The free-coiling parameters as stored in ``result.npz`` (``fc``, shape (7,))."""
@@ -226,19 +224,19 @@ class Result:
 
     def frames_at(self, t: float) -> NDArray[np.float64]:
         """World frames ``(n + 1, 4, 4)`` of the chain at time ``t``."""
-        from tendrilsim.kinematics import chain_frames
+        return self.state_at(t).frames()
 
-        base, k, phi, length = self.state_at(t)
-        return chain_frames(k, length, phi, base)
+    def final_state(self) -> ChainState:
+        """The final state, as stored in ``summary['final']``."""
+        fin = self.summary["final"]
+        return ChainState(
+            *(np.asarray(fin[k], dtype=np.float64)
+              for k in ("base_transform", "curvature", "phi", "length"))
+        )  # fmt: skip
 
     def final_frames(self) -> NDArray[np.float64]:
         """World frames ``(n + 1, 4, 4)`` of the final state (from ``summary['final']``)."""
-        from tendrilsim.kinematics import chain_frames
-
-        fin = self.summary["final"]
-        return chain_frames(
-            fin["curvature"], fin["length"], fin["phi"], np.array(fin["base_transform"])
-        )
+        return self.final_state().frames()
 
     def plot(self, which: Any = "all", **kw: Any) -> dict[str, Any]:
         """Draw the run's figures (matplotlib): see :func:`tendrilsim.viz.plot`.

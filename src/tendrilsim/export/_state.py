@@ -275,11 +275,7 @@ def _from_result(
     duration = float(summary["duration"])
     t, label = _parse_at(at, duration, flag)
     if label == "final":
-        fin = summary["final"]
-        base = np.asarray(fin["base_transform"], dtype=np.float64)
-        k = np.asarray(fin["curvature"], dtype=np.float64)
-        phi = np.asarray(fin["phi"], dtype=np.float64)
-        length = np.asarray(fin["length"], dtype=np.float64)
+        base, k, phi, length = result.final_state()
     else:
         base, k, phi, length = result.state_at(t)
     rest = np.asarray(result.section_length, dtype=np.float64)

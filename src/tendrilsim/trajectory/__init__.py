@@ -8,6 +8,7 @@ It imports only the maths floors (kinematics); the simulator (:mod:`tendrilsim.b
 :class:`tendrilsim.result.Result` import it.
 """
 
+from tendrilsim.trajectory._chain_state import ChainState
 from tendrilsim.trajectory._state import FC_WIDTH, state_into, tips_into
 from tendrilsim.trajectory.circumnutation import (
     LAW_WIDTH,
@@ -25,6 +26,7 @@ __all__ = [
     "FC_WIDTH",
     "LAW_WIDTH",
     "SEARCH_MODES",
+    "ChainState",
     "Cone3D",
     "Growth",
     "SearchLaw",

@@ -117,11 +117,8 @@ def tendril_centreline(result: Result, t: float, per_section: int = 4) -> F64:
     Curved sections are sampled at ``per_section`` points along their arcs (exact points of the
     constant-curvature arcs), straight ones by their ends.
     """
-    from tendrilsim.kinematics import chain_frames
-
-    base, k, phi, length = result.state_at(t)
-    frames = chain_frames(k, length, phi, base)
-    return _arc_points(frames, k, phi, length, per_section)
+    state = result.state_at(t)
+    return _arc_points(state.frames(), state.curvature, state.phi, state.length, per_section)
 
 
 @dataclass(frozen=True)
@@ -196,10 +193,8 @@ def tendril_shape(
     spring_points : int
         Points of the spring's centreline.
     """
-    from tendrilsim.kinematics import chain_frames
-
-    base, k, phi, length = result.state_at(t)
-    frames = chain_frames(k, length, phi, base)
+    state = result.state_at(t)
+    frames, k, phi, length = state.frames(), state.curvature, state.phi, state.length
     m = _fc_split(result)
     pulling = result.fc_sections > 0 and t > result.fc_start
     spring = None
