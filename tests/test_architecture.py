@@ -172,7 +172,7 @@ FLOORS: list[tuple[int, tuple[str, ...]]] = [
          "tendrilsim.errata")),
     (2, ("tendrilsim.shapes", "tendrilsim.trajectory")),
     (3, ("tendrilsim.behaviour.", "tendrilsim.behaviour")),  # all but the simulator
-    (4, ("tendrilsim.scenario", "tendrilsim.result")),
+    (4, ("tendrilsim.scenario", "tendrilsim.result", "tendrilsim.summary")),
     (5, ("tendrilsim.behaviour.simulator",)),
     (6, ("tendrilsim.viz", "tendrilsim.export", "tendrilsim._cli", "tendrilsim.cli",
          "tendrilsim.__main__", "tendrilsim")),

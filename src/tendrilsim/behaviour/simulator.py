@@ -38,6 +38,16 @@ from tendrilsim.geometry import ClosestPoints
 from tendrilsim.result import FORMAT_VERSION, OUTCOMES, PHASES, Event, Result
 from tendrilsim.scenario import Scenario
 from tendrilsim.shapes import SHAPES, shape_table
+from tendrilsim.summary import (
+    Capstan,
+    EventRecord,
+    FinalState,
+    FirstContact,
+    FreeCoilingInfo,
+    Summary,
+    SupportInfo,
+    TendrilInfo,
+)
 from tendrilsim.trajectory import SEARCH_MODES, Growth, tips_into
 
 __all__ = ["Simulator", "State", "simulate"]
@@ -468,98 +478,70 @@ class Simulator:
             if radius is not None:
                 support["radius"] = radius
                 support["diameter"] = 2 * radius
-        summary: dict[str, Any] = {
-            "format_version": FORMAT_VERSION,
-            "scenario": sc.name,
-            "outcome": outcome,
-            "outcome_meaning": OUTCOMES[outcome],
-            "method": sc.coiling.method,
-            "sections": self.n,
-            "length": self.L,
-            "duration": t_end,
-            "support": support,
-            "supports": [k.to_dict(s) for k, s in zip(self.kinds, sc.support, strict=True)],
-            "first_contact": None
+        capstan = None
+        if coils is not None and sc.tendril.friction is not None:
+            wrap = 2.0 * math.pi * coils
+            capstan = Capstan(
+                friction=sc.tendril.friction, wrap_angle=wrap,
+                holding_ratio=float(mech.capstan_ratio(sc.tendril.friction, wrap)),
+            )  # fmt: skip
+        summary = Summary(
+            format_version=FORMAT_VERSION,
+            scenario=sc.name,
+            outcome=outcome,
+            outcome_meaning=OUTCOMES[outcome],
+            method=sc.coiling.method,
+            sections=self.n,
+            length=self.L,
+            duration=t_end,
+            support=None if support is None else SupportInfo(**support),
+            supports=[k.to_dict(s) for k, s in zip(self.kinds, sc.support, strict=True)],
+            first_contact=None
             if first is None
-            else {
-                "section": first.section,
-                "arclength": first.arclength,
-                "point": first.point.tolist(),
-                "time": first.time,
-                "support": first.shape,
-                "clearance": first.clearance,
-            },
-            "capstan": None
-            if coils is None or sc.tendril.friction is None
-            else {
-                "friction": sc.tendril.friction,
-                "wrap_angle": 2.0 * math.pi * coils,
-                "holding_ratio": float(
-                    mech.capstan_ratio(sc.tendril.friction, 2.0 * math.pi * coils)
-                ),
-            },
-            "contact_sections": contact_sections,
-            "touch_order": touch_order,
-            "report_tolerance": rep,
-            "coils": coils,
-            "wrapped_length": wrapped,
-            "wrapped_circumferences": circumferences,
-            "min_coilable_radius": sc.tendril.min_coilable_radius,
-            "tendril": {
-                "sections": self.n,
-                "length": self.L,
-                "section_length": self.ls,
-                "radius": sc.tendril.radius,
-                "limit_angle": sc.tendril.limit_angle,
-            },
-            "free_coiling": fc_info,
-            "final": {
-                "base_transform": B.tolist(),
-                "curvature": kk.tolist(),
-                "phi": pp.tolist(),
-                "length": ll.tolist(),
-                "min_clearance": float(np.min(r.final_clearance)) if self.n else None,
-            },
-            "events": [
-                {
-                    "time": e.time,
-                    "kind": e.kind,
-                    "section": e.section,
-                    "point": None if math.isnan(e.point[0]) else list(e.point),
-                    "support": e.support,
-                }
+            else FirstContact(
+                section=first.section,
+                arclength=first.arclength,
+                point=first.point.tolist(),
+                time=first.time,
+                support=first.shape,
+                clearance=first.clearance,
+            ),
+            capstan=capstan,
+            contact_sections=contact_sections,
+            touch_order=touch_order,
+            report_tolerance=rep,
+            coils=coils,
+            wrapped_length=wrapped,
+            wrapped_circumferences=circumferences,
+            min_coilable_radius=sc.tendril.min_coilable_radius,
+            tendril=TendrilInfo(
+                sections=self.n,
+                length=self.L,
+                section_length=self.ls,
+                radius=sc.tendril.radius,
+                limit_angle=sc.tendril.limit_angle,
+            ),
+            free_coiling=None if fc_info is None else FreeCoilingInfo(**fc_info),
+            final=FinalState(
+                base_transform=B.tolist(),
+                curvature=kk.tolist(),
+                phi=pp.tolist(),
+                length=ll.tolist(),
+                min_clearance=float(np.min(r.final_clearance)) if self.n else None,
+            ),
+            events=[
+                EventRecord(
+                    time=e.time,
+                    kind=e.kind,
+                    section=e.section,
+                    point=None if math.isnan(e.point[0]) else list(e.point),
+                    support=e.support,
+                )
                 for e in self.events
             ],
-            "phases": list(PHASES),
-            "units": {
-                "length": "m",
-                "arclength": "m",
-                "point": "m",
-                "time": "s",
-                "duration": "s",
-                "wrapped_length": "m",
-                "curvature": "1/m",
-                "phi": "rad",
-                "base_transform": "m (translation)",
-                "l0": "m",
-                "l1": "m",
-                "pull_distance": "m",
-                "stiffness": "N/m",
-                "pull_force": "N",
-                "radius": "m",
-                "diameter": "m",
-                "min_clearance": "m",
-                "section_length": "m",
-                "limit_angle": "rad",
-                "coils": "turns about the support axis (wrap angle / 2 pi)",
-                "wrapped_circumferences": "wrapped length / support circumference",
-                "wrap_angle": "rad",
-                "holding_ratio": "1 (tension at the first contact / tension at the tip)",
-                "coil_diameter": "m",
-                "wire_diameter": "m",
-            },
-        }
-        return summary
+            phases=list(PHASES),
+        )
+        return summary.to_dict()
 
 
 #: status of the Python-driven coiling when the controller stops it
