@@ -167,7 +167,7 @@ def test_lower_modules_do_not_load_the_simulator(module: str) -> None:
 
 FLOORS: list[tuple[int, tuple[str, ...]]] = [
     (0, ("tendrilsim.errors", "tendrilsim.units", "tendrilsim._registry",
-         "tendrilsim._validation")),
+         "tendrilsim._validation", "tendrilsim._json")),
     (1, ("tendrilsim.kinematics", "tendrilsim.geometry", "tendrilsim.mechanics",
          "tendrilsim.errata")),
     (2, ("tendrilsim.shapes", "tendrilsim.trajectory")),

@@ -70,6 +70,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from tendrilsim._json import dumps
 from tendrilsim.errors import InputError
 from tendrilsim.trajectory import ChainState, Cone3D, Growth, SearchLaw, Sweep2D, state_into
 
@@ -301,8 +302,7 @@ class Result:
             with open(tmp / "result.npz", "wb") as f:
                 np.savez_compressed(f, **self.arrays())
             with open(tmp / "summary.json", "w", encoding="utf-8") as f:
-                json.dump(self.summary, f, indent=2, allow_nan=False, default=_json_default)
-                f.write("\n")
+                f.write(dumps(self.summary) + "\n")
             old = None
             if out.exists():
                 if not (out / "summary.json").exists() and any(out.iterdir()):
@@ -318,14 +318,6 @@ class Result:
             shutil.rmtree(tmp, ignore_errors=True)
             raise
         return out
-
-
-def _json_default(o: Any) -> Any:
-    if isinstance(o, np.ndarray):
-        return o.tolist()
-    if isinstance(o, np.generic):
-        return o.item()
-    raise TypeError(f"cannot write {type(o).__name__} to JSON")
 
 
 def load_result(directory: str | os.PathLike[str]) -> Result:

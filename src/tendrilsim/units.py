@@ -126,26 +126,52 @@ def to_si(value: Any, dimension: str, field: str) -> float:
     return out
 
 
-def format_si(value: float, unit: str, *, scale: str | None = None, digits: int = 4) -> str:
-    """Format an SI value for people, optionally in a scaled unit (``scale="mm"``).
+def format_si(value: float | None, unit: str, *, scale: str | None = None, digits: int = 4) -> str:
+    """Format an SI value for people, optionally in a scaled unit (``scale="mm"``): the one
+    formatter of printed quantities.
 
     Parameters
     ----------
-    value : float
-        Value in the SI unit ``unit``.
+    value : float or None
+        Value in the SI unit ``unit``; None prints ``-``, NaN ``n/a``, infinity ``never``.
     unit : str
-        The SI unit of ``value`` (``"m"``, ``"rad"``, ``"K"``...).
+        The SI unit of ``value`` (``"m"``, ``"rad"``, ``"K"``...; ``""`` for a pure number).
     scale : str, optional
-        The unit to show it in (``"mm"``, ``"deg"``, ``"degC"``). Without it, ``unit``.
+        The unit to show it in (``"mm"``, ``"deg"``, ``"degC"``, ``"%"`` of a fraction).
+        Without it, ``unit``.
     digits : int
         Significant digits.
+
+    Examples
+    --------
+    >>> format_si(1.5e-3, "m", scale="mm"), format_si(353.15, "K", scale="degC")
+    ('1.5 mm', '80 degC')
+    >>> format_si(0.25, "", scale="%"), format_si(2.0, "A"), format_si(float("inf"), "s")
+    ('25 %', '2 A', 'never')
     """
+    if value is None:
+        return "-"
+    v = float(value)
+    if math.isnan(v):
+        return "n/a"
+    if math.isinf(v):
+        return "never"
     if scale is None or scale == unit:
-        return f"{value:.{digits}g} {unit}"
-    factors = {("m", "mm"): 1e3, ("m", "um"): 1e6, ("rad", "deg"): 180.0 / math.pi}
-    if (unit, scale) in factors:
-        return f"{value * factors[(unit, scale)]:.{digits}g} {scale}"
+        return f"{v:.{digits}g} {unit}".rstrip()
+    if (unit, scale) in _FACTORS:
+        return f"{v * _FACTORS[(unit, scale)]:.{digits}g} {scale}"
     if (unit, scale) == ("K", "degC"):
-        return f"{value - 273.15:.{digits}g} degC"
-    q = _registry().Quantity(value, unit).to(scale)
+        return f"{v - 273.15:.{digits}g} degC"
+    q = _registry().Quantity(v, unit).to(scale)
     return f"{q.magnitude:.{digits}g} {scale}"
+
+
+#: exact scalings of format_si (pint does the others)
+_FACTORS: dict[tuple[str, str], float] = {
+    ("m", "mm"): 1e3,
+    ("m", "um"): 1e6,
+    ("rad", "deg"): 180.0 / math.pi,
+    ("Pa", "GPa"): 1e-9,
+    ("ohm", "mohm"): 1e3,
+    ("", "%"): 100.0,
+}

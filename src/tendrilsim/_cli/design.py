@@ -178,62 +178,22 @@ def _req(value: str | None, dimension: str, flag: str) -> float:
     return out
 
 
-def _jsonable(obj: Any) -> Any:
-    import math
-
-    import numpy as np
-
-    if isinstance(obj, dict):
-        return {str(k): _jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _jsonable(obj.tolist())
-    if isinstance(obj, (bool, np.bool_)):
-        return bool(obj)
-    if isinstance(obj, (int, np.integer)):
-        return int(obj)
-    if isinstance(obj, (float, np.floating)):
-        f = float(obj)
-        return f if math.isfinite(f) else None
-    return obj
-
-
 def _print_json(data: dict[str, Any]) -> None:
-    import json
+    from tendrilsim._json import dumps
 
-    print(json.dumps(_jsonable(data), indent=2, allow_nan=False))
+    print(dumps(data))
 
 
-def _fmt(value: float | None, kind: str, digits: int = 4) -> str:
-    import math
+#: the design tables' display units and the SI unit each shows
+_SI_OF = {"mm": "m", "um": "m", "degC": "K", "deg": "rad", "GPa": "Pa", "mohm": "ohm", "%": ""}
 
-    if value is None:
-        return "-"
-    if isinstance(value, float) and math.isnan(value):
-        return "n/a"
-    if isinstance(value, float) and math.isinf(value):
-        return "never"
-    v = float(value)
-    if kind == "mm":
-        return f"{v * 1e3:.{digits}g} mm"
-    if kind == "um":
-        return f"{v * 1e6:.{digits}g} um"
-    if kind == "degC":
-        return f"{v - 273.15:.{digits}g} degC"
-    if kind == "deg":
-        return f"{math.degrees(v):.{digits}g} deg"
-    if kind == "K":
-        return f"{v:.{digits}g} K"
-    if kind == "GPa":
-        return f"{v / 1e9:.{digits}g} GPa"
-    if kind == "mohm":
-        return f"{v * 1e3:.{digits}g} mohm"
-    if kind == "%":
-        return f"{v * 100:.{digits}g} %"
-    if kind == "":
-        return f"{v:.{digits}g}"
-    return f"{v:.{digits}g} {kind}"
+
+def _fmt(value: float | None, unit: str, digits: int = 4) -> str:
+    """``value`` (SI) shown in ``unit`` (:func:`tendrilsim.units.format_si`)."""
+    from tendrilsim.units import format_si
+
+    si = _SI_OF.get(unit, unit)
+    return format_si(value, si, scale=unit if unit in _SI_OF else None, digits=digits)
 
 
 def _table(title: str, rows: list[tuple[str, str]]) -> None:
@@ -283,7 +243,7 @@ def _spring(args: argparse.Namespace) -> int:
     out = design.to_dict()
     out.update(
         {
-            "force_at_free_length": design.stiffness * design.pull_distance,
+            "force_at_free_length": design.force_at_free_length,
             "force_at_length": force_at,
             "length": s,
             "force_curve": curve,
@@ -699,6 +659,7 @@ def _sma_adiabatic(
         DEFAULT_AMBIENT,
         SMAWire,
         adiabatic_current,
+        adiabatic_drive,
         adiabatic_time,
     )
 
@@ -742,19 +703,7 @@ def _sma_adiabatic(
         i = current
         out.update({"current": i, "time": t, "time_range": rng})
     if length is not None:
-        wire = SMAWire(d, length, mat)
-        xi = 1.0 if args.phase == "martensite" else 0.0
-        R = wire.resistance(xi)
-        out.update(
-            {
-                "length": length,
-                "mass": wire.mass,
-                "resistance": R,
-                "voltage": i * R,
-                "power": i * i * R,
-                "energy": wire.heat_capacity * dT,
-            }
-        )
+        out.update(adiabatic_drive(SMAWire(d, length, mat), i, dT, phase=args.phase))
     if args.plot:
         raise InputError("--plot: the adiabatic Eq. (11) has no time history; drop --adiabatic")
     if args.json:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import os
 import tempfile
 import xml.etree.ElementTree as ET
@@ -11,6 +10,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from tendrilsim._json import dumps
 
 __all__ = ["fmt", "fmt_vec", "json_text", "write_atomic", "xml_text"]
 
@@ -57,5 +58,5 @@ def write_atomic(path: Path, text: str) -> None:
 
 
 def json_text(data: Any) -> str:
-    """JSON text (indented, no NaN) of plain data."""
-    return json.dumps(data, indent=2, allow_nan=False) + "\n"
+    """JSON text (indented, no NaN) of plain data (the encoder of :mod:`tendrilsim._json`)."""
+    return dumps(data) + "\n"

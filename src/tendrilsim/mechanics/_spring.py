@@ -320,6 +320,12 @@ class SpringDesign:
     coiled_length: float
     pull_distance: float
 
+    @property
+    def force_at_free_length(self) -> float:
+        """Pull force (N) when the pull starts: the spring, closed at ``l1``, stretched to ``l0``
+        (``K (l0 - l1)``)."""
+        return self.stiffness * self.pull_distance
+
     def force_at(self, length: ArrayLike) -> FloatOrArray:
         """Pull force ``K max(s - l1, 0)`` in N at end-to-end distance ``length`` (m)."""
         return spring_force(self.stiffness, length, self.coiled_length)

@@ -25,6 +25,7 @@ __all__ = [
     "Phase",
     "SMAWire",
     "adiabatic_current",
+    "adiabatic_drive",
     "adiabatic_energy",
     "adiabatic_time",
     "wire_area",
@@ -202,3 +203,33 @@ class SMAWire:
     def resistance(self, martensite_fraction: float = 1.0) -> float:
         """Electrical resistance ``r(xi) L / A`` (ohm) at martensite fraction ``xi``."""
         return self.material.resistivity(martensite_fraction) * self.length / self.area
+
+
+def adiabatic_drive(
+    wire: SMAWire, current: float, temperature_rise: float, *, phase: Phase = "martensite"
+) -> dict[str, float]:
+    """The electrics of an adiabatic drive of ``wire`` at ``current`` (A) for a rise of
+    ``temperature_rise`` (K), Eq. (11).
+
+    Returns ``length`` (m), ``mass`` (kg), ``resistance`` ``R`` (ohm, of the ``phase``'s
+    resistivity), ``voltage`` ``R i`` (V), ``power`` ``R i^2`` (W) and ``energy`` ``m c dT`` (J,
+    no latent heat: what Eq. (11) balances).
+
+    Examples
+    --------
+    >>> from tendrilsim.mechanics.materials import nitinol_table3
+    >>> d = adiabatic_drive(SMAWire(0.5e-3, 0.1, nitinol_table3()), 1.0, 55.0)
+    >>> round(d["voltage"] / d["resistance"], 12), round(d["power"] / d["voltage"], 12)  # i, i
+    (1.0, 1.0)
+    """
+    dT = _rise(temperature_rise)
+    i = float(current)
+    R = wire.resistance(1.0 if phase == "martensite" else 0.0)
+    return {
+        "length": wire.length,
+        "mass": wire.mass,
+        "resistance": R,
+        "voltage": i * R,
+        "power": i * i * R,
+        "energy": wire.heat_capacity * dT,
+    }
