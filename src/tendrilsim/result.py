@@ -71,13 +71,17 @@ PHASES = ("search", "coiling", "free_coiling", "stopped")
 
 #: every outcome of a run, with its meaning
 OUTCOMES: dict[str, str] = {
-    "grasped": "coiling reached the tip; then the free-coiling pull (if enabled)",
+    "grasped": "coiling reached the tip (or the end of the support) with at least min_turns "
+    "turns about its axis; then the free-coiling pull (if enabled)",
+    "short_wrap": "coiling ended with fewer turns about the support's axis than min_turns: "
+    "the wrap is too short to hold",
     "slipped": "the support is wider than D_max: the tendril touched it and stopped",
     "too_thin": "the support radius is below the smallest coilable radius (section / limit)",
     "too_close": "the first contact is nearer the stem than l_min",
-    "limit_reached": "a section reached the limit angle without touching",
+    "limit_reached": "a section reached the limit angle without touching (or the coiling law "
+    "needs more than the limit angle per section)",
     "not_found": "the search ended without contact",
-    "obstructed": "the tendril hit an obstacle (not a support) and stopped",
+    "obstructed": "the tendril hit an obstacle, or another support, and stopped",
     "tip_contact": "the first contact is on the last section: nothing is left to coil",
 }
 

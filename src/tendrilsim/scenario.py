@@ -176,6 +176,18 @@ class FreeCoiling(_Model):
     shear_modulus: Pressure | None = Field(
         default=None, gt=0, description="G of the tendril material, Pa (for K and pull force)"
     )
+    allowed_shear_stress: Pressure | None = Field(
+        default=None,
+        gt=0,
+        description="largest shear stress the FC wire may carry, Pa; default the NiTi "
+        "material's (Wahl-corrected, bounds the pull force)",
+    )
+    recovery_stress: Pressure | None = Field(
+        default=None,
+        gt=0,
+        description="largest (tensile) recovery stress of the SMA, Pa; default the NiTi "
+        "material's; in the spring's wire it is a shear stress of recovery_stress / sqrt(3)",
+    )
     enabled: bool = True
 
 
@@ -213,6 +225,22 @@ class Coiling(_Model):
         ge=0,
         description="final chords within this of a support are reported as contact sections, "
         "m; a percentage in the file is of the section length; default 5 % of it",
+    )
+    law: Literal["geodesic", "tight", "touch"] = Field(
+        default="geodesic",
+        description="how each coiling section chooses its arc on a cylinder (docs/scenario.md)",
+    )
+    pitch: Length | None = Field(
+        default=None,
+        gt=0,
+        description="distance kept between the centre lines of adjacent turns, m; default the "
+        "tendril's diameter",
+    )
+    min_turns: float = Field(
+        default=1.0,
+        ge=0,
+        le=1000,
+        description="turns about the support's axis a wrap needs to hold (grasp criterion)",
     )
 
 

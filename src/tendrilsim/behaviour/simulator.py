@@ -16,8 +16,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from tendrilsim import mechanics as mech
+from tendrilsim.behaviour import _coil_laws as CL
 from tendrilsim.behaviour import _kernels as K
 from tendrilsim.geometry import ClosestPoints, Cylinder, Plane, Sphere
+from tendrilsim.kinematics import chain_frames
 from tendrilsim.result import FORMAT_VERSION, OUTCOMES, PHASES, Event, Result
 from tendrilsim.scenario import CylinderSpec, PlaneSpec, Scenario, SphereSpec
 
@@ -106,6 +108,8 @@ class Simulator:
         )
         self.origin = np.zeros(3)
         self.events: list[Event] = []
+        self.law_used = "none"  # the coiling law that ran (set by coil)
+        self.law_bend = np.full(self.n, np.nan)
 
     # ---------------------------------------------------------------------------------------------
     def _base(self, t: float) -> NDArray[np.float64]:
@@ -172,6 +176,7 @@ class Simulator:
             t = K.step_search(dt, t_max, self.target, self.params, self.table, self.origin, self.L)
             if math.isnan(t):
                 return None
+            t = self._refine_step(t, dt)
         B = self._base(t)
         self._grow_to(float(K.length_at(t, self.params, self.L)))
         p1 = self.origin + self.L * B[:3, 2]
@@ -182,6 +187,34 @@ class Simulator:
         s = max(float(cp.t[0]) * self.L, 0.0)
         section = min(int(s / self.ls), self.n - 1)
         return _Touch(t, section, shape, cp.on_segment[0], cp.normal[0], s, float(cp.clearance[0]))
+
+    def _refine_step(self, t: float, dt: float) -> float:
+        """The touching time within the step that detected it, by bisection (stepping search).
+
+        The fixed steps find the step in which the tendril first comes within reach; a grazing
+        touch's point along the tendril moves by ``sqrt(2 eps / kappa)`` for an overshoot ``eps``,
+        so the time is refined inside that step (to 1e-9 of it) before the contact is taken.
+        """
+        if t <= 0.0:
+            return t
+        R, p1 = np.empty((4, 4)), np.empty(3)
+
+        def touching(x: float) -> bool:
+            c, _, _ = K.straight_clearance(x, self.params, self.table, self.origin, self.L, R, p1)
+            return bool(c <= self.target)
+
+        lo, hi = max(t - dt, 0.0), t
+        if touching(lo):
+            return lo
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            if touching(mid):
+                hi = mid
+            else:
+                lo = mid
+            if hi - lo <= 1e-9 * dt:
+                break
+        return hi
 
     # ---------------------------------------------------------------------------------------------
     def coil(
@@ -194,6 +227,9 @@ class Simulator:
         """
         n, ls = self.n, self.ls
         co = self.sc.coiling
+        self.law_used = self._law_for(first, base)
+        if self.law_used != "touch":
+            return self._coil_by_law(first, base, k, phi, bend_start, bend_end)
         F = base.copy()
         F[:3, 3] += base[:3, 2] * (first.section + 1) * ls
         table = np.empty((n + 1, len(K.TOUCH_COLUMNS)))
@@ -232,6 +268,86 @@ class Simulator:
             K.OBSTRUCTED: "obstructed",
         }
         return outcome[status], touches, t_end
+
+    def _law_for(self, first: _Touch, base: NDArray[np.float64]) -> str:
+        """The coiling law that applies to this touch (``touch`` where a law cannot)."""
+        law = self.sc.coiling.law
+        shape = self.shapes[first.shape]
+        if law == "touch" or not isinstance(shape, Cylinder):
+            return "touch"
+        if self.sc.circumnutation.mode == "2d" and abs(float(shape.axis @ base[:3, 1])) < 1 - 1e-9:
+            return "touch"  # a planar tendril can wind only about an axis normal to its plane
+        return law
+
+    def _coil_by_law(
+        self, first: _Touch, base: NDArray[np.float64], k: NDArray[np.float64],
+        phi: NDArray[np.float64], bend_start: NDArray[np.float64], bend_end: NDArray[np.float64],
+    ) -> tuple[str, list[_Touch], float]:  # fmt: skip
+        """Reflex coiling on a cylinder by the ``geodesic`` or ``tight`` law (``_coil_laws``)."""
+        n, ls = self.n, self.ls
+        co = self.sc.coiling
+        r = self.sc.tendril.radius
+        b0 = first.section + 1
+        F = base.copy()
+        F[:3, 3] += base[:3, 2] * b0 * ls
+        others_index = np.array([i for i in range(len(self.shapes)) if i != first.shape], np.int64)
+        others = self.table[others_index] if others_index.size else np.zeros((0, 10))
+        gap = co.pitch if co.pitch is not None else 2.0 * r
+        table = np.empty((n - b0 + 2, len(K.TOUCH_COLUMNS)))
+        self.law_bend = np.full(n, np.nan)
+        row = self.table[first.shape]
+        kp, pp = np.zeros(n - b0), np.zeros(n - b0)
+        status, planned, _, _ = CL.plan_coil(
+            CL.COILING_LAWS[self.law_used], F.copy(), np.asarray(first.point, float),
+            row[2:5].copy(), row[5:8].copy(), float(row[8]) + r, gap, float(row[9]), ls, n - b0,
+            self.limit, self.sc.circumnutation.mode == "2d", kp, pp, self.law_bend[b0:],
+        )  # fmt: skip
+        j, m, t_end = 0, 0, first.time
+        chunk = max(1000, n // 50)  # return to Python now and then to show progress
+        obstructed = False
+        while j < planned and not obstructed:
+            j1 = min(planned, j + chunk)
+            obstructed, m, t_end = CL.bend_planned(
+                j, j1, kp, pp, F, row.copy(), first.shape, others, others_index, b0, n, ls,
+                co.method == "stepping", co.angle_step, co.contact_tolerance, self.target,
+                co.rate, t_end, k, phi, bend_start, bend_end, table, m,
+            )  # fmt: skip
+            j = j1
+            self._progress("coiling", 0.25 + 0.5 * (b0 + j) / n)
+        if obstructed:
+            status = -1
+        touches = [first]
+        for row in table[:m]:
+            touch = _Touch(
+                float(row[0]), int(row[1]), int(row[2]), row[3:6].copy(), row[6:9].copy(),
+                float(row[9]),
+            )  # fmt: skip
+            touches.append(touch)
+            if touch.shape != first.shape:
+                self._event(touch.time, "obstructed", touch)
+            else:
+                self._event(touch.time, "coil_contact", touch)
+        if status == -1:
+            return "obstructed", touches, t_end
+        if status == CL.LIMIT_REACHED:
+            self._event(t_end, "limit", section=int(np.nanargmax(bend_end)))
+            return "limit_reached", touches, t_end
+        if status == CL.OFF_END:
+            self._event(t_end, "off_end", section=touches[-1].section)
+        return "grasped", touches, t_end
+
+    def _turns(
+        self, k: NDArray[np.float64], phi: NDArray[np.float64], base: NDArray[np.float64],
+        touches: list[_Touch],
+    ) -> float:  # fmt: skip
+        """Turns about the coiled cylinder's axis from the first contact to the last."""
+        first = touches[0]
+        shape = self.shapes[first.shape]
+        on = [t for t in touches if t.shape == first.shape]
+        if not isinstance(shape, Cylinder) or len(on) < 2:
+            return 0.0
+        frames = chain_frames(k, np.full(self.n, self.ls), phi, base=base)
+        return _wrap_turns(frames, first, on[-1], shape, to_end=self.law_used != "touch")
 
     # ---------------------------------------------------------------------------------------------
     def run(self) -> Result:
@@ -286,7 +402,12 @@ class Simulator:
             else:
                 outcome, touches, t_end = self.coil(touch, base, k, phi, bend_start, bend_end)
                 if outcome == "grasped":
-                    self._event(t_end, "grasp", touches[-1])
+                    turns = self._turns(k, phi, base, touches)
+                    if turns < sc.coiling.min_turns:
+                        outcome = "short_wrap"
+                        self._event(t_end, "short_wrap", touches[-1])
+                    else:
+                        self._event(t_end, "grasp", touches[-1])
         # free coiling
         fc = sc.free_coiling
         fc_info: dict[str, Any] | None = None
@@ -316,8 +437,7 @@ class Simulator:
                     )
                 )  # Eq. (2)
                 fc_info["stiffness"] = stiffness
-                # the spring, closed at l1, is stretched to l0 when the pull starts
-                fc_info["pull_force"] = float(mech.spring_force(stiffness, l0, l1))
+                fc_info.update(self._pull_force(stiffness, l0, l1))
             if outcome == "grasped" and fc.enabled and l0 > l1:
                 pull = l0 - l1
                 fc_sections = first.section + 1
@@ -341,6 +461,38 @@ class Simulator:
         self._progress("done", 1.0)
         result.summary = self._summary(result, outcome, touches, fc_info, t_end)
         return result
+
+    def _pull_force(self, stiffness: float, l0: float, l1: float) -> dict[str, Any]:
+        """The FC spring's pull: linear ``K (L - l1)`` up to the wire's force limit.
+
+        The spring, closed at ``l1``, is stretched to ``l0`` when the pull starts; its force is
+        bounded by the allowed shear stress of the wire (Wahl-corrected) and by the SMA's
+        recovery stress (as a shear stress, ``sigma / sqrt(3)``), whichever is lower.
+        """
+        fc = self.sc.free_coiling
+        mat = mech.materials.nitinol_table3()
+        tau_allowed = fc.allowed_shear_stress or mat.allowed_shear_stress
+        sigma_rec = fc.recovery_stress or mat.recovery_stress
+        assert tau_allowed is not None and sigma_rec is not None
+        tau_rec = sigma_rec / math.sqrt(3.0)
+        tau = min(tau_allowed, tau_rec)
+        limit = float(mech.spring_force_limit(fc.coil_diameter, fc.wire_diameter, tau))
+        linear = float(mech.spring_force(stiffness, l0, l1))
+        force = min(linear, limit)
+        # length of the FC part at which the force reaches the limit while it shortens
+        elastic_from = l1 + limit / stiffness if stiffness > 0 else l0
+        return {
+            "pull_force": force,
+            "pull_force_linear": linear,
+            "pull_force_limit": limit,
+            "pull_force_limited_by": "linear"
+            if linear <= limit
+            else ("allowed_shear_stress" if tau_allowed <= tau_rec else "recovery_stress"),
+            "pull_force_elastic_below": min(elastic_from, l0),
+            "pull_work": _pull_work(stiffness, l0, l1, limit),
+            "allowed_shear_stress": tau_allowed,
+            "recovery_stress": sigma_rec,
+        }
 
     # ---------------------------------------------------------------------------------------------
     def _sample(self, r: Result, t_search: float, t_end: float, touches: list[_Touch]) -> None:
@@ -398,7 +550,8 @@ class Simulator:
         rep = sc.coiling.report_tolerance
         rep = 0.05 * self.ls if rep is None else rep
         contact_sections: list[int] = []
-        if touches and outcome in ("grasped", "limit_reached", "obstructed"):
+        coil_gap: dict[str, float] | None = None
+        if touches and outcome in ("grasped", "short_wrap", "limit_reached", "obstructed"):
             # the final chords within the report tolerance of a support (free coiling does not
             # move the grasping part); see docs/scenario.md
             supports = self.table[self.table[:, 1] < 0.5]
@@ -412,6 +565,14 @@ class Simulator:
             in_reach = clr <= sc.tendril.radius + rep
             first = touches[0]
             contact_sections = [int(i) for i in np.nonzero(in_reach)[0] if i >= first.section]
+            if self.law_used in ("geodesic", "tight"):
+                # a law lays each coiled section on the support (the first few land on it within
+                # the landing transient, see summary["coil_gap"])
+                laid = [t.section for t in touches[1:] if t.shape == first.shape]
+                contact_sections = [first.section, *laid]
+                if laid:
+                    gaps = clr[laid] - sc.tendril.radius
+                    coil_gap = {"min": float(np.min(gaps)), "max": float(np.max(gaps))}
         elif touches:
             contact_sections = [touches[0].section]
         coils: float | None = None
@@ -419,20 +580,23 @@ class Simulator:
         circumferences: float | None = None
         support: dict[str, Any] | None = None
         on_first = [t for t in touches if first is not None and t.shape == first.shape]
-        coiled = outcome in ("grasped", "limit_reached", "obstructed") and len(on_first) > 1
+        coiled = (
+            outcome in ("grasped", "short_wrap", "limit_reached", "obstructed") and len(on_first) > 1
+        )
         if first is not None and self.roles[first.shape] == "support":
             spec = sc.support[first.shape]
             support = {"index": first.shape, "kind": spec.kind, "name": spec.name}
             last = [t for t in touches if t.shape == first.shape][-1]  # on the coiled support
             shape = self.shapes[first.shape]
+            by_law = self.law_used in ("geodesic", "tight")
+            # a law's coil ends at the end of its last section on the support
+            s_last = (last.section + 1) * self.ls if by_law else last.arclength
             if coiled:
-                wrapped = max(last.arclength - first.arclength, 0.0)
+                wrapped = max(s_last - first.arclength, 0.0)
             if isinstance(spec, CylinderSpec) and isinstance(shape, Cylinder) and coiled:
                 frames = r.frames_at(t_end) if r.fc_sections == 0 else r.frames_at(r.fc_start)
-                coils = _wrap_turns(frames, first, last, shape)
-                circumferences = max(last.arclength - first.arclength, 0.0) / (
-                    2.0 * math.pi * spec.radius
-                )
+                coils = _wrap_turns(frames, first, last, shape, to_end=by_law)
+                circumferences = max(s_last - first.arclength, 0.0) / (2.0 * math.pi * spec.radius)
             if isinstance(spec, CylinderSpec):
                 support["radius"] = spec.radius
                 support["diameter"] = 2 * spec.radius
@@ -466,7 +630,11 @@ class Simulator:
                     mech.capstan_ratio(sc.tendril.friction, 2.0 * math.pi * coils)
                 ),
             },
+            "coiling_law": self.law_used,
+            "min_turns": sc.coiling.min_turns,
+            "bending": _bending_stats(kk, self.ls, self.law_bend, touches),
             "contact_sections": contact_sections,
+            "coil_gap": coil_gap,
             "touch_order": touch_order,
             "report_tolerance": rep,
             "coils": coils,
@@ -514,9 +682,17 @@ class Simulator:
                 "pull_distance": "m",
                 "stiffness": "N/m",
                 "pull_force": "N",
+                "pull_force_linear": "N",
+                "pull_force_limit": "N",
+                "pull_force_elastic_below": "m",
+                "pull_work": "J",
+                "allowed_shear_stress": "Pa",
+                "recovery_stress": "Pa",
+                "bending": "rad (per section)",
                 "radius": "m",
                 "diameter": "m",
                 "min_clearance": "m",
+                "coil_gap": "m (clearance of the coiled chords: negative inside the offset surface)",
                 "section_length": "m",
                 "limit_angle": "rad",
                 "coils": "turns about the support axis (wrap angle / 2 pi)",
@@ -547,11 +723,37 @@ def _support_geometry(spec: CylinderSpec | SphereSpec | PlaneSpec) -> dict[str, 
     return d
 
 
-def _wrap_turns(frames: NDArray[np.float64], first: _Touch, last: _Touch, cyl: Cylinder) -> float:
-    """Turns about the cylinder's axis of the tendril from the first to the last contact point."""
+def _bending_stats(
+    k: NDArray[np.float64], ls: float, law_bend: NDArray[np.float64], touches: list[_Touch]
+) -> dict[str, Any] | None:
+    """Bending angle per coiled section (rad): what the sections took and the law's own curve."""
+    if len(touches) < 2:
+        return None
+    idx = sorted({t.section for t in touches[1:] if t.shape == touches[0].shape})
+    if not idx:
+        return None
+    theta = np.asarray(k)[idx] * ls
+    lb = np.asarray(law_bend)[idx]
+    out: dict[str, Any] = {
+        "sections": len(idx),
+        "median": float(np.median(theta)),
+        "min": float(np.min(theta)),
+        "max": float(np.max(theta)),
+        "first": float(theta[0]),
+    }
+    if np.all(np.isfinite(lb)):
+        out["law_median"] = float(np.median(lb))
+    return out
+
+
+def _wrap_turns(
+    frames: NDArray[np.float64], first: _Touch, last: _Touch, cyl: Cylinder, to_end: bool = False
+) -> float:
+    """Turns about the cylinder's axis of the tendril from the first contact point to the last
+    (``to_end``: to the end of the last touching section)."""
     pts = [first.point]
     pts += [frames[i, :3, 3] for i in range(first.section + 1, last.section + 1)]
-    pts.append(last.point)
+    pts.append(frames[last.section + 1, :3, 3] if to_end else last.point)
     P = np.asarray(pts) - cyl.center
     a = cyl.axis
     e1 = np.cross(a, [1.0, 0.0, 0.0])
@@ -561,6 +763,15 @@ def _wrap_turns(frames: NDArray[np.float64], first: _Touch, last: _Touch, cyl: C
     e2 = np.cross(a, e1)
     ang = np.unwrap(np.arctan2(P @ e2, P @ e1))
     return float(abs(ang[-1] - ang[0]) / (2.0 * math.pi))
+
+
+def _pull_work(stiffness: float, l0: float, l1: float, limit: float) -> float:
+    """Work of the pull from ``l0`` to ``l1``, J: ``int min(K (L - l1), F_max) dL``."""
+    if l0 <= l1:
+        return 0.0
+    x = l0 - l1  # stretch at the start
+    xe = min(x, limit / stiffness) if stiffness > 0 else x  # stretch below which it is linear
+    return float(limit * (x - xe) + 0.5 * stiffness * xe * xe)
 
 
 def simulate(scenario: Scenario, progress: Progress | None = None) -> Result:

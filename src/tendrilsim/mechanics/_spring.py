@@ -44,6 +44,7 @@ __all__ = [
     "design_spring",
     "helix_pitch_angle",
     "spring_force",
+    "spring_force_limit",
     "spring_index",
     "spring_shear_stress",
     "spring_stiffness",
@@ -257,6 +258,49 @@ def spring_shear_stress(
             )
         tau = tau * ((4.0 * C - 1.0) / (4.0 * C - 4.0) + 0.615 / C)
     return scalar_or_array(tau)
+
+
+def spring_force_limit(
+    coil_diameter: ArrayLike, wire_diameter: ArrayLike, shear_stress: ArrayLike, *, wahl: bool = True
+) -> FloatOrArray:
+    """Largest axial force of a helical spring whose wire may carry ``shear_stress``.
+
+    The inverse of :func:`spring_shear_stress`: ``F_max = pi d_t^3 tau / (8 D K_W)``, with the
+    Wahl factor ``K_W = (4C - 1)/(4C - 4) + 0.615/C``, ``C = D / d_t``. Beyond it the linear law
+    ``F = K x`` no longer holds: the wire yields (or, for an SMA, stops recovering).
+
+    Parameters
+    ----------
+    coil_diameter, wire_diameter : array-like, m
+        ``D`` and ``d_t``, > 0 (``D > d_t`` with the Wahl factor).
+    shear_stress : array-like, Pa
+        The allowed shear stress ``tau`` > 0.
+    wahl : bool
+        Include the Wahl factor.
+
+    Returns
+    -------
+    force : float or ndarray, N
+
+    Examples
+    --------
+    The issue's check: d_t = 1.5 mm, D = 5 mm, tau = 1 GPa without the Wahl factor, 265 N:
+
+    >>> round(float(spring_force_limit(5e-3, 1.5e-3, 1e9, wahl=False)), 1)
+    265.1
+    """
+    D = positive(coil_diameter, "coil_diameter")
+    d = positive(wire_diameter, "wire_diameter")
+    tau = positive(shear_stress, "shear_stress")
+    F = math.pi * d**3 * tau / (8.0 * D)
+    if wahl:
+        C = D / d
+        if np.any(C <= 1.0):
+            raise ValueError(
+                f"coil_diameter must exceed wire_diameter for the Wahl factor, got D/d_t = {C}"
+            )
+        F = F / ((4.0 * C - 1.0) / (4.0 * C - 4.0) + 0.615 / C)
+    return scalar_or_array(F)
 
 
 def helix_pitch_angle(end_to_end: ArrayLike, free_length: ArrayLike) -> FloatOrArray:

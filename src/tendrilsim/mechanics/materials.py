@@ -58,6 +58,8 @@ _PROPERTIES: dict[str, tuple[str, bool]] = {
     "martensite_finish": ("temperature", True),
     "shear_modulus_austenite": ("pressure", False),
     "shear_modulus_martensite": ("pressure", False),
+    "allowed_shear_stress": ("pressure", False),
+    "recovery_stress": ("pressure", False),
 }
 
 #: preset name -> data file under ``tendrilsim/data/materials``
@@ -80,6 +82,11 @@ class SMAMaterial:
     austenite_start, austenite_finish, martensite_start, martensite_finish : float, K
         ``As < Af``, ``Mf < Ms``, ``Mf < As`` and ``Ms < Af`` (stress-free).
     shear_modulus_austenite, shear_modulus_martensite : float or None, Pa
+    allowed_shear_stress : float or None, Pa
+        Largest shear stress a spring of the alloy may carry in service (bounds a spring's force,
+        :func:`tendrilsim.mechanics.spring_force_limit`).
+    recovery_stress : float or None, Pa
+        Largest tensile stress the alloy recovers against when heated (blocked recovery).
     sources : dict of str
         Where each value comes from.
     """
@@ -96,6 +103,8 @@ class SMAMaterial:
     martensite_finish: float
     shear_modulus_austenite: float | None = None
     shear_modulus_martensite: float | None = None
+    allowed_shear_stress: float | None = None
+    recovery_stress: float | None = None
     sources: dict[str, str] = field(default_factory=dict, compare=False)
 
     def __post_init__(self) -> None:
@@ -106,7 +115,12 @@ class SMAMaterial:
                 problems.append(f"{key}: must be a finite value > 0, got {v!r}")
         if not (math.isfinite(self.latent_heat) and self.latent_heat >= 0):
             problems.append(f"latent_heat: must be a finite value >= 0, got {self.latent_heat!r}")
-        for key in ("shear_modulus_austenite", "shear_modulus_martensite"):
+        for key in (
+            "shear_modulus_austenite",
+            "shear_modulus_martensite",
+            "allowed_shear_stress",
+            "recovery_stress",
+        ):
             v = getattr(self, key)
             if v is not None and not (math.isfinite(v) and v > 0):
                 problems.append(f"{key}: must be > 0 if given, got {v!r}")

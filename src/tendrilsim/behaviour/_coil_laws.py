@@ -1,0 +1,508 @@
+"""Coiling laws: the arc each coiling section takes on a cylindrical support.
+
+A coiling law chooses, section by section, the constant-curvature arc (curvature ``k``,
+bending plane ``phi``) that makes the tendril follow a chosen curve on the *offset surface*, the
+cylinder of radius ``a = R + r`` (support radius plus tendril radius) on which the tendril's centre
+line lies when it touches the support. The reflex still propagates section by section in time
+(paper Fig. 7); the law only says how far and in which plane each section bends.
+
+The curve, in the developed (unrolled) cylinder
+    A curve on the cylinder is described by its heading ``alpha(s)``, the angle between its
+    tangent and the cylinder's axis: ``dpsi/ds = h sin(alpha) / a`` (``psi`` the angle about the
+    axis, ``h = +-1`` the handedness), ``dz/ds = v cos(alpha)`` (``v = +-1`` the axial direction).
+    Its normal curvature is ``kappa_n = sin^2(alpha) / a`` and its geodesic curvature
+    ``kappa_g = dalpha/ds`` (the cylinder is developable), so a section of length ``l`` bends by
+    ``l sqrt(kappa_n^2 + kappa_g^2)``.
+
+``geodesic``
+    The tendril only bends toward the stimulus (no geodesic curvature): ``alpha`` stays the
+    arrival heading ``alpha_0`` (the tendril's tangent at the first coiling section, projected on
+    the surface), a helix of curvature ``sin^2(alpha_0) / a``, torsion
+    ``sin(alpha_0) cos(alpha_0) / a`` and ``s sin(alpha_0) / (2 pi a)`` turns per arc length
+    ``s``. This is the limit, for n -> infinity, of bending each section in the plane of its
+    tangent and the contact normal. Where that helix would be steeper than the tight coil (its
+    adjacent turns closer than the tendril's diameter, so it would pass through itself), the
+    heading relaxes to the tight coil's, as below: the coil stacks turn on turn.
+``tight``
+    The sections also turn their bending plane so that the coil closes on itself: the heading
+    goes from ``alpha_0`` to ``alpha_t``, the heading at which adjacent turns touch (their centre
+    lines ``2 r`` apart in 3D, or ``pitch`` apart when the scenario gives one), at the largest
+    rate that keeps the bending per section uniform, ``kappa = 1/a``:
+    ``dalpha/ds = sqrt(1 - sin^4(alpha)) / a``. It then holds ``alpha_t``. Every section bends by
+    ``l / a``, so the ``too_thin`` rule ``R >= l / limit`` is the real threshold.
+
+In the planar mode (``mode = "2d"``, support axis normal to the plane of motion) both laws wind
+the tendril around the support in its plane, and each turn lies on the previous one: an
+Archimedean spiral whose radius grows by ``2 r`` (or ``pitch``) per turn.
+
+Discretisation
+    Each section rotates the chain's tangent onto the curve's tangent at the section's end (the
+    bending plane is the plane of the two tangents, which is the curve's osculating plane at the
+    section's middle to second order), so the coil converges at second order in the section
+    length, and the bending per section is uniform along the wrap. The node where coiling starts is
+    slightly off the surface (the touched chord meets the support at one point); a critically
+    damped correction of the section's end tangent along the surface normal brings the chain onto
+    the surface within a few sections, without overshoot toward the support, and without the
+    period-2 zig-zag that aiming each chord at the surface would give. A correction that would take
+    a section past the limit angle is clipped; only a curve whose own bending exceeds the limit
+    stops the coiling (``LIMIT_REACHED``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from tendrilsim._registry import Registry
+from tendrilsim.behaviour._kernels import (
+    CHORD,
+    REST,
+    _record,
+    _xtol,
+    bend_pieces,
+    first_root,
+    segment_contact_all,
+    split_first_root,
+)
+from tendrilsim.kinematics._kernels import section_into
+
+__all__ = [
+    "COILING_LAWS",
+    "GEODESIC",
+    "LIMIT_REACHED",
+    "OFF_END",
+    "TIGHT",
+    "TIP",
+    "bend_planned",
+    "plan_coil",
+    "tight_heading",
+]
+
+_jit = njit(cache=True, error_model="numpy")
+
+#: law codes of the compiled kernel
+GEODESIC, TIGHT = 0, 1
+#: what :func:`plan_coil` returns: the coil reached the tip, a section would pass the limit
+#: angle, the coil reached the end of a finite support
+TIP, LIMIT_REACHED, OFF_END = 0, 1, 2
+
+#: coiling laws by the name a scenario uses (``[coiling] law``); ``touch`` is the scheme of the
+#: first simulator (bend until the next piece touches), kept for comparison and for supports that
+#: are not cylinders
+COILING_LAWS: Registry[int] = Registry("coiling law")
+COILING_LAWS.add("geodesic", GEODESIC)
+COILING_LAWS.add("tight", TIGHT)
+COILING_LAWS.add("touch", -1)
+
+# critically damped radial correction, double eigenvalue LAMBDA per section (see module doc)
+_LAMBDA = 0.5
+_GAIN_OFFSET = (1.0 - _LAMBDA) ** 2
+_GAIN_SLOPE = (1.0 - _LAMBDA) ** 2 / 2.0 - _LAMBDA**2
+_SUBSTEPS = 8  # RK4 steps of the heading per section
+
+
+@_jit
+def _turn_gap(a: float, pitch: float) -> float:  # pragma: no cover - compiled
+    """Smallest distance between a point of a helix (radius a, axial pitch) and the next turn."""
+    # f(u) = |H(0) - H(2 pi + u)|^2 = 2 a^2 (1 - cos u) + (pitch (2 pi + u) / (2 pi))^2,
+    # minimised over u in (-pi, 0] by a few Newton steps from u = 0 (f is convex there)
+    q = pitch / (2.0 * math.pi)
+    u = 0.0
+    for _ in range(60):
+        g = 2.0 * a * a * math.sin(u) + 2.0 * q * q * (2.0 * math.pi + u)
+        hss = 2.0 * a * a * math.cos(u) + 2.0 * q * q
+        step = g / hss
+        u -= step
+        if u < -math.pi:
+            u = -math.pi
+        if abs(step) < 1e-15:
+            break
+    f = 2.0 * a * a * (1.0 - math.cos(u)) + (q * (2.0 * math.pi + u)) ** 2
+    return math.sqrt(max(f, 0.0))
+
+
+@_jit
+def tight_heading(a: float, gap: float) -> float:  # pragma: no cover - compiled
+    """Heading (rad from the axis) of the helix of radius ``a`` whose adjacent turns are ``gap``
+    apart (closest distance of centre lines, in 3D); pi/2 for ``gap = 0``."""
+    if gap <= 0.0:
+        return 0.5 * math.pi
+    # the gap grows with the pitch; bisection on the pitch in (0, gap / sin(alpha) <= big]
+    lo = 0.0
+    hi = 2.0 * gap
+    while _turn_gap(a, hi) < gap:
+        hi *= 2.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if _turn_gap(a, mid) < gap:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo <= 1e-15 * hi:
+            break
+    return math.atan2(2.0 * math.pi * a, hi)
+
+
+@_jit
+def _dalpha(alpha: float, target: float, a: float) -> float:  # pragma: no cover - compiled
+    """Rate of change of the heading toward ``target`` at total curvature 1/a."""
+    s2 = math.sin(alpha) ** 2
+    g = math.sqrt(max(1.0 - s2 * s2, 0.0)) / a
+    return g if target > alpha else -g
+
+
+@_jit
+def _advance(
+    alpha: float, target: float, a: float, ls: float, h: float, spiral: float, rho: float
+) -> tuple[float, float, float, float]:  # pragma: no cover - compiled
+    """Heading, turn angle, axial advance and largest law curvature over one section of length
+    ``ls``.
+
+    The heading moves toward ``target`` (and stops there); ``rho`` is the radius of the curve
+    (``a``, or the spiral's radius in the planar mode, which grows by ``spiral`` per turn).
+    """
+    dpsi = 0.0
+    dz = 0.0
+    al = alpha
+    k_max = 0.0
+    ds = ls / _SUBSTEPS
+    for _ in range(_SUBSTEPS):
+        kg = 0.0
+        if al != target:
+            k1 = _dalpha(al, target, a)
+            k2 = _dalpha(al + 0.5 * ds * k1, target, a)
+            k3 = _dalpha(al + 0.5 * ds * k2, target, a)
+            k4 = _dalpha(al + ds * k3, target, a)
+            new = al + ds * (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0
+            if (target - al) * (target - new) <= 0.0:  # reached (or passed) the target
+                new = target
+            kg = abs(new - al) / ds
+            mid = 0.5 * (al + new)
+            al = new
+        else:
+            mid = al
+        r = rho + spiral * abs(dpsi) / (2.0 * math.pi)
+        s_mid = math.sin(mid)
+        kn = s_mid * s_mid / r
+        k_max = max(k_max, math.sqrt(kn * kn + kg * kg))
+        dpsi += h * s_mid * ds / r
+        dz += math.cos(mid) * ds
+    return al, dpsi, dz, k_max
+
+
+@_jit
+def plan_coil(
+    law: int,
+    F: np.ndarray,
+    contact: np.ndarray,
+    center: np.ndarray,
+    axis: np.ndarray,
+    a: float,
+    gap: float,
+    half_length: float,
+    ls: float,
+    m: int,
+    limit: float,
+    planar: bool,
+    k_out: np.ndarray,
+    phi_out: np.ndarray,
+    law_bend: np.ndarray,
+) -> tuple[int, int, float, float]:  # pragma: no cover - compiled
+    """The arcs of up to ``m`` coiling sections on a cylinder, by a coiling law.
+
+    Parameters
+    ----------
+    law : int
+        :data:`GEODESIC` or :data:`TIGHT`.
+    F : ndarray, shape (4, 4)
+        World frame at the base of the first coiling section (its z axis is the tangent);
+        overwritten with the frame at the end of the last section planned.
+    contact : ndarray, shape (3,)
+        The first contact point (on the tendril's centre line), m: the arrival heading is the
+        tangent's heading there, where the straight tendril is tangent to the offset surface.
+    center, axis : ndarray, shape (3,)
+        A point of the support's axis and the unit axis.
+    a : float
+        Radius of the offset surface, m (support radius + tendril radius).
+    gap : float
+        Distance kept between the centre lines of adjacent turns, m (``2 r``, or the scenario's
+        ``pitch``).
+    half_length : float
+        Half the support's length from ``center`` along the axis, m (``inf``: unbounded).
+    ls : float
+        Section length, m.
+    m : int
+        Sections left to the tip.
+    limit : float
+        Largest bending angle of one section, rad.
+    planar : bool
+        The planar mode: the tendril moves in the plane normal to ``axis``.
+    k_out, phi_out, law_bend : ndarray, shape (>= m,)
+        Written: each section's curvature (1/m) and bending-plane angle (rad), and the bending
+        of the law's own curve over the section (rad, without the correction toward the surface).
+
+    Returns
+    -------
+    status : int
+        :data:`TIP`, :data:`LIMIT_REACHED` or :data:`OFF_END`.
+    planned : int
+        Sections written (for ``LIMIT_REACHED`` the last one is bent to the limit).
+    alpha0, alpha_end : float
+        The arrival heading and the heading at the last section, rad from the axis.
+    """
+    A = np.empty((4, 4))
+    F1 = np.empty((4, 4))
+    # handedness, axial direction and heading of the arrival tangent at the contact point
+    p = contact - center
+    w = p - np.dot(p, axis) * axis
+    rho = math.sqrt(np.dot(w, w))
+    n_hat = w / rho
+    e_psi = np.cross(axis, n_hat)
+    t = F[:3, 2].copy()
+    tz = np.dot(t, axis)
+    tpsi = np.dot(t, e_psi)
+    h = 1.0 if tpsi >= 0.0 else -1.0
+    v = 1.0 if tz >= 0.0 else -1.0
+    if planar:
+        alpha = 0.5 * math.pi
+        target = alpha
+        # radial growth per turn: the gap, plus the sagitta by which the outer turn's chords
+        # dip toward the inner turn (l^2 / (8 a))
+        spiral = gap + ls * ls / (8.0 * a) if gap > 0.0 else 0.0
+    else:
+        alpha = math.atan2(abs(tpsi), abs(tz))
+        a_t = tight_heading(a, gap)
+        target = a_t if (law == TIGHT or alpha > a_t) else alpha
+        spiral = 0.0
+    alpha0 = alpha
+    # the curve starts at the contact point: its heading has moved on over the straight piece
+    # from there to the first coiling section (which turns the tendril onto the curve)
+    e = math.sqrt(np.dot(F[:3, 3] - contact, F[:3, 3] - contact))
+    if e > 0.0 and not planar:
+        alpha, _, _, _ = _advance(alpha, target, a, e, h, 0.0, a)
+    psi_total = 0.0  # turns so far (planar spiral radius)
+    for j in range(m):
+        p = F[:3, 3] - center
+        zc = np.dot(p, axis)
+        w = p - zc * axis
+        rho = math.sqrt(np.dot(w, w))
+        n_hat = w / rho
+        e_psi = np.cross(axis, n_hat)
+        t = F[:3, 2].copy()
+        rho_c = a + spiral * abs(psi_total) / (2.0 * math.pi)  # the curve's radius here
+        new_alpha, dpsi, dz, k_law = _advance(alpha, target, a, ls, h, spiral, rho_c)
+        # the nodes (and so the sections' arcs) lie on the offset surface; chords sag inside it
+        rho_t = rho_c
+        if not planar and abs(zc + v * dz) > half_length:
+            return OFF_END, j, alpha0, alpha
+        # the curve's tangent at the section's end, at the predicted end point
+        c, s = math.cos(dpsi), math.sin(dpsi)
+        e_psi_end = c * e_psi - s * n_hat
+        n_end = c * n_hat + s * e_psi
+        slope = spiral * abs(dpsi) / (2.0 * math.pi * ls)  # d rho / ds of the spiral
+        T = v * math.cos(new_alpha) * axis + h * math.sin(new_alpha) * e_psi_end + slope * n_end
+        # critically damped correction along the surface normal
+        delta = rho - rho_t
+        t_r = np.dot(t, n_hat) - slope
+        T = T + (-_GAIN_OFFSET * delta / ls - _GAIN_SLOPE * t_r) * n_end
+        if planar:  # stay in the plane normal to the axis
+            T = T - np.dot(T, axis) * axis
+        T = T / math.sqrt(np.dot(T, T))
+        ct = np.dot(t, T)
+        d = T - ct * t
+        sd = math.sqrt(np.dot(d, d))
+        theta = math.atan2(sd, ct)
+        if sd < 1e-300:
+            ph = 0.0
+        else:
+            ph = math.atan2(
+                d[0] * F[0, 1] + d[1] * F[1, 1] + d[2] * F[2, 1],
+                d[0] * F[0, 0] + d[1] * F[1, 0] + d[2] * F[2, 0],
+            )
+        if planar:
+            ph = 0.0 if abs(ph) < 0.5 * math.pi else math.pi
+        law_bend[j] = k_law * ls
+        status = TIP
+        if k_law * ls > limit:
+            theta = limit
+            status = LIMIT_REACHED
+        elif theta > limit:
+            theta = limit
+        k_out[j] = theta / ls
+        phi_out[j] = ph
+        section_into(k_out[j], ls, ph, A)
+        for r in range(3):
+            for q in range(4):
+                acc = 0.0
+                for u in range(4):
+                    acc += F[r, u] * A[u, q]
+                F1[r, q] = acc
+        for r in range(3):
+            for q in range(4):
+                F[r, q] = F1[r, q]
+        if status == LIMIT_REACHED:
+            return LIMIT_REACHED, j + 1, alpha0, alpha
+        alpha = new_alpha
+        psi_total += dpsi
+    return TIP, m, alpha0, alpha
+
+
+# --------------------------------------------------------------------------------------------------
+# the reflex by a law: plan the arcs, then bend section after section in time
+
+
+@_jit
+def bend_planned(
+    j0: int,
+    j1: int,
+    kp: np.ndarray,
+    pp: np.ndarray,
+    F: np.ndarray,
+    support: np.ndarray,
+    support_index: int,
+    others: np.ndarray,
+    other_index: np.ndarray,
+    b0: int,
+    n: int,
+    ls: float,
+    stepping: bool,
+    dtheta: float,
+    tol: float,
+    target: float,
+    rate: float,
+    t0: float,
+    k: np.ndarray,
+    phi: np.ndarray,
+    bend_start: np.ndarray,
+    bend_end: np.ndarray,
+    touches: np.ndarray,
+    m0: int,
+) -> tuple[bool, int, float]:  # pragma: no cover - compiled
+    """Bend the planned sections ``b0 + j0 .. b0 + j1 - 1`` one after the other, in time.
+
+    Section ``b0 + j`` bends from straight to its planned arc (``kp[j]``, ``pp[j]``) at ``rate``
+    once the one before has finished (the reflex, paper Fig. 7), carrying the straight rest.
+    While it bends, its chord and the rest are checked against the ``others`` shapes (rows of the
+    shape table, ``other_index`` their indices), exactly (first root) or by steps of ``dtheta``:
+    a touch stops the coiling there. ``F``, the frame at the base of section ``b0 + j0``, is
+    advanced section by section. Each coiled section writes a row of ``touches`` from row ``m0``
+    (columns ``time, section, shape, point (3), normal (3), arclength``: the chord's point
+    nearest the support once it has bent); the obstructing touch writes the last row.
+
+    Returns ``(obstructed, rows written in all, time)``.
+    """
+    A = np.empty((4, 4))
+    F1 = np.empty((4, 4))
+    p0 = np.empty(3)
+    p1 = np.empty(3)
+    row = np.empty((1, support.shape[0]))
+    row[0] = support
+    dummy = np.zeros(6)
+    t = t0
+    m = m0
+    for j in range(j0, j1):
+        b = b0 + j
+        theta = kp[j] * ls
+        ph = pp[j]
+        hit = math.nan
+        which = 0
+        s_a = 0.0
+        s_b = 0.0
+        rest = (n - b - 1) * ls
+        if others.shape[0] > 0 and theta > 0.0:
+            if stepping:
+                x, wh = _step_upto(dtheta, theta, target, F, ph, ls, rest, others)
+                if not math.isnan(x):
+                    hit = x
+                    which = wh
+                    s_b = rest
+            else:
+                h = theta / 16.0
+                x = first_root(
+                    CHORD, 0.0, theta, h, ls, _xtol(tol, ls, theta), target, dummy, others,
+                    p0, 0.0, 0.0, F, ph, ls,
+                )  # fmt: skip
+                if not math.isnan(x):
+                    hit = x
+                    which = CHORD
+                if rest > 0.0:
+                    upper = theta if math.isnan(hit) else hit
+                    x, sa, sb = split_first_root(
+                        REST, upper, h, 1.0, ls, 0.0, rest, 4.0 * ls, tol, target, dummy,
+                        others, p0, F, ph, ls,
+                    )  # fmt: skip
+                    if not math.isnan(x) and (math.isnan(hit) or x < hit):
+                        hit = x
+                        which = REST
+                        s_a = sa
+                        s_b = sb
+        if not math.isnan(hit):
+            theta = hit
+        k[b] = theta / ls
+        phi[b] = ph
+        bend_start[b] = t
+        t = t + theta / rate
+        bend_end[b] = t
+        section_into(k[b], ls, ph, A)
+        for r in range(3):
+            for c in range(4):
+                acc = 0.0
+                for q in range(4):
+                    acc += F[r, q] * A[q, c]
+                F1[r, c] = acc
+        if not math.isnan(hit):
+            # the obstructing touch, on the chord or on the rest
+            if which == CHORD:
+                for r in range(3):
+                    p0[r] = F[r, 3]
+                    p1[r] = F1[r, 3]
+                c, tt, sh, ax, ay, az = segment_contact_all(others, p0, p1)
+                section = b
+                s = (b + tt) * ls
+            else:
+                for r in range(3):
+                    p0[r] = F1[r, 3] + s_a * F1[r, 2]
+                    p1[r] = F1[r, 3] + s_b * F1[r, 2]
+                c, tt, sh, ax, ay, az = segment_contact_all(others, p0, p1)
+                s_rest = s_a + tt * (s_b - s_a)
+                section = min(b + 1 + int(s_rest / ls), n - 1)
+                s = (b + 1) * ls + s_rest
+            _record(touches, m, t, section, other_index[sh], p0, p1, tt, ax, ay, az, s)
+            m += 1
+            for r in range(3):
+                for c in range(4):
+                    F[r, c] = F1[r, c]
+            return True, m, t
+        # the section now lies on the support: its contact
+        for r in range(3):
+            p0[r] = F[r, 3]
+            p1[r] = F1[r, 3]
+        c, tt, sh, ax, ay, az = segment_contact_all(row, p0, p1)
+        _record(touches, m, t, b, support_index, p0, p1, tt, ax, ay, az, (b + tt) * ls)
+        m += 1
+        for r in range(3):
+            for c in range(4):
+                F[r, c] = F1[r, c]
+    return False, m, t
+
+
+@_jit
+def _step_upto(
+    dtheta: float, upper: float, target: float, Fb: np.ndarray, phi: float, ls: float,
+    rest: float, shapes: np.ndarray,
+) -> tuple[float, int]:  # pragma: no cover - compiled  # fmt: skip
+    """First step angle ``m dtheta <= upper`` at which the bending chord or the rest is within
+    ``target`` of ``shapes``; NaN if none (the paper's stepping method)."""
+    A = np.empty((4, 4))
+    w = np.empty((4, 3))
+    m = 1
+    while True:
+        theta = min(m * dtheta, upper)
+        cc, _, _, cr, _, _ = bend_pieces(theta, Fb, phi, ls, rest, shapes, A, w[0], w[1], w[2], w[3])
+        if cc <= target or cr <= target:
+            return theta, CHORD if cc <= cr else REST
+        if theta >= upper:
+            return math.nan, 0
+        m += 1
