@@ -51,7 +51,7 @@ def geodesic_turns(wrapped: float, alpha: float, a: float) -> float:
 
 def tight_turns(wrapped: float, alpha0: float, a: float, alpha_t: float = math.pi / 2) -> float:
     """Turns of the tight law's curve, by an independent integration of its heading ODE
-    ``dalpha/ds = sqrt(1 - sin^4 alpha) / a`` (up to ``alpha_t``) and ``dpsi/ds = sin alpha / a``."""
+    ``dalpha/ds = sqrt(1 - sin^4 alpha) / a`` (up to ``alpha_t``), ``dpsi/ds = sin alpha / a``."""
 
     def f(s: float, y: np.ndarray) -> list[float]:
         al = min(y[0], alpha_t)

@@ -93,10 +93,13 @@ def case1() -> tendrilsim.result.Result:
 
 @pytest.fixture(scope="module")
 def thick() -> tuple[tendrilsim.result.Result, float]:
-    """Case 1 with a tendril of radius 0.1 mm (it coils at that clearance from the support)."""
+    """Case 1 with a tendril of radius 0.1 mm, coiled by the ``touch`` law: each section stops
+    at clearance ``radius + 1e-9 m``, a razor-thin band that checks MuJoCo's distances (the
+    geodesic and tight laws lay the arcs on the surface, so their chords sag inside it)."""
     data = tomllib.loads(CASE1.read_text())
     radius = 1e-4
     data["tendril"]["radius"] = radius
+    data["coiling"]["law"] = "touch"
     return tendrilsim.simulate(scenario_from_dict(data)), radius
 
 

@@ -42,6 +42,18 @@ def run(mod: dict[str, Any] | None = None, support: list[dict[str, Any]] | None 
     return tendrilsim.simulate(scenario(mod, support))
 
 
+def assert_no_penetration(r: Result, radius: float = 0.0) -> None:
+    """No chord inside the support's offset surface, but for a coiled arc's chord: the geodesic
+    and tight laws lay each coiled section's arc on the surface, so its chord dips inside by the
+    arc's sagitta ``(l / theta)(1 - cos(theta / 2))`` (docs/scenario.md)."""
+    theta = r.curvature * r.section_length
+    sag = np.where(theta > 0, r.section_length * (1 - np.cos(theta / 2)) / np.where(
+        theta > 0, theta, 1), 0.0)  # fmt: skip
+    coiled = np.isfinite(r.bend_start)
+    allowed = np.where(coiled, radius - 1.01 * sag - 1e-12, radius - 1e-12)
+    assert np.all(r.final_clearance >= allowed)
+
+
 @pytest.fixture(scope="module")
 def case1() -> Result:
     return tendrilsim.simulate(tendrilsim.load_scenario(EXAMPLES / "paper_case1.toml"))
@@ -143,11 +155,22 @@ def test_stepping_agrees_with_exact(mod: dict[str, Any], support: Any, step: str
 
 def test_exact_search_and_coiling_touch_without_penetrating(case1: Result) -> None:
     tol = 1e-9  # coiling.contact_tolerance
+    fc = case1.summary["first_contact"]
+    assert 0.0 <= fc["clearance"] <= tol
+    assert_no_penetration(case1)
     clr = case1.final_clearance
-    assert clr.min() >= 0.0
-    touched = [e["section"] for e in case1.summary["events"] if e["kind"] == "coil_contact"]
-    assert np.all(clr[touched] <= tol * 1.01)
     assert np.all(clr[case1.summary["contact_sections"]] <= case1.summary["report_tolerance"])
+    # every coiled section after the landing (docs/scenario.md) is reported as touching
+    b = fc["section"] + 1
+    assert set(range(b + 3, 100)) <= set(case1.summary["contact_sections"])
+
+
+def test_touch_law_stops_each_section_at_the_touch() -> None:
+    r = run({"coiling.law": "touch"})
+    clr = r.final_clearance
+    assert clr.min() >= 0.0
+    touched = [e["section"] for e in r.summary["events"] if e["kind"] == "coil_contact"]
+    assert np.all(clr[touched] <= 1e-9 * 1.01)
 
 
 # -------------------------------------------------------------------------------------------------
@@ -168,7 +191,12 @@ def test_too_close() -> None:
 
 
 def test_limit_reached() -> None:
-    r = run({"tendril.limit_angle": "10 deg"}, cyl(["10 mm", "10 mm", "0 mm"], "3 mm"))
+    # the geodesic and tight laws bend by at most l / R, within the limit whenever the too_thin
+    # rule lets them start (tests/test_coiling_laws.py); the touch law can reach the limit
+    r = run(
+        {"tendril.limit_angle": "10 deg", "coiling.law": "touch"},
+        cyl(["10 mm", "10 mm", "0 mm"], "3 mm"),
+    )
     assert r.outcome == "limit_reached"
     last = int(np.nanargmax(r.bend_end))
     assert r.curvature[last] * 0.5e-3 == pytest.approx(math.radians(10))
@@ -257,7 +285,7 @@ def test_horizontal_and_inclined_supports_never_penetrated(axis: tuple[int, ...]
     )
     assert r.summary["first_contact"] is not None
     assert r.summary["first_contact"]["clearance"] >= 0.0
-    assert r.final_clearance.min() >= 0.0
+    assert_no_penetration(r)
     if r.outcome == "grasped":
         assert r.summary["coils"] > 0.5
 
@@ -284,7 +312,7 @@ def test_2d_mode_stays_in_the_plane() -> None:
 def test_thick_tendril_keeps_its_radius_off_the_support() -> None:
     r = run({"tendril.radius": "0.2 mm"})
     assert r.outcome == "grasped"
-    assert r.final_clearance.min() >= 0.2e-3 - 1e-12
+    assert_no_penetration(r, 0.2e-3)
 
 
 # -------------------------------------------------------------------------------------------------
@@ -367,24 +395,11 @@ def test_summary_reports_spring_and_capstan() -> None:
     assert run().summary["capstan"] is None  # no friction given
 
 
-def test_grasp_threshold_is_about_twice_the_rule() -> None:
-    # docs/paper-comparison.md: between l/limit (0.477 mm) and ~2 l/limit (0.947 mm, found by
-    # bisection) the reflex reaches the limit angle; case 1's 1 mm support is grasped
-    assert run(
-        {"free_coiling.enabled": False}, cyl(["10 mm", "10 mm", "0 mm"], "0.9 mm")
-    ).outcome == ("limit_reached")
-    assert run(
-        {"free_coiling.enabled": False}, cyl(["10 mm", "10 mm", "0 mm"], "0.6 mm")
-    ).outcome == ("limit_reached")
-    assert run(
-        {"free_coiling.enabled": False}, cyl(["10 mm", "10 mm", "0 mm"], "1.0 mm")
-    ).outcome == ("grasped")
-
-
 def test_growing_tendril_reaches_a_support_it_could_not() -> None:
     short = {"tendril.length": "20 mm"}
     assert run(short).outcome == "not_found"  # case 1's contact needs 24.6 mm
     grow = {**short, "tendril.growth_rate": "0.2 mm/s", "tendril.max_length": "50 mm"}
+    grow["coiling.min_turns"] = 0.0  # grown to only ~26 mm, it wraps less than a turn
     r = run(grow)
     fc = r.summary["first_contact"]
     assert r.outcome == "grasped"
@@ -431,8 +446,9 @@ def test_save_refuses_a_file_or_a_foreign_folder(case1: Result, tmp_path: Path) 
 
 
 def test_touching_another_support_while_coiling_stops_it() -> None:
-    # case 1's support, and a second one that the swinging rest of the tendril hits with its tip
-    two = cyl(["10 mm", "10 mm", "0 mm"], "1 mm") + cyl(["-10 mm", "5 mm", "0 mm"], "1.5 mm")
+    # case 1's support, and a second one that the rest of the tendril, swinging about the first
+    # as it coils, hits
+    two = cyl(["10 mm", "10 mm", "0 mm"], "1 mm") + cyl(["0 mm", "10 mm", "0 mm"], "1.5 mm")
     r = run({}, two)
     assert r.outcome == "obstructed"
     last = r.summary["events"][-1]

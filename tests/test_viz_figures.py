@@ -103,7 +103,11 @@ def test_coiling_figure_marks_contacts_on_the_support(case1: Result):
     orange = _near_colour(img, C.CONTACT)
     frames = case1.frames_at(case1.fc_start)
     cs = np.array(case1.summary["contact_sections"])
-    mid = 0.5 * (frames[cs, :3, 3] + frames[cs + 1, :3, 3])
+    # the arcs' midpoints, from the state at that time (independently of the figure's sagitta)
+    from tendrilsim.kinematics import section_transform
+
+    _, kk, pp, ll = case1.state_at(case1.fc_start)
+    mid = np.array([(frames[i] @ section_transform(kk[i], ll[i] / 2, pp[i]))[:3, 3] for i in cs])
     view = viz._figures.Scene3D(case1).view
     seen = ~S.occluded(mid, view, S.supports_of(case1))
     rc = np.rint(_pixels(zoom, mid[seen], H)).astype(int)

@@ -97,7 +97,7 @@ COILING_LAWS.add("tight", TIGHT)
 COILING_LAWS.add("touch", -1)
 
 # critically damped radial correction, double eigenvalue LAMBDA per section (see module doc)
-_LAMBDA = 0.5
+_LAMBDA = 0.25
 _GAIN_OFFSET = (1.0 - _LAMBDA) ** 2
 _GAIN_SLOPE = (1.0 - _LAMBDA) ** 2 / 2.0 - _LAMBDA**2
 _SUBSTEPS = 8  # RK4 steps of the heading per section
@@ -190,6 +190,41 @@ def _advance(
         dpsi += h * s_mid * ds / r
         dz += math.cos(mid) * ds
     return al, dpsi, dz, k_max
+
+
+@_jit
+def _end_offset(
+    F: np.ndarray, t: np.ndarray, T_curve: np.ndarray, n_end: np.ndarray, x: float, ls: float,
+    center: np.ndarray, axis: np.ndarray, rho_end: float, planar: bool, A: np.ndarray,
+) -> tuple[float, float, float]:  # pragma: no cover - compiled  # fmt: skip
+    """The arc from frame ``F`` whose end tangent is ``T_curve + x n_end`` (normalised): its end
+    node's distance from the axis minus ``rho_end``, its bending angle and its ``phi``."""
+    T = T_curve + x * n_end
+    if planar:  # stay in the plane normal to the axis
+        T = T - np.dot(T, axis) * axis
+    T = T / math.sqrt(np.dot(T, T))
+    ct = np.dot(t, T)
+    d = T - ct * t
+    sd = math.sqrt(np.dot(d, d))
+    theta = math.atan2(sd, ct)
+    if sd < 1e-300:
+        ph = 0.0
+    else:
+        ph = math.atan2(
+            d[0] * F[0, 1] + d[1] * F[1, 1] + d[2] * F[2, 1],
+            d[0] * F[0, 0] + d[1] * F[1, 0] + d[2] * F[2, 0],
+        )
+    if planar:
+        ph = 0.0 if abs(ph) < 0.5 * math.pi else math.pi
+    section_into(theta / ls, ls, ph, A)
+    q = np.empty(3)
+    for r in range(3):
+        q[r] = F[r, 3] - center[r]
+        for c in range(3):
+            q[r] += F[r, c] * A[c, 3]
+    qa = np.dot(q, axis)
+    w = q - qa * axis
+    return math.sqrt(np.dot(w, w)) - rho_end, theta, ph
 
 
 @_jit
@@ -303,26 +338,26 @@ def plan_coil(
         n_end = c * n_hat + s * e_psi
         slope = spiral * abs(dpsi) / (2.0 * math.pi * ls)  # d rho / ds of the spiral
         T = v * math.cos(new_alpha) * axis + h * math.sin(new_alpha) * e_psi_end + slope * n_end
-        # critically damped correction along the surface normal
+        # critically damped correction along the surface normal: the end node's offset from
+        # the curve's radius is set to the designed response, found by secant steps on the end
+        # tangent's normal component (the exact arc, so no steady offset remains)
         delta = rho - rho_t
         t_r = np.dot(t, n_hat) - slope
-        T = T + (-_GAIN_OFFSET * delta / ls - _GAIN_SLOPE * t_r) * n_end
-        if planar:  # stay in the plane normal to the axis
-            T = T - np.dot(T, axis) * axis
-        T = T / math.sqrt(np.dot(T, T))
-        ct = np.dot(t, T)
-        d = T - ct * t
-        sd = math.sqrt(np.dot(d, d))
-        theta = math.atan2(sd, ct)
-        if sd < 1e-300:
-            ph = 0.0
-        else:
-            ph = math.atan2(
-                d[0] * F[0, 1] + d[1] * F[1, 1] + d[2] * F[2, 1],
-                d[0] * F[0, 0] + d[1] * F[1, 0] + d[2] * F[2, 0],
-            )
-        if planar:
-            ph = 0.0 if abs(ph) < 0.5 * math.pi else math.pi
+        want = (1.0 - 0.5 * _GAIN_OFFSET) * delta + 0.5 * (1.0 - _GAIN_SLOPE) * ls * t_r
+        rho_end = rho_t + spiral * abs(dpsi) / (2.0 * math.pi)
+        x0 = -_GAIN_OFFSET * delta / ls - _GAIN_SLOPE * t_r
+        f0, theta, ph = _end_offset(F, t, T, n_end, x0, ls, center, axis, rho_end, planar, A)
+        f0 -= want
+        x1 = x0 - f0 / (0.5 * ls) if f0 != 0.0 else x0
+        for _ in range(4):
+            if abs(f0) <= 1e-12 * ls:
+                break
+            f1, theta, ph = _end_offset(F, t, T, n_end, x1, ls, center, axis, rho_end, planar, A)
+            f1 -= want
+            if f1 == f0 or abs(f1) <= 1e-12 * ls:
+                break
+            x0, x1, f0 = x1, x1 - f1 * (x1 - x0) / (f1 - f0), f1
+        _, theta, ph = _end_offset(F, t, T, n_end, x1, ls, center, axis, rho_end, planar, A)
         law_bend[j] = k_law * ls
         status = TIP
         if k_law * ls > limit:
@@ -458,14 +493,14 @@ def bend_planned(
                 for r in range(3):
                     p0[r] = F[r, 3]
                     p1[r] = F1[r, 3]
-                c, tt, sh, ax, ay, az = segment_contact_all(others, p0, p1)
+                _cl, tt, sh, ax, ay, az = segment_contact_all(others, p0, p1)
                 section = b
                 s = (b + tt) * ls
             else:
                 for r in range(3):
                     p0[r] = F1[r, 3] + s_a * F1[r, 2]
                     p1[r] = F1[r, 3] + s_b * F1[r, 2]
-                c, tt, sh, ax, ay, az = segment_contact_all(others, p0, p1)
+                _cl, tt, sh, ax, ay, az = segment_contact_all(others, p0, p1)
                 s_rest = s_a + tt * (s_b - s_a)
                 section = min(b + 1 + int(s_rest / ls), n - 1)
                 s = (b + 1) * ls + s_rest
@@ -479,7 +514,7 @@ def bend_planned(
         for r in range(3):
             p0[r] = F[r, 3]
             p1[r] = F1[r, 3]
-        c, tt, sh, ax, ay, az = segment_contact_all(row, p0, p1)
+        _cl, tt, sh, ax, ay, az = segment_contact_all(row, p0, p1)
         _record(touches, m, t, b, support_index, p0, p1, tt, ax, ay, az, (b + tt) * ls)
         m += 1
         for r in range(3):
@@ -500,7 +535,9 @@ def _step_upto(
     m = 1
     while True:
         theta = min(m * dtheta, upper)
-        cc, _, _, cr, _, _ = bend_pieces(theta, Fb, phi, ls, rest, shapes, A, w[0], w[1], w[2], w[3])
+        cc, _, _, cr, _, _ = bend_pieces(
+            theta, Fb, phi, ls, rest, shapes, A, w[0], w[1], w[2], w[3]
+        )
         if cc <= target or cr <= target:
             return theta, CHORD if cc <= cr else REST
         if theta >= upper:

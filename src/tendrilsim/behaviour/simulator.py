@@ -566,10 +566,9 @@ class Simulator:
             first = touches[0]
             contact_sections = [int(i) for i in np.nonzero(in_reach)[0] if i >= first.section]
             if self.law_used in ("geodesic", "tight"):
-                # a law lays each coiled section on the support (the first few land on it within
-                # the landing transient, see summary["coil_gap"])
+                # how close the law laid its sections on the support (the first few land on it:
+                # docs/scenario.md)
                 laid = [t.section for t in touches[1:] if t.shape == first.shape]
-                contact_sections = [first.section, *laid]
                 if laid:
                     gaps = clr[laid] - sc.tendril.radius
                     coil_gap = {"min": float(np.min(gaps)), "max": float(np.max(gaps))}
@@ -581,7 +580,8 @@ class Simulator:
         support: dict[str, Any] | None = None
         on_first = [t for t in touches if first is not None and t.shape == first.shape]
         coiled = (
-            outcome in ("grasped", "short_wrap", "limit_reached", "obstructed") and len(on_first) > 1
+            outcome in ("grasped", "short_wrap", "limit_reached", "obstructed")
+            and len(on_first) > 1
         )
         if first is not None and self.roles[first.shape] == "support":
             spec = sc.support[first.shape]
@@ -692,7 +692,7 @@ class Simulator:
                 "radius": "m",
                 "diameter": "m",
                 "min_clearance": "m",
-                "coil_gap": "m (clearance of the coiled chords: negative inside the offset surface)",
+                "coil_gap": "m (coiled chords' clearance; negative: inside the offset surface)",
                 "section_length": "m",
                 "limit_angle": "rad",
                 "coils": "turns about the support axis (wrap angle / 2 pi)",

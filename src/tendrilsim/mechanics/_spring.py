@@ -261,7 +261,11 @@ def spring_shear_stress(
 
 
 def spring_force_limit(
-    coil_diameter: ArrayLike, wire_diameter: ArrayLike, shear_stress: ArrayLike, *, wahl: bool = True
+    coil_diameter: ArrayLike,
+    wire_diameter: ArrayLike,
+    shear_stress: ArrayLike,
+    *,
+    wahl: bool = True,
 ) -> FloatOrArray:
     """Largest axial force of a helical spring whose wire may carry ``shear_stress``.
 

@@ -460,14 +460,27 @@ def figure_touch(result: Result, *, elev: float | None = None, azim: float | Non
 
 
 def _contact_points(result: Result, frames: F64) -> F64:
-    """Midpoints of the contact sections' chords, shape (m, 3)."""
+    """Midpoints of the contact sections' arcs (the tendril itself, not its chords), (m, 3).
+
+    A section is a circular arc from frame ``i`` to ``i + 1``; its midpoint lies off the chord's
+    midpoint by the sagitta ``|c| tan(theta / 4) / 2`` toward ``z_i - z_{i+1}`` (``theta`` the
+    angle between the end tangents). A coiled arc lies on the support's offset surface while its
+    chord dips inside it.
+    """
     cs = [
         int(i) for i in result.summary.get("contact_sections") or [] if 0 <= i < result.n_sections
     ]
     if not cs:
         return np.zeros((0, 3))
     idx = np.array(cs)
-    out: F64 = 0.5 * (frames[idx, :3, 3] + frames[idx + 1, :3, 3])
+    p0, p1 = frames[idx, :3, 3], frames[idx + 1, :3, 3]
+    z0, z1 = frames[idx, :3, 2], frames[idx + 1, :3, 2]
+    theta = np.arccos(np.clip(np.sum(z0 * z1, axis=1), -1.0, 1.0))
+    out_dir = z0 - z1
+    norm = np.linalg.norm(out_dir, axis=1)
+    out_dir = np.divide(out_dir, norm[:, None], out=np.zeros_like(out_dir), where=norm[:, None] > 0)
+    sag = 0.5 * np.linalg.norm(p1 - p0, axis=1) * np.tan(0.25 * theta)
+    out: F64 = 0.5 * (p0 + p1) + sag[:, None] * out_dir
     return out
 
 
