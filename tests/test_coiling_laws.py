@@ -214,9 +214,21 @@ def test_planar_coil_stacks_turn_on_turn() -> None:
         "coiling.law": "tight",
     }
     res = run(mod, center=["15 mm", "0 mm", "20 mm"], axis=[0, 1, 0], radius="2 mm")
-    assert res.outcome == "grasped"
     np.testing.assert_allclose(res.final_frames()[:, 1, 3], 0.0, atol=1e-12)
-    assert self_distance(res) >= 0.6e-3 * (1 - 1e-6)
+    # in a plane the second turn lies on the first (radius + 2 r per turn: the spiral) ...
+    b = res.summary["first_contact"]["section"] + 1
+    P = res.frames_at(res.summary["duration"])[b + 1 :, :3, 3]
+    from tendrilsim.geometry import chain_self_distance
+
+    d, _, _ = chain_self_distance(P, math.pi * 2.3e-3, 2e-3)
+    assert d >= 0.6e-3 * (1 - 1e-6)
+    # ... but must cross the tendril's own incoming part: a thick planar tendril cannot wrap more
+    # than about a turn, and the outcome says so
+    assert res.outcome == "self_contact"
+    assert res.summary["coils"] > 1.0
+    thin = run({**mod, "tendril.radius": "0 mm"}, center=["15 mm", "0 mm", "20 mm"],
+               axis=[0, 1, 0], radius="2 mm")  # fmt: skip
+    assert thin.outcome == "grasped"
 
 
 # -------------------------------------------------------------------------------------------------
@@ -328,3 +340,28 @@ def test_a_soft_spring_stays_linear() -> None:
     fc = res.summary["free_coiling"]
     assert fc["pull_force_limited_by"] == "linear"
     assert fc["pull_force"] == pytest.approx(fc["pull_force_linear"], rel=1e-12)
+
+
+def test_the_touch_law_passes_through_itself_and_says_so() -> None:
+    # the finding: radius 0.3 mm, the first simulator's chords 83 and 99 0.056 mm apart
+    res = run({"tendril.radius": "0.3 mm", "coiling.law": "touch"})
+    assert res.outcome == "self_contact"
+    assert res.summary["self_distance"] < 0.6e-3
+    for law in ("geodesic", "tight"):
+        ok = run({"tendril.radius": "0.3 mm", "coiling.law": law})
+        assert ok.outcome == "grasped"
+        d = ok.summary["self_distance"]
+        assert d is None or d >= 0.6e-3 * (1 - 1e-6)
+
+
+def test_chain_self_distance_against_brute_force() -> None:
+    from tendrilsim.geometry import chain_self_distance
+
+    rng = np.random.default_rng(7)
+    P = np.cumsum(rng.normal(size=(60, 3)) * 0.1, axis=0)
+    d, i, j = chain_self_distance(P, 0.5, 10.0)
+    s = np.concatenate([[0], np.cumsum(np.linalg.norm(np.diff(P, axis=0), axis=1))])
+    D = seg_dist(P[:-1], P[1:], P[:-1], P[1:])
+    far = (s[None, :-1] - s[1:, None]) >= 0.5  # start of the later minus end of the earlier
+    assert d == pytest.approx(D[far].min(), abs=1e-12)
+    assert far[i, j] and D[i, j] == pytest.approx(d, abs=1e-12)

@@ -100,6 +100,9 @@ def thick() -> tuple[tendrilsim.result.Result, float]:
     radius = 1e-4
     data["tendril"]["radius"] = radius
     data["coiling"]["law"] = "touch"
+    # on case 1's 1 mm support the touch law's thick coil passes through itself (self_contact);
+    # a 1.5 mm support it wraps cleanly, 2.2 turns
+    data["support"][0]["radius"] = "1.5 mm"
     return tendrilsim.simulate(scenario_from_dict(data)), radius
 
 
@@ -277,7 +280,7 @@ def test_contact_set_equals_the_simulators(thick: Any, tmp_path: Path) -> None:
     m, d = _load(st, tmp_path / "grasp.xml")
     first = summary["first_contact"]["section"]
     got = sorted(i for i, _ in _contacts(m, d) if i >= first)
-    assert got == summary["contact_sections"] and len(got) == 51
+    assert got == summary["contact_sections"] and len(got) == 52
 
 
 def test_contact_sets_random_shapes(rng: np.random.Generator, tmp_path: Path) -> None:

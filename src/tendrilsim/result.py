@@ -75,6 +75,8 @@ OUTCOMES: dict[str, str] = {
     "turns about its axis; then the free-coiling pull (if enabled)",
     "short_wrap": "coiling ended with fewer turns about the support's axis than min_turns: "
     "the wrap is too short to hold",
+    "self_contact": "the coil passes through itself (chords half a turn apart closer than the "
+    "tendril's diameter; the touch law does not prevent it, the geodesic and tight laws do)",
     "slipped": "the support is wider than D_max: the tendril touched it and stopped",
     "too_thin": "the support radius is below the smallest coilable radius (section / limit)",
     "too_close": "the first contact is nearer the stem than l_min",

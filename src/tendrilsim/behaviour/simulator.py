@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 from tendrilsim import mechanics as mech
 from tendrilsim.behaviour import _coil_laws as CL
 from tendrilsim.behaviour import _kernels as K
-from tendrilsim.geometry import ClosestPoints, Cylinder, Plane, Sphere
+from tendrilsim.geometry import ClosestPoints, Cylinder, Plane, Sphere, chain_self_distance
 from tendrilsim.kinematics import chain_frames
 from tendrilsim.result import FORMAT_VERSION, OUTCOMES, PHASES, Event, Result
 from tendrilsim.scenario import CylinderSpec, PlaneSpec, Scenario, SphereSpec
@@ -110,6 +110,7 @@ class Simulator:
         self.events: list[Event] = []
         self.law_used = "none"  # the coiling law that ran (set by coil)
         self.law_bend = np.full(self.n, np.nan)
+        self.self_distance = math.inf  # of the coil, m (inf: nothing within reach)
 
     # ---------------------------------------------------------------------------------------------
     def _base(self, t: float) -> NDArray[np.float64]:
@@ -336,6 +337,22 @@ class Simulator:
             self._event(t_end, "off_end", section=touches[-1].section)
         return "grasped", touches, t_end
 
+    def _self_distance(
+        self, k: NDArray[np.float64], phi: NDArray[np.float64], base: NDArray[np.float64],
+        touches: list[_Touch],
+    ) -> float:  # fmt: skip
+        """Smallest distance between coiled chords more than half a turn apart (``inf``: none
+        within reach), m; from the first contact's section to the tip."""
+        first = touches[0]
+        shape = self.shapes[first.shape]
+        r = self.sc.tendril.radius
+        a = (shape.radius if isinstance(shape, Cylinder | Sphere) else self.L) + r
+        frames = chain_frames(k, np.full(self.n, self.ls), phi, base=base)
+        d, _, _ = chain_self_distance(
+            frames[first.section :, :3, 3], math.pi * a, 2.0 * r + 4.0 * self.ls
+        )
+        return d
+
     def _turns(
         self, k: NDArray[np.float64], phi: NDArray[np.float64], base: NDArray[np.float64],
         touches: list[_Touch],
@@ -403,7 +420,11 @@ class Simulator:
                 outcome, touches, t_end = self.coil(touch, base, k, phi, bend_start, bend_end)
                 if outcome == "grasped":
                     turns = self._turns(k, phi, base, touches)
-                    if turns < sc.coiling.min_turns:
+                    self.self_distance = self._self_distance(k, phi, base, touches)
+                    if self.self_distance < 2.0 * sc.tendril.radius * (1.0 - 1e-6):
+                        outcome = "self_contact"
+                        self._event(t_end, "self_contact", touches[-1])
+                    elif turns < sc.coiling.min_turns:
                         outcome = "short_wrap"
                         self._event(t_end, "short_wrap", touches[-1])
                     else:
@@ -551,7 +572,13 @@ class Simulator:
         rep = 0.05 * self.ls if rep is None else rep
         contact_sections: list[int] = []
         coil_gap: dict[str, float] | None = None
-        if touches and outcome in ("grasped", "short_wrap", "limit_reached", "obstructed"):
+        if touches and outcome in (
+            "grasped",
+            "short_wrap",
+            "self_contact",
+            "limit_reached",
+            "obstructed",
+        ):
             # the final chords within the report tolerance of a support (free coiling does not
             # move the grasping part); see docs/scenario.md
             supports = self.table[self.table[:, 1] < 0.5]
@@ -580,7 +607,7 @@ class Simulator:
         support: dict[str, Any] | None = None
         on_first = [t for t in touches if first is not None and t.shape == first.shape]
         coiled = (
-            outcome in ("grasped", "short_wrap", "limit_reached", "obstructed")
+            outcome in ("grasped", "short_wrap", "self_contact", "limit_reached", "obstructed")
             and len(on_first) > 1
         )
         if first is not None and self.roles[first.shape] == "support":
@@ -635,6 +662,7 @@ class Simulator:
             "bending": _bending_stats(kk, self.ls, self.law_bend, touches),
             "contact_sections": contact_sections,
             "coil_gap": coil_gap,
+            "self_distance": None if math.isinf(self.self_distance) else self.self_distance,
             "touch_order": touch_order,
             "report_tolerance": rep,
             "coils": coils,
@@ -692,6 +720,7 @@ class Simulator:
                 "radius": "m",
                 "diameter": "m",
                 "min_clearance": "m",
+                "self_distance": "m (closest centre lines of coiled chords half a turn apart)",
                 "coil_gap": "m (coiled chords' clearance; negative: inside the offset surface)",
                 "section_length": "m",
                 "limit_angle": "rad",

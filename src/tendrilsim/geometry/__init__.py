@@ -34,6 +34,7 @@ from tendrilsim.geometry._kernels import (
     sphere_contact_batch,
     sphere_sdf_batch,
 )
+from tendrilsim.geometry._self import chain_self_distance, segment_segment_distance
 from tendrilsim.geometry._shapes import ClosestPoints, Cylinder, Obstacle, Plane, Sphere
 
 __all__ = [
@@ -42,6 +43,7 @@ __all__ = [
     "Obstacle",
     "Plane",
     "Sphere",
+    "chain_self_distance",
     "cylinder_clearance_batch",
     "cylinder_contact_batch",
     "cylinder_sdf_batch",
@@ -60,6 +62,7 @@ __all__ = [
     "segment_plane_clearance",
     "segment_plane_contact",
     "segment_plane_min",
+    "segment_segment_distance",
     "segment_sphere_clearance",
     "segment_sphere_contact",
     "segment_sphere_min",
