@@ -163,6 +163,9 @@ def _advance(
     The heading moves toward ``target`` (and stops there); ``rho`` is the radius of the curve
     (``a``, or the spiral's radius in the planar mode, which grows by ``spiral`` per turn).
     """
+    if alpha == target and spiral == 0.0:  # a helix: closed form
+        sa = math.sin(alpha)
+        return alpha, h * sa * ls / rho, math.cos(alpha) * ls, sa * sa / rho
     dpsi = 0.0
     dz = 0.0
     al = alpha
@@ -176,8 +179,8 @@ def _advance(
             k3 = _dalpha(al + 0.5 * ds * k2, target, a)
             k4 = _dalpha(al + ds * k3, target, a)
             new = al + ds * (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0
-            if (target - al) * (target - new) <= 0.0:  # reached (or passed) the target
-                new = target
+            if (target - al) * (target - new) <= 0.0 or abs(target - new) < 1e-12:
+                new = target  # reached (or passed, or within rounding of) the target
             kg = abs(new - al) / ds
             mid = 0.5 * (al + new)
             al = new
@@ -194,37 +197,41 @@ def _advance(
 
 @_jit
 def _end_offset(
-    F: np.ndarray, t: np.ndarray, T_curve: np.ndarray, n_end: np.ndarray, x: float, ls: float,
+    F: np.ndarray, T_curve: np.ndarray, n_end: np.ndarray, x: float, ls: float,
     center: np.ndarray, axis: np.ndarray, rho_end: float, planar: bool, A: np.ndarray,
 ) -> tuple[float, float, float]:  # pragma: no cover - compiled  # fmt: skip
     """The arc from frame ``F`` whose end tangent is ``T_curve + x n_end`` (normalised): its end
     node's distance from the axis minus ``rho_end``, its bending angle and its ``phi``."""
-    T = T_curve + x * n_end
+    T0 = T_curve[0] + x * n_end[0]
+    T1 = T_curve[1] + x * n_end[1]
+    T2 = T_curve[2] + x * n_end[2]
     if planar:  # stay in the plane normal to the axis
-        T = T - np.dot(T, axis) * axis
-    T = T / math.sqrt(np.dot(T, T))
-    ct = np.dot(t, T)
-    d = T - ct * t
-    sd = math.sqrt(np.dot(d, d))
+        ta = T0 * axis[0] + T1 * axis[1] + T2 * axis[2]
+        T0 -= ta * axis[0]
+        T1 -= ta * axis[1]
+        T2 -= ta * axis[2]
+    tn = math.sqrt(T0 * T0 + T1 * T1 + T2 * T2)
+    T0 /= tn
+    T1 /= tn
+    T2 /= tn
+    # the start tangent is F's z axis; the bending direction in F's x-y plane
+    ct = F[0, 2] * T0 + F[1, 2] * T1 + F[2, 2] * T2
+    dx = F[0, 0] * T0 + F[1, 0] * T1 + F[2, 0] * T2
+    dy = F[0, 1] * T0 + F[1, 1] * T1 + F[2, 1] * T2
+    sd = math.sqrt(dx * dx + dy * dy)
     theta = math.atan2(sd, ct)
-    if sd < 1e-300:
-        ph = 0.0
-    else:
-        ph = math.atan2(
-            d[0] * F[0, 1] + d[1] * F[1, 1] + d[2] * F[2, 1],
-            d[0] * F[0, 0] + d[1] * F[1, 0] + d[2] * F[2, 0],
-        )
+    ph = 0.0 if sd < 1e-300 else math.atan2(dy, dx)
     if planar:
         ph = 0.0 if abs(ph) < 0.5 * math.pi else math.pi
     section_into(theta / ls, ls, ph, A)
-    q = np.empty(3)
-    for r in range(3):
-        q[r] = F[r, 3] - center[r]
-        for c in range(3):
-            q[r] += F[r, c] * A[c, 3]
-    qa = np.dot(q, axis)
-    w = q - qa * axis
-    return math.sqrt(np.dot(w, w)) - rho_end, theta, ph
+    q0 = F[0, 3] - center[0] + F[0, 0] * A[0, 3] + F[0, 1] * A[1, 3] + F[0, 2] * A[2, 3]
+    q1 = F[1, 3] - center[1] + F[1, 0] * A[0, 3] + F[1, 1] * A[1, 3] + F[1, 2] * A[2, 3]
+    q2 = F[2, 3] - center[2] + F[2, 0] * A[0, 3] + F[2, 1] * A[1, 3] + F[2, 2] * A[2, 3]
+    qa = q0 * axis[0] + q1 * axis[1] + q2 * axis[2]
+    w0 = q0 - qa * axis[0]
+    w1 = q1 - qa * axis[1]
+    w2 = q2 - qa * axis[2]
+    return math.sqrt(w0 * w0 + w1 * w1 + w2 * w2) - rho_end, theta, ph
 
 
 @_jit
@@ -318,14 +325,22 @@ def plan_coil(
     if e > 0.0 and not planar:
         alpha, _, _, _ = _advance(alpha, target, a, e, h, 0.0, a)
     psi_total = 0.0  # turns so far (planar spiral radius)
+    T = np.empty(3)
+    n_end = np.empty(3)
+    ax0, ax1, ax2 = axis[0], axis[1], axis[2]
     for j in range(m):
-        p = F[:3, 3] - center
-        zc = np.dot(p, axis)
-        w = p - zc * axis
-        rho = math.sqrt(np.dot(w, w))
-        n_hat = w / rho
-        e_psi = np.cross(axis, n_hat)
-        t = F[:3, 2].copy()
+        p0 = F[0, 3] - center[0]
+        p1 = F[1, 3] - center[1]
+        p2 = F[2, 3] - center[2]
+        zc = p0 * ax0 + p1 * ax1 + p2 * ax2
+        w0 = p0 - zc * ax0
+        w1 = p1 - zc * ax1
+        w2 = p2 - zc * ax2
+        rho = math.sqrt(w0 * w0 + w1 * w1 + w2 * w2)
+        n0, n1, n2 = w0 / rho, w1 / rho, w2 / rho
+        e0 = ax1 * n2 - ax2 * n1  # e_psi = axis x n_hat
+        e1 = ax2 * n0 - ax0 * n2
+        e2 = ax0 * n1 - ax1 * n0
         rho_c = a + spiral * abs(psi_total) / (2.0 * math.pi)  # the curve's radius here
         new_alpha, dpsi, dz, k_law = _advance(alpha, target, a, ls, h, spiral, rho_c)
         # the nodes (and so the sections' arcs) lie on the offset surface; chords sag inside it
@@ -334,30 +349,36 @@ def plan_coil(
             return OFF_END, j, alpha0, alpha
         # the curve's tangent at the section's end, at the predicted end point
         c, s = math.cos(dpsi), math.sin(dpsi)
-        e_psi_end = c * e_psi - s * n_hat
-        n_end = c * n_hat + s * e_psi
+        n_end[0] = c * n0 + s * e0
+        n_end[1] = c * n1 + s * e1
+        n_end[2] = c * n2 + s * e2
         slope = spiral * abs(dpsi) / (2.0 * math.pi * ls)  # d rho / ds of the spiral
-        T = v * math.cos(new_alpha) * axis + h * math.sin(new_alpha) * e_psi_end + slope * n_end
+        ca = v * math.cos(new_alpha)
+        sa = h * math.sin(new_alpha)
+        T[0] = ca * ax0 + sa * (c * e0 - s * n0) + slope * n_end[0]
+        T[1] = ca * ax1 + sa * (c * e1 - s * n1) + slope * n_end[1]
+        T[2] = ca * ax2 + sa * (c * e2 - s * n2) + slope * n_end[2]
         # critically damped correction along the surface normal: the end node's offset from
         # the curve's radius is set to the designed response, found by secant steps on the end
         # tangent's normal component (the exact arc, so no steady offset remains)
         delta = rho - rho_t
-        t_r = np.dot(t, n_hat) - slope
+        t_r = F[0, 2] * n0 + F[1, 2] * n1 + F[2, 2] * n2 - slope
         want = (1.0 - 0.5 * _GAIN_OFFSET) * delta + 0.5 * (1.0 - _GAIN_SLOPE) * ls * t_r
         rho_end = rho_t + spiral * abs(dpsi) / (2.0 * math.pi)
         x0 = -_GAIN_OFFSET * delta / ls - _GAIN_SLOPE * t_r
-        f0, theta, ph = _end_offset(F, t, T, n_end, x0, ls, center, axis, rho_end, planar, A)
+        f0, theta, ph = _end_offset(F, T, n_end, x0, ls, center, axis, rho_end, planar, A)
         f0 -= want
-        x1 = x0 - f0 / (0.5 * ls) if f0 != 0.0 else x0
-        for _ in range(4):
-            if abs(f0) <= 1e-12 * ls:
-                break
-            f1, theta, ph = _end_offset(F, t, T, n_end, x1, ls, center, axis, rho_end, planar, A)
-            f1 -= want
-            if f1 == f0 or abs(f1) <= 1e-12 * ls:
-                break
-            x0, x1, f0 = x1, x1 - f1 * (x1 - x0) / (f1 - f0), f1
-        _, theta, ph = _end_offset(F, t, T, n_end, x1, ls, center, axis, rho_end, planar, A)
+        x1 = x0
+        if abs(f0) > 1e-12 * ls:
+            x1 = x0 - f0 / (0.5 * ls)
+            for _ in range(4):
+                f1, theta, ph = _end_offset(F, T, n_end, x1, ls, center, axis, rho_end, planar, A)
+                f1 -= want
+                if f1 == f0 or abs(f1) <= 1e-12 * ls:
+                    break
+                x0, x1, f0 = x1, x1 - f1 * (x1 - x0) / (f1 - f0), f1
+            else:
+                _, theta, ph = _end_offset(F, T, n_end, x1, ls, center, axis, rho_end, planar, A)
         law_bend[j] = k_law * ls
         status = TIP
         if k_law * ls > limit:
@@ -369,11 +390,10 @@ def plan_coil(
         phi_out[j] = ph
         section_into(k_out[j], ls, ph, A)
         for r in range(3):
+            f0r, f1r, f2r = F[r, 0], F[r, 1], F[r, 2]
             for q in range(4):
-                acc = 0.0
-                for u in range(4):
-                    acc += F[r, u] * A[u, q]
-                F1[r, q] = acc
+                F1[r, q] = f0r * A[0, q] + f1r * A[1, q] + f2r * A[2, q]
+            F1[r, 3] += F[r, 3]
         for r in range(3):
             for q in range(4):
                 F[r, q] = F1[r, q]
