@@ -36,7 +36,10 @@ def run_example(heading: str, monkeypatch: pytest.MonkeyPatch) -> dict[str, Any]
 
 @pytest.fixture(scope="module")
 def case1() -> tendrilsim.result.Result:
-    return tendrilsim.simulate(tendrilsim.load_scenario(ROOT / "examples" / "paper_case1.toml"))
+    """Case 1 by the touch law: the law a new shape kind and a controller's Bend coil with."""
+    sc = tendrilsim.load_scenario(ROOT / "examples" / "paper_case1.toml")
+    co = sc.coiling.model_copy(update={"law": "touch"})
+    return tendrilsim.simulate(sc.model_copy(update={"coiling": co}))
 
 
 def test_how_to_add_a_shape(monkeypatch: pytest.MonkeyPatch, case1: Any) -> None:
@@ -44,6 +47,7 @@ def test_how_to_add_a_shape(monkeypatch: pytest.MonkeyPatch, case1: Any) -> None
     r = ns["result"]
     # the rod from z = -100 mm to 100 mm is case 1's cylinder (centre z = 0, length 200 mm), so
     # the Python callback path must give what the compiled cylinder kernels give
+    assert r.summary["coiling_law"] == "touch"  # the geodesic and tight laws need a cylinder row
     assert r.outcome == case1.outcome == "grasped"
     fc, fc1 = r.summary["first_contact"], case1.summary["first_contact"]
     assert fc["section"] == fc1["section"]

@@ -12,12 +12,14 @@ from tendrilsim.summary import FreeCoilingInfo, SupportInfo, quantity, units_tab
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
-#: the keys of summary.json as tendrilsim 0.1 wrote them (format 1): readers rely on them
+#: the keys of summary.json before the typed summary (format 1 and the coiling laws' additions):
+#: readers rely on them
 KEYS_0_1 = [
     "format_version", "scenario", "outcome", "outcome_meaning", "method", "sections", "length",
-    "duration", "support", "supports", "first_contact", "capstan", "contact_sections",
-    "touch_order", "report_tolerance", "coils", "wrapped_length", "wrapped_circumferences",
-    "min_coilable_radius", "tendril", "free_coiling", "final", "events", "phases", "units",
+    "duration", "support", "supports", "first_contact", "capstan", "coiling_law", "min_turns",
+    "bending", "contact_sections", "coil_gap", "self_distance", "touch_order", "report_tolerance",
+    "coils", "wrapped_length", "wrapped_circumferences", "min_coilable_radius", "tendril",
+    "free_coiling", "final", "events", "phases", "units",
 ]  # fmt: skip
 UNITS_0_1 = {
     "length": "m", "arclength": "m", "point": "m", "time": "s", "duration": "s",

@@ -92,9 +92,13 @@ class TendrilInfo(_Part):
 
 
 class FreeCoilingInfo(_DropNone):
-    """Eq. (10) for the FC part (``stiffness``, ``pull_force``: with a shear modulus only)."""
+    """Eq. (10) for the FC part (``stiffness`` and the pull's force: with a shear modulus only)."""
 
-    optional_keys = ("stiffness", "pull_force")
+    optional_keys = (
+        "stiffness", "pull_force", "pull_force_linear", "pull_force_limit",
+        "pull_force_limited_by", "pull_force_elastic_below", "pull_work", "allowed_shear_stress",
+        "recovery_stress",
+    )  # fmt: skip
     l0: float = quantity("m")
     n_c: float = quantity("1")
     l1: float = quantity("m")
@@ -105,6 +109,13 @@ class FreeCoilingInfo(_DropNone):
     done: bool
     stiffness: float | None = quantity("N/m", None)
     pull_force: float | None = quantity("N", None)
+    pull_force_linear: float | None = quantity("N", None)
+    pull_force_limit: float | None = quantity("N", None)
+    pull_force_limited_by: str | None = None
+    pull_force_elastic_below: float | None = quantity("m", None)
+    pull_work: float | None = quantity("J", None)
+    allowed_shear_stress: float | None = quantity("Pa", None)
+    recovery_stress: float | None = quantity("Pa", None)
 
 
 class FinalState(_Part):
@@ -142,7 +153,16 @@ class Summary(_Part):
     supports: list[dict[str, Any]] = Field(description="the shapes, as their kind writes them")
     first_contact: FirstContact | None
     capstan: Capstan | None
+    coiling_law: str
+    min_turns: float = quantity("1")
+    bending: dict[str, Any] | None = quantity("rad (per section)")
     contact_sections: list[int]
+    coil_gap: dict[str, float] | None = quantity(
+        "m (coiled chords' clearance; negative: inside the offset surface)"
+    )
+    self_distance: float | None = quantity(
+        "m (closest centre lines of coiled chords half a turn apart)"
+    )
     touch_order: list[int]
     report_tolerance: float = quantity("m")
     coils: float | None = quantity("turns about the support axis (wrap angle / 2 pi)")

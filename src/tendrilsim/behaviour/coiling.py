@@ -1,28 +1,24 @@
-"""Reflex coiling, section by section (paper 3.2, 3.4; Fig. 3, Fig. 7): compiled.
+"""Reflex coiling, section by section, by the ``touch`` law (paper 3.2, 3.4; Fig. 3, Fig. 7).
 
 Three layers, from the inside out:
 
-1. **The coiling law** (:func:`bend_until_touch`): what ONE section does once its turn comes --
-   which plane it bends in and by how much. Today's (the paper's) law: bend toward the support,
-   in the plane of the section's start tangent and the last contact normal, until the next piece
-   of the tendril (the bending chord or the straight rest after it) touches a shape, or up to the
-   limit angle. A law returns ``(theta, phi, which, s_a, s_b)``; see its docstring.
-
-   *Adding a coiling law* (the seam for it): write another ``@njit`` function with the same
-   parameters and return values next to :func:`bend_until_touch`, give it a code after
-   :data:`LAW_TOUCH` in :data:`COILING_LAWS`, and add one branch to :func:`apply_law`. Nothing
-   else changes: :func:`coil_section` carries out whatever the law returns (sets the section's
-   curvature and bending times, records the touch, moves the frame on), and every controller --
-   the compiled reflex and the Python-driven ones -- goes through :func:`coil_section`.
+1. **The touch law** (:func:`bend_until_touch`): what ONE section does once its turn comes --
+   bend toward the support, in the plane of the section's start tangent and the last contact
+   normal, until the next piece of the tendril (the bending chord or the straight rest after it)
+   touches a shape, or up to the limit angle. It decides section by section, so it is the law a
+   controller's :class:`~tendrilsim.behaviour.control.Bend` is carried out with. The ``geodesic``
+   and ``tight`` laws (``[coiling] law``, :mod:`tendrilsim.behaviour._coil_laws`) instead plan the
+   whole coil on a cylinder ahead and then bend it in time; they run with the reflex.
 
 2. **One section** (:func:`coil_section`): the section whose turn it is either already touches
-   (recorded, not bent) or is bent by the law; a touch on an obstacle or another shape stops.
+   (recorded, not bent) or is bent by the touch law; a touch on an obstacle or another shape
+   stops.
 
 3. **The reflex loop** (:func:`coil_loop`): the paper's controller compiled -- a touch on section
    ``i`` bends section ``i + 1`` -- over :func:`coil_section`, returning now and then to Python
    to report progress. Other controllers (:mod:`tendrilsim.behaviour.control`) are driven from
    Python by :class:`tendrilsim.behaviour.simulator.Simulator`, one :func:`coil_section` per
-   :class:`~tendrilsim.behaviour.control.Bend`.
+   ``Bend``.
 """
 
 from __future__ import annotations
@@ -39,15 +35,12 @@ from tendrilsim.behaviour.stepping import step_bend
 from tendrilsim.kinematics._kernels import section_into
 
 __all__ = [
-    "COILING_LAWS",
     "GRASPED",
-    "LAW_TOUCH",
     "LIMIT_REACHED",
     "OBSTRUCTED",
     "PAUSED",
     "TOUCHED",
     "TOUCH_COLUMNS",
-    "apply_law",
     "bend_until_touch",
     "coil_loop",
     "coil_section",
@@ -57,10 +50,6 @@ __all__ = [
 GRASPED, LIMIT_REACHED, OBSTRUCTED, PAUSED, TOUCHED = 0, 1, 2, 3, 4
 #: columns of the touch table written by :func:`coil_section`
 TOUCH_COLUMNS = ("time", "section", "shape", "px", "py", "pz", "nx", "ny", "nz", "arclength")
-
-#: the coiling law's code, by name (one today)
-LAW_TOUCH = 0
-COILING_LAWS = {"touch": LAW_TOUCH}
 
 _jit = njit(cache=True, error_model="numpy")
 
@@ -83,7 +72,7 @@ def _record(
 
 
 # --------------------------------------------------------------------------------------------------
-# 1. the coiling law of one section
+# 1. the touch law of one section
 
 
 @_jit
@@ -102,7 +91,7 @@ def bend_until_touch(
     planar: bool,
     origin: np.ndarray,
 ) -> tuple[float, float, int, float, float]:  # pragma: no cover - compiled
-    """The paper's coiling law: section ``b`` bends toward the support until a piece touches.
+    """The touch law: section ``b`` bends toward the support until a piece touches.
 
     Parameters
     ----------
@@ -184,34 +173,6 @@ def bend_until_touch(
     return theta, ph, which, s_a, s_b
 
 
-@_jit
-def apply_law(
-    law: int,
-    F: np.ndarray,
-    normal: np.ndarray,
-    b: int,
-    n: int,
-    ls: float,
-    limit: float,
-    target: float,
-    tol: float,
-    shapes: np.ndarray,
-    stepping: bool,
-    dtheta: float,
-    planar: bool,
-    origin: np.ndarray,
-) -> tuple[float, float, int, float, float]:  # pragma: no cover - compiled
-    """The coiling law ``law`` (a code of :data:`COILING_LAWS`) for section ``b``.
-
-    The one place that chooses between coiling laws: add a branch here for a new one.
-    """
-    if law == LAW_TOUCH:
-        return bend_until_touch(
-            F, normal, b, n, ls, limit, target, tol, shapes, stepping, dtheta, planar, origin
-        )
-    raise ValueError("unknown coiling law")
-
-
 # --------------------------------------------------------------------------------------------------
 # 2. one section
 
@@ -232,7 +193,6 @@ def coil_section(
     dtheta: float,
     planar: bool,
     rate: float,
-    law: int,
     t: float,
     k: np.ndarray,
     phi: np.ndarray,
@@ -285,8 +245,8 @@ def coil_section(
         for r in range(3):
             F[r, 3] = p1[r]
         return TOUCHED, m, t, b
-    theta, ph, which, s_a, s_b = apply_law(
-        law, F, normal, b, n, ls, limit, target, tol, shapes, stepping, dtheta, planar, p0
+    theta, ph, which, s_a, s_b = bend_until_touch(
+        F, normal, b, n, ls, limit, target, tol, shapes, stepping, dtheta, planar, p0
     )
     done = math.isnan(theta)
     th = limit if done else theta
@@ -361,7 +321,6 @@ def coil_loop(
     dtheta: float,
     planar: bool,
     rate: float,
-    law: int,
     t0: float,
     k: np.ndarray,
     phi: np.ndarray,
@@ -394,7 +353,7 @@ def coil_loop(
             return PAUSED, m, t, touched
         status, m, t, now = coil_section(
             F, normal, b, support, n, ls, limit, target, tol, shapes, stepping, dtheta, planar,
-            rate, law, t, k, phi, bend_start, bend_end, touches, m,
+            rate, t, k, phi, bend_start, bend_end, touches, m,
         )  # fmt: skip
         if status != TOUCHED:
             return status, m, t, touched if now < 0 else now

@@ -85,6 +85,35 @@ class Search:
         """Tendril length at time ``t``, m."""
         return self.growth.length(t, self.length)
 
+    def _refine_step(self, t: float, dt: float, table: F64, origin: F64) -> float:
+        """The touching time within the step that detected it, by bisection (stepping search).
+
+        The fixed steps find the step in which the tendril first comes within reach; a grazing
+        touch's point along the tendril moves by ``sqrt(2 eps / kappa)`` for an overshoot ``eps``,
+        so the time is refined inside that step (to 1e-9 of it) before the contact is taken.
+        """
+        if t <= 0.0:
+            return t
+        R, p1 = np.empty((4, 4)), np.empty(3)
+        law, growth = self.law.pack(), self.growth.pack()
+
+        def touching(x: float) -> bool:
+            c, _, _ = straight_clearance(x, law, growth, table, origin, self.length, R, p1)
+            return bool(c <= self.target)
+
+        lo, hi = max(t - dt, 0.0), t
+        if touching(lo):
+            return lo
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            if touching(mid):
+                hi = mid
+            else:
+                lo = mid
+            if hi - lo <= 1e-9 * dt:
+                break
+        return hi
+
     def first_touch(
         self, table: F64, shapes: Sequence[Any], origin: F64
     ) -> tuple[Touch | None, float]:
@@ -108,6 +137,8 @@ class Search:
         else:
             dt = self.law.step_time(self.angle_step)
             t = step_search(dt, self.t_max, self.target, law, growth, table, origin, self.length)
+            if not math.isnan(t):
+                t = self._refine_step(t, dt, table, origin)
         if math.isnan(t):
             return None, self.length_at(self.t_max)
         B = self.base(t, origin)

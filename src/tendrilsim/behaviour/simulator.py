@@ -26,6 +26,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from tendrilsim import mechanics as mech
+from tendrilsim.behaviour import _coil_laws as CL
 from tendrilsim.behaviour import coiling as C
 from tendrilsim.behaviour._dispatch import frames_and_clearance
 from tendrilsim.behaviour._touch import Touch
@@ -34,10 +35,11 @@ from tendrilsim.behaviour.free_coiling import Pull, free_coiling_numbers, plan_p
 from tendrilsim.behaviour.rules import RuleInput, first_rule
 from tendrilsim.behaviour.search import Search
 from tendrilsim.errors import InputError
-from tendrilsim.geometry import ClosestPoints
+from tendrilsim.geometry import ClosestPoints, chain_self_distance
+from tendrilsim.kinematics import chain_frames
 from tendrilsim.result import FORMAT_VERSION, OUTCOMES, PHASES, Event, Result
 from tendrilsim.scenario import Scenario
-from tendrilsim.shapes import SHAPES, shape_table
+from tendrilsim.shapes import ROW_WIDTH, SHAPES, shape_table
 from tendrilsim.summary import (
     Capstan,
     EventRecord,
@@ -86,6 +88,9 @@ class _Run:
     base: F64 = field(default_factory=lambda: np.eye(4))  # stem pose after the search
     fc_info: dict[str, Any] | None = None
     pull: Pull = field(default_factory=Pull)
+    law_used: str = "none"  # the coiling law that ran
+    law_bend: F64 | None = None  # the law's own bending angle per section (rad), NaN: none
+    self_distance: float = math.inf  # of the coil, m (inf: nothing within reach)
 
 
 class Simulator:
@@ -181,11 +186,35 @@ class Simulator:
         return State.DONE
 
     def _coiling(self, run: _Run) -> State:
-        """COILING: the controller bends the sections one by one from the first touch."""
+        """COILING: the controller bends the sections one by one from the first touch, each by
+        the coiling law; then the grasp criterion."""
         assert run.touch is not None
         first = run.touch
         name = self.sc.coiling.controller
         cls = CONTROLLERS[name]
+        run.law_used = self._law_for(first, run.base) if cls is Reflex else "touch"
+        if run.law_used != "touch":
+            outcome = self._coil_by_law(first, run)
+        else:
+            outcome = self._coil_by_touch(first, run, cls, name)
+        if outcome != "grasped":
+            return State.DONE
+        t_end, last = run.t_end, run.touches[-1]
+        turns = self._turns(run)
+        run.self_distance = self._self_distance(run)
+        if run.self_distance < 2.0 * self.sc.tendril.radius * (1.0 - 1e-6):
+            run.outcome = "self_contact"
+            self._event(t_end, "self_contact", last)
+            return State.DONE
+        if turns < self.sc.coiling.min_turns:
+            run.outcome = "short_wrap"
+            self._event(t_end, "short_wrap", last)
+            return State.DONE
+        self._event(t_end, "grasp", last)
+        return State.FREE_COILING
+
+    def _coil_by_touch(self, first: Touch, run: _Run, cls: type[ControllerBase], name: str) -> str:
+        """Coiling by the touch law: the compiled reflex, or a controller driven from Python."""
         if cls is Reflex:
             status, table, m, t_end = self._reflex(first, run)
         else:
@@ -209,14 +238,96 @@ class Simulator:
         if status == _STOP:
             run.outcome = "stopped"
             self._event(t_end, "stop", section=run.touches[-1].section)
-            return State.DONE
+            return run.outcome
         run.outcome = {
             C.GRASPED: "grasped", C.LIMIT_REACHED: "limit_reached", C.OBSTRUCTED: "obstructed"
         }[status]  # fmt: skip
-        if run.outcome != "grasped":
-            return State.DONE
-        self._event(t_end, "grasp", run.touches[-1])
-        return State.FREE_COILING
+        return run.outcome
+
+    def _law_for(self, first: Touch, base: F64) -> str:
+        """The coiling law that applies to this touch (``touch`` where a law cannot)."""
+        law = self.sc.coiling.law
+        shape = self.shapes[first.shape]
+        if law == "touch" or self.kinds[first.shape].name != "cylinder":
+            return "touch"  # the geodesic and tight laws read a cylinder's row of the table
+        if self.law.planar and abs(float(shape.axis @ base[:3, 1])) < 1 - 1e-9:
+            return "touch"  # a planar tendril can wind only about an axis normal to its plane
+        return law
+
+    def _coil_by_law(self, first: Touch, run: _Run) -> str:
+        """Reflex coiling on a cylinder by the ``geodesic`` or ``tight`` law (``_coil_laws``)."""
+        n, ls = self.n, self.ls
+        co = self.sc.coiling
+        r = self.sc.tendril.radius
+        b0 = first.section + 1
+        F = self._start_frame(first, run)
+        others_index = np.array([i for i in range(len(self.shapes)) if i != first.shape], np.int64)
+        others = self.table[others_index] if others_index.size else np.zeros((0, ROW_WIDTH))
+        gap = co.pitch if co.pitch is not None else 2.0 * r
+        table = np.empty((n - b0 + 2, len(C.TOUCH_COLUMNS)))
+        run.law_bend = np.full(n, np.nan)
+        row = self.table[first.shape]
+        kp, pp = np.zeros(n - b0), np.zeros(n - b0)
+        status, planned, _, _ = CL.plan_coil(
+            CL.COILING_LAWS[run.law_used], F.copy(), np.asarray(first.point, float),
+            row[2:5].copy(), row[5:8].copy(), float(row[8]) + r, gap, float(row[9]), ls, n - b0,
+            self.limit, self.law.planar, kp, pp, run.law_bend[b0:],
+        )  # fmt: skip
+        j, m, t_end = 0, 0, first.time
+        chunk = max(1000, n // 50)  # return to Python now and then to show progress
+        obstructed = False
+        while j < planned and not obstructed:
+            j1 = min(planned, j + chunk)
+            obstructed, m, t_end = CL.bend_planned(
+                j, j1, kp, pp, F, row.copy(), first.shape, others, others_index, b0, n, ls,
+                co.method == "stepping", co.angle_step, co.contact_tolerance, self.target,
+                co.rate, t_end, run.k, run.phi, run.bend_start, run.bend_end, table, m,
+            )  # fmt: skip
+            j = j1
+            self._progress("coiling", 0.25 + 0.5 * (b0 + j) / n)
+        run.t_end = t_end
+        for trow in table[:m]:
+            touch = Touch(
+                float(trow[0]), int(trow[1]), int(trow[2]), trow[3:6].copy(), trow[6:9].copy(),
+                float(trow[9]),
+            )  # fmt: skip
+            run.touches.append(touch)
+            kind = "obstructed" if touch.shape != first.shape else "coil_contact"
+            self._event(touch.time, kind, touch)
+        if obstructed:
+            run.outcome = "obstructed"
+        elif status == CL.LIMIT_REACHED:
+            self._event(t_end, "limit", section=int(np.nanargmax(run.bend_end)))
+            run.outcome = "limit_reached"
+        else:
+            if status == CL.OFF_END:
+                self._event(t_end, "off_end", section=run.touches[-1].section)
+            run.outcome = "grasped"
+        return run.outcome
+
+    def _self_distance(self, run: _Run) -> float:
+        """Smallest distance between coiled chords more than half a turn apart (``inf``: none
+        within reach), m; from the first contact's section to the tip."""
+        first = run.touches[0]
+        r = self.sc.tendril.radius
+        wrap = self.kinds[first.shape].wrap_radius(self.shapes[first.shape])
+        radius = getattr(self.shapes[first.shape], "radius", None) if wrap is None else wrap
+        a = (radius if radius is not None else self.L) + r
+        frames = chain_frames(run.k, np.full(self.n, self.ls), run.phi, base=run.base)
+        d, _, _ = chain_self_distance(
+            frames[first.section :, :3, 3], math.pi * a, 2.0 * r + 4.0 * self.ls
+        )
+        return float(d)
+
+    def _turns(self, run: _Run) -> float:
+        """Turns about the coiled support's axis from the first contact to the last."""
+        first = run.touches[0]
+        axis = self.kinds[first.shape].wrap_axis(self.shapes[first.shape])
+        on = [t for t in run.touches if t.shape == first.shape]
+        if axis is None or len(on) < 2:
+            return 0.0
+        frames = chain_frames(run.k, np.full(self.n, self.ls), run.phi, base=run.base)
+        return _wrap_turns(frames, first, on[-1], *axis, to_end=run.law_used != "touch")
 
     def _free_coiling(self, run: _Run) -> State:
         """FREE_COILING: the FC part coils into a spring and pulls the stem (Eq. 10)."""
@@ -268,7 +379,7 @@ class Simulator:
         co = self.sc.coiling
         return (
             self.n, self.ls, self.limit, self.target, co.contact_tolerance, self.table,
-            co.method == "stepping", co.angle_step, self.law.planar, co.rate, C.LAW_TOUCH,
+            co.method == "stepping", co.angle_step, self.law.planar, co.rate,
         )  # fmt: skip
 
     def _start_frame(self, first: Touch, run: _Run) -> F64:
@@ -285,11 +396,11 @@ class Simulator:
         normal = first.normal.copy()
         touched, t, m = first.section, first.time, 0
         chunk = max(1000, n // 50)  # return to Python now and then to show progress
-        n_, ls, limit, target, tol, shapes, stepping, dtheta, planar, rate, law = self._coil_args()
+        n_, ls, limit, target, tol, shapes, stepping, dtheta, planar, rate = self._coil_args()
         while True:
             status, m, t, touched = C.coil_loop(
                 F, normal, touched, first.shape, n_, ls, limit, target, tol, shapes, stepping,
-                dtheta, planar, rate, law, t, run.k, run.phi, run.bend_start, run.bend_end,
+                dtheta, planar, rate, t, run.k, run.phi, run.bend_start, run.bend_end,
                 table, m, touched + 1 + chunk,
             )  # fmt: skip
             if status != C.PAUSED:
@@ -306,7 +417,7 @@ class Simulator:
         table = np.empty((n + 1, len(C.TOUCH_COLUMNS)))
         normal = first.normal.copy()
         touched, t, m = first.section, first.time, 0
-        _, ls, limit, target, tol, shapes, stepping, dtheta, planar, rate, law = self._coil_args()
+        _, ls, limit, target, tol, shapes, stepping, dtheta, planar, rate = self._coil_args()
         controller.reset(n)
         contact = Contact(
             first.time, first.section, first.shape, tuple(map(float, first.point)),  # type: ignore[arg-type]
@@ -347,7 +458,7 @@ class Simulator:
             F[:3, 3] += F[:3, 2] * (u - touched - 1) * self.ls  # the sections between: straight
             status, m, t, now = C.coil_section(
                 F, normal, u, first.shape, n, ls, limit, target, tol, shapes, stepping, dtheta,
-                planar, rate, law, t, run.k, run.phi, run.bend_start, run.bend_end, table, m,
+                planar, rate, t, run.k, run.phi, run.bend_start, run.bend_end, table, m,
             )  # fmt: skip
             last_bent = max(u, now)
             if status != C.TOUCHED:
@@ -378,7 +489,7 @@ class Simulator:
         self._progress("sampling", 0.75)
         self._sample(result, run.t_search, run.t_end, run.touches)
         self._progress("done", 1.0)
-        result.summary = self._summary(result, run.outcome, run.touches, run.fc_info, run.t_end)
+        result.summary = self._summary(result, run)
         if run.outcome == "stopped":
             result.summary["outcome_meaning"] = f"{OUTCOMES['stopped']}: {run.stop_reason}"
         return result
@@ -427,10 +538,9 @@ class Simulator:
             clr[:] = np.inf
         r.final_clearance = clr
 
-    def _summary(
-        self, r: Result, outcome: str, touches: list[Touch], fc_info: dict[str, Any] | None,
-        t_end: float,
-    ) -> dict[str, Any]:  # fmt: skip
+    def _summary(self, r: Result, run: _Run) -> dict[str, Any]:
+        outcome, touches, fc_info, t_end = run.outcome, run.touches, run.fc_info, run.t_end
+        by_law = run.law_used in ("geodesic", "tight")
         sc = self.sc
         B, kk, pp, ll = r.state_at(t_end)
         first = touches[0] if touches else None
@@ -438,7 +548,10 @@ class Simulator:
         rep = sc.coiling.report_tolerance
         rep = 0.05 * self.ls if rep is None else rep
         contact_sections: list[int] = []
-        coiling_outcomes = ("grasped", "limit_reached", "obstructed", "stopped")
+        coil_gap: dict[str, float] | None = None
+        coiling_outcomes = (
+            "grasped", "short_wrap", "self_contact", "limit_reached", "obstructed", "stopped"
+        )  # fmt: skip
         if touches and outcome in coiling_outcomes:
             # the final chords within the report tolerance of a support (free coiling does not
             # move the grasping part); see docs/scenario.md
@@ -453,6 +566,13 @@ class Simulator:
             in_reach = clr <= sc.tendril.radius + rep
             first = touches[0]
             contact_sections = [int(i) for i in np.nonzero(in_reach)[0] if i >= first.section]
+            if by_law:
+                # how close the law laid its sections on the support (the first few land on it:
+                # docs/scenario.md)
+                laid = [t.section for t in touches[1:] if t.shape == first.shape]
+                if laid:
+                    gaps = clr[laid] - sc.tendril.radius
+                    coil_gap = {"min": float(np.min(gaps)), "max": float(np.max(gaps))}
         elif touches:
             contact_sections = [touches[0].section]
         coils: float | None = None
@@ -467,14 +587,14 @@ class Simulator:
             last = [t for t in touches if t.shape == first.shape][-1]  # on the coiled support
             shape, kind = self.shapes[first.shape], self.kinds[first.shape]
             radius, axis = kind.wrap_radius(shape), kind.wrap_axis(shape)
+            # a law's coil ends at the end of its last section on the support
+            s_last = (last.section + 1) * self.ls if by_law else last.arclength
             if coiled:
-                wrapped = max(last.arclength - first.arclength, 0.0)
+                wrapped = max(s_last - first.arclength, 0.0)
             if radius is not None and axis is not None and coiled:
                 frames = r.frames_at(t_end) if r.fc_sections == 0 else r.frames_at(r.fc_start)
-                coils = _wrap_turns(frames, first, last, *axis)
-                circumferences = max(last.arclength - first.arclength, 0.0) / (
-                    2.0 * math.pi * radius
-                )
+                coils = _wrap_turns(frames, first, last, *axis, to_end=by_law)
+                circumferences = max(s_last - first.arclength, 0.0) / (2.0 * math.pi * radius)
             if radius is not None:
                 support["radius"] = radius
                 support["diameter"] = 2 * radius
@@ -507,7 +627,12 @@ class Simulator:
                 clearance=first.clearance,
             ),
             capstan=capstan,
+            coiling_law=run.law_used,
+            min_turns=sc.coiling.min_turns,
+            bending=_bending_stats(kk, self.ls, run.law_bend, touches),
             contact_sections=contact_sections,
+            coil_gap=coil_gap,
+            self_distance=None if math.isinf(run.self_distance) else run.self_distance,
             touch_order=touch_order,
             report_tolerance=rep,
             coils=coils,
@@ -548,12 +673,36 @@ class Simulator:
 _STOP = -1
 
 
-def _wrap_turns(frames: F64, first: Touch, last: Touch, center: F64, a: F64) -> float:
+def _bending_stats(
+    k: F64, ls: float, law_bend: F64 | None, touches: list[Touch]
+) -> dict[str, Any] | None:
+    """Bending angle per coiled section (rad): what the sections took and the law's own curve."""
+    if len(touches) < 2:
+        return None
+    idx = sorted({t.section for t in touches[1:] if t.shape == touches[0].shape})
+    if not idx:
+        return None
+    theta = np.asarray(k)[idx] * ls
+    out: dict[str, Any] = {
+        "sections": len(idx),
+        "median": float(np.median(theta)),
+        "min": float(np.min(theta)),
+        "max": float(np.max(theta)),
+        "first": float(theta[0]),
+    }
+    if law_bend is not None and np.all(np.isfinite(np.asarray(law_bend)[idx])):
+        out["law_median"] = float(np.median(np.asarray(law_bend)[idx]))
+    return out
+
+
+def _wrap_turns(
+    frames: F64, first: Touch, last: Touch, center: F64, a: F64, to_end: bool = False
+) -> float:
     """Turns about the support's axis (through ``center``, unit ``a``) of the tendril from the
-    first to the last contact point."""
+    first contact point to the last (``to_end``: to the end of the last touching section)."""
     pts = [first.point]
     pts += [frames[i, :3, 3] for i in range(first.section + 1, last.section + 1)]
-    pts.append(last.point)
+    pts.append(frames[last.section + 1, :3, 3] if to_end else last.point)
     P = np.asarray(pts) - center
     e1 = np.cross(a, [1.0, 0.0, 0.0])
     if np.linalg.norm(e1) < 1e-6:
