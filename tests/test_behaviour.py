@@ -173,3 +173,47 @@ def test_first_root_of_a_bending_chord_against_brentq(xtol: float) -> None:
     )  # fmt: skip
     assert theta == pytest.approx(root, abs=max(xtol, 1e-15))
     assert _chord_end_x(theta, ls) >= x0 * (1 - 1e-12)  # the right end of the bracket touches
+
+
+# -------------------------------------------------------------------------------------------------
+# the search laws
+
+
+@pytest.mark.parametrize("mode", ["3d", "2d"])
+def test_spiral_search_finds_the_first_contact_of_a_brute_force_sweep(mode: str) -> None:
+    """A growing cone (or swing) must not skip a contact: the exact search's Lipschitz bound
+    covers the amplitude the law reaches by the end of the search."""
+    from tendrilsim.geometry import Cylinder
+
+    support = [dict(kind="cylinder", center=["15 mm", "0 mm", "20 mm"], axis=[0, 1, 0],
+                    radius="2 mm")] if mode == "2d" else None  # fmt: skip
+    tables: dict[str, Any] = {
+        "circumnutation": {"mode": mode, "cone_angle": "20 deg", "cone_growth": "8 deg"}
+    }
+    if support is not None:
+        tables["support"] = support
+    r = run(**tables)
+    fc = r.summary["first_contact"]
+    assert fc is not None
+    spec = r.summary["supports"][0]
+    c = Cylinder(spec["center"], spec["axis"], spec["radius"], spec["length"])
+    t = np.linspace(0.0, 180.0, 90_001)
+    d = np.array([r.search.rotation(float(x))[:3, 2] for x in t])
+    t_ref = t[np.argmax(c.clearance(np.zeros_like(d), 50e-3 * d) <= 0)]
+    assert fc["time"] == pytest.approx(t_ref, abs=2 * (t[1] - t[0]))
+
+
+@pytest.mark.parametrize("mode", ["3d", "2d"])
+def test_speed_bound_holds_and_is_tight(mode: str) -> None:
+    """The exact search's guarantee rests on speed_bound: the stem axis never turns faster."""
+    from tendrilsim.trajectory import SEARCH_MODES
+
+    law = SEARCH_MODES[mode](period=60.0, cone_angle=math.radians(20), cone_growth=math.radians(8))  # type: ignore[call-arg]
+    periods = 3.0
+    t = np.linspace(0.0, periods * 60.0, 200_001)
+    z = np.array([law.rotation(float(x))[:3, 2] for x in t[::10]])
+    dt = 10 * (t[1] - t[0])
+    speed = np.linalg.norm(np.diff(z, axis=0), axis=1) / dt  # rad/s (chords of a unit vector)
+    bound = law.speed_bound(periods)
+    assert speed.max() <= bound
+    assert bound <= 1.5 * speed.max()

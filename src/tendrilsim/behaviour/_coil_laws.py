@@ -60,7 +60,7 @@ from tendrilsim.behaviour._dispatch import segment_contact_all
 from tendrilsim.behaviour._pieces import CHORD, REST, bend_pieces
 from tendrilsim.behaviour._roots import first_root, split_first_root
 from tendrilsim.behaviour._roots import xtol_for as _xtol
-from tendrilsim.behaviour.coiling import _record
+from tendrilsim.behaviour.coiling import _record, locate_touch
 from tendrilsim.kinematics._kernels import section_into
 
 __all__ = [
@@ -505,21 +505,9 @@ def bend_planned(
                 F1[r, c] = acc
         if not math.isnan(hit):
             # the obstructing touch, on the chord or on the rest
-            if which == CHORD:
-                for r in range(3):
-                    p0[r] = F[r, 3]
-                    p1[r] = F1[r, 3]
-                _cl, tt, sh, ax, ay, az = segment_contact_all(others, p0, p1)
-                section = b
-                s = (b + tt) * ls
-            else:
-                for r in range(3):
-                    p0[r] = F1[r, 3] + s_a * F1[r, 2]
-                    p1[r] = F1[r, 3] + s_b * F1[r, 2]
-                _cl, tt, sh, ax, ay, az = segment_contact_all(others, p0, p1)
-                s_rest = s_a + tt * (s_b - s_a)
-                section = min(b + 1 + int(s_rest / ls), n - 1)
-                s = (b + 1) * ls + s_rest
+            tt, sh, ax, ay, az, section, s = locate_touch(
+                which, F, F1, s_a, s_b, b, n, ls, others, p0, p1
+            )
             _record(touches, m, t, section, other_index[sh], p0, p1, tt, ax, ay, az, s)
             m += 1
             for r in range(3):

@@ -44,6 +44,7 @@ __all__ = [
     "bend_until_touch",
     "coil_loop",
     "coil_section",
+    "locate_touch",
 ]
 
 #: statuses of :func:`coil_section` and :func:`coil_loop`
@@ -69,6 +70,32 @@ def _record(
     row[7] = ny
     row[8] = nz
     row[9] = s
+
+
+@_jit
+def locate_touch(
+    which: int, F: np.ndarray, F1: np.ndarray, s_a: float, s_b: float, b: int, n: int,
+    ls: float, shapes: np.ndarray, p0: np.ndarray, p1: np.ndarray,
+) -> tuple[float, int, float, float, float, int, float]:  # pragma: no cover - compiled  # fmt: skip
+    """Where section ``b``, bent from frame ``F`` to ``F1``, touches: on its chord (``which`` is
+    ``CHORD``) or on the span ``[s_a, s_b]`` of the straight rest after it (``REST``).
+
+    Writes the touching segment into ``p0``, ``p1``; returns ``(t on it, shape, outward normal
+    (3), touching section, arc length of the touch from the stem)``.
+    """
+    if which == CHORD:
+        for r in range(3):
+            p0[r] = F[r, 3]
+            p1[r] = F1[r, 3]
+        _, tt, sh, ax, ay, az = segment_contact_all(shapes, p0, p1)
+        return tt, sh, ax, ay, az, b, (b + tt) * ls
+    for r in range(3):
+        p0[r] = F1[r, 3] + s_a * F1[r, 2]
+        p1[r] = F1[r, 3] + s_b * F1[r, 2]
+    _, tt, sh, ax, ay, az = segment_contact_all(shapes, p0, p1)
+    s_rest = s_a + tt * (s_b - s_a)
+    section = min(b + 1 + int(s_rest / ls), n - 1)
+    return tt, sh, ax, ay, az, section, (b + 1) * ls + s_rest
 
 
 # --------------------------------------------------------------------------------------------------
@@ -271,21 +298,7 @@ def coil_section(
             for c4 in range(4):
                 F[r, c4] = F1[r, c4]
         return (GRASPED if b == n - 1 else LIMIT_REACHED), m, t, -1
-    if which == CHORD:
-        for r in range(3):
-            p0[r] = F[r, 3]
-            p1[r] = F1[r, 3]
-        c, tt, sh, ax, ay, az = segment_contact_all(shapes, p0, p1)
-        section = b
-        s = (b + tt) * ls
-    else:
-        for r in range(3):
-            p0[r] = F1[r, 3] + s_a * F1[r, 2]
-            p1[r] = F1[r, 3] + s_b * F1[r, 2]
-        c, tt, sh, ax, ay, az = segment_contact_all(shapes, p0, p1)
-        s_rest = s_a + tt * (s_b - s_a)
-        section = min(b + 1 + int(s_rest / ls), n - 1)
-        s = (b + 1) * ls + s_rest
+    tt, sh, ax, ay, az, section, s = locate_touch(which, F, F1, s_a, s_b, b, n, ls, shapes, p0, p1)
     _record(touches, m, t, section, sh, p0, p1, tt, ax, ay, az, s)
     m += 1
     if shapes[sh, 1] > 0.5 or sh != support:

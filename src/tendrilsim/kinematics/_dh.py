@@ -98,17 +98,10 @@ def dh_from_arcs(
     q : ndarray, shape (n, 5)
         Per section ``theta1, theta2, d3, theta3, theta4`` (rad, rad, m, rad, rad).
     """
+    from tendrilsim.kinematics._constant_curvature import _broadcast
+
     _check_variant(variant)
-    k = check_finite(curvature, "curvature")
-    l = check_nonnegative(length, "length")
-    p = check_finite(phi, "phi")
-    try:
-        k, l, p = np.broadcast_arrays(k, l, p)
-    except ValueError as exc:
-        raise ValueError(
-            "curvature, length and phi must broadcast to one shape, got shapes "
-            f"{np.shape(curvature)}, {np.shape(length)} and {np.shape(phi)}"
-        ) from exc
+    k, l, p = _broadcast(curvature, length, phi)
     if k.ndim > 1:
         raise ValueError(f"curvature, length and phi must be 1-d, got shape {k.shape}")
     k, l, p = (np.atleast_1d(a).astype(np.float64) for a in (k, l, p))

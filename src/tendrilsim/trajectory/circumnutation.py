@@ -77,8 +77,8 @@ class SearchLaw:
         """Stem frame (4, 4) at time ``t`` (s): a rotation, origin 0."""
         raise NotImplementedError
 
-    def speed_bound(self, t_max: float) -> float:
-        """Largest angular speed (rad/s) of the stem's z axis over ``[0, t_max]``.
+    def speed_bound(self, periods: float) -> float:
+        """Largest angular speed (rad/s) of the stem's z axis over the first ``periods`` periods.
 
         The exact search's guarantee rests on it: a point at arc length ``s`` moves at most
         ``speed_bound * s`` per second.
@@ -166,7 +166,30 @@ def law_of_code(code: int) -> type[SearchLaw]:
 
 
 @dataclass(frozen=True)
-class Cone3D(SearchLaw):
+class _ConeLaw(SearchLaw):
+    """The two built-in laws' fields: both read ``[circumnutation]`` the same way, and both are
+    compiled into :func:`base_rotation_into`."""
+
+    cone_angle: float = 0.6
+    cone_growth: float = 0.0
+    start_azimuth: float = 0.0
+    direction: float = 1.0
+
+    def rotation(self, t: float) -> F64:
+        out = np.empty((4, 4))
+        base_rotation_into(float(t), self.pack(), out)
+        return out
+
+    @classmethod
+    def from_scenario(cls, cn: Any) -> _ConeLaw:
+        return cls(
+            period=cn.period, cone_angle=cn.cone_angle, cone_growth=cn.cone_growth,
+            start_azimuth=cn.start_azimuth, direction=1.0 if cn.direction == "ccw" else -1.0,
+        )  # fmt: skip
+
+
+@dataclass(frozen=True)
+class Cone3D(_ConeLaw):
     """3D circumnutation: the tendril's axis sweeps a cone about the stem's z axis.
 
     Azimuth ``psi = start_azimuth + direction 2 pi t / T``, tilt ``alpha = cone_angle +
@@ -190,25 +213,8 @@ class Cone3D(SearchLaw):
     name: ClassVar[str] = "3d"
     code: ClassVar[int] = 0
 
-    cone_angle: float = 0.6
-    cone_growth: float = 0.0
-    start_azimuth: float = 0.0
-    direction: float = 1.0
-
-    def rotation(self, t: float) -> F64:
-        out = np.empty((4, 4))
-        base_rotation_into(float(t), self.pack(), out)
-        return out
-
-    def speed_bound(self, t_max: float) -> float:
+    def speed_bound(self, periods: float) -> float:
         return 2.0 * math.pi / self.period + self.cone_growth / self.period
-
-    @classmethod
-    def from_scenario(cls, cn: Any) -> Cone3D:
-        return cls(
-            period=cn.period, cone_angle=cn.cone_angle, cone_growth=cn.cone_growth,
-            start_azimuth=cn.start_azimuth, direction=1.0 if cn.direction == "ccw" else -1.0,
-        )  # fmt: skip
 
     def swept_directions(self, t_end: float, n: int) -> F64:
         amp = self.cone_angle + self.cone_growth * t_end / self.period
@@ -220,7 +226,7 @@ class Cone3D(SearchLaw):
 
 
 @dataclass(frozen=True)
-class Sweep2D(SearchLaw):
+class Sweep2D(_ConeLaw):
     """2D circumnutation: the tendril swings in the stem's x-z plane.
 
     Tilt about y ``alpha = (cone_angle + cone_growth t / T) sin(start_azimuth + direction
@@ -244,27 +250,10 @@ class Sweep2D(SearchLaw):
     code: ClassVar[int] = 1
     planar: ClassVar[bool] = True
 
-    cone_angle: float = 0.6
-    cone_growth: float = 0.0
-    start_azimuth: float = 0.0
-    direction: float = 1.0
-
-    def rotation(self, t: float) -> F64:
-        out = np.empty((4, 4))
-        base_rotation_into(float(t), self.pack(), out)
-        return out
-
-    def speed_bound(self, t_max: float) -> float:
-        amp_max = self.cone_angle + self.cone_growth * t_max / self.period
+    def speed_bound(self, periods: float) -> float:
+        amp_max = self.cone_angle + self.cone_growth * periods
         w = 2.0 * math.pi / self.period
         return amp_max * w + self.cone_growth / self.period
-
-    @classmethod
-    def from_scenario(cls, cn: Any) -> Sweep2D:
-        return cls(
-            period=cn.period, cone_angle=cn.cone_angle, cone_growth=cn.cone_growth,
-            start_azimuth=cn.start_azimuth, direction=1.0 if cn.direction == "ccw" else -1.0,
-        )  # fmt: skip
 
     def swept_directions(self, t_end: float, n: int) -> F64:
         amp = self.cone_angle + self.cone_growth * t_end / self.period
