@@ -60,7 +60,7 @@ from tendrilsim.behaviour._dispatch import segment_contact_all
 from tendrilsim.behaviour._pieces import CHORD, REST, bend_pieces
 from tendrilsim.behaviour._roots import first_root, split_first_root
 from tendrilsim.behaviour._roots import xtol_for as _xtol
-from tendrilsim.behaviour.coiling import _record, locate_touch
+from tendrilsim.behaviour.coiling import _record, locate_touch, set_bend
 from tendrilsim.kinematics._kernels import section_into
 
 __all__ = [
@@ -491,18 +491,7 @@ def bend_planned(
                         s_b = sb
         if not math.isnan(hit):
             theta = hit
-        k[b] = theta / ls
-        phi[b] = ph
-        bend_start[b] = t
-        t = t + theta / rate
-        bend_end[b] = t
-        section_into(k[b], ls, ph, A)
-        for r in range(3):
-            for c in range(4):
-                acc = 0.0
-                for q in range(4):
-                    acc += F[r, q] * A[q, c]
-                F1[r, c] = acc
+        t = set_bend(F, b, theta, ph, ls, rate, t, k, phi, bend_start, bend_end, A, F1)
         if not math.isnan(hit):
             # the obstructing touch, on the chord or on the rest
             tt, sh, ax, ay, az, section, s = locate_touch(

@@ -45,6 +45,7 @@ __all__ = [
     "coil_loop",
     "coil_section",
     "locate_touch",
+    "set_bend",
 ]
 
 #: statuses of :func:`coil_section` and :func:`coil_loop`
@@ -70,6 +71,34 @@ def _record(
     row[7] = ny
     row[8] = nz
     row[9] = s
+
+
+@_jit
+def set_bend(
+    F: np.ndarray, b: int, theta: float, ph: float, ls: float, rate: float, t: float,
+    k: np.ndarray, phi: np.ndarray, bend_start: np.ndarray, bend_end: np.ndarray, A: np.ndarray,
+    F1: np.ndarray,
+) -> float:  # pragma: no cover - compiled  # fmt: skip
+    """Section ``b`` (starting at frame ``F``) bends by ``theta`` toward ``ph`` at ``rate`` from
+    time ``t``: writes its curvature, plane and bending times, its end frame into ``F1`` (``A``
+    scratch), and returns the time it ends bending."""
+    k[b] = theta / ls
+    phi[b] = ph
+    bend_start[b] = t
+    t = t + theta / rate
+    bend_end[b] = t
+    section_into(k[b], ls, ph, A)
+    for r in range(3):
+        for c in range(4):
+            acc = 0.0
+            for q in range(4):
+                acc += F[r, q] * A[q, c]
+            F1[r, c] = acc
+    F1[3, 0] = 0.0
+    F1[3, 1] = 0.0
+    F1[3, 2] = 0.0
+    F1[3, 3] = 1.0
+    return t
 
 
 @_jit
@@ -277,22 +306,7 @@ def coil_section(
     )
     done = math.isnan(theta)
     th = limit if done else theta
-    k[b] = th / ls
-    phi[b] = ph
-    bend_start[b] = t
-    t = t + th / rate
-    bend_end[b] = t
-    section_into(k[b], ls, ph, A)
-    for r in range(3):
-        for c4 in range(4):
-            acc = 0.0
-            for q in range(4):
-                acc += F[r, q] * A[q, c4]
-            F1[r, c4] = acc
-    F1[3, 0] = 0.0
-    F1[3, 1] = 0.0
-    F1[3, 2] = 0.0
-    F1[3, 3] = 1.0
+    t = set_bend(F, b, th, ph, ls, rate, t, k, phi, bend_start, bend_end, A, F1)
     if done:
         for r in range(4):
             for c4 in range(4):
