@@ -42,7 +42,7 @@ def case1() -> tendrilsim.result.Result:
     return tendrilsim.simulate(sc.model_copy(update={"coiling": co}))
 
 
-def test_how_to_add_a_shape(monkeypatch: pytest.MonkeyPatch, case1: Any) -> None:
+def test_how_to_add_a_shape(monkeypatch: pytest.MonkeyPatch, case1: Any, tmp_path: Path) -> None:
     ns = run_example("How to add a shape", monkeypatch)
     r = ns["result"]
     # the rod from z = -100 mm to 100 mm is case 1's cylinder (centre z = 0, length 200 mm), so
@@ -62,6 +62,20 @@ def test_how_to_add_a_shape(monkeypatch: pytest.MonkeyPatch, case1: Any) -> None
 
     (view,) = _scene.supports_of(r)
     assert view.kind == "rod" and view.length == pytest.approx(0.2)
+    # and the MJCF export writes its surface as a mesh, which MuJoCo reads
+    mujoco = pytest.importorskip("mujoco")
+    from tendrilsim.export import to_mjcf
+
+    xml = to_mjcf(r, tmp_path / "rod.xml")
+    m = mujoco.MjModel.from_xml_string(xml)
+    g = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "support0")
+    assert m.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH
+    # the mesh's vertices lie on the rod's surface: 1 mm from its axis (x = y = 10 mm)
+    v = m.mesh_vert[m.mesh_vertadr[0] : m.mesh_vertadr[0] + m.mesh_vertnum[0]]
+    d = mujoco.MjData(m)
+    mujoco.mj_kinematics(m, d)
+    world = v @ d.geom_xmat[g].reshape(3, 3).T + d.geom_xpos[g]
+    np.testing.assert_allclose(np.hypot(world[:, 0] - 10e-3, world[:, 1] - 10e-3), 1e-3, rtol=1e-5)
 
 
 def test_how_to_add_a_search_mode(monkeypatch: pytest.MonkeyPatch) -> None:

@@ -13,6 +13,7 @@ from tendrilsim.export._chain import quat_from_matrix, rotation_to, section_bodi
 from tendrilsim.export._io import fmt, fmt_vec
 from tendrilsim.export._state import JOINTS, Chord, ExportState, FloatArray
 from tendrilsim.export._style import COLORS, display_radius, header, reach
+from tendrilsim.shapes import SHAPES
 
 __all__ = ["MAX_SECTIONS", "PART_DEPTH", "mjcf_documents"]
 
@@ -104,14 +105,40 @@ def _defaults(root: ET.Element, radius: float, vr: float) -> None:
     ET.SubElement(site, "site", {"size": fmt(vr), "rgba": "0.9 0.9 0.2 0.5", "group": "2"})
 
 
-def _support_geom(world: ET.Element, j: int, s: dict[str, Any], state: ExportState) -> None:
+def _support_mesh(
+    root: ET.Element, world: ET.Element, name: str, s: dict[str, Any], state: ExportState
+) -> None:
+    """A shape kind without an MJCF primitive, as a mesh of its surface near the tendril (its
+    kind's :meth:`~tendrilsim.shapes.ShapeKind.surface`; MuJoCo collides with its convex hull)."""
+    kind = SHAPES[str(s["kind"])]
+    L = reach(state)
+    base_pos = state.base[:3, 3]
+    grid = kind.surface(kind.view(s), base_pos - 2.0 * L, base_pos + 2.0 * L, 24)
+    if grid is None:
+        raise InputError(
+            f"MJCF export: a {s['kind']!r} support has no primitive and its kind draws no surface"
+        )
+    vertices = np.stack([np.ravel(g) for g in grid], axis=1)
+    asset = root.find("asset")
+    if asset is None:
+        asset = ET.SubElement(root, "asset")
+    ET.SubElement(asset, "mesh", {"name": f"{name}_mesh", "vertex": fmt_vec(vertices.ravel())})
+    ET.SubElement(
+        world, "geom", {"name": name, "class": s["role"], "type": "mesh", "mesh": f"{name}_mesh"}
+    )
+
+
+def _support_geom(
+    root: ET.Element, world: ET.Element, j: int, s: dict[str, Any], state: ExportState
+) -> None:
     name = f"{s['role']}{j}"
     base_pos = state.base[:3, 3]
     L = reach(state)
     attrs = {"name": name, "class": s["role"]}
     T = np.eye(4)
     if s["kind"] not in ("cylinder", "sphere", "plane"):
-        raise InputError(f"MJCF export has no primitive for a {s['kind']!r} support")
+        _support_mesh(root, world, name, s, state)
+        return
     if s["kind"] == "cylinder":
         half = s["length"] / 2.0 if s["length"] is not None else None
         if half is None:  # infinite: long enough for any pose of the tendril about its base
@@ -173,7 +200,7 @@ def mjcf_documents(
     world = ET.SubElement(root, "worldbody")
     ET.SubElement(world, "light", {"directional": "true", "pos": "0 0 1", "dir": "0 0 -1"})
     for j, s in enumerate(state.supports):
-        _support_geom(world, j, s, state)
+        _support_geom(root, world, j, s, state)
     base = ET.SubElement(world, "body", {"name": "base"})
     _pose(base, state.base)
     ET.SubElement(base, "site", {"name": "base", "class": "frame"})
