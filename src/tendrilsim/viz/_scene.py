@@ -428,8 +428,8 @@ def occluded(
     v = np.asarray(view, dtype=np.float64)
     hidden = np.zeros(P.shape[0], dtype=bool)
     for s in supports:
-        if s.kind == "plane":
-            continue
+        if s.kind not in ("cylinder", "sphere"):
+            continue  # planes hide nothing drawn in front of them; other kinds are not solved here
         eps = 1e-6 * s.radius
         w = P - s.center
         if s.kind == "cylinder":
