@@ -22,6 +22,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from tendrilsim._validation import check_finite, check_nonnegative, check_transform
 from tendrilsim.errors import InputError
+from tendrilsim.kinematics import dh_from_arcs
+from tendrilsim.shapes import SHAPES
 
 if TYPE_CHECKING:
     from tendrilsim.result import Result
@@ -42,7 +44,7 @@ _LIMIT_SLACK = 1e-9
 def joint_values(curvature: ArrayLike, length: ArrayLike, phi: ArrayLike) -> FloatArray:
     """Joint values of each section's rigid-chain equivalent (paper Table 1, ``"wj"`` variant).
 
-    Vectorised :func:`tendrilsim.kinematics.dh_from_arc` with ``variant="wj"``: with
+    :func:`tendrilsim.kinematics.dh_from_arcs` with ``variant="wj"``: with
     ``h = k l / 2``, ``theta1 = atan2(-cos h, sin h cos phi)``, ``theta2 = asin(sin h sin phi)``,
     ``d3 = l sinc(h)`` (the chord), ``theta3 = theta2``, ``theta4 = -theta1``. The product of the
     seven DH rows with these values equals :func:`tendrilsim.kinematics.section_transform`.
@@ -61,26 +63,7 @@ def joint_values(curvature: ArrayLike, length: ArrayLike, phi: ArrayLike) -> Flo
     q : ndarray, shape (n, 5)
         Per section ``theta1, theta2, d3, theta3, theta4`` (rad, rad, m, rad, rad).
     """
-    k = check_finite(curvature, "curvature")
-    l = check_nonnegative(length, "length")
-    p = check_finite(phi, "phi")
-    try:
-        k, l, p = np.broadcast_arrays(k, l, p)
-    except ValueError as exc:
-        raise ValueError(
-            "curvature, length and phi must broadcast to one shape, got shapes "
-            f"{np.shape(curvature)}, {np.shape(length)} and {np.shape(phi)}"
-        ) from exc
-    if k.ndim > 1:
-        raise ValueError(f"curvature, length and phi must be 1-d, got shape {k.shape}")
-    k, l, p = (np.atleast_1d(a).astype(np.float64) for a in (k, l, p))
-    h = 0.5 * k * l
-    sh, ch = np.sin(h), np.cos(h)
-    safe = np.where(h == 0.0, 1.0, h)
-    d3 = l * np.where(h == 0.0, 1.0, sh / safe)
-    theta2 = np.arcsin(np.clip(sh * np.sin(p), -1.0, 1.0))
-    theta1 = np.arctan2(-ch, sh * np.cos(p))
-    return np.stack([theta1, theta2, d3, theta2, -theta1], axis=1)
+    return dh_from_arcs(curvature, length, phi, "wj")
 
 
 def joint_names(n: int, chord: Chord = "prismatic") -> list[str]:
@@ -101,31 +84,10 @@ def _support_dict(d: Mapping[str, Any], where: str) -> dict[str, Any]:
         raise InputError(f"{where}: role must be 'support' or 'obstacle', got {role!r}")
     out: dict[str, Any] = {"kind": kind, "role": role, "name": d.get("name")}
     try:
-        if kind == "cylinder":
-            axis = check_finite(d.get("axis", (0.0, 0.0, 1.0)), "axis").reshape(3)
-            norm = float(np.linalg.norm(axis))
-            if norm == 0.0:
-                raise ValueError("axis must not be the zero vector")
-            length = d.get("length")
-            out.update(
-                center=check_finite(d["center"], "center").reshape(3),
-                axis=axis / norm,
-                radius=float(check_nonnegative(d["radius"], "radius", strict=True)),
-                length=None if length is None else float(check_nonnegative(length, "length")),
-            )
-        elif kind == "sphere":
-            out.update(
-                center=check_finite(d["center"], "center").reshape(3),
-                radius=float(check_nonnegative(d["radius"], "radius", strict=True)),
-            )
-        elif kind == "plane":
-            normal = check_finite(d["normal"], "normal").reshape(3)
-            norm = float(np.linalg.norm(normal))
-            if norm == 0.0:
-                raise ValueError("normal must not be the zero vector")
-            out.update(point=check_finite(d["point"], "point").reshape(3), normal=normal / norm)
-        else:
-            raise ValueError(f"kind must be 'cylinder', 'sphere' or 'plane', got {kind!r}")
+        if kind not in SHAPES:
+            allowed = ", ".join(repr(k) for k in SHAPES.names())
+            raise ValueError(f"kind must be one of {allowed}, got {kind!r}")
+        out.update(SHAPES[str(kind)].checked(d))
     except (KeyError, ValueError) as exc:
         msg = f"missing {exc}" if isinstance(exc, KeyError) else str(exc)
         raise InputError(f"{where}: {msg}") from None
@@ -313,11 +275,7 @@ def _from_result(
     duration = float(summary["duration"])
     t, label = _parse_at(at, duration, flag)
     if label == "final":
-        fin = summary["final"]
-        base = np.asarray(fin["base_transform"], dtype=np.float64)
-        k = np.asarray(fin["curvature"], dtype=np.float64)
-        phi = np.asarray(fin["phi"], dtype=np.float64)
-        length = np.asarray(fin["length"], dtype=np.float64)
+        base, k, phi, length = result.final_state()
     else:
         base, k, phi, length = result.state_at(t)
     rest = np.asarray(result.section_length, dtype=np.float64)
