@@ -35,10 +35,8 @@ CASE1 = tomllib.loads((EXAMPLES / "paper_case1.toml").read_text())
 
 
 def run(controller: str = "reflex", **tables: dict[str, Any]) -> Result:
-    """Case 1 with a controller; by the touch law, the one a controller's Bend is carried out
-    with (the geodesic and tight laws run with the reflex only)."""
     d = copy.deepcopy(CASE1)
-    d["coiling"] = {**d.get("coiling", {}), "controller": controller, "law": "touch"}
+    d["coiling"] = {**d.get("coiling", {}), "controller": controller}
     for key, value in tables.items():
         if key == "support":
             d["support"] = value

@@ -92,13 +92,19 @@ class TendrilInfo(_Part):
 
 
 class FreeCoilingInfo(_DropNone):
-    """Eq. (10) for the FC part (``stiffness`` and the pull's force: with a shear modulus only)."""
+    """Eq. (10) for the FC part (``stiffness``, ``pull_force``: with a shear modulus only)."""
 
     optional_keys = (
-        "stiffness", "pull_force", "pull_force_linear", "pull_force_limit",
-        "pull_force_limited_by", "pull_force_elastic_below", "pull_work", "allowed_shear_stress",
+        "stiffness",
+        "pull_force",
+        "pull_force_linear",
+        "pull_force_limit",
+        "pull_force_limited_by",
+        "pull_force_elastic_below",
+        "pull_work",
+        "allowed_shear_stress",
         "recovery_stress",
-    )  # fmt: skip
+    )
     l0: float = quantity("m")
     n_c: float = quantity("1")
     l1: float = quantity("m")
@@ -116,6 +122,24 @@ class FreeCoilingInfo(_DropNone):
     pull_work: float | None = quantity("J", None)
     allowed_shear_stress: float | None = quantity("Pa", None)
     recovery_stress: float | None = quantity("Pa", None)
+
+
+class Bending(_Part):
+    """Bending angle per coiled section: what the sections took and the coiling law's curve."""
+
+    sections: int
+    median: float = quantity("rad")
+    min: float = quantity("rad")
+    max: float = quantity("rad")
+    first: float = quantity("rad")
+    law_median: float | None = quantity("rad", None)
+
+
+class CoilGap(_Part):
+    """Clearance of the coiled chords: negative where a chord dips inside the offset surface."""
+
+    smallest: float = quantity("m")
+    largest: float = quantity("m")
 
 
 class FinalState(_Part):
@@ -153,21 +177,17 @@ class Summary(_Part):
     supports: list[dict[str, Any]] = Field(description="the shapes, as their kind writes them")
     first_contact: FirstContact | None
     capstan: Capstan | None
-    coiling_law: str
-    min_turns: float = quantity("1")
-    bending: dict[str, Any] | None = quantity("rad (per section)")
     contact_sections: list[int]
-    coil_gap: dict[str, float] | None = quantity(
-        "m (coiled chords' clearance; negative: inside the offset surface)"
-    )
-    self_distance: float | None = quantity(
-        "m (closest centre lines of coiled chords half a turn apart)"
-    )
     touch_order: list[int]
     report_tolerance: float = quantity("m")
     coils: float | None = quantity("turns about the support axis (wrap angle / 2 pi)")
     wrapped_length: float | None = quantity("m")
     wrapped_circumferences: float | None = quantity("wrapped length / support circumference")
+    coiling_law: str
+    min_turns: float = quantity("turns")
+    bending: Bending | None
+    coil_gap: CoilGap | None
+    self_distance: float | None = quantity("m")
     min_coilable_radius: float = quantity("m")
     tendril: TendrilInfo
     free_coiling: FreeCoilingInfo | None

@@ -1,24 +1,32 @@
-"""Reflex coiling, section by section, by the ``touch`` law (paper 3.2, 3.4; Fig. 3, Fig. 7).
+"""Reflex coiling, section by section (paper 3.2, 3.4; Fig. 3, Fig. 7): compiled.
 
 Three layers, from the inside out:
 
-1. **The touch law** (:func:`bend_until_touch`): what ONE section does once its turn comes --
-   bend toward the support, in the plane of the section's start tangent and the last contact
-   normal, until the next piece of the tendril (the bending chord or the straight rest after it)
-   touches a shape, or up to the limit angle. It decides section by section, so it is the law a
-   controller's :class:`~tendrilsim.behaviour.control.Bend` is carried out with. The ``geodesic``
-   and ``tight`` laws (``[coiling] law``, :mod:`tendrilsim.behaviour._coil_laws`) instead plan the
-   whole coil on a cylinder ahead and then bend it in time; they run with the reflex.
+1. **The coiling law** (:func:`bend_until_touch`): what ONE section does once its turn comes --
+   which plane it bends in and by how much. Today's (the paper's) law: bend toward the support,
+   in the plane of the section's start tangent and the last contact normal, until the next piece
+   of the tendril (the bending chord or the straight rest after it) touches a shape, or up to the
+   limit angle. A law returns ``(theta, phi, which, s_a, s_b)``; see its docstring.
+
+   The ``geodesic`` and ``tight`` laws (:mod:`tendrilsim.behaviour._coil_laws`) are of the other
+   kind: they follow a curve on the support's offset surface, so they plan every section's arc
+   at the first touch and the reflex then bends them in turn.
+
+   *Adding a per-section coiling law* (the seam for it): write another ``@njit`` function with
+   the same parameters and return values next to :func:`bend_until_touch`, give it a code in
+   :data:`COILING_LAWS`, and add one branch to :func:`apply_law`. Nothing
+   else changes: :func:`coil_section` carries out whatever the law returns (sets the section's
+   curvature and bending times, records the touch, moves the frame on), and every controller --
+   the compiled reflex and the Python-driven ones -- goes through :func:`coil_section`.
 
 2. **One section** (:func:`coil_section`): the section whose turn it is either already touches
-   (recorded, not bent) or is bent by the touch law; a touch on an obstacle or another shape
-   stops.
+   (recorded, not bent) or is bent by the law; a touch on an obstacle or another shape stops.
 
 3. **The reflex loop** (:func:`coil_loop`): the paper's controller compiled -- a touch on section
    ``i`` bends section ``i + 1`` -- over :func:`coil_section`, returning now and then to Python
    to report progress. Other controllers (:mod:`tendrilsim.behaviour.control`) are driven from
    Python by :class:`tendrilsim.behaviour.simulator.Simulator`, one :func:`coil_section` per
-   ``Bend``.
+   :class:`~tendrilsim.behaviour.control.Bend`.
 """
 
 from __future__ import annotations
@@ -28,6 +36,7 @@ import math
 import numpy as np
 from numba import njit
 
+from tendrilsim._registry import Registry
 from tendrilsim.behaviour._dispatch import segment_contact_all
 from tendrilsim.behaviour._pieces import CHORD, REST, bend_pieces
 from tendrilsim.behaviour._roots import first_root, split_first_root, xtol_for
@@ -35,12 +44,17 @@ from tendrilsim.behaviour.stepping import step_bend
 from tendrilsim.kinematics._kernels import section_into
 
 __all__ = [
+    "COILING_LAWS",
     "GRASPED",
+    "LAW_GEODESIC",
+    "LAW_TIGHT",
+    "LAW_TOUCH",
     "LIMIT_REACHED",
     "OBSTRUCTED",
     "PAUSED",
     "TOUCHED",
     "TOUCH_COLUMNS",
+    "apply_law",
     "bend_until_touch",
     "coil_loop",
     "coil_section",
@@ -52,6 +66,16 @@ __all__ = [
 GRASPED, LIMIT_REACHED, OBSTRUCTED, PAUSED, TOUCHED = 0, 1, 2, 3, 4
 #: columns of the touch table written by :func:`coil_section`
 TOUCH_COLUMNS = ("time", "section", "shape", "px", "py", "pz", "nx", "ny", "nz", "arclength")
+
+#: the coiling laws' codes: ``touch`` is a per-section law of this module (bend until a piece
+#: touches); ``geodesic`` and ``tight`` plan the arcs of a whole coil on a cylinder
+#: (:mod:`tendrilsim.behaviour._coil_laws`)
+LAW_TOUCH, LAW_GEODESIC, LAW_TIGHT = 0, 1, 2
+#: coiling laws by the name a scenario uses (``[coiling] law``)
+COILING_LAWS: Registry[int] = Registry("coiling law")
+COILING_LAWS.add("touch", LAW_TOUCH)
+COILING_LAWS.add("geodesic", LAW_GEODESIC)
+COILING_LAWS.add("tight", LAW_TIGHT)
 
 _jit = njit(cache=True, error_model="numpy")
 
@@ -73,6 +97,10 @@ def _record(
     row[9] = s
 
 
+# --------------------------------------------------------------------------------------------------
+# 1. the coiling law of one section
+
+
 @_jit
 def set_bend(
     F: np.ndarray, b: int, theta: float, ph: float, ls: float, rate: float, t: float,
@@ -81,7 +109,7 @@ def set_bend(
 ) -> float:  # pragma: no cover - compiled  # fmt: skip
     """Section ``b`` (starting at frame ``F``) bends by ``theta`` toward ``ph`` at ``rate`` from
     time ``t``: writes its curvature, plane and bending times, its end frame into ``F1`` (``A``
-    scratch), and returns the time it ends bending."""
+    scratch), and returns the time it ends bending. Every coiling law ends here."""
     k[b] = theta / ls
     phi[b] = ph
     bend_start[b] = t
@@ -127,10 +155,6 @@ def locate_touch(
     return tt, sh, ax, ay, az, section, (b + 1) * ls + s_rest
 
 
-# --------------------------------------------------------------------------------------------------
-# 1. the touch law of one section
-
-
 @_jit
 def bend_until_touch(
     F: np.ndarray,
@@ -147,7 +171,7 @@ def bend_until_touch(
     planar: bool,
     origin: np.ndarray,
 ) -> tuple[float, float, int, float, float]:  # pragma: no cover - compiled
-    """The touch law: section ``b`` bends toward the support until a piece touches.
+    """The paper's coiling law: section ``b`` bends toward the support until a piece touches.
 
     Parameters
     ----------
@@ -229,6 +253,34 @@ def bend_until_touch(
     return theta, ph, which, s_a, s_b
 
 
+@_jit
+def apply_law(
+    law: int,
+    F: np.ndarray,
+    normal: np.ndarray,
+    b: int,
+    n: int,
+    ls: float,
+    limit: float,
+    target: float,
+    tol: float,
+    shapes: np.ndarray,
+    stepping: bool,
+    dtheta: float,
+    planar: bool,
+    origin: np.ndarray,
+) -> tuple[float, float, int, float, float]:  # pragma: no cover - compiled
+    """The coiling law ``law`` (a code of :data:`COILING_LAWS`) for section ``b``.
+
+    The one place that chooses between coiling laws: add a branch here for a new one.
+    """
+    if law == LAW_TOUCH:
+        return bend_until_touch(
+            F, normal, b, n, ls, limit, target, tol, shapes, stepping, dtheta, planar, origin
+        )
+    raise ValueError("unknown coiling law")
+
+
 # --------------------------------------------------------------------------------------------------
 # 2. one section
 
@@ -249,6 +301,7 @@ def coil_section(
     dtheta: float,
     planar: bool,
     rate: float,
+    law: int,
     t: float,
     k: np.ndarray,
     phi: np.ndarray,
@@ -301,8 +354,8 @@ def coil_section(
         for r in range(3):
             F[r, 3] = p1[r]
         return TOUCHED, m, t, b
-    theta, ph, which, s_a, s_b = bend_until_touch(
-        F, normal, b, n, ls, limit, target, tol, shapes, stepping, dtheta, planar, p0
+    theta, ph, which, s_a, s_b = apply_law(
+        law, F, normal, b, n, ls, limit, target, tol, shapes, stepping, dtheta, planar, p0
     )
     done = math.isnan(theta)
     th = limit if done else theta
@@ -348,6 +401,7 @@ def coil_loop(
     dtheta: float,
     planar: bool,
     rate: float,
+    law: int,
     t0: float,
     k: np.ndarray,
     phi: np.ndarray,
@@ -380,7 +434,7 @@ def coil_loop(
             return PAUSED, m, t, touched
         status, m, t, now = coil_section(
             F, normal, b, support, n, ls, limit, target, tol, shapes, stepping, dtheta, planar,
-            rate, t, k, phi, bend_start, bend_end, touches, m,
+            rate, law, t, k, phi, bend_start, bend_end, touches, m,
         )  # fmt: skip
         if status != TOUCHED:
             return status, m, t, touched if now < 0 else now

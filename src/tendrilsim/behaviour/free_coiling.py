@@ -26,8 +26,7 @@ __all__ = [
     "away_from_supports",
     "free_coiling_numbers",
     "plan_pull",
-    "pull_force_numbers",
-    "pull_work",
+    "pull_force",
     "spring_centreline",
 ]
 
@@ -72,53 +71,47 @@ def free_coiling_numbers(l0: float, fc: Any) -> dict[str, Any]:
             )
         )  # Eq. (2)
         info["stiffness"] = stiffness
-        info.update(pull_force_numbers(fc, stiffness, l0, l1))
+        info.update(pull_force(stiffness, l0, l1, fc))
     return info
 
 
-def pull_force_numbers(fc: Any, stiffness: float, l0: float, l1: float) -> dict[str, Any]:
+def pull_force(stiffness: float, l0: float, l1: float, fc: Any) -> dict[str, Any]:
     """The FC spring's pull: linear ``K (L - l1)`` up to the wire's force limit.
 
     The spring, closed at ``l1``, is stretched to ``l0`` when the pull starts; its force is
     bounded by the allowed shear stress of the wire (Wahl-corrected) and by the SMA's recovery
-    stress (as a shear stress, ``sigma / sqrt(3)``), whichever is lower. ``fc`` is the scenario's
-    ``[free_coiling]`` (its ``allowed_shear_stress`` and ``recovery_stress``, by default the NiTi
-    material's).
-    """
-    from tendrilsim.mechanics.materials import nitinol_table3
+    stress (as a shear stress, ``sigma / sqrt(3)``), whichever is lower (``docs/scenario.md``,
+    "The pull force"). ``fc`` is the scenario's ``[free_coiling]``; stresses it leaves out come
+    from the NiTi material (:func:`tendrilsim.mechanics.materials.nitinol_table3`).
 
-    mat = nitinol_table3()
-    tau_allowed = fc.allowed_shear_stress or mat.allowed_shear_stress
-    sigma_rec = fc.recovery_stress or mat.recovery_stress
+    Returns the summary's pull-force entries: ``pull_force`` (N, at the start of the pull),
+    ``pull_force_linear``, ``pull_force_limit``, ``pull_force_limited_by``,
+    ``pull_force_elastic_below`` (m, the FC length below which the spring is linear),
+    ``pull_work`` (J), ``allowed_shear_stress`` and ``recovery_stress`` (Pa).
+    """
+    mat = mech.materials.nitinol_table3()
+    tau_allowed = getattr(fc, "allowed_shear_stress", None) or mat.allowed_shear_stress
+    sigma_rec = getattr(fc, "recovery_stress", None) or mat.recovery_stress
     assert tau_allowed is not None and sigma_rec is not None
     tau_rec = sigma_rec / math.sqrt(3.0)
     tau = min(tau_allowed, tau_rec)
     limit = float(mech.spring_force_limit(fc.coil_diameter, fc.wire_diameter, tau))
     linear = float(mech.spring_force(stiffness, l0, l1))
-    force = min(linear, limit)
-    # length of the FC part at which the force reaches the limit while it shortens
-    elastic_from = l1 + limit / stiffness if stiffness > 0 else l0
+    by = "linear"
+    if linear > limit:
+        by = "allowed_shear_stress" if tau_allowed <= tau_rec else "recovery_stress"
+    x = max(l0 - l1, 0.0)  # stretch at the start
+    xe = min(x, limit / stiffness) if stiffness > 0 else x  # stretch below which it is linear
     return {
-        "pull_force": force,
+        "pull_force": min(linear, limit),
         "pull_force_linear": linear,
         "pull_force_limit": limit,
-        "pull_force_limited_by": "linear"
-        if linear <= limit
-        else ("allowed_shear_stress" if tau_allowed <= tau_rec else "recovery_stress"),
-        "pull_force_elastic_below": min(elastic_from, l0),
-        "pull_work": pull_work(stiffness, l0, l1, limit),
+        "pull_force_limited_by": by,
+        "pull_force_elastic_below": min(l1 + xe, l0),
+        "pull_work": float(limit * (x - xe) + 0.5 * stiffness * xe * xe),
         "allowed_shear_stress": tau_allowed,
         "recovery_stress": sigma_rec,
     }
-
-
-def pull_work(stiffness: float, l0: float, l1: float, limit: float) -> float:
-    """Work of the pull from ``l0`` to ``l1``, J: ``int min(K (L - l1), F_max) dL``."""
-    if l0 <= l1:
-        return 0.0
-    x = l0 - l1  # stretch at the start
-    xe = min(x, limit / stiffness) if stiffness > 0 else x  # stretch below which it is linear
-    return float(limit * (x - xe) + 0.5 * stiffness * xe * xe)
 
 
 @dataclass(frozen=True)

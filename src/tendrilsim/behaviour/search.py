@@ -85,7 +85,9 @@ class Search:
         """Tendril length at time ``t``, m."""
         return self.growth.length(t, self.length)
 
-    def _refine_step(self, t: float, dt: float, table: F64, origin: F64) -> float:
+    def _refine_step(
+        self, t: float, dt: float, law: F64, growth: F64, table: F64, origin: F64
+    ) -> float:
         """The touching time within the step that detected it, by bisection (stepping search).
 
         The fixed steps find the step in which the tendril first comes within reach; a grazing
@@ -95,7 +97,6 @@ class Search:
         if t <= 0.0:
             return t
         R, p1 = np.empty((4, 4)), np.empty(3)
-        law, growth = self.law.pack(), self.growth.pack()
 
         def touching(x: float) -> bool:
             c, _, _ = straight_clearance(x, law, growth, table, origin, self.length, R, p1)
@@ -138,7 +139,7 @@ class Search:
             dt = self.law.step_time(self.angle_step)
             t = step_search(dt, self.t_max, self.target, law, growth, table, origin, self.length)
             if not math.isnan(t):
-                t = self._refine_step(t, dt, table, origin)
+                t = self._refine_step(t, dt, law, growth, table, origin)
         if math.isnan(t):
             return None, self.length_at(self.t_max)
         B = self.base(t, origin)

@@ -39,9 +39,11 @@ from tendrilsim.geometry import ClosestPoints, chain_self_distance
 from tendrilsim.kinematics import chain_frames
 from tendrilsim.result import FORMAT_VERSION, OUTCOMES, PHASES, Event, Result
 from tendrilsim.scenario import Scenario
-from tendrilsim.shapes import ROW_WIDTH, SHAPES, shape_table
+from tendrilsim.shapes import SHAPES, shape_table
 from tendrilsim.summary import (
+    Bending,
     Capstan,
+    CoilGap,
     EventRecord,
     FinalState,
     FirstContact,
@@ -88,9 +90,6 @@ class _Run:
     base: F64 = field(default_factory=lambda: np.eye(4))  # stem pose after the search
     fc_info: dict[str, Any] | None = None
     pull: Pull = field(default_factory=Pull)
-    law_used: str = "none"  # the coiling law that ran
-    law_bend: F64 | None = None  # the law's own bending angle per section (rad), NaN: none
-    self_distance: float = math.inf  # of the coil, m (inf: nothing within reach)
 
 
 class Simulator:
@@ -128,6 +127,9 @@ class Simulator:
         )  # fmt: skip
         self.origin = np.zeros(3)
         self.events: list[Event] = []
+        self.law_used = "none"  # the coiling law that ran (set by the COILING state)
+        self.law_bend = np.full(self.n, np.nan)  # the law's own bending per section, rad
+        self.self_distance = math.inf  # of the coil, m (inf: nothing within reach)
 
     # ---------------------------------------------------------------------------------------------
     def _closest(self, shape: int, p0: F64, p1: F64) -> ClosestPoints:
@@ -186,36 +188,16 @@ class Simulator:
         return State.DONE
 
     def _coiling(self, run: _Run) -> State:
-        """COILING: the controller bends the sections one by one from the first touch, each by
-        the coiling law; then the grasp criterion."""
+        """COILING: the controller bends the sections one by one from the first touch."""
         assert run.touch is not None
         first = run.touch
         name = self.sc.coiling.controller
         cls = CONTROLLERS[name]
-        run.law_used = self._law_for(first, run.base) if cls is Reflex else "touch"
-        if run.law_used != "touch":
-            outcome = self._coil_by_law(first, run)
-        else:
-            outcome = self._coil_by_touch(first, run, cls, name)
-        if outcome != "grasped":
-            return State.DONE
-        t_end, last = run.t_end, run.touches[-1]
-        turns = self._turns(run)
-        run.self_distance = self._self_distance(run)
-        if run.self_distance < 2.0 * self.sc.tendril.radius * (1.0 - 1e-6):
-            run.outcome = "self_contact"
-            self._event(t_end, "self_contact", last)
-            return State.DONE
-        if turns < self.sc.coiling.min_turns:
-            run.outcome = "short_wrap"
-            self._event(t_end, "short_wrap", last)
-            return State.DONE
-        self._event(t_end, "grasp", last)
-        return State.FREE_COILING
-
-    def _coil_by_touch(self, first: Touch, run: _Run, cls: type[ControllerBase], name: str) -> str:
-        """Coiling by the touch law: the compiled reflex, or a controller driven from Python."""
-        if cls is Reflex:
+        self.law_used = self._law_for(first, run.base)
+        if self.law_used != "touch":
+            driver = None if cls is Reflex else (cls(), name)
+            status, table, m, t_end = self._coil_by_law(first, run, driver)
+        elif cls is Reflex:
             status, table, m, t_end = self._reflex(first, run)
         else:
             status, table, m, t_end = self._drive(cls(), name, first, run)
@@ -238,96 +220,25 @@ class Simulator:
         if status == _STOP:
             run.outcome = "stopped"
             self._event(t_end, "stop", section=run.touches[-1].section)
-            return run.outcome
+            return State.DONE
         run.outcome = {
             C.GRASPED: "grasped", C.LIMIT_REACHED: "limit_reached", C.OBSTRUCTED: "obstructed"
         }[status]  # fmt: skip
-        return run.outcome
-
-    def _law_for(self, first: Touch, base: F64) -> str:
-        """The coiling law that applies to this touch (``touch`` where a law cannot)."""
-        law = self.sc.coiling.law
-        shape = self.shapes[first.shape]
-        if law == "touch" or self.kinds[first.shape].name != "cylinder":
-            return "touch"  # the geodesic and tight laws read a cylinder's row of the table
-        if self.law.planar and abs(float(shape.axis @ base[:3, 1])) < 1 - 1e-9:
-            return "touch"  # a planar tendril can wind only about an axis normal to its plane
-        return law
-
-    def _coil_by_law(self, first: Touch, run: _Run) -> str:
-        """Reflex coiling on a cylinder by the ``geodesic`` or ``tight`` law (``_coil_laws``)."""
-        n, ls = self.n, self.ls
-        co = self.sc.coiling
-        r = self.sc.tendril.radius
-        b0 = first.section + 1
-        F = self._start_frame(first, run)
-        others_index = np.array([i for i in range(len(self.shapes)) if i != first.shape], np.int64)
-        others = self.table[others_index] if others_index.size else np.zeros((0, ROW_WIDTH))
-        gap = co.pitch if co.pitch is not None else 2.0 * r
-        table = np.empty((n - b0 + 2, len(C.TOUCH_COLUMNS)))
-        run.law_bend = np.full(n, np.nan)
-        row = self.table[first.shape]
-        kp, pp = np.zeros(n - b0), np.zeros(n - b0)
-        status, planned, _, _ = CL.plan_coil(
-            CL.COILING_LAWS[run.law_used], F.copy(), np.asarray(first.point, float),
-            row[2:5].copy(), row[5:8].copy(), float(row[8]) + r, gap, float(row[9]), ls, n - b0,
-            self.limit, self.law.planar, kp, pp, run.law_bend[b0:],
-        )  # fmt: skip
-        j, m, t_end = 0, 0, first.time
-        chunk = max(1000, n // 50)  # return to Python now and then to show progress
-        obstructed = False
-        while j < planned and not obstructed:
-            j1 = min(planned, j + chunk)
-            obstructed, m, t_end = CL.bend_planned(
-                j, j1, kp, pp, F, row.copy(), first.shape, others, others_index, b0, n, ls,
-                co.method == "stepping", co.angle_step, co.contact_tolerance, self.target,
-                co.rate, t_end, run.k, run.phi, run.bend_start, run.bend_end, table, m,
-            )  # fmt: skip
-            j = j1
-            self._progress("coiling", 0.25 + 0.5 * (b0 + j) / n)
-        run.t_end = t_end
-        for trow in table[:m]:
-            touch = Touch(
-                float(trow[0]), int(trow[1]), int(trow[2]), trow[3:6].copy(), trow[6:9].copy(),
-                float(trow[9]),
-            )  # fmt: skip
-            run.touches.append(touch)
-            kind = "obstructed" if touch.shape != first.shape else "coil_contact"
-            self._event(touch.time, kind, touch)
-        if obstructed:
-            run.outcome = "obstructed"
-        elif status == CL.LIMIT_REACHED:
-            self._event(t_end, "limit", section=int(np.nanargmax(run.bend_end)))
-            run.outcome = "limit_reached"
-        else:
-            if status == CL.OFF_END:
-                self._event(t_end, "off_end", section=run.touches[-1].section)
-            run.outcome = "grasped"
-        return run.outcome
-
-    def _self_distance(self, run: _Run) -> float:
-        """Smallest distance between coiled chords more than half a turn apart (``inf``: none
-        within reach), m; from the first contact's section to the tip."""
-        first = run.touches[0]
-        r = self.sc.tendril.radius
-        wrap = self.kinds[first.shape].wrap_radius(self.shapes[first.shape])
-        radius = getattr(self.shapes[first.shape], "radius", None) if wrap is None else wrap
-        a = (radius if radius is not None else self.L) + r
-        frames = chain_frames(run.k, np.full(self.n, self.ls), run.phi, base=run.base)
-        d, _, _ = chain_self_distance(
-            frames[first.section :, :3, 3], math.pi * a, 2.0 * r + 4.0 * self.ls
-        )
-        return float(d)
-
-    def _turns(self, run: _Run) -> float:
-        """Turns about the coiled support's axis from the first contact to the last."""
-        first = run.touches[0]
-        axis = self.kinds[first.shape].wrap_axis(self.shapes[first.shape])
-        on = [t for t in run.touches if t.shape == first.shape]
-        if axis is None or len(on) < 2:
-            return 0.0
-        frames = chain_frames(run.k, np.full(self.n, self.ls), run.phi, base=run.base)
-        return _wrap_turns(frames, first, on[-1], *axis, to_end=run.law_used != "touch")
+        if run.outcome != "grasped":
+            return State.DONE
+        # the grasp criterion: no self-contact, and at least min_turns about the support's axis
+        turns = self._turns(run)
+        self.self_distance = self._coil_self_distance(run)
+        if self.self_distance < 2.0 * self.sc.tendril.radius * (1.0 - 1e-6):
+            run.outcome = "self_contact"
+            self._event(t_end, "self_contact", run.touches[-1])
+            return State.DONE
+        if turns < self.sc.coiling.min_turns:
+            run.outcome = "short_wrap"
+            self._event(t_end, "short_wrap", run.touches[-1])
+            return State.DONE
+        self._event(t_end, "grasp", run.touches[-1])
+        return State.FREE_COILING
 
     def _free_coiling(self, run: _Run) -> State:
         """FREE_COILING: the FC part coils into a spring and pulls the stem (Eq. 10)."""
@@ -379,7 +290,7 @@ class Simulator:
         co = self.sc.coiling
         return (
             self.n, self.ls, self.limit, self.target, co.contact_tolerance, self.table,
-            co.method == "stepping", co.angle_step, self.law.planar, co.rate,
+            co.method == "stepping", co.angle_step, self.law.planar, co.rate, C.LAW_TOUCH,
         )  # fmt: skip
 
     def _start_frame(self, first: Touch, run: _Run) -> F64:
@@ -396,11 +307,11 @@ class Simulator:
         normal = first.normal.copy()
         touched, t, m = first.section, first.time, 0
         chunk = max(1000, n // 50)  # return to Python now and then to show progress
-        n_, ls, limit, target, tol, shapes, stepping, dtheta, planar, rate = self._coil_args()
+        n_, ls, limit, target, tol, shapes, stepping, dtheta, planar, rate, law = self._coil_args()
         while True:
             status, m, t, touched = C.coil_loop(
                 F, normal, touched, first.shape, n_, ls, limit, target, tol, shapes, stepping,
-                dtheta, planar, rate, t, run.k, run.phi, run.bend_start, run.bend_end,
+                dtheta, planar, rate, law, t, run.k, run.phi, run.bend_start, run.bend_end,
                 table, m, touched + 1 + chunk,
             )  # fmt: skip
             if status != C.PAUSED:
@@ -417,7 +328,7 @@ class Simulator:
         table = np.empty((n + 1, len(C.TOUCH_COLUMNS)))
         normal = first.normal.copy()
         touched, t, m = first.section, first.time, 0
-        _, ls, limit, target, tol, shapes, stepping, dtheta, planar, rate = self._coil_args()
+        _, ls, limit, target, tol, shapes, stepping, dtheta, planar, rate, law = self._coil_args()
         controller.reset(n)
         contact = Contact(
             first.time, first.section, first.shape, tuple(map(float, first.point)),  # type: ignore[arg-type]
@@ -458,7 +369,7 @@ class Simulator:
             F[:3, 3] += F[:3, 2] * (u - touched - 1) * self.ls  # the sections between: straight
             status, m, t, now = C.coil_section(
                 F, normal, u, first.shape, n, ls, limit, target, tol, shapes, stepping, dtheta,
-                planar, rate, t, run.k, run.phi, run.bend_start, run.bend_end, table, m,
+                planar, rate, law, t, run.k, run.phi, run.bend_start, run.bend_end, table, m,
             )  # fmt: skip
             last_bent = max(u, now)
             if status != C.TOUCHED:
@@ -471,6 +382,169 @@ class Simulator:
             )  # fmt: skip
             self._progress("coiling", 0.25 + 0.5 * (touched + 1) / n)
         raise AssertionError("unreachable: a Bend always moves on")  # pragma: no cover
+
+    # ---------------------------------------------------------------------------------------------
+    # coiling by a law (geodesic, tight): tendrilsim.behaviour._coil_laws
+
+    def _law_for(self, first: Touch, base: F64) -> str:
+        """The coiling law that applies to this touch (``touch`` where a law cannot)."""
+        law = self.sc.coiling.law
+        kind, shape = self.kinds[first.shape], self.shapes[first.shape]
+        wrap = kind.wrap_axis(shape)
+        if law == "touch" or wrap is None or kind.wrap_radius(shape) is None:
+            return "touch"  # the laws follow a curve on a cylinder: a shape with a wrap axis
+        if self.law.planar:
+            axis = np.asarray(wrap[1], dtype=float)
+            if abs(float(axis @ base[:3, 1])) < 1 - 1e-9:
+                return "touch"  # a planar tendril can wind only about an axis normal to its plane
+        return law
+
+    def _plan(self, F: F64, contact: F64, shape: int, b0: int) -> tuple[int, int, F64, F64]:
+        """The law's arcs of sections ``b0 ..`` from frame ``F`` (not changed)."""
+        n, r = self.n, self.sc.tendril.radius
+        co = self.sc.coiling
+        kind, geom = self.kinds[shape], self.shapes[shape]
+        wrap, radius = kind.wrap_axis(geom), kind.wrap_radius(geom)
+        assert wrap is not None and radius is not None
+        center, axis = (np.ascontiguousarray(v, dtype=float) for v in wrap)
+        axis = axis / np.linalg.norm(axis)
+        half = float(getattr(geom, "half_length", math.inf))
+        gap = co.pitch if co.pitch is not None else 2.0 * r
+        kp, pp = np.zeros(n - b0), np.zeros(n - b0)
+        status, planned, _, _ = CL.plan_coil(
+            C.COILING_LAWS[self.law_used], F.copy(), np.asarray(contact, float), center, axis,
+            radius + r, gap, half, self.ls, n - b0, self.limit, self.law.planar, kp, pp,
+            self.law_bend[b0:],
+        )  # fmt: skip
+        return status, planned, kp, pp
+
+    def _coil_by_law(
+        self, first: Touch, run: _Run, driver: tuple[ControllerBase, str] | None
+    ) -> tuple[int, F64, int, float]:
+        """Coiling on a cylinder by the ``geodesic`` or ``tight`` law.
+
+        The reflex (``driver`` None) bends the planned sections one after the other, compiled,
+        returning now and then to report progress; another controller is asked at every contact
+        (``Bend(u)``: section ``u`` bends by the law, replanned from there if sections were
+        skipped; ``Stop``: stop).
+        """
+        n, ls = self.n, self.ls
+        co = self.sc.coiling
+        b0 = first.section + 1
+        F = self._start_frame(first, run)
+        others_index = np.array([i for i in range(len(self.shapes)) if i != first.shape], np.int64)
+        others = self.table[others_index]
+        row = self.table[first.shape].copy()
+        table = np.empty((n - b0 + 2, len(C.TOUCH_COLUMNS)))
+        status, planned, kp, pp = self._plan(F, first.point, first.shape, b0)
+        stepping = co.method == "stepping"
+        m, t = 0, first.time
+
+        def bend(j0: int, j1: int) -> bool:
+            nonlocal m, t
+            hit, m, t = CL.bend_planned(
+                j0, j1, kp, pp, F, row, first.shape, others, others_index, b0, n, ls, stepping,
+                co.angle_step, co.contact_tolerance, self.target, co.rate, t, run.k, run.phi,
+                run.bend_start, run.bend_end, table, m,
+            )  # fmt: skip
+            return bool(hit)
+
+        def finish(j: int) -> tuple[int, F64, int, float]:
+            if status == CL.LIMIT_REACHED and j >= planned:
+                return C.LIMIT_REACHED, table, m, t
+            if status == CL.OFF_END and j >= planned:
+                self._event(t, "off_end", section=b0 + planned - 1)
+            return C.GRASPED, table, m, t
+
+        if driver is None:
+            chunk = max(1000, n // 50)  # return to Python now and then to show progress
+            for j in range(0, planned, chunk):
+                if bend(j, min(planned, j + chunk)):
+                    return C.OBSTRUCTED, table, m, t
+                self._progress("coiling", 0.25 + 0.5 * (b0 + min(planned, j + chunk)) / n)
+            return finish(planned)
+        controller, name = driver
+        controller.reset(n)
+        contact = _contact_of(first)
+        touched, j = first.section, 0
+        for _ in range(n + 1):  # every Bend moves on by one section at least
+            cmd = self._command(controller, name, contact, touched)
+            if isinstance(cmd, str):
+                run.stop_reason = cmd
+                return _STOP, table, m, t
+            if cmd < 0:  # no command at the tip
+                return finish(j)
+            if cmd != b0 + j:  # sections skipped stay straight: plan again from the new one
+                F[:3, 3] += F[:3, 2] * (cmd - (b0 + j)) * ls
+                b0, j = cmd, 0
+                status, planned, kp, pp = self._plan(F, F[:3, 3].copy(), first.shape, b0)
+            if j >= planned:
+                return finish(j)
+            if bend(j, j + 1):
+                return C.OBSTRUCTED, table, m, t
+            touched, j = b0 + j, j + 1
+            contact = _contact_of_row(table[m - 1])
+            self._progress("coiling", 0.25 + 0.5 * (touched + 1) / n)
+        raise AssertionError("unreachable: a Bend always moves on")  # pragma: no cover
+
+    def _command(
+        self, controller: ControllerBase, name: str, contact: Contact, touched: int
+    ) -> int | str:
+        """The section the controller bends next (-1: none, at the tip), or why it stops."""
+        commands = list(controller.on_contact(contact))
+        bends = [c for c in commands if isinstance(c, Bend)]
+        stops = [c for c in commands if isinstance(c, Stop)]
+        others = [c for c in commands if not isinstance(c, Bend | Stop)]
+        if others:
+            kinds = sorted({type(c).__name__ for c in others})
+            raise InputError(
+                f"controller {name!r} returned {', '.join(kinds)}: the tendril simulator "
+                "carries out Bend and Stop only"
+            )
+        if stops:
+            return stops[0].reason or f"controller {name!r} stopped"
+        if not bends:
+            return -1 if touched >= self.n - 1 else f"controller {name!r} gave no command"
+        if len(bends) > 1:
+            raise InputError(
+                f"controller {name!r} returned {len(bends)} Bend commands for one contact: "
+                "the tendril bends one section at a time"
+            )
+        u = bends[0].unit
+        if not touched < u < self.n:
+            raise InputError(
+                f"controller {name!r}: Bend({u}) after a touch on section {touched}: only a "
+                f"section after every bent or touched one can bend ({touched + 1}..{self.n - 1})"
+            )
+        return u
+
+    def _coil_frames(self, run: _Run) -> F64:
+        """The chain's frames when the coiling ended."""
+        return chain_frames(run.k, np.full(self.n, self.ls), run.phi, base=run.base)
+
+    def _turns(self, run: _Run) -> float:
+        """Turns about the coiled support's axis from the first contact to the last."""
+        first = run.touches[0]
+        on = [t for t in run.touches if t.shape == first.shape]
+        axis = self.kinds[first.shape].wrap_axis(self.shapes[first.shape])
+        if axis is None or len(on) < 2:
+            return 0.0
+        return _wrap_turns(
+            self._coil_frames(run), first, on[-1], *axis, to_end=self.law_used != "touch"
+        )
+
+    def _coil_self_distance(self, run: _Run) -> float:
+        """Smallest distance between coiled chords more than half a turn apart (``inf``: none
+        within reach), m; from the first contact's section to the tip."""
+        first = run.touches[0]
+        r = self.sc.tendril.radius
+        radius = self.kinds[first.shape].wrap_radius(self.shapes[first.shape])
+        a = (radius if radius is not None else self.L) + r
+        frames = self._coil_frames(run)
+        d, _, _ = chain_self_distance(
+            frames[first.section :, :3, 3], math.pi * a, 2.0 * r + 4.0 * self.ls
+        )
+        return d
 
     # ---------------------------------------------------------------------------------------------
     def _result(self, run: _Run) -> Result:
@@ -489,7 +563,7 @@ class Simulator:
         self._progress("sampling", 0.75)
         self._sample(result, run.t_search, run.t_end, run.touches)
         self._progress("done", 1.0)
-        result.summary = self._summary(result, run)
+        result.summary = self._summary(result, run.outcome, run.touches, run.fc_info, run.t_end)
         if run.outcome == "stopped":
             result.summary["outcome_meaning"] = f"{OUTCOMES['stopped']}: {run.stop_reason}"
         return result
@@ -538,9 +612,10 @@ class Simulator:
             clr[:] = np.inf
         r.final_clearance = clr
 
-    def _summary(self, r: Result, run: _Run) -> dict[str, Any]:
-        outcome, touches, fc_info, t_end = run.outcome, run.touches, run.fc_info, run.t_end
-        by_law = run.law_used in ("geodesic", "tight")
+    def _summary(
+        self, r: Result, outcome: str, touches: list[Touch], fc_info: dict[str, Any] | None,
+        t_end: float,
+    ) -> dict[str, Any]:  # fmt: skip
         sc = self.sc
         B, kk, pp, ll = r.state_at(t_end)
         first = touches[0] if touches else None
@@ -548,10 +623,10 @@ class Simulator:
         rep = sc.coiling.report_tolerance
         rep = 0.05 * self.ls if rep is None else rep
         contact_sections: list[int] = []
-        coil_gap: dict[str, float] | None = None
         coiling_outcomes = (
             "grasped", "short_wrap", "self_contact", "limit_reached", "obstructed", "stopped"
         )  # fmt: skip
+        coil_gap: CoilGap | None = None
         if touches and outcome in coiling_outcomes:
             # the final chords within the report tolerance of a support (free coiling does not
             # move the grasping part); see docs/scenario.md
@@ -566,13 +641,11 @@ class Simulator:
             in_reach = clr <= sc.tendril.radius + rep
             first = touches[0]
             contact_sections = [int(i) for i in np.nonzero(in_reach)[0] if i >= first.section]
-            if by_law:
-                # how close the law laid its sections on the support (the first few land on it:
-                # docs/scenario.md)
-                laid = [t.section for t in touches[1:] if t.shape == first.shape]
-                if laid:
-                    gaps = clr[laid] - sc.tendril.radius
-                    coil_gap = {"min": float(np.min(gaps)), "max": float(np.max(gaps))}
+            laid = [t.section for t in touches[1:] if t.shape == first.shape]
+            if self.law_used in ("geodesic", "tight") and laid:
+                # how close the law laid its sections on the support (docs/scenario.md)
+                gaps = clr[laid] - sc.tendril.radius
+                coil_gap = CoilGap(smallest=float(np.min(gaps)), largest=float(np.max(gaps)))
         elif touches:
             contact_sections = [touches[0].section]
         coils: float | None = None
@@ -587,6 +660,7 @@ class Simulator:
             last = [t for t in touches if t.shape == first.shape][-1]  # on the coiled support
             shape, kind = self.shapes[first.shape], self.kinds[first.shape]
             radius, axis = kind.wrap_radius(shape), kind.wrap_axis(shape)
+            by_law = self.law_used in ("geodesic", "tight")
             # a law's coil ends at the end of its last section on the support
             s_last = (last.section + 1) * self.ls if by_law else last.arclength
             if coiled:
@@ -627,17 +701,17 @@ class Simulator:
                 clearance=first.clearance,
             ),
             capstan=capstan,
-            coiling_law=run.law_used,
-            min_turns=sc.coiling.min_turns,
-            bending=_bending_stats(kk, self.ls, run.law_bend, touches),
             contact_sections=contact_sections,
-            coil_gap=coil_gap,
-            self_distance=None if math.isinf(run.self_distance) else run.self_distance,
             touch_order=touch_order,
             report_tolerance=rep,
             coils=coils,
             wrapped_length=wrapped,
             wrapped_circumferences=circumferences,
+            coiling_law=self.law_used,
+            min_turns=sc.coiling.min_turns,
+            bending=_bending(kk, self.ls, self.law_bend, touches),
+            coil_gap=coil_gap,
+            self_distance=None if math.isinf(self.self_distance) else self.self_distance,
             min_coilable_radius=sc.tendril.min_coilable_radius,
             tendril=TendrilInfo(
                 sections=self.n,
@@ -673,9 +747,24 @@ class Simulator:
 _STOP = -1
 
 
-def _bending_stats(
-    k: F64, ls: float, law_bend: F64 | None, touches: list[Touch]
-) -> dict[str, Any] | None:
+def _contact_of(touch: Touch) -> Contact:
+    """A touch as a controller's :class:`~tendrilsim.behaviour.control.Contact`."""
+    p, q = touch.point, touch.normal
+    return Contact(
+        touch.time, touch.section, touch.shape, (float(p[0]), float(p[1]), float(p[2])),
+        (float(q[0]), float(q[1]), float(q[2])),
+    )  # fmt: skip
+
+
+def _contact_of_row(row: F64) -> Contact:
+    """A row of the touch table (:data:`~tendrilsim.behaviour.coiling.TOUCH_COLUMNS`)."""
+    return Contact(
+        float(row[0]), int(row[1]), int(row[2]), (float(row[3]), float(row[4]), float(row[5])),
+        (float(row[6]), float(row[7]), float(row[8])),
+    )  # fmt: skip
+
+
+def _bending(k: F64, ls: float, law_bend: F64, touches: list[Touch]) -> Bending | None:
     """Bending angle per coiled section (rad): what the sections took and the law's own curve."""
     if len(touches) < 2:
         return None
@@ -683,16 +772,12 @@ def _bending_stats(
     if not idx:
         return None
     theta = np.asarray(k)[idx] * ls
-    out: dict[str, Any] = {
-        "sections": len(idx),
-        "median": float(np.median(theta)),
-        "min": float(np.min(theta)),
-        "max": float(np.max(theta)),
-        "first": float(theta[0]),
-    }
-    if law_bend is not None and np.all(np.isfinite(np.asarray(law_bend)[idx])):
-        out["law_median"] = float(np.median(np.asarray(law_bend)[idx]))
-    return out
+    lb = np.asarray(law_bend)[idx]
+    return Bending(
+        sections=len(idx), median=float(np.median(theta)), min=float(np.min(theta)),
+        max=float(np.max(theta)), first=float(theta[0]),
+        law_median=float(np.median(lb)) if np.all(np.isfinite(lb)) else None,
+    )  # fmt: skip
 
 
 def _wrap_turns(
