@@ -63,7 +63,15 @@ from numpy.typing import NDArray
 
 from tendrilsim.errors import InputError
 
-__all__ = ["FORMAT_VERSION", "OUTCOMES", "PHASES", "Event", "Result", "load_result"]
+__all__ = [
+    "FORMAT_VERSION",
+    "OUTCOMES",
+    "PHASES",
+    "Event",
+    "Result",
+    "load_result",
+    "write_result_folder",
+]
 
 FORMAT_VERSION = 1
 
@@ -281,33 +289,51 @@ class Result:
         Path
             The folder written.
         """
-        out = Path(directory)
-        if out.exists() and not out.is_dir():
-            raise InputError(f"{out}: exists and is not a folder; not overwriting it")
-        parent = out.resolve().parent
-        parent.mkdir(parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".tmp", dir=parent))
-        try:
-            with open(tmp / "result.npz", "wb") as f:
-                np.savez_compressed(f, **self.arrays())
-            with open(tmp / "summary.json", "w", encoding="utf-8") as f:
-                json.dump(self.summary, f, indent=2, allow_nan=False, default=_json_default)
-                f.write("\n")
-            old = None
-            if out.exists():
-                if not (out / "summary.json").exists() and any(out.iterdir()):
-                    raise InputError(
-                        f"{out}: exists and is not a tendrilsim result folder; not overwriting it"
-                    )
-                old = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".old", dir=parent))
-                os.replace(out, old / "previous")
-            os.replace(tmp, out)
-            if old is not None:
-                shutil.rmtree(old, ignore_errors=True)
-        except BaseException:
-            shutil.rmtree(tmp, ignore_errors=True)
-            raise
-        return out
+        return write_result_folder(directory, self.arrays(), self.summary)
+
+
+def write_result_folder(
+    directory: str | os.PathLike[str], arrays: dict[str, Any], summary: dict[str, Any]
+) -> Path:
+    """Write ``result.npz`` (``arrays``) and ``summary.json`` into ``directory``, atomically.
+
+    Everything is written into a temporary folder next to ``directory`` first, then moved into
+    place; on any failure (or Ctrl-C) ``directory`` is left as it was. A folder that is not a
+    tendrilsim result (no ``summary.json``, not empty) is never overwritten. Shared by every
+    kind of result (the tendril's :class:`Result`, the robot's).
+
+    Returns
+    -------
+    Path
+        The folder written.
+    """
+    out = Path(directory)
+    if out.exists() and not out.is_dir():
+        raise InputError(f"{out}: exists and is not a folder; not overwriting it")
+    parent = out.resolve().parent
+    parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".tmp", dir=parent))
+    try:
+        with open(tmp / "result.npz", "wb") as f:
+            np.savez_compressed(f, **arrays)
+        with open(tmp / "summary.json", "w", encoding="utf-8") as f:
+            json.dump(summary, f, indent=2, allow_nan=False, default=_json_default)
+            f.write("\n")
+        old = None
+        if out.exists():
+            if not (out / "summary.json").exists() and any(out.iterdir()):
+                raise InputError(
+                    f"{out}: exists and is not a tendrilsim result folder; not overwriting it"
+                )
+            old = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".old", dir=parent))
+            os.replace(out, old / "previous")
+        os.replace(tmp, out)
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return out
 
 
 def _json_default(o: Any) -> Any:

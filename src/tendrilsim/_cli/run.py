@@ -102,8 +102,13 @@ def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from tendrilsim.behaviour import simulate
+    from tendrilsim.robot import is_robot_scenario
     from tendrilsim.scenario import load_scenario
 
+    if is_robot_scenario(args.scenario):  # a [robot] section: the modular robot
+        from tendrilsim.robot._cli import run_robot
+
+        return run_robot(args)
     sc = load_scenario(args.scenario)
     if args.method:
         sc = sc.model_copy(

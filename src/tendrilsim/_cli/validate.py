@@ -23,12 +23,14 @@ def run(args: argparse.Namespace) -> int:
     import json
 
     from tendrilsim.errors import InputError
+    from tendrilsim.robot import is_robot_scenario
+    from tendrilsim.robot._cli import load_checked
     from tendrilsim.scenario import load_scenario
 
     problems: list[str] = []
     for path in args.scenario:
         try:
-            sc = load_scenario(path)
+            sc = load_checked(path) if is_robot_scenario(path) else load_scenario(path)
         except InputError as exc:
             problems.extend(exc.problems)
             continue

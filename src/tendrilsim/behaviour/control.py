@@ -87,7 +87,8 @@ class Contact:
         Outward surface normal of the shape at the contact, world frame.
     side : int
         Which lateral switch was pressed, +1 or -1, for units with sides (the robot's 2D
-        module); 0 otherwise.
+        module: toward the positive or negative bending direction of its hinge); the robot's
+        3D module has a second, orthogonal hinge whose switches are +2 and -2; 0 otherwise.
     """
 
     time: float
@@ -114,6 +115,15 @@ class UnitState:
         Current in each actuator, A.
     touching : bool
         Whether a contact sensor of the unit is pressed now.
+    angles : tuple of float
+        Every hinge angle of the unit, rad (the robot's 3D module has two orthogonal hinges;
+        ``angle`` is the first). Added for the robot; empty where a unit has one angle only.
+    blocked : bool
+        Whether the support stops the unit's hinge from turning further (the robot limits a
+        hinge by contact). Added for the robot's closed-loop controllers.
+    martensite : tuple of float
+        Martensite fraction of each actuator (1 cold ... 0 fully transformed); empty for ideal
+        actuators.
     """
 
     unit: int
@@ -121,6 +131,9 @@ class UnitState:
     temperatures: tuple[float, ...] = ()
     currents: tuple[float, ...] = ()
     touching: bool = False
+    angles: tuple[float, ...] = ()
+    blocked: bool = False
+    martensite: tuple[float, ...] = ()
 
 
 @dataclass(frozen=True, slots=True)

@@ -6,6 +6,8 @@
   resistance, convection to still air, latent heat, Liang-Rogers hysteresis) solved with
   :func:`scipy.integrate.solve_ivp`; :func:`time_to_finish` and :func:`current_for_time` answer the
   two design questions with it.
+- :class:`SMAStepper`: the same model advanced one control period at a time, for loops whose
+  controller changes the current as it goes (the modular robot).
 - :data:`DEVICES` and :func:`evaluate_device`: the paper's three proof-of-concept devices.
 
 All quantities SI: m, s, K, A, J, W.
@@ -32,6 +34,7 @@ from tendrilsim.mechanics.sma._model import (
     simulate_sma,
     time_to_finish,
 )
+from tendrilsim.mechanics.sma._stepper import SMAStepper
 from tendrilsim.mechanics.sma._wire import (
     Phase,
     SMAWire,
@@ -50,6 +53,7 @@ __all__ = [
     "Phase",
     "SMADevice",
     "SMAResult",
+    "SMAStepper",
     "SMAWire",
     "adiabatic_current",
     "adiabatic_energy",

@@ -1,0 +1,119 @@
+"""What ``tendrilsim run`` and ``tendrilsim validate`` do with a robot scenario.
+
+The CLI modules (:mod:`tendrilsim._cli.run`, :mod:`tendrilsim._cli.validate`) dispatch here when
+the file has a ``[robot]`` section; this keeps the robot's text output next to the robot.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from tendrilsim.robot._result import RobotResult
+from tendrilsim.robot._scenario import RobotScenario, load_robot_scenario
+
+__all__ = ["format_robot_summary", "load_checked", "run_robot"]
+
+
+def load_checked(path: str | Path) -> RobotScenario:
+    """Load a robot scenario and check its start pose (everything checkable before a run)."""
+    from tendrilsim.robot._sim import RobotSimulator
+
+    sc = load_robot_scenario(path)
+    RobotSimulator(sc)  # refuses a chain that starts inside a support
+    return sc
+
+
+def _deg(x: float) -> str:
+    return f"{math.degrees(x):.4g} deg"
+
+
+def format_robot_summary(summary: dict[str, Any]) -> str:
+    """A readable summary with units (mm, deg, degC, s, J, A)."""
+    mm = 1e3
+    tot = summary["totals"]
+    lines = [
+        f"scenario      {summary['scenario']}  (robot: {summary['modules']} {summary['dof']} "
+        f"modules, {summary['length'] * mm:.4g} mm, {summary['mass']:.4g} kg; controller "
+        f"{summary['controller']['name']})",
+        f"outcome       {summary['outcome']}: {summary['outcome_meaning']}",
+    ]
+    if summary.get("reason"):
+        lines.append(f"              {summary['reason']}")
+    fc = summary.get("first_contact")
+    if fc:
+        lines.append(
+            f"first contact module {fc['module']} ({fc['element']} element) at "
+            f"{fc['arclength'] * mm:.4g} mm of the chain, t = {fc['time']:.3f} s"
+        )
+    sup = summary.get("support")
+    if sup and sup.get("radius") is not None:
+        lines.append(f"support       {sup['kind']} #{sup['index']}, radius {sup['radius'] * mm:.4g} mm")
+    if summary.get("wrap_angle") is not None:
+        lines.append(f"wrap          {_deg(summary['wrap_angle'])} about the support axis")
+    lines.append("module  touched  heating (s)  peak T    energy   final angle")
+    for m in summary["per_module"]:
+        if m["touched_at"] is None and m["heating_time"] == 0:
+            continue
+        touched = "-" if m["touched_at"] is None else f"{m['touched_at']:.2f} s"
+        pk = m["peak_temperature"]
+        peak = "-" if pk is None else f"{pk - 273.15:.1f} degC"
+        ang = ", ".join(_deg(a) for a in m["final_angle"])
+        flag = " (at its stop)" if m["saturated"] else ""
+        lines.append(
+            f"{m['module']:>6}  {touched:>7}  {m['heating_time']:>11.2f}  {peak:>9}  "
+            f"{m['energy']:>6.2f} J  {ang}{flag}"
+        )
+    grasp = tot["time_to_grasp"]
+    lines.append(
+        f"totals        energy {tot['energy']:.4g} J, heating {tot['heating_time']:.4g} s, peak "
+        f"supply current {tot['peak_supply_current']:.4g} A"
+        + ("" if grasp is None else f", grasped at t = {grasp:.2f} s")
+    )
+    est = summary["estimates"]
+    lines.append(
+        f"estimates     support radius about {est['min_support_radius'] * mm:.4g} to "
+        f"{est['max_support_radius'] * mm:.4g} mm for this chain (polygon estimate)"
+    )
+    for note in summary.get("notes", []):
+        lines.append(f"note          {note}")
+    lines.append(f"duration      {summary['duration']:.3f} s simulated")
+    return "\n".join(lines)
+
+
+def run_robot(args: argparse.Namespace) -> int:
+    """``tendrilsim run ROBOT.toml``: run, print, save (and render with ``--render``)."""
+    from tendrilsim.robot._sim import simulate_robot
+
+    sc = load_checked(args.scenario)
+    if getattr(args, "method", None):
+        print("tendrilsim run: note: --method applies to tendril scenarios only", file=sys.stderr)
+    out = Path(args.output) if args.output else Path("results") / Path(args.scenario).stem
+    show = sys.stderr.isatty() and not args.quiet
+    t0 = time.perf_counter()
+
+    def progress(phase: str, fraction: float) -> None:
+        if show and time.perf_counter() - t0 > 0.5:
+            bar = "#" * int(30 * fraction)
+            print(f"\r{phase:>12} [{bar:<30}] {100 * fraction:5.1f} %", end="", file=sys.stderr)
+
+    result: RobotResult = simulate_robot(sc, progress=progress)
+    if show and time.perf_counter() - t0 > 0.5:
+        print(file=sys.stderr)
+    result.save(out)
+    if args.render:
+        from tendrilsim.viz.robot import render_robot
+
+        render_robot(result, out / "figures")
+    if not args.quiet:
+        if args.json:
+            print(json.dumps(result.summary, indent=2))
+        else:
+            print(format_robot_summary(result.summary))
+            print(f"result        {out}/ (result.npz, summary.json)")
+    return 0

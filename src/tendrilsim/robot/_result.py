@@ -1,0 +1,350 @@
+"""The robot's result: time histories per module, the summary, save and load.
+
+``result.npz`` (SI; its ``units`` entry names the unit of every array)
+
+==========================  ==============  =================================================
+name                        shape           meaning
+==========================  ==============  =================================================
+``time``                    (N,)            sample times, s (search, then every control period)
+``base_transform``          (N, 4, 4)       pose of the chain's base (m)
+``angle``                   (N, n, H)       hinge angles, rad (H = 1 for 2d, 2 for 3d modules)
+``temperature``             (N, n, H, 2)    spring temperatures, K; last axis: the spring
+                                            pulling toward + and toward -
+``martensite``              (N, n, H, 2)    martensite fraction of each spring (1 cold)
+``current``                 (N, n, H, 2)    current from this sample to the next, A
+``resistance``              (N, n, H, 2)    spring resistance at the sample, ohm (NaN: ideal)
+``energy``                  (N, n)          electrical energy delivered so far, J
+``touching``                (N, n)          whether the module's switch is pressed
+``module_length``           (n,)            m
+``module_hinge``            (n,)            hinge position from the module's base, m
+``module_width``            (n,)            m
+==========================  ==============  =================================================
+
+``summary.json``: the outcome, the per-module table and the totals (see ``docs/robot.md``).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from tendrilsim.errors import InputError
+from tendrilsim.result import write_result_folder
+
+if TYPE_CHECKING:  # pragma: no cover
+    from tendrilsim.robot._chain import ModuleChain
+    from tendrilsim.robot._sim import RobotSimulator, _Recorder, _State
+
+__all__ = ["OUTCOMES", "ROBOT_FORMAT_VERSION", "RobotResult", "load_robot_result"]
+
+ROBOT_FORMAT_VERSION = 1
+
+#: every outcome of a robot run, with its meaning
+OUTCOMES: dict[str, str] = {
+    "grasped": "the reflex reached the last module and the chain wraps the support by at "
+    "least grasp_wrap",
+    "support_too_large": "every module coiled, but the chain is too short to wrap the support "
+    "by grasp_wrap",
+    "saturated": "a module reached its hinge's stop without the next module touching: the "
+    "support is too thin for the hinge angle",
+    "wrap_not_closed": "a module stopped bending (its heating ended) before the next module "
+    "touched: too little heat (current, on_time)",
+    "unsensed": "the chain touched a support where no switch is (an upper element or a front "
+    "face), so no module reacted",
+    "not_found": "the search ended without contact",
+    "obstructed": "the first contact was an obstacle (not a support)",
+    "slipped": "the support is wider than max_support_diameter",
+    "too_close": "the first contact is nearer the base than min_free_length",
+    "tip_contact": "the first contact is on the last module, past its hinge: nothing to bend",
+    "stopped": "the controller stopped the robot",
+    "unfinished": "the duration ran out while modules were still heating or moving",
+}
+
+UNITS = {
+    "time": "s",
+    "base_transform": "m (translation)",
+    "angle": "rad",
+    "temperature": "K",
+    "martensite": "1 (martensite fraction)",
+    "current": "A",
+    "resistance": "ohm",
+    "energy": "J",
+    "touching": "bool",
+    "module_length": "m",
+    "module_hinge": "m",
+    "module_width": "m",
+}
+
+
+@dataclass
+class RobotResult:
+    """What a robot run produced (SI). See the module docstring for the arrays."""
+
+    time: NDArray[np.float64]
+    base_transform: NDArray[np.float64]
+    angle: NDArray[np.float64]
+    temperature: NDArray[np.float64]
+    martensite: NDArray[np.float64]
+    current: NDArray[np.float64]
+    resistance: NDArray[np.float64]
+    energy: NDArray[np.float64]
+    touching: NDArray[np.bool_]
+    module_length: NDArray[np.float64]
+    module_hinge: NDArray[np.float64]
+    module_width: NDArray[np.float64]
+    summary: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def outcome(self) -> str:
+        """The outcome's name (see :data:`OUTCOMES`)."""
+        return str(self.summary["outcome"])
+
+    @property
+    def n_modules(self) -> int:
+        """Number of modules."""
+        return int(self.module_length.shape[0])
+
+    def chain(self) -> ModuleChain:
+        """The chain's geometry."""
+        from tendrilsim.robot._chain import ModuleChain
+
+        return ModuleChain(
+            self.module_length, self.module_hinge, 0.5 * self.module_width, self.angle.shape[2]
+        )
+
+    def frames_at(self, k: int) -> NDArray[np.float64]:
+        """Frames ``[F_0, H_0, ..., F_n]`` at sample ``k``, shape (2 n + 1, 4, 4)."""
+        return self.chain().frames(self.base_transform[k], self.angle[k])
+
+    def points_at(self, k: int) -> NDArray[np.float64]:
+        """The chain's polyline (base, hinge, top of each module), shape (2 n + 1, 3), m."""
+        return self.frames_at(k)[:, :3, 3]
+
+    def module_temperature(self) -> NDArray[np.float64]:
+        """Hottest spring of each module at each sample, shape (N, n), K."""
+        return self.temperature.reshape(self.time.shape[0], self.n_modules, -1).max(axis=2)
+
+    def arrays(self) -> dict[str, Any]:
+        """The arrays written to ``result.npz``."""
+        return {
+            "format_version": np.int64(ROBOT_FORMAT_VERSION),
+            "kind": "robot",
+            "units": json.dumps(UNITS),
+            "time": self.time,
+            "base_transform": self.base_transform,
+            "angle": self.angle,
+            "temperature": self.temperature,
+            "martensite": self.martensite,
+            "current": self.current,
+            "resistance": self.resistance,
+            "energy": self.energy,
+            "touching": self.touching,
+            "module_length": self.module_length,
+            "module_hinge": self.module_hinge,
+            "module_width": self.module_width,
+        }
+
+    def save(self, directory: str | os.PathLike[str]) -> Path:
+        """Write ``result.npz`` and ``summary.json`` into ``directory``, atomically."""
+        return write_result_folder(directory, self.arrays(), self.summary)
+
+
+def load_robot_result(directory: str | os.PathLike[str]) -> RobotResult:
+    """Load a folder written by :meth:`RobotResult.save`."""
+    d = Path(directory)
+    try:
+        summary = json.loads((d / "summary.json").read_text(encoding="utf-8"))
+        data = np.load(d / "result.npz", allow_pickle=False)
+        if str(data["kind"]) != "robot":
+            raise KeyError("kind")
+        version = int(data["format_version"])
+    except (OSError, ValueError, KeyError) as exc:
+        raise InputError(f"{d}: not a tendrilsim robot result folder ({exc})") from None
+    if version > ROBOT_FORMAT_VERSION:
+        raise InputError(f"{d}: robot result format {version} is newer than this tendrilsim reads")
+    keys = (
+        "time", "base_transform", "angle", "temperature", "martensite", "current", "resistance",
+        "energy", "touching", "module_length", "module_hinge", "module_width",
+    )  # fmt: skip
+    return RobotResult(**{k: data[k] for k in keys}, summary=summary)
+
+
+# -------------------------------------------------------------------------------------------------
+def _wrap_angle(points: NDArray[np.float64], center: Any, axis: Any) -> float:
+    """Angle (rad) swept about ``axis`` by the polyline ``points``."""
+    a = np.asarray(axis, dtype=float)
+    a = a / np.linalg.norm(a)
+    e1 = np.cross(a, [1.0, 0.0, 0.0])
+    if np.linalg.norm(e1) < 1e-6:
+        e1 = np.cross(a, [0.0, 1.0, 0.0])
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(a, e1)
+    P = points - np.asarray(center, dtype=float)
+    ang = np.unwrap(np.arctan2(P @ e2, P @ e1))
+    return float(abs(ang[-1] - ang[0]))
+
+
+def build_result(
+    sim: RobotSimulator, rec: _Recorder, events: list[dict[str, Any]], st: _State, outcome: str,
+    reason: str, first: dict[str, Any] | None, t_search: float, t_end: float,
+) -> RobotResult:  # fmt: skip
+    """Assemble the arrays and the summary of a run."""
+    from tendrilsim.scenario import CylinderSpec
+
+    sc, rb, n = sim.sc, sim.sc.robot, sim.n
+    res = RobotResult(
+        time=np.asarray(rec.t), base_transform=np.asarray(rec.base), angle=np.asarray(rec.theta),
+        temperature=np.asarray(rec.T), martensite=np.asarray(rec.xi), current=np.asarray(rec.i),
+        resistance=np.asarray(rec.R), energy=np.asarray(rec.E),
+        touching=np.asarray(rec.touch, dtype=bool), module_length=sim.chain.lengths.copy(),
+        module_hinge=sim.chain.hinge_pos.copy(),
+        module_width=np.array([m.width for m in sim.mods]),
+    )  # fmt: skip
+    for j in range(n):  # heating still on at the end
+        for h in range(sim.H):
+            for p in range(2):
+                st._close(j, h, p, t_end)
+    order = st.touch_order
+    wrap: float | None = None
+    spec = sc.support[first["support"]] if first is not None else None
+    frames = sim.chain.frames(st.base, st.theta)
+    if not outcome:
+        if not order:
+            outcome = "unsensed"
+            reason = (
+                f"the first contact is on module {first['module']}'s {first['element']} element"
+                if first is not None
+                else ""
+            )
+        else:
+            f0, last = order[0], max(order)
+            if isinstance(spec, CylinderSpec):
+                pts = [np.asarray(first["point"]) if first is not None else frames[2 * f0, :3, 3]]
+                pts += [frames[2 * j + 1, :3, 3] for j in range(f0, last + 1)]
+                wrap = _wrap_angle(np.asarray(pts), spec.center, spec.axis)
+            if last == n - 1:
+                if wrap is None or wrap >= rb.grasp_wrap - 1e-9:
+                    outcome = "grasped"
+                else:
+                    outcome = "support_too_large"
+                    reason = (
+                        f"the chain wraps {math.degrees(wrap):.1f} deg of the support, less than "
+                        f"grasp_wrap = {math.degrees(rb.grasp_wrap):.1f} deg"
+                    )
+            else:
+                k = last
+                h = int(np.argmax(np.abs(st.theta[k])))
+                if abs(st.theta[k, h]) >= sim.mods[k].limit_angle - 1e-9:
+                    outcome = "saturated"
+                    reason = (
+                        f"module {k} reached its stop ({math.degrees(sim.mods[k].limit_angle):.4g}"
+                        f" deg) and module {k + 1} did not touch"
+                    )
+                else:
+                    outcome = "wrap_not_closed"
+                    reason = (
+                        f"module {k} stopped at {math.degrees(abs(st.theta[k, h])):.4g} deg, "
+                        f"below its stop, and module {k + 1} did not touch"
+                    )
+    if outcome == "grasped":
+        events.append({"time": float(np.nanmax(st.touch_time)), "kind": "grasp", "module": n - 1})
+    # per module
+    modules = []
+    for j, m in enumerate(sim.mods):
+        heat = st.heat_intervals[j]
+        springs = [s for hs in st.springs[j] for s in hs if s is not None]
+        modules.append(
+            {
+                "module": j,
+                "touched_at": None if math.isnan(st.touch_time[j]) else float(st.touch_time[j]),
+                "heating": [{"start": a, "end": b, "side": side} for a, b, side in heat],
+                "heating_time": float(sum(b - a for a, b, _ in heat)),
+                "peak_temperature": max((s.peak_temperature for s in springs), default=None),
+                "energy": float(sum(s.energy for s in springs)),
+                "transformation_finished_at": min(
+                    (s.finished_at + t_search for s in springs if math.isfinite(s.finished_at)),
+                    default=None,
+                ),
+                "final_angle": [float(a) for a in st.theta[j]],
+                "saturated": bool(np.any(st.saturated[j])),
+                "blocked": bool(np.any(st.blocked[j])),
+                "limit_angle": m.limit_angle,
+            }
+        )
+    energy = float(sum(mm["energy"] for mm in modules))
+    t_grasp = float(np.nanmax(st.touch_time)) if outcome == "grasped" else None
+    pitch = float(np.mean([m.length for m in sim.mods]))
+    m0 = sim.mods[0]
+    r_min = pitch / (2.0 * math.tan(0.5 * m0.limit_angle)) - m0.radius
+    after = n - (first["module"] if first is not None else 0)
+    notes = []
+    if rb.supply_limit is not None and st.supply_peak > rb.supply_limit + 1e-12:
+        notes.append(
+            f"peak supply current {st.supply_peak:.4g} A exceeds the supply limit "
+            f"{rb.supply_limit:.4g} A"
+        )
+    angle_from_stroke = m0.free_angle
+    if angle_from_stroke < m0.limit_angle:
+        notes.append(
+            f"a fully recovered spring turns the hinge by {math.degrees(angle_from_stroke):.4g} deg"
+            f", less than the stop ({math.degrees(m0.limit_angle):.4g} deg)"
+        )
+    summary: dict[str, Any] = {
+        "format_version": ROBOT_FORMAT_VERSION,
+        "kind": "robot",
+        "scenario": sc.name,
+        "outcome": outcome,
+        "outcome_meaning": OUTCOMES[outcome],
+        "reason": reason,
+        "modules": n,
+        "dof": m0.dof,
+        "controller": {
+            "name": sim.controller_name,
+            "params": dict(rb.controller_params) if sim.controller_name == rb.controller else {},
+        },
+        "length": sim.chain.total_length,
+        "mass": rb.mass,
+        "duration": t_end,
+        "search_end": t_search,
+        "first_contact": first,
+        "contact_order": order,
+        "wrap_angle": wrap,
+        "support": None
+        if spec is None
+        else {"index": first["support"] if first else None, "kind": spec.kind, "name": spec.name,
+              "radius": getattr(spec, "radius", None)},  # fmt: skip
+        "totals": {
+            "energy": energy,
+            "time_to_grasp": t_grasp,
+            "time_to_grasp_from_contact": None if t_grasp is None else t_grasp - t_search,
+            "peak_supply_current": st.supply_peak,
+            "heating_time": float(sum(mm["heating_time"] for mm in modules)),
+        },
+        "estimates": {
+            "min_support_radius": r_min,
+            "max_support_radius": after * pitch / rb.grasp_wrap - m0.radius,
+            "note": "polygon estimates: a hinge-to-hinge pitch tangent to the support at its "
+            "middle needs 2 atan(pitch / (2 (R + width/2))) of hinge angle; a wrap of "
+            "grasp_wrap needs about (modules after the first contact) * pitch of chain",
+        },
+        "per_module": modules,
+        "notes": notes,
+        "events": events,
+        "units": {
+            "time": "s", "duration": "s", "touched_at": "s", "start": "s", "end": "s",
+            "heating_time": "s", "peak_temperature": "K", "energy": "J", "final_angle": "rad",
+            "limit_angle": "rad", "wrap_angle": "rad", "length": "m", "mass": "kg",
+            "arclength": "m", "point": "m", "radius": "m", "current": "A",
+            "peak_supply_current": "A", "time_to_grasp": "s", "min_support_radius": "m",
+            "max_support_radius": "m", "transformation_finished_at": "s", "until": "s",
+        },  # fmt: skip
+    }
+    res.summary = summary
+    return res

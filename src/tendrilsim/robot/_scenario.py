@@ -1,0 +1,542 @@
+"""Robot scenario files: the ``[robot]`` section, its checks and its SI model.
+
+A robot scenario is a tendril scenario whose ``[tendril]`` is replaced by ``[robot]`` (a chain of
+modules, paper 3.2 last paragraph and 4.2.1); ``[circumnutation]``, ``[[support]]`` and
+``[output]`` are the tendril scenario's own (:mod:`tendrilsim.scenario`), validated by the same
+models. Every field and its default is in ``docs/robot.md``; the defaults are the paper's module
+(Fig. 11). Quantities go through :func:`tendrilsim.units.to_si` only.
+
+Every problem is reported at once, each naming the field path, the value as written and what is
+allowed in the user's units (mm, deg, degC, A, s).
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, ValidationError
+
+from tendrilsim.behaviour.control import CONTROLLERS
+from tendrilsim.errors import InputError
+from tendrilsim.mechanics.sma import DEVICES, SMADevice, SMAWire, get_device
+from tendrilsim.scenario import Circumnutation, Output, ShapeSpec, _format_errors
+from tendrilsim.units import format_si, to_si
+
+__all__ = [
+    "ActuatorSpec",
+    "ModuleSpec",
+    "RobotScenario",
+    "RobotSpec",
+    "SensorSpec",
+    "is_robot_scenario",
+    "load_robot_scenario",
+    "robot_scenario_from_dict",
+]
+
+_C0 = 273.15
+_REQUIRED = object()
+
+
+class _Frozen(BaseModel):
+    model_config = ConfigDict(frozen=True, arbitrary_types_allowed=True)
+
+
+class ActuatorSpec(_Frozen):
+    """One hinge's actuator pair: two antagonistic NiTi springs (or an ideal actuator). SI.
+
+    ``model = "sma"``: each spring is an :class:`~tendrilsim.mechanics.sma.SMAWire` heated by
+    ``current``; ``"ideal"``: an instantaneous actuator that turns the hinge at ``rate`` while it
+    is driven (no thermal lag, no energy).
+    """
+
+    model: Literal["sma", "ideal"] = "sma"
+    preset: str | None = "section-module"
+    wire: SMAWire
+    active_length: float
+    mounted_length: float
+    current: float
+    rate: float
+    h: float | None = None
+    emissivity: float = 0.0
+
+    @property
+    def stroke(self) -> float:
+        """Full recovered length change of one spring, m (``mounted - active``)."""
+        return self.mounted_length - self.active_length
+
+
+class SensorSpec(_Frozen):
+    """The lateral switches: ``span`` is where they sit, ``threshold`` their reach (m)."""
+
+    span: Literal["basal", "body"] = "basal"
+    threshold: float = 1.0e-3
+
+
+class ModuleSpec(_Frozen):
+    """One module (paper Fig. 11). SI units.
+
+    The module is a rigid basal element from its base to the hinge (``hinge`` from the base) and a
+    rigid upper element from the hinge to its top (``length``); the next module starts at its top.
+    """
+
+    length: float
+    hinge: float
+    width: float
+    mass: float
+    dof: Literal["2d", "3d"]
+    limit_angle: float
+    lever_arm: float
+    actuator: ActuatorSpec
+    sensors: SensorSpec
+
+    @property
+    def hinges(self) -> int:
+        """Number of hinges: 1 (2d) or 2 orthogonal ones (3d)."""
+        return 1 if self.dof == "2d" else 2
+
+    @property
+    def radius(self) -> float:
+        """Half the width: how far the body reaches from its axis, m (used for contact)."""
+        return 0.5 * self.width
+
+    @property
+    def free_angle(self) -> float:
+        """The hinge angle a fully recovered spring would give, rad (``stroke / lever_arm``)."""
+        return self.actuator.stroke / self.lever_arm
+
+
+class RobotSpec(_Frozen):
+    """The ``[robot]`` section, SI units."""
+
+    modules: tuple[ModuleSpec, ...]
+    controller: str
+    controller_params: dict[str, Any]
+    control_period: float
+    duration: float
+    tail: float
+    ambient: float
+    min_free_length: float
+    max_support_diameter: float | None
+    grasp_wrap: float
+    supply_limit: float | None
+
+    @property
+    def length(self) -> float:
+        """Length of the straight chain, m."""
+        return sum(m.length for m in self.modules)
+
+    @property
+    def mass(self) -> float:
+        """Mass of the chain, kg."""
+        return sum(m.mass for m in self.modules)
+
+
+class _Shared(BaseModel):
+    """The sections a robot scenario shares with the tendril scenario (validated by its models)."""
+
+    model_config = ConfigDict(extra="ignore", frozen=True)
+    circumnutation: Circumnutation
+    support: list[ShapeSpec] = []
+    output: Output = Output()
+
+
+class RobotScenario(_Frozen):
+    """A validated robot scenario (SI)."""
+
+    name: str = "robot"
+    robot: RobotSpec
+    circumnutation: Circumnutation
+    support: tuple[Any, ...] = ()
+    output: Output = Output()
+
+
+# -------------------------------------------------------------------------------------------------
+@dataclass
+class _Reader:
+    """Reads quantities from a table, collecting every problem."""
+
+    source: str
+    problems: list[str] = field(default_factory=list)
+
+    def fail(self, path: str, msg: str) -> None:
+        self.problems.append(f"{self.source}: {path}: {msg}")
+
+    def quantity(
+        self,
+        table: dict[str, Any],
+        key: str,
+        path: str,
+        dimension: str,
+        show: str,
+        default: Any = _REQUIRED,
+        *,
+        gt: float | None = None,
+        ge: float | None = None,
+        le: float | None = None,
+        lt: float | None = None,
+        none_ok: bool = False,
+    ) -> Any:
+        """The SI value of ``table[key]`` checked against the bounds (shown in ``show`` units)."""
+        where = f"{path}.{key}" if path else key
+        if key not in table:
+            if default is _REQUIRED:
+                self.fail(where, "required field is missing")
+                return math.nan
+            return default
+        raw = table[key]
+        if none_ok and isinstance(raw, str) and raw.strip().lower() in ("none", "off"):
+            return None
+        try:
+            v = to_si(raw, dimension, "")
+        except InputError as exc:
+            self.fail(where, f"{exc} (got {raw!r})")
+            return math.nan
+        si_unit = {"temperature": "K", "length": "m", "angle": "rad", "time": "s"}.get(
+            dimension, ""
+        )
+
+        def s(x: float) -> str:
+            if not si_unit:
+                return format_si(x, _SI_UNITS.get(dimension, ""), digits=6)
+            return format_si(x, si_unit, scale=show, digits=6)
+
+        bounds = []
+        ok = True
+        if gt is not None:
+            bounds.append(f"> {s(gt)}")
+            ok &= v > gt
+        if ge is not None:
+            bounds.append(f">= {s(ge)}")
+            ok &= v >= ge
+        if lt is not None:
+            bounds.append(f"< {s(lt)}")
+            ok &= v < lt
+        if le is not None:
+            bounds.append(f"<= {s(le)}")
+            ok &= v <= le
+        if not ok:
+            self.fail(where, f"must be {' and '.join(bounds)}, got {raw!r}")
+            return math.nan
+        return v
+
+    def choice(
+        self, table: dict[str, Any], key: str, path: str, allowed: tuple[str, ...], default: str
+    ) -> str:
+        raw = table.get(key, default)
+        if raw not in allowed:
+            self.fail(f"{path}.{key}", f"must be one of {list(allowed)}, got {raw!r}")
+            return default
+        return str(raw)
+
+    def table(self, parent: dict[str, Any], key: str, path: str) -> dict[str, Any]:
+        raw = parent.get(key, {})
+        if not isinstance(raw, dict):
+            self.fail(f"{path}.{key}" if path else key, f"expected a table, got {raw!r}")
+            return {}
+        return raw
+
+    def unknown(self, table: dict[str, Any], allowed: set[str], path: str) -> None:
+        for k in table:
+            if k not in allowed:
+                self.fail(
+                    f"{path}.{k}" if path else k,
+                    f"unknown field (allowed: {sorted(allowed)}; see docs/robot.md)",
+                )
+
+
+_SI_UNITS = {"current": "A", "mass": "kg", "angular_velocity": "rad/s", "dimensionless": ""}
+
+_MODULE_KEYS = {"length", "hinge", "width", "mass", "dof", "limit_angle", "lever_arm"}
+_ACTUATOR_KEYS = {
+    "model", "preset", "wire_diameter", "outer_diameter", "active_length", "mounted_length",
+    "austenite_start", "austenite_finish", "martensite_start", "martensite_finish", "current",
+    "rate", "h", "emissivity",
+}  # fmt: skip
+_ROBOT_KEYS = {
+    "modules", "module", "controller", "control_period", "duration", "tail", "ambient",
+    "min_free_length", "max_support_diameter", "grasp_wrap", "supply_limit",
+}  # fmt: skip
+
+
+def _actuator(r: _Reader, raw: dict[str, Any], path: str) -> ActuatorSpec | None:
+    r.unknown(raw, _ACTUATOR_KEYS, path)
+    model = r.choice(raw, "model", path, ("sma", "ideal"), "sma")
+    preset = raw.get("preset", "section-module")
+    dev: SMADevice | None = None
+    if preset is not None:
+        try:
+            dev = get_device(str(preset))
+        except InputError:
+            r.fail(f"{path}.preset", f"unknown preset {preset!r}; presets: {sorted(DEVICES)}")
+            return None
+    explicit = "wire_diameter" in raw or "outer_diameter" in raw
+    if dev is None and not explicit:
+        r.fail(path, "give a preset (e.g. 'section-module') or wire_diameter and outer_diameter")
+        return None
+    default_d = dev.wire_diameter if dev is not None else _REQUIRED
+    d = r.quantity(raw, "wire_diameter", path, "length", "um", default_d, gt=0.0, le=0.01)
+    active = r.quantity(raw, "active_length", path, "length", "mm", 29.0e-3, gt=0.0, le=1.0)
+    mounted = r.quantity(raw, "mounted_length", path, "length", "mm", 36.0e-3, gt=0.0, le=1.0)
+    if explicit:
+        od = r.quantity(raw, "outer_diameter", path, "length", "mm", gt=0.0, le=0.1)
+        if math.isfinite(od) and math.isfinite(d) and od <= d:
+            r.fail(f"{path}.outer_diameter", f"must be > wire_diameter, got {raw['outer_diameter']!r}")
+            return None
+    if math.isfinite(active) and math.isfinite(mounted) and mounted <= active:
+        r.fail(
+            f"{path}.mounted_length",
+            f"must be > active_length ({format_si(active, 'm', scale='mm')}), got "
+            f"{raw.get('mounted_length', '36 mm')!r}",
+        )
+    temps = {}
+    for key in ("austenite_start", "austenite_finish", "martensite_start", "martensite_finish"):
+        if key in raw:
+            temps[key] = r.quantity(raw, key, path, "temperature", "degC", gt=0.0)
+    cur_default = dev.current if dev is not None else 2.0
+    current = r.quantity(raw, "current", path, "current", "A", cur_default, gt=0.0, le=50.0)
+    rate = r.quantity(
+        raw, "rate", path, "angular_velocity", "deg/s", math.radians(20.0), gt=0.0
+    )
+    h = r.quantity(raw, "h", path, "heat_transfer_coefficient", "", None, ge=0.0)
+    eps = r.quantity(raw, "emissivity", path, "dimensionless", "", 0.0, ge=0.0, le=1.0)
+    if r.problems:
+        return None
+    if dev is not None:
+        material = dev.material
+        length = dev.wire_length
+    else:  # pragma: no cover - explicit without preset: Table 3 NiTi
+        from tendrilsim.mechanics.materials import nitinol_table3
+
+        material = nitinol_table3()
+        length = math.nan
+    if explicit:
+        # close-wound when active, as the preset: n_c = active / d coils of mean diameter OD - d
+        od = to_si(raw["outer_diameter"], "length", "")
+        length = active / d * math.pi * (od - d)
+    if temps:
+        try:
+            material = material.with_transformation(**temps)  # re-checks the order
+        except InputError as exc:
+            for p in exc.problems:
+                r.fail(path, p)
+            return None
+    try:
+        wire = SMAWire(d, length, material)
+    except InputError as exc:
+        for p in exc.problems:
+            r.fail(path, p)
+        return None
+    return ActuatorSpec(
+        model=model, preset=None if preset is None else str(preset), wire=wire,
+        active_length=active, mounted_length=mounted, current=current, rate=rate, h=h,
+        emissivity=eps,
+    )  # fmt: skip
+
+
+def _module(r: _Reader, raw: Any, path: str) -> ModuleSpec | None:
+    if not isinstance(raw, dict):
+        r.fail(path, f"expected a table of module fields, got {raw!r}")
+        return None
+    r.unknown(raw, _MODULE_KEYS | {"actuator", "sensors"}, path)
+    n0 = len(r.problems)
+    length = r.quantity(raw, "length", path, "length", "mm", 78.0e-3, gt=0.0, le=10.0)
+    hinge_default = 30.0e-3 if "length" not in raw else min(30.0e-3, length)
+    hinge = r.quantity(raw, "hinge", path, "length", "mm", hinge_default, ge=0.0)
+    if math.isfinite(hinge) and math.isfinite(length) and hinge > length:
+        r.fail(
+            f"{path}.hinge",
+            f"must be between 0 mm and the module's length ({format_si(length, 'm', scale='mm')})"
+            f", got {raw.get('hinge')!r}",
+        )
+    width = r.quantity(raw, "width", path, "length", "mm", 24.0e-3, gt=0.0, le=1.0)
+    mass = r.quantity(raw, "mass", path, "mass", "kg", 0.08, ge=0.0)
+    dof = r.choice(raw, "dof", path, ("2d", "3d"), "2d")
+    limit = r.quantity(
+        raw, "limit_angle", path, "angle", "deg", math.radians(17.0), gt=0.0, le=math.pi / 2
+    )
+    lever = r.quantity(
+        raw, "lever_arm", path, "length", "mm", 0.5 * width if math.isfinite(width) else 0.012,
+        gt=0.0, le=1.0,
+    )  # fmt: skip
+    act = _actuator(r, r.table(raw, "actuator", path), f"{path}.actuator")
+    sraw = r.table(raw, "sensors", path)
+    r.unknown(sraw, {"span", "threshold"}, f"{path}.sensors")
+    span = r.choice(sraw, "span", f"{path}.sensors", ("basal", "body"), "basal")
+    thr = r.quantity(
+        sraw, "threshold", f"{path}.sensors", "length", "mm", 1.0e-3, ge=0.0, le=0.1
+    )
+    if len(r.problems) > n0 or act is None:
+        return None
+    return ModuleSpec(
+        length=length, hinge=hinge, width=width, mass=mass, dof=dof,  # type: ignore[arg-type]
+        limit_angle=limit, lever_arm=lever, actuator=act,
+        sensors=SensorSpec(span=span, threshold=thr),  # type: ignore[arg-type]
+    )  # fmt: skip
+
+
+def _controller(r: _Reader, raw: Any, modules: tuple[ModuleSpec, ...]) -> tuple[str, dict[str, Any]]:
+    from tendrilsim.robot import _controllers  # noqa: F401  (registers timer and angle)
+
+    if raw is None:
+        raw = "timer"
+    if isinstance(raw, str):
+        raw = {"name": raw}
+    if not isinstance(raw, dict):
+        r.fail("robot.controller", f"expected a name or a table with name = ..., got {raw!r}")
+        return "timer", {}
+    name = raw.get("name", "timer")
+    if name not in CONTROLLERS.names():
+        r.fail(
+            "robot.controller.name",
+            f"unknown controller {name!r}; registered: {list(CONTROLLERS.names())}",
+        )
+        return str(name), {}
+    cls = CONTROLLERS[name]
+    units: dict[str, str] = getattr(cls, "UNITS", {})
+    fields = set(units) or set(getattr(cls, "__dataclass_fields__", {}))
+    params: dict[str, Any] = {}
+    for k, v in raw.items():
+        if k == "name":
+            continue
+        if fields and k not in fields:
+            r.fail(
+                f"robot.controller.{k}",
+                f"unknown parameter of controller {name!r} (allowed: {sorted(fields)})",
+            )
+            continue
+        if k in units:
+            try:
+                params[k] = to_si(v, units[k], "")
+            except InputError as exc:
+                r.fail(f"robot.controller.{k}", f"{exc} (got {v!r})")
+        else:
+            params[k] = v
+    if "current" in fields and "current" not in params and modules:
+        params["current"] = modules[0].actuator.current
+    try:
+        cls(**params)
+    except (InputError, TypeError, ValueError) as exc:
+        r.fail("robot.controller", str(exc))
+    return str(name), params
+
+
+def robot_scenario_from_dict(data: dict[str, Any], source: str = "scenario") -> RobotScenario:
+    """Validate a robot scenario given as a dictionary (the parsed TOML).
+
+    Raises
+    ------
+    InputError
+        One message per problem, each naming the field, the value and what is allowed.
+    """
+    r = _Reader(source)
+    r.unknown(data, {"name", "robot", "circumnutation", "support", "output"}, "")
+    rob = r.table(data, "robot", "")
+    r.unknown(rob, _ROBOT_KEYS, "robot")
+    raw_mod = rob.get("module", {})
+    count = rob.get("modules")
+    if count is not None and (isinstance(count, bool) or not isinstance(count, int)):
+        r.fail("robot.modules", f"must be a whole number of modules (1 to 1000), got {count!r}")
+        count = None
+    elif count is not None and not 1 <= count <= 1000:
+        r.fail("robot.modules", f"must be 1 to 1000, got {count!r}")
+        count = None
+    modules: list[ModuleSpec | None] = []
+    if isinstance(raw_mod, list):
+        if not raw_mod:
+            r.fail("robot.module", "the list of modules is empty")
+        if count is not None and count != len(raw_mod):
+            r.fail(
+                "robot.modules",
+                f"says {count} but {len(raw_mod)} [[robot.module]] tables are given; give one "
+                "of the two, or make them agree",
+            )
+        modules = [_module(r, m, f"robot.module[{i}]") for i, m in enumerate(raw_mod)]
+    else:
+        if count is None and "modules" not in rob:
+            r.fail("robot.modules", "required: the number of modules (or a [[robot.module]] list)")
+        one = _module(r, raw_mod, "robot.module")
+        modules = [one] * (count or 0)
+    mods = tuple(m for m in modules if m is not None)
+    if mods and len({m.dof for m in mods}) > 1:
+        r.fail("robot.module", "all modules must have the same dof ('2d' or '3d')")
+    ctrl, params = _controller(r, rob.get("controller"), mods)
+    period = r.quantity(rob, "control_period", "robot", "time", "ms", 0.05, gt=0.0, le=1.0)
+    duration = r.quantity(rob, "duration", "robot", "time", "s", 600.0, gt=0.0, le=1.0e5)
+    tail = r.quantity(rob, "tail", "robot", "time", "s", 20.0, ge=0.0, le=1.0e4)
+    ambient = r.quantity(
+        rob, "ambient", "robot", "temperature", "degC", _C0 + 25.0, gt=_C0 - 60.0, lt=_C0 + 200.0
+    )
+    total = sum(m.length for m in mods)
+    mfl_raw = rob.get("min_free_length", 0.0)
+    if isinstance(mfl_raw, str) and mfl_raw.strip().endswith("%"):
+        frac = r.quantity(rob, "min_free_length", "robot", "dimensionless", "", ge=0.0, lt=1.0)
+        mfl = frac * total
+    else:
+        mfl = r.quantity(rob, "min_free_length", "robot", "length", "mm", 0.0, ge=0.0)
+    dmax = r.quantity(
+        rob, "max_support_diameter", "robot", "length", "mm", None, gt=0.0, none_ok=True
+    )
+    wrap = r.quantity(
+        rob, "grasp_wrap", "robot", "angle", "deg", math.pi, gt=0.0, le=4.0 * math.pi
+    )
+    supply = r.quantity(rob, "supply_limit", "robot", "current", "A", None, gt=0.0, none_ok=True)
+    for m in mods:
+        if m.actuator.model == "sma" and m.actuator.wire.material.austenite_finish <= ambient:
+            r.fail(
+                "robot.ambient",
+                f"{rob.get('ambient', '25 degC')!r} is at or above the springs' austenite_finish "
+                f"({format_si(m.actuator.wire.material.austenite_finish, 'K', scale='degC')}): "
+                "nothing to actuate",
+            )
+            break
+    shared = None
+    try:
+        shared = _Shared.model_validate(
+            {k: data[k] for k in ("circumnutation", "support", "output") if k in data}
+        )
+    except ValidationError as err:
+        r.problems += _format_errors(err, source)
+    if r.problems:
+        raise InputError(r.problems)
+    spec = RobotSpec(
+        modules=mods, controller=ctrl, controller_params=params, control_period=period,
+        duration=duration, tail=tail, ambient=ambient, min_free_length=mfl,
+        max_support_diameter=dmax, grasp_wrap=wrap, supply_limit=supply,
+    )  # fmt: skip
+    assert shared is not None
+    return RobotScenario(
+        name=str(data.get("name", "robot")), robot=spec, circumnutation=shared.circumnutation,
+        support=tuple(shared.support), output=shared.output,
+    )  # fmt: skip
+
+
+def _read_toml(path: str | Path) -> dict[str, Any]:
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise InputError(f"{p}: cannot read the scenario file ({exc.strerror})") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"{p}: not valid TOML: {exc}") from None
+
+
+def is_robot_scenario(path: str | Path) -> bool:
+    """Whether the file is a robot scenario (it has a ``[robot]`` section).
+
+    An unreadable file is not a robot scenario here (the tendril loader reports why).
+    """
+    try:
+        return "robot" in _read_toml(path)
+    except InputError:
+        return False
+
+
+def load_robot_scenario(path: str | Path) -> RobotScenario:
+    """Read and validate a robot scenario TOML file (all problems at once, :class:`InputError`)."""
+    return robot_scenario_from_dict(_read_toml(path), str(path))

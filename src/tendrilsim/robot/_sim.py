@@ -1,0 +1,650 @@
+"""Time-domain co-simulation of the modular robot (paper 3.2 last paragraph, 4.2.1).
+
+search (circumnutation of the straight chain, the tendril's law) -> first contact -> the
+tendril's support rules -> every control period: sense (lateral switches from the geometry),
+control (each module's controller through :mod:`tendrilsim.behaviour.control`), actuate (each
+spring's temperature and martensite fraction from :class:`~tendrilsim.mechanics.sma.SMAStepper`),
+move (each hinge from its springs' recovered length, limited by the stop and by contact) ->
+until the robot is quiet for ``tail`` seconds, or ``duration``. The equations are in
+``docs/robot.md``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from tendrilsim.behaviour._kernels import base_pose
+from tendrilsim.behaviour.control import (
+    CONTROLLERS,
+    Bend,
+    Command,
+    Contact,
+    Controller,
+    Heat,
+    Signal,
+    Stop,
+    UnitState,
+)
+from tendrilsim.errors import InputError
+from tendrilsim.geometry import Cylinder, Plane, Sphere
+from tendrilsim.mechanics.sma import SMAStepper
+from tendrilsim.robot._chain import ModuleChain, Shape
+from tendrilsim.robot._result import RobotResult
+from tendrilsim.robot._scenario import RobotScenario
+from tendrilsim.scenario import CylinderSpec, SphereSpec
+
+__all__ = ["RobotSimulator", "simulate_robot"]
+
+Progress = Callable[[str, float], None]
+
+#: clearance counted as "not passing into a shape" when a hinge is limited by contact, m
+_TOUCH_TOL = 1e-9
+
+
+def _shape(spec: Any) -> Shape:
+    if isinstance(spec, CylinderSpec):
+        return Cylinder(spec.center, spec.axis, spec.radius, spec.length)
+    if isinstance(spec, SphereSpec):
+        return Sphere(spec.center, spec.radius)
+    return Plane(spec.point, spec.normal)
+
+
+def make_controller(sc: RobotScenario) -> Controller:
+    """The scenario's controller, built from the registry with its parameters."""
+    from tendrilsim.robot import _controllers  # noqa: F401  (registers timer and angle)
+
+    cls = CONTROLLERS[sc.robot.controller]
+    return cls(**sc.robot.controller_params)  # type: ignore[call-arg]
+
+
+class RobotSimulator:
+    """Runs one robot scenario: ``RobotSimulator(scenario).run()`` returns a :class:`RobotResult`.
+
+    Parameters
+    ----------
+    scenario : RobotScenario
+    controller : Controller, optional
+        Replaces the scenario's (any object with the protocol's four methods).
+    progress : callable, optional
+        ``progress(phase, fraction)``.
+    """
+
+    def __init__(
+        self,
+        scenario: RobotScenario,
+        controller: Controller | None = None,
+        progress: Progress | None = None,
+    ) -> None:
+        self.sc = scenario
+        rb = scenario.robot
+        self.mods = rb.modules
+        self.n = len(self.mods)
+        self.H = self.mods[0].hinges
+        self.chain = ModuleChain(
+            [m.length for m in self.mods],
+            [m.hinge for m in self.mods],
+            [m.radius for m in self.mods],
+            self.H,
+        )
+        self.shapes = [_shape(s) for s in scenario.support]
+        self.roles = [s.role for s in scenario.support]
+        self.controller = make_controller(scenario) if controller is None else controller
+        self.controller_name = (
+            scenario.robot.controller if controller is None else type(controller).__name__
+        )
+        if not isinstance(self.controller, Controller):
+            raise InputError(
+                "controller: must have reset, on_contact, on_signal and on_tick "
+                "(see tendrilsim.behaviour.control.Controller)"
+            )
+        self.progress = progress
+        cn = scenario.circumnutation
+        self.search_params = (
+            0 if cn.mode == "3d" else 1, cn.cone_angle, cn.cone_growth, cn.period,
+            cn.start_azimuth, 1.0 if cn.direction == "ccw" else -1.0,
+        )  # fmt: skip
+        B0 = self.base(0.0)
+        c0 = self.chain.clearance(self.chain.frames(B0, np.zeros((self.n, self.H))), self.shapes)
+        if c0 < -_TOUCH_TOL:
+            raise InputError(
+                f"{scenario.name}: the straight chain at t = 0 passes into a support or obstacle "
+                f"(by {-c0 * 1e3:.4g} mm): not a physical start; move the support or the chain"
+            )
+
+    # ---------------------------------------------------------------------------------------------
+    def base(self, t: float) -> NDArray[np.float64]:
+        """Pose of the chain's base at time ``t`` of the search (the tendril's law)."""
+        B = np.empty((4, 4))
+        mode, cone, growth, period, start, sign = self.search_params
+        base_pose(t, int(mode), cone, growth, period, start, sign, B)
+        return B
+
+    def _straight_gap(self, t: float) -> float:
+        """Smallest clearance - radius - threshold of the straight chain at time ``t``."""
+        B = self.base(t)
+        fr = self.chain.frames(B, np.zeros((self.n, self.H)))
+        p0, p1 = self.chain.segments(fr)
+        thr = np.repeat([m.sensors.threshold for m in self.mods], 2)
+        r = self.chain.segment_radius
+        return float(min(np.min(s.clearance(p0, p1) - r - thr) for s in self.shapes))
+
+    def search(self) -> float | None:
+        """Time of the first contact of the circumnutating straight chain, or None."""
+        cn = self.sc.circumnutation
+        if not self.shapes:
+            return None
+        t_max = cn.max_periods * cn.period
+        dt = cn.period / 720.0
+        steps = math.ceil(t_max / dt)
+        if self._straight_gap(0.0) <= 0.0:
+            return 0.0
+        t_prev = 0.0
+        for k in range(1, steps + 1):
+            t = min(k * dt, t_max)
+            if self._straight_gap(t) <= 0.0:
+                lo, hi = t_prev, t
+                for _ in range(60):
+                    mid = 0.5 * (lo + hi)
+                    if self._straight_gap(mid) <= 0.0:
+                        hi = mid
+                    else:
+                        lo = mid
+                    if hi - lo < 1e-9:
+                        break
+                return hi
+            t_prev = t
+            if self.progress is not None and k % 200 == 0:
+                self.progress("search", 0.25 * t / t_max)
+        return None
+
+    # ---------------------------------------------------------------------------------------------
+    def _sense(
+        self, frames: NDArray[np.float64]
+    ) -> tuple[NDArray[np.bool_], list[tuple[int, int, NDArray[Any], NDArray[Any]] | None]]:
+        """Which modules' switches are pressed, and for each: (side, shape, point, normal)."""
+        n = self.n
+        pressed = np.zeros(n, dtype=bool)
+        info: list[tuple[int, int, NDArray[Any], NDArray[Any]] | None] = [None] * n
+        if not self.shapes:
+            return pressed, info
+        body = self.mods[0].sensors.span == "body"
+        segs = np.arange(2 * n) if body else np.arange(0, 2 * n, 2)
+        cps = self.chain.closest(frames, self.shapes, segs)
+        per_seg = 2 if body else 1
+        best = np.full(n, np.inf)
+        for si, cp in enumerate(cps):
+            for q in range(segs.shape[0]):
+                j = q // per_seg
+                m = self.mods[j]
+                gap = float(cp.clearance[q]) - m.radius - m.sensors.threshold
+                if gap <= _TOUCH_TOL and gap < best[j]:
+                    d = -cp.normal[q]  # from the module toward the shape
+                    F = frames[2 * j]  # the switches sit on the basal element
+                    dx, dy = float(d @ F[:3, 0]), float(d @ F[:3, 1])
+                    if self.H == 1:
+                        side = (1 if dx > 0 else -1) if abs(dx) >= abs(dy) else 0
+                    else:
+                        side = (1 if dx > 0 else -1) if abs(dx) >= abs(dy) else (2 if dy > 0 else -2)
+                    if side == 0:
+                        continue  # a contact on the front or back face: no lateral switch there
+                    best[j] = gap
+                    pressed[j] = True
+                    info[j] = (side, si, cp.on_segment[q].copy(), cp.normal[q].copy())
+        return pressed, info
+
+    # ---------------------------------------------------------------------------------------------
+    def _limit_by_contact(
+        self,
+        base: NDArray[np.float64],
+        theta: NDArray[np.float64],
+        j: int,
+        h: int,
+        target: float,
+    ) -> tuple[float, bool]:
+        """Move hinge (j, h) toward ``target`` as far as the shapes allow; (angle, blocked)."""
+        old = float(theta[j, h])
+        first = 2 * j + 1  # the upper element of module j and everything after it
+
+        def gap(a: float) -> float:
+            theta[j, h] = a
+            g = self.chain.clearance(self.chain.frames(base, theta), self.shapes, first)
+            theta[j, h] = old
+            return g
+
+        if not self.shapes or gap(target) >= -_TOUCH_TOL:
+            return target, False
+        tiny = old + math.copysign(min(1e-7, abs(target - old)), target - old)
+        if gap(tiny) < -_TOUCH_TOL:
+            return old, True
+        lo, hi = old, target  # lo allowed, hi not
+        for _ in range(50):
+            mid = 0.5 * (lo + hi)
+            if gap(mid) >= -_TOUCH_TOL:
+                lo = mid
+            else:
+                hi = mid
+            if abs(hi - lo) < 1e-10:
+                break
+        return lo, True
+
+    # ---------------------------------------------------------------------------------------------
+    def run(self) -> RobotResult:
+        """Run the scenario and return its result."""
+        sc, rb, n, H = self.sc, self.sc.robot, self.n, self.H
+        cn = sc.circumnutation
+        events: list[dict[str, Any]] = [{"time": 0.0, "kind": "start", "module": -1}]
+        t_c = self.search()
+        t_search_end = t_c if t_c is not None else cn.max_periods * cn.period
+        # search samples
+        n_s = max(2, math.ceil(sc.output.samples_per_period * t_search_end / cn.period) + 1)
+        ts = np.linspace(0.0, t_search_end, n_s)
+        rec = _Recorder(n, H, rb.ambient)
+        zeros = np.zeros((n, H))
+        for t in ts[:-1]:
+            rec.add_idle(float(t), self.base(float(t)), zeros)
+        base = self.base(t_search_end)
+        theta = np.zeros((n, H))
+        outcome: str | None = None
+        reason = ""
+        first: dict[str, Any] | None = None
+        frames = self.chain.frames(base, theta)
+        if t_c is None:
+            outcome = "not_found"
+            events.append({"time": t_search_end, "kind": "not_found", "module": -1})
+        else:
+            first = self._first_contact(t_c, frames)
+            events.append({"time": t_c, "kind": "contact", **first})
+            outcome = self._rules(first)
+            if outcome is not None:
+                events.append({"time": t_c, "kind": outcome, "module": first["module"]})
+        state = _State(self, base, theta)
+        t_end = t_search_end
+        if outcome is None:
+            outcome, reason, t_end = self._cosimulate(state, rec, events, t_search_end)
+        else:
+            rec.add_idle(t_search_end, base, theta)
+        return self._result(rec, events, state, outcome, reason, first, t_search_end, t_end)
+
+    # ---------------------------------------------------------------------------------------------
+    def _first_contact(self, t: float, frames: NDArray[np.float64]) -> dict[str, Any]:
+        p0, p1 = self.chain.segments(frames)
+        r = self.chain.segment_radius
+        best: tuple[float, int, int, Any] | None = None
+        for si, s in enumerate(self.shapes):
+            cp = s.closest_points(p0, p1)
+            gaps = cp.clearance - r
+            q = int(np.argmin(gaps))
+            if best is None or gaps[q] < best[0]:
+                best = (float(gaps[q]), q, si, cp)
+        assert best is not None
+        _, q, si, cp = best
+        j = q // 2
+        s_base = float(self.chain.lengths[:j].sum())
+        arc = s_base + (0.0 if q % 2 == 0 else float(self.chain.hinge_pos[j]))
+        seg_len = float(np.linalg.norm(p1[q] - p0[q]))
+        arc += float(cp.t[q]) * seg_len
+        return {
+            "module": j,
+            "element": "basal" if q % 2 == 0 else "upper",
+            "support": si,
+            "point": cp.on_segment[q].tolist(),
+            "normal": cp.normal[q].tolist(),
+            "arclength": arc,
+            "time": t,
+        }
+
+    def _rules(self, first: dict[str, Any]) -> str | None:
+        """The tendril simulator's rules at the first contact (obstacle, D_max, l_min, tip)."""
+        spec = self.sc.support[first["support"]]
+        rb = self.sc.robot
+        j = first["module"]
+        if spec.role == "obstacle":
+            return "obstructed"
+        if (
+            isinstance(spec, CylinderSpec)
+            and rb.max_support_diameter is not None
+            and 2.0 * spec.radius > rb.max_support_diameter
+        ):
+            return "slipped"
+        if first["arclength"] < rb.min_free_length:
+            return "too_close"
+        if j == self.n - 1 and self.mods[j].hinge >= self.mods[j].length:
+            return "tip_contact"
+        return None
+
+    # ---------------------------------------------------------------------------------------------
+    def _cosimulate(
+        self, st: _State, rec: _Recorder, events: list[dict[str, Any]], t0: float
+    ) -> tuple[str, str, float]:
+        rb, n, H = self.sc.robot, self.n, self.H
+        dt = rb.control_period
+        ctrl = self.controller
+        ctrl.reset(n)
+        t = t0
+        t_stop = t0 + rb.duration
+        quiet_since = t0
+        steps = math.ceil(rb.duration / dt) + 1
+        outcome, reason = "", ""
+        pressed_prev = np.zeros(n, dtype=bool)
+        for k in range(steps):
+            frames = self.chain.frames(st.base, st.theta)
+            pressed, info = self._sense(frames)
+            st.touching = pressed
+            commands: list[Command] = []
+            for j in np.nonzero(pressed & ~pressed_prev)[0]:
+                side, si, p, nrm = info[int(j)]  # type: ignore[misc]
+                if math.isnan(st.touch_time[j]):
+                    st.touch_time[j] = t
+                    st.touch_order.append(int(j))
+                events.append(
+                    {"time": t, "kind": "switch", "module": int(j), "side": side, "support": si,
+                     "point": p.tolist()}
+                )  # fmt: skip
+                quiet_since = t
+                commands += ctrl.on_contact(
+                    Contact(t, int(j), si, tuple(p), tuple(nrm), side)  # type: ignore[arg-type]
+                )
+            pressed_prev = pressed
+            commands += ctrl.on_tick(t, st.unit_states())
+            stop = self._execute(commands, st, events, t)
+            rec.add(t, st)
+            if stop is not None:
+                outcome, reason = "stopped", stop
+                events.append({"time": t, "kind": "stopped", "module": -1, "reason": stop})
+                break
+            active = st.driven(t)
+            if not active and not st.moved and t - quiet_since >= rb.tail - 1e-9:
+                break
+            if t >= t_stop - 1e-9:
+                if active or st.moved:
+                    outcome, reason = "unfinished", f"the duration ({rb.duration:g} s) ran out"
+                break
+            if active or st.moved:
+                quiet_since = t + dt
+            st.advance(t, dt)
+            t = t0 + (k + 1) * dt
+            if self.progress is not None and k % 100 == 0:
+                self.progress("robot", 0.25 + 0.7 * min((t - t0) / rb.duration, 1.0))
+        return outcome, reason, t
+
+    def _execute(
+        self, commands: list[Command], st: _State, events: list[dict[str, Any]], t: float
+    ) -> str | None:
+        """Carry out the commands (signals deliver at once, their answers too); Stop's reason."""
+        queue = list(commands)
+        budget = 100 * (self.n + 1)
+        while queue:
+            budget -= 1
+            if budget < 0:
+                raise RuntimeError("the controller keeps answering signals with signals")
+            c = queue.pop(0)
+            if isinstance(c, Heat):
+                st.command(c, t)
+                events.append(
+                    {"time": t, "kind": "heat" if c.current > 0 else "heat_off",
+                     "module": c.unit, "side": c.side, "current": c.current,
+                     "until": c.until if math.isfinite(c.until) else None}
+                )  # fmt: skip
+            elif isinstance(c, Signal):
+                if not 0 <= c.unit < self.n:
+                    continue
+                events.append(
+                    {"time": max(t, c.time), "kind": "signal", "module": c.unit,
+                     "source": c.source}
+                )  # fmt: skip
+                queue += list(self.controller.on_signal(max(t, c.time), c.unit, c.source))
+            elif isinstance(c, Stop):
+                return c.reason or "the controller stopped the robot"
+            elif isinstance(c, Bend):
+                raise InputError(
+                    "controller: Bend is the tendril simulator's command; a robot module is "
+                    "driven by Heat(unit, side, current, until)"
+                )
+        return None
+
+    # ---------------------------------------------------------------------------------------------
+    def _result(
+        self, rec: _Recorder, events: list[dict[str, Any]], st: _State, outcome: str,
+        reason: str, first: dict[str, Any] | None, t_search: float, t_end: float,
+    ) -> RobotResult:  # fmt: skip
+        from tendrilsim.robot._result import build_result
+
+        return build_result(self, rec, events, st, outcome, reason, first, t_search, t_end)
+
+
+# -------------------------------------------------------------------------------------------------
+class _State:
+    """Hinge angles, springs and commands of every module during the co-simulation."""
+
+    def __init__(self, sim: RobotSimulator, base: NDArray[np.float64], theta: NDArray[Any]):
+        self.sim = sim
+        n, H = sim.n, sim.H
+        self.base = base
+        self.theta = theta
+        self.blocked = np.zeros((n, H), dtype=bool)
+        self.saturated = np.zeros((n, H), dtype=bool)
+        self.touching = np.zeros(n, dtype=bool)
+        self.touch_time = np.full(n, np.nan)
+        self.touch_order: list[int] = []
+        self.moved = False
+        rb = sim.sc.robot
+        #: springs[j][h][p]: p = 0 pulls toward +, 1 toward - (None: ideal actuator)
+        self.springs: list[list[list[SMAStepper | None]]] = []
+        for m in sim.mods:
+            a = m.actuator
+            self.springs.append(
+                [
+                    [
+                        SMAStepper(a.wire, ambient=rb.ambient, h=a.h, emissivity=a.emissivity)
+                        if a.model == "sma"
+                        else None
+                        for _ in range(2)
+                    ]
+                    for _ in range(H)
+                ]
+            )
+        # length of each spring when it was last fully martensite (it follows the hinge then)
+        self.rest = np.array(
+            [[[m.actuator.mounted_length] * 2 for _ in range(H)] for m in sim.mods]
+        )
+        self.current = np.zeros((n, H, 2))
+        self.until = np.zeros((n, H, 2))
+        self.applied = np.zeros((n, H, 2))  # current over the step that starts now
+        self.heat_on = np.full((n, H, 2), np.nan)
+        self.heat_intervals: list[list[tuple[float, float, int]]] = [[] for _ in range(n)]
+        self.supply_peak = 0.0
+
+    def command(self, c: Heat, t: float) -> None:
+        sim = self.sim
+        if not 0 <= c.unit < sim.n:
+            raise InputError(f"controller: Heat for module {c.unit}, but there are {sim.n} modules")
+        h = abs(c.side) - 1
+        if not 0 <= h < sim.H or c.side == 0:
+            allowed = "+1 or -1" if sim.H == 1 else "+1, -1, +2 or -2"
+            raise InputError(
+                f"controller: Heat side {c.side} for module {c.unit}; its sides are {allowed}"
+            )
+        if not (math.isfinite(c.current) and c.current >= 0):
+            raise InputError(f"controller: Heat current must be >= 0 A, got {c.current!r}")
+        p = 0 if c.side > 0 else 1
+        self._close(c.unit, h, p, t)
+        self.current[c.unit, h, p] = c.current
+        self.until[c.unit, h, p] = c.until if c.current > 0 else t
+        if c.current > 0:
+            self.heat_on[c.unit, h, p] = t
+
+    def _close(self, j: int, h: int, p: int, t: float) -> None:
+        """Record the heating interval that ends at ``t`` (if one is open)."""
+        t_on = self.heat_on[j, h, p]
+        if not math.isnan(t_on):
+            end = min(t, self.until[j, h, p])
+            if end > t_on:
+                self.heat_intervals[j].append((float(t_on), float(end), (h + 1) * (1 - 2 * p)))
+            self.heat_on[j, h, p] = math.nan
+
+    def driven(self, t: float) -> bool:
+        """Whether any actuator has current at ``t``."""
+        return bool(np.any((self.current > 0) & (self.until > t + 1e-12)))
+
+    def unit_states(self) -> list[UnitState]:
+        out = []
+        for j in range(self.sim.n):
+            sp = [s for hs in self.springs[j] for s in hs]
+            out.append(
+                UnitState(
+                    unit=j, angle=float(self.theta[j, 0]),
+                    temperatures=tuple(s.temperature for s in sp if s is not None),
+                    currents=tuple(float(c) for c in self.applied[j].ravel()),
+                    touching=bool(self.touching[j]), angles=tuple(float(a) for a in self.theta[j]),
+                    blocked=bool(np.any(self.blocked[j])),
+                    martensite=tuple(s.martensite_fraction for s in sp if s is not None),
+                )  # fmt: skip
+            )
+        return out
+
+    def advance(self, t: float, dt: float) -> None:
+        """Heat the springs over ``[t, t + dt]`` and move the hinges."""
+        sim = self.sim
+        on = (self.current > 0) & (self.until > t + 1e-12)
+        self.applied = np.where(on, self.current, 0.0)
+        self.supply_peak = max(self.supply_peak, float(self.applied.sum()))
+        for j, m in enumerate(sim.mods):
+            for h in range(sim.H):
+                for p in range(2):
+                    # close intervals whose timer ends in this step
+                    if not math.isnan(self.heat_on[j, h, p]) and self.until[j, h, p] <= t + dt:
+                        self._close(j, h, p, self.until[j, h, p])
+                    s = self.springs[j][h][p]
+                    if s is None:
+                        continue
+                    i = float(self.applied[j, h, p])
+                    t_off = float(self.until[j, h, p])
+                    if i > 0 and t_off < t + dt - 1e-12:  # the timer ends inside the step
+                        s.step(i, t_off - t)
+                        s.step(0.0, t + dt - t_off)
+                    else:
+                        s.step(i, dt)
+        self.moved = False
+        for j, m in enumerate(sim.mods):
+            for h in range(sim.H):
+                target = self._target(j, h, m, dt, t)
+                if target == self.theta[j, h]:
+                    continue
+                angle, blocked = sim._limit_by_contact(self.base, self.theta, j, h, target)
+                self.blocked[j, h] = blocked
+                if angle != self.theta[j, h]:
+                    self.moved = True
+                    self.theta[j, h] = angle
+                self.saturated[j, h] = abs(self.theta[j, h]) >= m.limit_angle - 1e-9
+
+    def _target(self, j: int, h: int, m: Any, dt: float, t: float) -> float:
+        """Where the springs (or the ideal actuator) would put hinge (j, h) without contact."""
+        a = m.actuator
+        th = float(self.theta[j, h])
+        stop = m.limit_angle
+        if a.model == "ideal":
+            drive = self.applied[j, h, 0] > 0, self.applied[j, h, 1] > 0
+            if drive[0] and not drive[1]:
+                th += a.rate * dt
+            elif drive[1] and not drive[0]:
+                th -= a.rate * dt
+            return min(max(th, -stop), stop)
+        lo, hi = -math.inf, math.inf
+        lm, la, arm = a.mounted_length, a.active_length, m.lever_arm
+        for p, sign in ((0, 1.0), (1, -1.0)):
+            s = self.springs[j][h][p]
+            assert s is not None
+            length = lm - sign * arm * th
+            xi = s.martensite_fraction
+            if xi >= 1.0 - 1e-12:
+                self.rest[j, h, p] = max(length, la)  # cold: it follows the hinge
+                continue
+            recovered = la + xi * (self.rest[j, h, p] - la)  # length it pulls itself to
+            bound = (lm - recovered) / arm  # sign * theta >= bound
+            if sign > 0:
+                lo = bound
+            else:
+                hi = -bound
+        if lo > hi:  # both springs hot: equal austenite springs meet half-way
+            th = 0.5 * (lo + hi)
+        else:
+            th = min(max(th, lo), hi)
+        return min(max(th, -stop), stop)
+
+
+class _Recorder:
+    """Samples of the run (one per control period in the co-simulation)."""
+
+    def __init__(self, n: int, H: int, ambient: float) -> None:
+        self.n, self.H, self.ambient = n, H, ambient
+        self.t: list[float] = []
+        self.base: list[NDArray[Any]] = []
+        self.theta: list[NDArray[Any]] = []
+        self.T: list[NDArray[Any]] = []
+        self.xi: list[NDArray[Any]] = []
+        self.i: list[NDArray[Any]] = []
+        self.R: list[NDArray[Any]] = []
+        self.E: list[NDArray[Any]] = []
+        self.touch: list[NDArray[Any]] = []
+
+    def add_idle(self, t: float, base: NDArray[Any], theta: NDArray[Any]) -> None:
+        n, H = self.n, self.H
+        self.t.append(t)
+        self.base.append(base.copy())
+        self.theta.append(theta.copy())
+        self.T.append(np.full((n, H, 2), self.ambient))
+        self.xi.append(np.ones((n, H, 2)))
+        self.i.append(np.zeros((n, H, 2)))
+        self.R.append(np.full((n, H, 2), np.nan))
+        self.E.append(np.zeros(n))
+        self.touch.append(np.zeros(n, dtype=bool))
+
+    def add(self, t: float, st: _State) -> None:
+        n, H = self.n, self.H
+        T = np.full((n, H, 2), self.ambient)
+        xi = np.ones((n, H, 2))
+        R = np.full((n, H, 2), np.nan)
+        E = np.zeros(n)
+        for j in range(n):
+            for h in range(H):
+                for p in range(2):
+                    s = st.springs[j][h][p]
+                    if s is not None:
+                        T[j, h, p] = s.temperature
+                        xi[j, h, p] = s.martensite_fraction
+                        R[j, h, p] = s.resistance
+                        E[j] += s.energy
+        on = (st.current > 0) & (st.until > t + 1e-12)
+        self.t.append(t)
+        self.base.append(st.base.copy())
+        self.theta.append(st.theta.copy())
+        self.T.append(T)
+        self.xi.append(xi)
+        self.i.append(np.where(on, st.current, 0.0))
+        self.R.append(R)
+        self.E.append(E)
+        self.touch.append(st.touching.copy())
+
+
+def simulate_robot(
+    scenario: RobotScenario,
+    controller: Controller | None = None,
+    progress: Progress | None = None,
+) -> RobotResult:
+    """Run a robot scenario; return its :class:`RobotResult`.
+
+    Parameters
+    ----------
+    scenario : RobotScenario
+        From :func:`tendrilsim.robot.load_robot_scenario`.
+    controller : Controller, optional
+        Use this controller instead of the scenario's (a user's own, for instance).
+    progress : callable, optional
+        ``progress(phase, fraction)``.
+    """
+    return RobotSimulator(scenario, controller, progress).run()
