@@ -121,6 +121,8 @@ class UnitState:
     blocked : bool
         Whether the support stops the unit's hinge from turning further (the robot limits a
         hinge by contact). Added for the robot's closed-loop controllers.
+    at_stop : bool
+        Whether a hinge of the unit is at its mechanical stop (the robot's limit angle).
     martensite : tuple of float
         Martensite fraction of each actuator (1 cold ... 0 fully transformed); empty for ideal
         actuators.
@@ -133,6 +135,7 @@ class UnitState:
     touching: bool = False
     angles: tuple[float, ...] = ()
     blocked: bool = False
+    at_stop: bool = False
     martensite: tuple[float, ...] = ()
 
 

@@ -66,8 +66,8 @@ class ModuleChain:
         return float(self.lengths.sum())
 
     def hinge_rotations(self, angles: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Rotation of each module's hinge(s), shape (n, 4, 4), from angles of shape (n, H)."""
-        a = np.asarray(angles, dtype=float).reshape(self.n, self.H)
+        """Rotation of each module's hinge(s), shape (m, 4, 4), from angles of shape (m, H)."""
+        a = np.asarray(angles, dtype=float).reshape(-1, self.H)
         R = section_transforms(a[:, 0], 1.0, 0.0)
         R[:, :3, 3] = 0.0
         if self.H == 2:
@@ -81,16 +81,26 @@ class ModuleChain:
 
         ``H_j`` sits at module ``j``'s hinge, after its rotation.
         """
-        R = self.hinge_rotations(angles)
         out = np.empty((2 * self.n + 1, 4, 4))
-        F = np.asarray(base, dtype=float)
-        out[0] = F
-        for j in range(self.n):
-            Hj = F @ self._basal[j] @ R[j]
-            F = Hj @ self._upper[j]
-            out[2 * j + 1] = Hj
-            out[2 * j + 2] = F
-        return out
+        out[0] = np.asarray(base, dtype=float)
+        return self.frames_from(out, 0, angles)
+
+    def frames_from(
+        self, frames: NDArray[np.float64], j: int, angles: NDArray[np.float64]
+    ) -> NDArray[np.float64]:
+        """Recompute ``frames`` (in place) from module ``j``'s hinge on; frames up to ``F_j`` stay.
+
+        The same as :meth:`frames` when only the angles of modules ``j`` and later changed.
+        """
+        a = np.asarray(angles, dtype=float).reshape(self.n, self.H)
+        R = self.hinge_rotations(a[j:])
+        F = frames[2 * j]
+        for q, m in enumerate(range(j, self.n)):
+            Hm = F @ self._basal[m] @ R[q]
+            F = Hm @ self._upper[m]
+            frames[2 * m + 1] = Hm
+            frames[2 * m + 2] = F
+        return frames
 
     @staticmethod
     def segments(frames: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:

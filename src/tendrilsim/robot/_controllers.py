@@ -5,8 +5,8 @@
     ``on_time`` -> the reflex signal goes to the next module. A module fires once.
 ``angle`` (closed loop)
     The same start, but the current is switched off as soon as the next module touches, the
-    hinge is stopped by the support, or the hinge reaches ``target_angle``; ``max_on_time`` is
-    a safety cut.
+    hinge is stopped by the support or reaches its mechanical stop, or the hinge reaches
+    ``target_angle``; ``max_on_time`` is a safety cut.
 
 A scenario names one in ``[robot.controller] name``; its other fields are the dataclass's
 parameters (``UNITS`` says the dimension of each, so that ``"10 s"`` and ``"2 A"`` are read by
@@ -142,7 +142,7 @@ class AngleController(ControllerBase):
             angle = st.angles[hinge] if st.angles else st.angle
             next_touching = u + 1 < len(states) and states[u + 1].touching
             reached = self.target_angle is not None and abs(angle) >= self.target_angle - 1e-12
-            if next_touching or st.blocked or reached:
+            if next_touching or st.blocked or st.at_stop or reached:
                 out.append(Heat(u, side, 0.0))
                 del self.driving[u]
                 self.done.add(u)

@@ -191,6 +191,16 @@ def _wrap_angle(points: NDArray[np.float64], center: Any, axis: Any) -> float:
     return float(abs(ang[-1] - ang[0]))
 
 
+def _geometry(spec: Any) -> dict[str, Any]:
+    """A shape of the scenario as plain data (SI, unit axis or normal), for the views."""
+    d: dict[str, Any] = spec.model_dump()
+    for key in ("axis", "normal"):
+        if key in d:
+            v = np.asarray(d[key], dtype=float)
+            d[key] = (v / np.linalg.norm(v)).tolist()
+    return d
+
+
 def build_result(
     sim: RobotSimulator, rec: _Recorder, events: list[dict[str, Any]], st: _State, outcome: str,
     reason: str, first: dict[str, Any] | None, t_search: float, t_end: float,
@@ -241,7 +251,14 @@ def build_result(
             else:
                 k = last
                 h = int(np.argmax(np.abs(st.theta[k])))
-                if abs(st.theta[k, h]) >= sim.mods[k].limit_angle - 1e-9:
+                if st.blocked[k, h]:
+                    outcome = "wrap_not_closed"
+                    reason = (
+                        f"module {k}'s hinge is held by the support at "
+                        f"{math.degrees(abs(st.theta[k, h])):.4g} deg and module {k + 1} did not "
+                        "touch"
+                    )
+                elif abs(st.theta[k, h]) >= sim.mods[k].limit_angle - 1e-9:
                     outcome = "saturated"
                     reason = (
                         f"module {k} reached its stop ({math.degrees(sim.mods[k].limit_angle):.4g}"
@@ -334,6 +351,7 @@ def build_result(
             "middle needs 2 atan(pitch / (2 (R + width/2))) of hinge angle; a wrap of "
             "grasp_wrap needs about (modules after the first contact) * pitch of chain",
         },
+        "supports": [_geometry(sp) for sp in sc.support],
         "per_module": modules,
         "notes": notes,
         "events": events,

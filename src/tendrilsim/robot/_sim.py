@@ -25,6 +25,7 @@ from tendrilsim.behaviour.control import (
     Command,
     Contact,
     Controller,
+    ControllerBase,
     Heat,
     Signal,
     Stop,
@@ -44,6 +45,8 @@ Progress = Callable[[str, float], None]
 
 #: clearance counted as "not passing into a shape" when a hinge is limited by contact, m
 _TOUCH_TOL = 1e-9
+#: the search stops when the straight chain comes this close to touching, m
+_SEARCH_TOL = 1e-9
 
 
 def _shape(spec: Any) -> Shape:
@@ -125,13 +128,14 @@ class RobotSimulator:
         return B
 
     def _straight_gap(self, t: float) -> float:
-        """Smallest clearance - radius - threshold of the straight chain at time ``t``."""
+        """Smallest clearance - radius of the straight chain at time ``t`` (0: it touches).
+
+        The chain sweeps until it touches (the switches' threshold is their reach once it
+        stops; the tendril's search stops at its contact tolerance in the same way).
+        """
         B = self.base(t)
         fr = self.chain.frames(B, np.zeros((self.n, self.H)))
-        p0, p1 = self.chain.segments(fr)
-        thr = np.repeat([m.sensors.threshold for m in self.mods], 2)
-        r = self.chain.segment_radius
-        return float(min(np.min(s.clearance(p0, p1) - r - thr) for s in self.shapes))
+        return self.chain.clearance(fr, self.shapes) - _SEARCH_TOL
 
     def search(self) -> float | None:
         """Time of the first contact of the circumnutating straight chain, or None."""
@@ -200,26 +204,36 @@ class RobotSimulator:
     # ---------------------------------------------------------------------------------------------
     def _limit_by_contact(
         self,
-        base: NDArray[np.float64],
+        frames: NDArray[np.float64],
         theta: NDArray[np.float64],
         j: int,
         h: int,
         target: float,
+        was_blocked: bool = False,
     ) -> tuple[float, bool]:
-        """Move hinge (j, h) toward ``target`` as far as the shapes allow; (angle, blocked)."""
+        """Move hinge (j, h) toward ``target`` as far as the shapes allow; (angle, blocked).
+
+        ``frames`` are the chain's frames at the angles ``theta`` (not changed).
+        """
         old = float(theta[j, h])
         first = 2 * j + 1  # the upper element of module j and everything after it
+        work = frames.copy()
 
         def gap(a: float) -> float:
             theta[j, h] = a
-            g = self.chain.clearance(self.chain.frames(base, theta), self.shapes, first)
+            self.chain.frames_from(work, j, theta)
+            g = self.chain.clearance(work, self.shapes, first)
             theta[j, h] = old
             return g
 
-        if not self.shapes or gap(target) >= -_TOUCH_TOL:
+        if not self.shapes:
             return target, False
         tiny = old + math.copysign(min(1e-7, abs(target - old)), target - old)
-        if gap(tiny) < -_TOUCH_TOL:
+        if was_blocked and gap(tiny) < -_TOUCH_TOL:
+            return old, True  # still held where it was (the common case while it heats on)
+        if gap(target) >= -_TOUCH_TOL:
+            return target, False
+        if not was_blocked and gap(tiny) < -_TOUCH_TOL:
             return old, True
         lo, hi = old, target  # lo allowed, hi not
         for _ in range(50):
@@ -331,6 +345,8 @@ class RobotSimulator:
         steps = math.ceil(rb.duration / dt) + 1
         outcome, reason = "", ""
         pressed_prev = np.zeros(n, dtype=bool)
+        # a controller that keeps ControllerBase's on_tick does nothing with the states
+        ticks = getattr(type(ctrl), "on_tick", None) is not ControllerBase.on_tick
         for k in range(steps):
             frames = self.chain.frames(st.base, st.theta)
             pressed, info = self._sense(frames)
@@ -350,7 +366,8 @@ class RobotSimulator:
                     Contact(t, int(j), si, tuple(p), tuple(nrm), side)  # type: ignore[arg-type]
                 )
             pressed_prev = pressed
-            commands += ctrl.on_tick(t, st.unit_states())
+            if ticks:
+                commands += ctrl.on_tick(t, st.unit_states())
             stop = self._execute(commands, st, events, t)
             rec.add(t, st)
             if stop is not None:
@@ -502,6 +519,7 @@ class _State:
                     currents=tuple(float(c) for c in self.applied[j].ravel()),
                     touching=bool(self.touching[j]), angles=tuple(float(a) for a in self.theta[j]),
                     blocked=bool(np.any(self.blocked[j])),
+                    at_stop=bool(np.any(self.saturated[j])),
                     martensite=tuple(s.martensite_fraction for s in sp if s is not None),
                 )  # fmt: skip
             )
@@ -530,16 +548,20 @@ class _State:
                     else:
                         s.step(i, dt)
         self.moved = False
+        frames = sim.chain.frames(self.base, self.theta)
         for j, m in enumerate(sim.mods):
             for h in range(sim.H):
                 target = self._target(j, h, m, dt, t)
                 if target == self.theta[j, h]:
                     continue
-                angle, blocked = sim._limit_by_contact(self.base, self.theta, j, h, target)
+                angle, blocked = sim._limit_by_contact(
+                    frames, self.theta, j, h, target, bool(self.blocked[j, h])
+                )
                 self.blocked[j, h] = blocked
                 if angle != self.theta[j, h]:
                     self.moved = True
                     self.theta[j, h] = angle
+                    sim.chain.frames_from(frames, j, self.theta)
                 self.saturated[j, h] = abs(self.theta[j, h]) >= m.limit_angle - 1e-9
 
     def _target(self, j: int, h: int, m: Any, dt: float, t: float) -> float:

@@ -17,6 +17,7 @@ with the air properties at the film temperature ``(T_s + T_inf) / 2`` and ``beta
 
 from __future__ import annotations
 
+import bisect
 import math
 
 import numpy as np
@@ -47,16 +48,22 @@ _AIR = np.array(
 )
 
 
+_AIR_T = [float(v) for v in _AIR[:, 0]]
+_AIR_ROWS = [tuple(float(v) for v in row[1:]) for row in _AIR]
+
+
 def air_properties(temperature: float) -> tuple[float, float, float, float]:
     """Air ``(k, nu, alpha, Pr)`` at ``temperature`` (K), interpolated in Incropera's Table A.4.
 
     Clamped to the table's 200-800 K.
     """
     T = min(max(float(temperature), 200.0), 800.0)
-    k = float(np.interp(T, _AIR[:, 0], _AIR[:, 1]))
-    nu = float(np.interp(T, _AIR[:, 0], _AIR[:, 2]))
-    alpha = float(np.interp(T, _AIR[:, 0], _AIR[:, 3]))
-    pr = float(np.interp(T, _AIR[:, 0], _AIR[:, 4]))
+    # linear interpolation, as numpy.interp, in plain Python (this is called in inner loops)
+    i = min(bisect.bisect_right(_AIR_T, T), len(_AIR_T) - 1)
+    T0, T1 = _AIR_T[i - 1], _AIR_T[i]
+    w = (T - T0) / (T1 - T0)
+    r0, r1 = _AIR_ROWS[i - 1], _AIR_ROWS[i]
+    k, nu, alpha, pr = (a + w * (b - a) for a, b in zip(r0, r1, strict=True))
     return k, nu, alpha, pr
 
 
