@@ -53,7 +53,9 @@ def format_robot_summary(summary: dict[str, Any]) -> str:
         )
     sup = summary.get("support")
     if sup and sup.get("radius") is not None:
-        lines.append(f"support       {sup['kind']} #{sup['index']}, radius {sup['radius'] * mm:.4g} mm")
+        lines.append(
+            f"support       {sup['kind']} #{sup['index']}, radius {sup['radius'] * mm:.4g} mm"
+        )
     if summary.get("wrap_angle") is not None:
         lines.append(f"wrap          {_deg(summary['wrap_angle'])} about the support axis")
     lines.append("module  touched  heating (s)  peak T    energy   final angle")

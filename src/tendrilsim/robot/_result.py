@@ -116,7 +116,10 @@ class RobotResult:
         from tendrilsim.robot._chain import ModuleChain
 
         return ModuleChain(
-            self.module_length, self.module_hinge, 0.5 * self.module_width, self.angle.shape[2]
+            self.module_length.tolist(),
+            self.module_hinge.tolist(),
+            (0.5 * self.module_width).tolist(),
+            self.angle.shape[2],
         )
 
     def frames_at(self, k: int) -> NDArray[np.float64]:
@@ -273,7 +276,7 @@ def build_result(
     if outcome == "grasped":
         events.append({"time": float(np.nanmax(st.touch_time)), "kind": "grasp", "module": n - 1})
     # per module
-    modules = []
+    modules: list[dict[str, Any]] = []
     for j, m in enumerate(sim.mods):
         heat = st.heat_intervals[j]
         springs = [s for hs in st.springs[j] for s in hs if s is not None]
@@ -335,8 +338,12 @@ def build_result(
         "wrap_angle": wrap,
         "support": None
         if spec is None
-        else {"index": first["support"] if first else None, "kind": spec.kind, "name": spec.name,
-              "radius": getattr(spec, "radius", None)},  # fmt: skip
+        else {
+            "index": first["support"] if first else None,
+            "kind": spec.kind,
+            "name": spec.name,
+            "radius": getattr(spec, "radius", None),
+        },
         "totals": {
             "energy": energy,
             "time_to_grasp": t_grasp,
@@ -356,13 +363,30 @@ def build_result(
         "notes": notes,
         "events": events,
         "units": {
-            "time": "s", "duration": "s", "touched_at": "s", "start": "s", "end": "s",
-            "heating_time": "s", "peak_temperature": "K", "energy": "J", "final_angle": "rad",
-            "limit_angle": "rad", "wrap_angle": "rad", "length": "m", "mass": "kg",
-            "arclength": "m", "point": "m", "radius": "m", "current": "A",
-            "peak_supply_current": "A", "time_to_grasp": "s", "min_support_radius": "m",
-            "max_support_radius": "m", "transformation_finished_at": "s", "until": "s",
-        },  # fmt: skip
+            "time": "s",
+            "duration": "s",
+            "touched_at": "s",
+            "start": "s",
+            "end": "s",
+            "heating_time": "s",
+            "peak_temperature": "K",
+            "energy": "J",
+            "final_angle": "rad",
+            "limit_angle": "rad",
+            "wrap_angle": "rad",
+            "length": "m",
+            "mass": "kg",
+            "arclength": "m",
+            "point": "m",
+            "radius": "m",
+            "current": "A",
+            "peak_supply_current": "A",
+            "time_to_grasp": "s",
+            "min_support_radius": "m",
+            "max_support_radius": "m",
+            "transformation_finished_at": "s",
+            "until": "s",
+        },
     }
     res.summary = summary
     return res

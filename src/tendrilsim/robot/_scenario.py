@@ -193,7 +193,7 @@ class _Reader:
         try:
             v = to_si(raw, dimension, "")
         except InputError as exc:
-            self.fail(where, f"{exc} (got {raw!r})")
+            self.fail(where, str(exc))
             return math.nan
         si_unit = {"temperature": "K", "length": "m", "angle": "rad", "time": "s"}.get(
             dimension, ""
@@ -284,7 +284,9 @@ def _actuator(r: _Reader, raw: dict[str, Any], path: str) -> ActuatorSpec | None
     if explicit:
         od = r.quantity(raw, "outer_diameter", path, "length", "mm", gt=0.0, le=0.1)
         if math.isfinite(od) and math.isfinite(d) and od <= d:
-            r.fail(f"{path}.outer_diameter", f"must be > wire_diameter, got {raw['outer_diameter']!r}")
+            r.fail(
+                f"{path}.outer_diameter", f"must be > wire_diameter, got {raw['outer_diameter']!r}"
+            )
             return None
     if math.isfinite(active) and math.isfinite(mounted) and mounted <= active:
         r.fail(
@@ -298,9 +300,7 @@ def _actuator(r: _Reader, raw: dict[str, Any], path: str) -> ActuatorSpec | None
             temps[key] = r.quantity(raw, key, path, "temperature", "degC", gt=0.0)
     cur_default = dev.current if dev is not None else 2.0
     current = r.quantity(raw, "current", path, "current", "A", cur_default, gt=0.0, le=50.0)
-    rate = r.quantity(
-        raw, "rate", path, "angular_velocity", "deg/s", math.radians(20.0), gt=0.0
-    )
+    rate = r.quantity(raw, "rate", path, "angular_velocity", "deg/s", math.radians(20.0), gt=0.0)
     h = r.quantity(raw, "h", path, "heat_transfer_coefficient", "", None, ge=0.0)
     eps = r.quantity(raw, "emissivity", path, "dimensionless", "", 0.0, ge=0.0, le=1.0)
     if r.problems:
@@ -331,7 +331,8 @@ def _actuator(r: _Reader, raw: dict[str, Any], path: str) -> ActuatorSpec | None
             r.fail(path, p)
         return None
     return ActuatorSpec(
-        model=model, preset=None if preset is None else str(preset), wire=wire,
+        model=model,  # type: ignore[arg-type]
+        preset=None if preset is None else str(preset), wire=wire,
         active_length=active, mounted_length=mounted, current=current, rate=rate, h=h,
         emissivity=eps,
     )  # fmt: skip
@@ -366,9 +367,7 @@ def _module(r: _Reader, raw: Any, path: str) -> ModuleSpec | None:
     sraw = r.table(raw, "sensors", path)
     r.unknown(sraw, {"span", "threshold"}, f"{path}.sensors")
     span = r.choice(sraw, "span", f"{path}.sensors", ("basal", "body"), "basal")
-    thr = r.quantity(
-        sraw, "threshold", f"{path}.sensors", "length", "mm", 1.0e-3, ge=0.0, le=0.1
-    )
+    thr = r.quantity(sraw, "threshold", f"{path}.sensors", "length", "mm", 1.0e-3, ge=0.0, le=0.1)
     if len(r.problems) > n0 or act is None:
         return None
     return ModuleSpec(
@@ -378,7 +377,9 @@ def _module(r: _Reader, raw: Any, path: str) -> ModuleSpec | None:
     )  # fmt: skip
 
 
-def _controller(r: _Reader, raw: Any, modules: tuple[ModuleSpec, ...]) -> tuple[str, dict[str, Any]]:
+def _controller(
+    r: _Reader, raw: Any, modules: tuple[ModuleSpec, ...]
+) -> tuple[str, dict[str, Any]]:
     from tendrilsim.robot import _controllers  # noqa: F401  (registers timer and angle)
 
     if raw is None:
@@ -412,7 +413,7 @@ def _controller(r: _Reader, raw: Any, modules: tuple[ModuleSpec, ...]) -> tuple[
             try:
                 params[k] = to_si(v, units[k], "")
             except InputError as exc:
-                r.fail(f"robot.controller.{k}", f"{exc} (got {v!r})")
+                r.fail(f"robot.controller.{k}", str(exc))
         else:
             params[k] = v
     if "current" in fields and "current" not in params and modules:
@@ -480,9 +481,7 @@ def robot_scenario_from_dict(data: dict[str, Any], source: str = "scenario") -> 
     dmax = r.quantity(
         rob, "max_support_diameter", "robot", "length", "mm", None, gt=0.0, none_ok=True
     )
-    wrap = r.quantity(
-        rob, "grasp_wrap", "robot", "angle", "deg", math.pi, gt=0.0, le=4.0 * math.pi
-    )
+    wrap = r.quantity(rob, "grasp_wrap", "robot", "angle", "deg", math.pi, gt=0.0, le=4.0 * math.pi)
     supply = r.quantity(rob, "supply_limit", "robot", "current", "A", None, gt=0.0, none_ok=True)
     for m in mods:
         if m.actuator.model == "sma" and m.actuator.wire.material.austenite_finish <= ambient:

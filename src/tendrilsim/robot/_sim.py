@@ -62,7 +62,7 @@ def make_controller(sc: RobotScenario) -> Controller:
     from tendrilsim.robot import _controllers  # noqa: F401  (registers timer and angle)
 
     cls = CONTROLLERS[sc.robot.controller]
-    return cls(**sc.robot.controller_params)  # type: ignore[call-arg]
+    return cls(**sc.robot.controller_params)
 
 
 class RobotSimulator:
@@ -193,7 +193,9 @@ class RobotSimulator:
                     if self.H == 1:
                         side = (1 if dx > 0 else -1) if abs(dx) >= abs(dy) else 0
                     else:
-                        side = (1 if dx > 0 else -1) if abs(dx) >= abs(dy) else (2 if dy > 0 else -2)
+                        side = (
+                            (1 if dx > 0 else -1) if abs(dx) >= abs(dy) else (2 if dy > 0 else -2)
+                        )
                     if side == 0:
                         continue  # a contact on the front or back face: no lateral switch there
                     best[j] = gap
@@ -335,7 +337,7 @@ class RobotSimulator:
     def _cosimulate(
         self, st: _State, rec: _Recorder, events: list[dict[str, Any]], t0: float
     ) -> tuple[str, str, float]:
-        rb, n, H = self.sc.robot, self.n, self.H
+        rb, n = self.sc.robot, self.n
         dt = rb.control_period
         ctrl = self.controller
         ctrl.reset(n)
@@ -362,9 +364,7 @@ class RobotSimulator:
                      "point": p.tolist()}
                 )  # fmt: skip
                 quiet_since = t
-                commands += ctrl.on_contact(
-                    Contact(t, int(j), si, tuple(p), tuple(nrm), side)  # type: ignore[arg-type]
-                )
+                commands += ctrl.on_contact(Contact(t, int(j), si, tuple(p), tuple(nrm), side))
             pressed_prev = pressed
             if ticks:
                 commands += ctrl.on_tick(t, st.unit_states())
@@ -514,14 +514,16 @@ class _State:
             sp = [s for hs in self.springs[j] for s in hs]
             out.append(
                 UnitState(
-                    unit=j, angle=float(self.theta[j, 0]),
+                    unit=j,
+                    angle=float(self.theta[j, 0]),
                     temperatures=tuple(s.temperature for s in sp if s is not None),
                     currents=tuple(float(c) for c in self.applied[j].ravel()),
-                    touching=bool(self.touching[j]), angles=tuple(float(a) for a in self.theta[j]),
+                    touching=bool(self.touching[j]),
+                    angles=tuple(float(a) for a in self.theta[j]),
                     blocked=bool(np.any(self.blocked[j])),
                     at_stop=bool(np.any(self.saturated[j])),
                     martensite=tuple(s.martensite_fraction for s in sp if s is not None),
-                )  # fmt: skip
+                )
             )
         return out
 
@@ -531,7 +533,7 @@ class _State:
         on = (self.current > 0) & (self.until > t + 1e-12)
         self.applied = np.where(on, self.current, 0.0)
         self.supply_peak = max(self.supply_peak, float(self.applied.sum()))
-        for j, m in enumerate(sim.mods):
+        for j in range(sim.n):
             for h in range(sim.H):
                 for p in range(2):
                     # close intervals whose timer ends in this step

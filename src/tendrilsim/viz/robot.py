@@ -66,7 +66,9 @@ def figure_robot_history(r: RobotResult) -> Figure:
         ax2.plot(t, Tm[:, j], color=col)
         on = np.any(r.current[:, j] > 0, axis=(1, 2))
         if np.any(on):
-            ax2.fill_between(t, Tm[:, j].min(), Tm[:, j], where=on, color=col, alpha=0.12, step="post")
+            ax2.fill_between(
+                t, Tm[:, j].min(), Tm[:, j], where=on, color=col, alpha=0.12, step="post"
+            )
     per_module = r.summary.get("per_module", [])
     if per_module:
         lim = math.degrees(per_module[0]["limit_angle"])
@@ -93,7 +95,9 @@ def _support_patches(ax: Any, summary: dict[str, Any], sc_supports: list[dict[st
             )
 
 
-def figure_robot_pose(r: RobotResult, k: int = -1, supports: list[dict[str, Any]] | None = None) -> Figure:
+def figure_robot_pose(
+    r: RobotResult, k: int = -1, supports: list[dict[str, Any]] | None = None
+) -> Figure:
     """The chain at sample ``k`` in the x-z plane, each module coloured by its temperature.
 
     Parameters
@@ -169,7 +173,7 @@ def animate_robot(
         from tendrilsim.errors import InputError
 
         raise InputError(f"animation: {out.name}: write a .gif or .mp4 file")
-    frames = max(2, int(round(fps * duration)))
+    frames = max(2, round(fps * duration))
     times = np.linspace(r.time[0], r.time[-1], frames)
     idx = np.clip(np.searchsorted(r.time, times), 0, r.time.shape[0] - 1)
     fig = Figure(figsize=(6, 6), dpi=dpi, layout="constrained")

@@ -116,13 +116,13 @@ class SMAStepper:
         t = self.time
         y = [T, self.energy, self.lost]
         for _ in range(n):
-            k1 = f(t, y)  # type: ignore[arg-type]
+            k1 = f(t, y)
             y2 = [a + 0.5 * hs * b for a, b in zip(y, k1, strict=True)]
-            k2 = f(t, y2)  # type: ignore[arg-type]
+            k2 = f(t, y2)
             y3 = [a + 0.5 * hs * b for a, b in zip(y, k2, strict=True)]
-            k3 = f(t, y3)  # type: ignore[arg-type]
+            k3 = f(t, y3)
             y4 = [a + hs * b for a, b in zip(y, k3, strict=True)]
-            k4 = f(t, y4)  # type: ignore[arg-type]
+            k4 = f(t, y4)
             y_new = [
                 a + hs / 6.0 * (p + 2.0 * q + 2.0 * r + s)
                 for a, p, q, r, s in zip(y, k1, k2, k3, k4, strict=True)

@@ -1,0 +1,394 @@
+"""The modular robot (tendrilsim.robot): scenario checks, co-simulation, controllers, outputs."""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from tendrilsim.behaviour import simulate
+from tendrilsim.behaviour.control import (
+    CONTROLLERS,
+    Command,
+    Contact,
+    ControllerBase,
+    Heat,
+    UnitState,
+)
+from tendrilsim.cli import main
+from tendrilsim.errors import InputError
+from tendrilsim.mechanics.sma import SMAStepper, evaluate_device, get_device, simulate_sma
+from tendrilsim.robot import (
+    load_robot_result,
+    load_robot_scenario,
+    robot_scenario_from_dict,
+    simulate_robot,
+)
+from tendrilsim.scenario import scenario_from_dict
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+
+def _one_module_free(controller: dict[str, Any]) -> dict[str, Any]:
+    """Two paper modules; a thin post touches module 0's basal element on its -x side.
+
+    The hinge then turns the rest of the chain toward -x, away from the post: nothing stops the
+    springs but the hinge's own stop.
+    """
+    return {
+        "name": "free module",
+        "robot": {"modules": 2, "controller": controller, "tail": "1 s"},
+        "circumnutation": {
+            "mode": "2d",
+            "cone_angle": "5 deg",
+            "period": "60 s",
+            "start_azimuth": "180 deg",
+        },
+        "support": [
+            {
+                "kind": "cylinder",
+                "center": ["-17.5 mm", "0 mm", "15 mm"],
+                "axis": [0, 1, 0],
+                "radius": "5 mm",
+            }
+        ],
+    }
+
+
+# -------------------------------------------------------------------------------------------------
+# the electro-thermal stepper against the solver behind `tendrilsim design sma`
+
+
+def test_stepper_matches_the_solve_ivp_model() -> None:
+    wire = get_device("section-module").wire
+    ref_finish = evaluate_device("section-module").hold.time_to_finish  # 17.46 s at 2 A
+    s = SMAStepper(wire)
+    for _ in range(int(25 / 0.05)):
+        s.step(2.0, 0.05)
+    assert s.finished_at == pytest.approx(ref_finish, abs=2e-3)
+    paper = simulate_sma(wire, "2 A for 10 s", cool=False)
+    s = SMAStepper(wire)
+    for _ in range(200):
+        s.step(2.0, 0.05)
+    assert s.energy == pytest.approx(paper.energy, rel=1e-5)
+    assert 1.0 - s.martensite_fraction == pytest.approx(paper.max_progress, abs=1e-4)
+
+
+def test_stepper_hysteresis_cools_back_through_ms_mf() -> None:
+    wire = get_device("section-module").wire
+    mat = wire.material
+    s = SMAStepper(wire)
+    while math.isinf(s.finished_at):
+        s.step(2.5, 0.05)
+    assert s.martensite_fraction == 0.0
+    # cooling: no martensite comes back above Ms (38 degC), all of it below Mf (30 degC)
+    while s.temperature > mat.martensite_start + 0.5:
+        s.step(0.0, 0.1)
+        assert s.martensite_fraction == 0.0
+    while s.temperature > mat.martensite_finish - 0.2:
+        s.step(0.0, 0.1)
+    assert s.martensite_fraction == pytest.approx(1.0, abs=1e-9)
+
+
+# -------------------------------------------------------------------------------------------------
+# heating time and energy of a module
+
+
+def test_module_heating_time_equals_design_sma_time_to_finish() -> None:
+    sc = robot_scenario_from_dict(_one_module_free({"name": "timer", "on_time": "25 s"}))
+    r = simulate_robot(sc)
+    m0 = r.summary["per_module"][0]
+    assert r.summary["first_contact"]["module"] == 0
+    assert m0["heating"][0]["side"] == -1  # the post is on the -x side
+    started = m0["heating"][0]["start"]
+    # `tendrilsim design sma --preset section-module`: "2 A held until finished: 17.5 s"
+    expected = evaluate_device("section-module", current=2.0).hold.time_to_finish
+    assert expected == pytest.approx(17.46, abs=0.01)
+    assert m0["transformation_finished_at"] - started == pytest.approx(expected, abs=2e-3)
+    assert m0["heating_time"] == pytest.approx(25.0, abs=1e-9)
+    # the hinge stops at 17 deg (a full stroke would give 7 mm / 12 mm = 33 deg)
+    assert m0["final_angle"][0] == pytest.approx(-math.radians(17.0), abs=1e-12)
+    assert m0["saturated"]
+
+
+def test_energy_is_the_integral_of_i2_r() -> None:
+    sc = robot_scenario_from_dict(_one_module_free({"name": "timer", "on_time": "10 s"}))
+    r = simulate_robot(sc)
+    t = r.time
+    dt = np.diff(t)
+    i = r.current[:-1, 0]  # current over each interval, (N - 1, H, 2)
+    R = np.nan_to_num(r.resistance[:, 0])
+    trapezoid = float(np.sum(i**2 * 0.5 * (R[:-1] + R[1:]) * dt[:, None, None]))
+    reported = r.summary["per_module"][0]["energy"]
+    assert reported == pytest.approx(trapezoid, rel=2e-4)
+    assert r.energy[-1, 0] == pytest.approx(reported, rel=1e-12)
+    # and it is the paper's drive: `design sma --preset section-module` reports 44.5 J
+    assert reported == pytest.approx(evaluate_device("section-module").paper_drive.energy, rel=1e-4)
+    # a constant resistance would be off by the martensite/austenite change (>1 %)
+    wire = get_device("section-module").wire
+    assert abs(4.0 * wire.resistance(1.0) * 10.0 - reported) > 0.01 * reported
+
+
+# -------------------------------------------------------------------------------------------------
+# the tendril simulator's case, with instantaneous actuators and many short modules
+
+
+def test_ideal_short_modules_reproduce_the_tendril_simulator() -> None:
+    n, L, radius = 40, 0.05, 0.25e-3
+    support = [
+        {
+            "kind": "cylinder",
+            "center": ["11 mm", "0 mm", "22 mm"],
+            "axis": [0, 1, 0],
+            "radius": "6 mm",
+        }
+    ]
+    circ = {"mode": "2d", "cone_angle": "30 deg", "period": "60 s"}
+    tendril = simulate(
+        scenario_from_dict(
+            {
+                "tendril": {
+                    "length": L,
+                    "sections": n,
+                    "limit_angle": "60 deg",
+                    "min_free_length": 0,
+                    "radius": radius,
+                },
+                "free_coiling": {
+                    "wire_diameter": "1 mm",
+                    "coil_diameter": "5 mm",
+                    "enabled": False,
+                },
+                "circumnutation": circ,
+                "support": support,
+            }
+        )
+    ).summary
+    robot = simulate_robot(
+        robot_scenario_from_dict(
+            {
+                "robot": {
+                    "modules": n,
+                    "controller": "angle",
+                    "control_period": "10 ms",
+                    "tail": 0,
+                    "grasp_wrap": "90 deg",
+                    "module": {
+                        "length": L / n,
+                        "hinge": L / n,
+                        "width": 2 * radius,
+                        "limit_angle": "60 deg",
+                        "actuator": {"model": "ideal", "rate": "20 deg/s"},
+                        "sensors": {"threshold": "1 um"},
+                    },
+                },
+                "circumnutation": circ,
+                "support": support,
+            }
+        )
+    ).summary
+    assert tendril["outcome"] == robot["outcome"] == "grasped"
+    # the same straight chain, the same circumnutation: the same first contact
+    assert robot["first_contact"]["module"] == tendril["first_contact"]["section"]
+    assert robot["first_contact"]["time"] == pytest.approx(
+        tendril["first_contact"]["time"], abs=1e-6
+    )
+    order = robot["contact_order"]
+    assert order == sorted(order) and order[-1] == n - 1
+    # every section whose chord touched in the tendril touches in the robot too (the tendril's
+    # arcs can pass a section's chord by without touching it; a rigid module cannot)
+    assert set(tendril["touch_order"]) <= set(order)
+    # wrap: arcs vs hinged chords of 1.25 mm on a 6.25 mm offset radius differ by a few % (the
+    # polygon's corners lie outside the arc)
+    assert robot["wrap_angle"] / (2 * math.pi) == pytest.approx(tendril["coils"], rel=0.05)
+
+
+# -------------------------------------------------------------------------------------------------
+# controllers
+
+
+class _FourSeconds(ControllerBase):
+    """A user's controller: 3 A for 4 s in the pressed module, no propagation."""
+
+    def __init__(self) -> None:
+        self.ticks = 0
+
+    def on_contact(self, contact: Contact) -> Sequence[Command]:
+        return [Heat(contact.unit, contact.side, 3.0, contact.time + 4.0)]
+
+    def on_tick(self, time: float, states: Sequence[UnitState]) -> Sequence[Command]:
+        self.ticks += 1
+        assert all(isinstance(s, UnitState) for s in states)
+        return []
+
+
+def test_user_controller_plugs_in_without_touching_the_simulator() -> None:
+    sc = robot_scenario_from_dict(_one_module_free("timer"))
+    ctrl = _FourSeconds()
+    r = simulate_robot(sc, controller=ctrl)
+    m0 = r.summary["per_module"][0]
+    assert ctrl.ticks > 0
+    assert m0["heating_time"] == pytest.approx(4.0, abs=1e-9)
+    ref = simulate_sma(get_device("section-module").wire, "3 A for 4 s", cool=False).energy
+    assert m0["energy"] == pytest.approx(ref, rel=1e-4)
+    assert r.summary["per_module"][1]["heating_time"] == 0.0
+
+
+def test_user_controller_registered_by_name() -> None:
+    if "four-seconds" not in CONTROLLERS.names():
+        CONTROLLERS.add("four-seconds", _FourSeconds)
+    sc = robot_scenario_from_dict(_one_module_free("four-seconds"))
+    r = simulate_robot(sc)
+    assert r.summary["controller"]["name"] == "four-seconds"
+    assert r.summary["per_module"][0]["heating_time"] == pytest.approx(4.0, abs=1e-9)
+
+
+def test_closed_loop_switches_off_at_the_stop() -> None:
+    sc = robot_scenario_from_dict(_one_module_free({"name": "angle", "current": "2 A"}))
+    m0 = simulate_robot(sc).summary["per_module"][0]
+    # 17 deg of 33 deg: 0.51 of the stroke -> a little after the 10 s that give 48.6 % (46.6 J)
+    assert 10.0 < m0["heating_time"] < 11.0
+    assert m0["energy"] < 50.0
+
+
+# -------------------------------------------------------------------------------------------------
+# outcomes, files, CLI
+
+
+def test_pole_example_grasps_and_writes_its_files(tmp_path: Path) -> None:
+    out = tmp_path / "pole"
+    assert main(["run", str(EXAMPLES / "robot_pole.toml"), "-o", str(out), "--quiet"]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["outcome"] == "grasped"
+    assert s["wrap_angle"] >= math.pi
+    assert s["units"]["energy"] == "J" and s["units"]["peak_temperature"] == "K"
+    touched = [m for m in s["per_module"] if m["touched_at"] is not None]
+    assert [m["module"] for m in touched] == list(range(touched[0]["module"], 22))
+    for m in touched:  # the paper's timer: 2 A for 10 s each
+        assert m["heating_time"] == pytest.approx(10.0, abs=1e-9)
+        assert m["energy"] == pytest.approx(44.46, abs=0.01)  # `design sma`: 44.5 J
+    r = load_robot_result(out)
+    assert r.angle.shape == (r.time.shape[0], 22, 1)
+    assert r.summary["totals"]["energy"] == pytest.approx(r.energy[-1].sum(), rel=1e-12)
+
+
+def test_thin_pole_saturates_a_module() -> None:
+    data = _pole(150.0)
+    s = simulate_robot(robot_scenario_from_dict(data)).summary
+    assert s["outcome"] in ("saturated", "wrap_not_closed")
+    assert s["outcome"] != "grasped"
+
+
+def _pole(radius_mm: float) -> dict[str, Any]:
+    import tomllib
+
+    data = tomllib.loads((EXAMPLES / "robot_pole.toml").read_text())
+    data["robot"]["modules"] = 8
+    data["support"][0]["radius"] = f"{radius_mm} mm"
+    data["support"][0]["center"] = [f"{70 + radius_mm} mm", "0 mm", "200 mm"]
+    return data
+
+
+def test_3d_example_uses_both_hinges() -> None:
+    sc = load_robot_scenario(EXAMPLES / "robot_3d.toml")
+    r = simulate_robot(sc)
+    assert r.angle.shape[2] == 2
+    sides = {h["side"] for m in r.summary["per_module"] for h in m["heating"]}
+    assert sides and sides <= {1, -1, 2, -2}
+    assert r.summary["outcome"] == "grasped"
+
+
+@pytest.mark.parametrize(
+    ("change", "words"),
+    [
+        ({"module": {"hinge": "90 mm"}}, ["robot.module.hinge", "78 mm", "90 mm"]),
+        ({"module": {"width": "-2 mm"}}, ["robot.module.width", "> 0 mm", "-2 mm"]),
+        ({"module": {"limit_angle": "120 deg"}}, ["robot.module.limit_angle", "90 deg"]),
+        ({"controller": "pid"}, ["robot.controller.name", "'pid'", "timer"]),
+        ({"controller": {"name": "timer", "on_time": "10 kg"}}, ["robot.controller.on_time"]),
+        ({"module": {"actuator": {"mounted_length": "20 mm"}}}, ["mounted_length", "29 mm"]),
+        ({"control_period": "5 s"}, ["robot.control_period", "1000 ms"]),
+    ],
+)
+def test_bad_robot_files_exit_2_with_one_clear_message(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], change: dict[str, Any], words: list[str]
+) -> None:
+    import tomllib
+
+    data = tomllib.loads((EXAMPLES / "robot_pole.toml").read_text())
+    for k, v in change.items():
+        if isinstance(v, dict) and isinstance(data["robot"].get(k), dict):
+            for kk, vv in v.items():
+                if isinstance(vv, dict):
+                    data["robot"][k][kk].update(vv)
+                else:
+                    data["robot"][k][kk] = vv
+        else:
+            data["robot"][k] = v
+    path = tmp_path / "bad.toml"
+    path.write_text(_toml(data))
+    out = tmp_path / "out"
+    assert main(["run", str(path), "-o", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1, err
+    for w in words:
+        assert w in err[0], (w, err[0])
+    assert not out.exists()
+    assert main(["validate", str(path)]) == 2
+
+
+def test_validate_accepts_the_examples(capsys: pytest.CaptureFixture[str]) -> None:
+    assert (
+        main(
+            [
+                "validate",
+                "--quiet",
+                str(EXAMPLES / "robot_pole.toml"),
+                str(EXAMPLES / "robot_3d.toml"),
+            ]
+        )
+        == 0
+    )
+
+
+def test_a_chain_that_starts_inside_a_support_is_refused() -> None:
+    data = _pole(300.0)
+    data["support"][0]["center"] = ["200 mm", "0 mm", "200 mm"]
+    with pytest.raises(InputError, match="passes into a support"):
+        from tendrilsim.robot import RobotSimulator
+
+        RobotSimulator(robot_scenario_from_dict(data))
+
+
+def test_robot_views(tmp_path: Path) -> None:
+    from tendrilsim.viz.robot import animate_robot, render_robot
+
+    r = simulate_robot(robot_scenario_from_dict(_one_module_free("timer")))
+    files = render_robot(r, tmp_path / "fig")
+    assert [p.name for p in files] == ["robot_history.png", "robot_pose.png"]
+    assert all(p.stat().st_size > 1000 for p in files)
+    gif = animate_robot(r, tmp_path / "run.gif", fps=4, duration=1.0)
+    assert gif.read_bytes()[:3] == b"GIF"
+
+
+def _toml(data: dict[str, Any], prefix: str = "") -> str:
+    """A tiny TOML writer for the test files (tables, arrays of tables, scalars, lists)."""
+    lines, tables = [], []
+    for k, v in data.items():
+        if isinstance(v, dict):
+            tables.append((k, v))
+        elif isinstance(v, list) and v and isinstance(v[0], dict):
+            for item in v:
+                lines.append(f"\n[[{prefix}{k}]]")
+                lines.append(_toml(item, f"{prefix}{k}.").strip())
+        else:
+            lines.append(f"{k} = {json.dumps(v)}")
+    for k, v in tables:
+        lines.append(f"\n[{prefix}{k}]")
+        lines.append(_toml(v, f"{prefix}{k}."))
+    return "\n".join(lines) + "\n"
