@@ -165,6 +165,8 @@ def test_ideal_short_modules_reproduce_the_tendril_simulator() -> None:
                     "enabled": False,
                 },
                 "circumnutation": circ,
+                # the robot's law: each hinge turns until the next unit touches
+                "coiling": {"law": "touch", "min_turns": 0.25},
                 "support": support,
             }
         )
