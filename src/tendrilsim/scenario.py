@@ -40,6 +40,7 @@ __all__ = [
     "SphereSpec",
     "Tendril",
     "load_scenario",
+    "read_toml",
     "scenario_from_dict",
 ]
 
@@ -401,13 +402,23 @@ def load_scenario(path: str | Path) -> Scenario:
         If the file is missing, is not valid TOML, or does not satisfy the schema (one message per
         problem).
     """
+    return scenario_from_dict(read_toml(path), str(path))
+
+
+def read_toml(path: str | Path) -> dict[str, Any]:
+    """The parsed TOML of a scenario file (tendril or robot).
+
+    Raises
+    ------
+    InputError
+        If the file cannot be read or is not valid TOML.
+    """
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")
     except OSError as exc:
         raise InputError(f"{p}: cannot read the scenario file ({exc.strerror})") from None
     try:
-        data = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"{p}: not valid TOML: {exc}") from None
-    return scenario_from_dict(data, str(p))

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from collections.abc import Callable
 from typing import Any
 
 
@@ -97,23 +98,50 @@ def format_summary(summary: dict[str, Any]) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the scenario; return the exit code."""
-    import json
-    from pathlib import Path
+    """Run the scenario (a robot one if it has a ``[robot]`` section); return the exit code."""
+    from tendrilsim.robot import is_robot_scenario
+
+    if is_robot_scenario(args.scenario):
+        from tendrilsim.robot import simulate_robot
+        from tendrilsim.robot._cli import format_robot_summary, load_checked
+
+        def render_robot(result: Any, folder: Any) -> None:
+            from tendrilsim.viz.robot import render_robot
+
+            render_robot(result, folder)
+
+        if args.method:
+            print("tendrilsim run: note: --method is for tendril scenarios", file=sys.stderr)
+        robot = load_checked(args.scenario)
+        return _simulate_and_save(args, robot, simulate_robot, format_robot_summary, render_robot)
 
     from tendrilsim.behaviour import simulate
-    from tendrilsim.robot import is_robot_scenario
     from tendrilsim.scenario import load_scenario
 
-    if is_robot_scenario(args.scenario):  # a [robot] section: the modular robot
-        from tendrilsim.robot._cli import run_robot
+    def render(result: Any, folder: Any) -> None:
+        from tendrilsim._cli.render import render_result
 
-        return run_robot(args)
+        render_result(result, folder, "png")
+
     sc = load_scenario(args.scenario)
     if args.method:
         sc = sc.model_copy(
             update={"coiling": sc.coiling.model_copy(update={"method": args.method})}
         )
+    return _simulate_and_save(args, sc, simulate, format_summary, render)
+
+
+def _simulate_and_save(
+    args: argparse.Namespace,
+    scenario: Any,
+    simulate: Callable[..., Any],
+    describe: Callable[[dict[str, Any]], str],
+    render: Callable[[Any, Any], None],
+) -> int:
+    """Run with a progress bar, save atomically, render, print the summary."""
+    import json
+    from pathlib import Path
+
     out = Path(args.output) if args.output else Path("results") / Path(args.scenario).stem
     show = sys.stderr.isatty() and not args.quiet
     t0 = time.perf_counter()
@@ -123,18 +151,16 @@ def run(args: argparse.Namespace) -> int:
             bar = "#" * int(30 * fraction)
             print(f"\r{phase:>12} [{bar:<30}] {100 * fraction:5.1f} %", end="", file=sys.stderr)
 
-    result = simulate(sc, progress=progress)
+    result = simulate(scenario, progress=progress)
     if show and time.perf_counter() - t0 > 0.5:
         print(file=sys.stderr)
     result.save(out)
     if args.render:
-        from tendrilsim._cli.render import render_result
-
-        render_result(result, out / "figures", "png")
+        render(result, out / "figures")
     if not args.quiet:
         if args.json:
             print(json.dumps(result.summary, indent=2))
         else:
-            print(format_summary(result.summary))
+            print(describe(result.summary))
             print(f"result        {out}/ (result.npz, summary.json)")
     return 0

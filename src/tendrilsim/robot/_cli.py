@@ -1,23 +1,19 @@
-"""What ``tendrilsim run`` and ``tendrilsim validate`` do with a robot scenario.
+"""The robot's pieces of ``tendrilsim run`` and ``tendrilsim validate``: loading with every check
+that can be made before a run, and the summary as text.
 
-The CLI modules (:mod:`tendrilsim._cli.run`, :mod:`tendrilsim._cli.validate`) dispatch here when
-the file has a ``[robot]`` section; this keeps the robot's text output next to the robot.
+The CLI modules (:mod:`tendrilsim._cli.run`, :mod:`tendrilsim._cli.validate`) use these when the
+file has a ``[robot]`` section.
 """
 
 from __future__ import annotations
 
-import argparse
-import json
 import math
-import sys
-import time
 from pathlib import Path
 from typing import Any
 
-from tendrilsim.robot._result import RobotResult
 from tendrilsim.robot._scenario import RobotScenario, load_robot_scenario
 
-__all__ = ["format_robot_summary", "load_checked", "run_robot"]
+__all__ = ["format_robot_summary", "load_checked"]
 
 
 def load_checked(path: str | Path) -> RobotScenario:
@@ -86,36 +82,3 @@ def format_robot_summary(summary: dict[str, Any]) -> str:
         lines.append(f"note          {note}")
     lines.append(f"duration      {summary['duration']:.3f} s simulated")
     return "\n".join(lines)
-
-
-def run_robot(args: argparse.Namespace) -> int:
-    """``tendrilsim run ROBOT.toml``: run, print, save (and render with ``--render``)."""
-    from tendrilsim.robot._sim import simulate_robot
-
-    sc = load_checked(args.scenario)
-    if getattr(args, "method", None):
-        print("tendrilsim run: note: --method applies to tendril scenarios only", file=sys.stderr)
-    out = Path(args.output) if args.output else Path("results") / Path(args.scenario).stem
-    show = sys.stderr.isatty() and not args.quiet
-    t0 = time.perf_counter()
-
-    def progress(phase: str, fraction: float) -> None:
-        if show and time.perf_counter() - t0 > 0.5:
-            bar = "#" * int(30 * fraction)
-            print(f"\r{phase:>12} [{bar:<30}] {100 * fraction:5.1f} %", end="", file=sys.stderr)
-
-    result: RobotResult = simulate_robot(sc, progress=progress)
-    if show and time.perf_counter() - t0 > 0.5:
-        print(file=sys.stderr)
-    result.save(out)
-    if args.render:
-        from tendrilsim.viz.robot import render_robot
-
-        render_robot(result, out / "figures")
-    if not args.quiet:
-        if args.json:
-            print(json.dumps(result.summary, indent=2))
-        else:
-            print(format_robot_summary(result.summary))
-            print(f"result        {out}/ (result.npz, summary.json)")
-    return 0

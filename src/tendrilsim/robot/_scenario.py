@@ -13,7 +13,6 @@ allowed in the user's units (mm, deg, degC, A, s).
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -23,7 +22,7 @@ from pydantic import BaseModel, ConfigDict, ValidationError
 from tendrilsim.behaviour.control import CONTROLLERS
 from tendrilsim.errors import InputError
 from tendrilsim.mechanics.sma import DEVICES, SMADevice, SMAWire, get_device
-from tendrilsim.scenario import Circumnutation, Output, ShapeSpec, _format_errors
+from tendrilsim.scenario import Circumnutation, Output, ShapeSpec, _format_errors, read_toml
 from tendrilsim.units import format_si, to_si
 
 __all__ = [
@@ -513,29 +512,17 @@ def robot_scenario_from_dict(data: dict[str, Any], source: str = "scenario") -> 
     )  # fmt: skip
 
 
-def _read_toml(path: str | Path) -> dict[str, Any]:
-    p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise InputError(f"{p}: cannot read the scenario file ({exc.strerror})") from None
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"{p}: not valid TOML: {exc}") from None
-
-
 def is_robot_scenario(path: str | Path) -> bool:
     """Whether the file is a robot scenario (it has a ``[robot]`` section).
 
     An unreadable file is not a robot scenario here (the tendril loader reports why).
     """
     try:
-        return "robot" in _read_toml(path)
+        return "robot" in read_toml(path)
     except InputError:
         return False
 
 
 def load_robot_scenario(path: str | Path) -> RobotScenario:
     """Read and validate a robot scenario TOML file (all problems at once, :class:`InputError`)."""
-    return robot_scenario_from_dict(_read_toml(path), str(path))
+    return robot_scenario_from_dict(read_toml(path), str(path))
