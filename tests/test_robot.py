@@ -394,3 +394,22 @@ def _toml(data: dict[str, Any], prefix: str = "") -> str:
         lines.append(f"\n[{prefix}{k}]")
         lines.append(_toml(v, f"{prefix}{k}."))
     return "\n".join(lines) + "\n"
+
+
+def test_hinge_holds_its_angle_when_the_spring_cools() -> None:
+    # paper 4.2.1: the springs "almost maintain the final configuration when cooled"
+    data = _one_module_free({"name": "timer", "on_time": "25 s"})
+    data["robot"]["tail"] = "200 s"
+    r = simulate_robot(robot_scenario_from_dict(data))
+    mat = get_device("section-module").material
+    hot = r.temperature[:, 0, 0, 1]  # module 0, its hinge, the spring pulling toward -
+    assert hot.max() > mat.austenite_finish
+    assert hot[-1] < mat.martensite_finish  # cooled back below Mf ...
+    assert r.martensite[-1, 0, 0, 1] == pytest.approx(1.0)  # ... fully martensite again
+    assert r.angle[-1, 0, 0] == pytest.approx(-math.radians(17.0), abs=1e-12)  # the hinge held
+
+
+def test_validate_prints_the_robot_scenario_in_si(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["validate", str(EXAMPLES / "robot_pole.toml")]) == 0
+    out = capsys.readouterr().out
+    assert "valid" in out and '"control_period": 0.1' in out

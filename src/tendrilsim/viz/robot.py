@@ -84,76 +84,109 @@ def figure_robot_history(r: RobotResult) -> Figure:
     return fig
 
 
-def _support_patches(ax: Any, summary: dict[str, Any], sc_supports: list[dict[str, Any]]) -> None:
+#: projection planes: (horizontal axis, vertical axis, axis along the view, name)
+_SIDE = (0, 2, 1, "side (x-z)")
+_TOP = (0, 1, 2, "top (x-y)")
+_AXES = "xyz"
+
+
+def _planes(r: RobotResult) -> list[tuple[int, int, int, str]]:
+    """Side view for a chain that stays in the x-z plane; top and side views otherwise."""
+    P = np.concatenate([r.points_at(k) for k in (0, r.time.shape[0] - 1)])
+    return [_SIDE] if np.ptp(P[:, 1]) < 1e-6 else [_TOP, _SIDE]
+
+
+def _support_patches(
+    ax: Any, supports: list[dict[str, Any]], plane: tuple[int, int, int, str]
+) -> None:
+    """Cylinders seen along their axis, as their cross-section; spheres as circles."""
     from matplotlib.patches import Circle
 
-    for sp in sc_supports:
-        if sp.get("kind") == "cylinder" and abs(sp["axis"][1]) > 0.99:
-            c = sp["center"]
-            ax.add_patch(
-                Circle((c[0] * C.MM, c[2] * C.MM), sp["radius"] * C.MM, color=C.SUPPORT, alpha=0.5)
-            )
+    i, j, k, _ = plane
+    for sp in supports:
+        c = np.asarray(sp.get("center", (0.0, 0.0, 0.0))) * C.MM
+        col = C.SUPPORT if sp.get("role", "support") == "support" else C.OBSTACLE
+        if sp.get("kind") == "cylinder" and abs(sp["axis"][k]) > 0.99:
+            ax.add_patch(Circle((c[i], c[j]), sp["radius"] * C.MM, color=col, alpha=0.5))
+        elif sp.get("kind") == "sphere":
+            ax.add_patch(Circle((c[i], c[j]), sp["radius"] * C.MM, color=col, alpha=0.5))
 
 
-def figure_robot_pose(
-    r: RobotResult, k: int = -1, supports: list[dict[str, Any]] | None = None
-) -> Figure:
-    """The chain at sample ``k`` in the x-z plane, each module coloured by its temperature.
+def _setup(
+    ax: Any, r: RobotResult, plane: tuple[int, int, int, str], samples: tuple[int, ...] = (0, -1)
+) -> None:
+    supports = r.summary.get("supports", [])
+    i, j, _, name = plane
+    _support_patches(ax, supports, plane)
+    ax.set_aspect("equal")
+    ax.set_xlabel(f"{_AXES[i]} (mm)")
+    ax.set_ylabel(f"{_AXES[j]} (mm)")
+    ax.set_title(name, fontsize=9)
+    _fit(ax, r, supports, plane, samples)
 
-    Parameters
-    ----------
-    r : RobotResult
-    k : int
-        Sample index (default the last).
-    supports : list of dict, optional
-        Shapes to draw (``summary["supports"]`` by default): cylinders whose axis is along y are
-        drawn as their cross-section.
+
+def figure_robot_pose(r: RobotResult, k: int = -1) -> Figure:
+    """The chain at sample ``k``, each module coloured by its hottest spring.
+
+    A chain that stays in the x-z plane is drawn from the side; a 3D one from the top and the
+    side. Cylinders seen along their axis and spheres are drawn (``summary["supports"]``).
     """
+    from matplotlib.cm import ScalarMappable
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(6.5, 6.5), layout="constrained")
-    ax = fig.subplots()
+    planes = _planes(r)
+    fig = Figure(figsize=(6.0 * len(planes) + 1.0, 6.5), layout="constrained")
+    axes = np.atleast_1d(fig.subplots(1, len(planes)))
     norm, cmap = _temperature_norm(r)
-    _draw_chain(ax, r, k, norm, cmap)
-    _support_patches(ax, r.summary, supports or r.summary.get("supports", []))
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (mm)")
-    ax.set_ylabel("z (mm)")
-    from matplotlib.cm import ScalarMappable
-
-    fig.colorbar(ScalarMappable(norm, cmap), ax=ax, label="hottest spring of the module (degC)")
-    ax.set_title(f"t = {r.time[k]:.2f} s")
-    _fit(ax, r, supports or r.summary.get("supports", []))
+    for ax, plane in zip(axes, planes, strict=True):
+        _setup(ax, r, plane, (k,))
+        _draw_chain(ax, r, k, norm, cmap, plane)
+    fig.colorbar(
+        ScalarMappable(norm, cmap), ax=list(axes), label="hottest spring of the module (degC)"
+    )
+    fig.suptitle(f"{r.summary.get('scenario', 'robot')}, t = {r.time[k]:.2f} s")
     return fig
 
 
-def _draw_chain(ax: Any, r: RobotResult, k: int, norm: Any, cmap: Any) -> list[Any]:
+def _draw_chain(
+    ax: Any, r: RobotResult, k: int, norm: Any, cmap: Any, plane: tuple[int, int, int, str]
+) -> list[Any]:
+    i, j, _, _ = plane
     pts = r.points_at(k) * C.MM
     Tm = r.module_temperature()[k] - _C0
     lines = []
-    for j in range(r.n_modules):
-        seg = pts[2 * j : 2 * j + 3]
-        lw = max(2.0, 0.5 * r.module_width[j] * C.MM)
-        (ln,) = ax.plot(seg[:, 0], seg[:, 2], color=cmap(norm(Tm[j])), lw=lw, solid_capstyle="butt")
+    for m in range(r.n_modules):
+        seg = pts[2 * m : 2 * m + 3]
+        lw = max(2.0, 0.5 * r.module_width[m] * C.MM)
+        (ln,) = ax.plot(seg[:, i], seg[:, j], color=cmap(norm(Tm[m])), lw=lw, solid_capstyle="butt")
         lines.append(ln)
-        mk = ax.plot(seg[1, 0], seg[1, 2], "o", color="k", ms=2.5)[0]
-        lines.append(mk)
-        if r.touching[k, j]:
-            lines.append(ax.plot(seg[0, 0], seg[0, 2], "s", color=C.CONTACT, ms=4)[0])
+        lines.append(ax.plot(seg[1, i], seg[1, j], "o", color="k", ms=2.5)[0])
+        if r.touching[k, m]:
+            lines.append(ax.plot(seg[0, i], seg[0, j], "s", color=C.CONTACT, ms=4)[0])
     return lines
 
 
-def _fit(ax: Any, r: RobotResult, supports: list[dict[str, Any]]) -> None:
-    P = np.concatenate([r.points_at(k) for k in (0, r.time.shape[0] - 1)]) * C.MM
-    xs, zs = list(P[:, 0]), list(P[:, 2])
+def _fit(
+    ax: Any,
+    r: RobotResult,
+    supports: list[dict[str, Any]],
+    plane: tuple[int, int, int, str],
+    samples: tuple[int, ...],
+) -> None:
+    i, j, k, _ = plane
+    P = np.concatenate([r.points_at(q) for q in samples]) * C.MM
+    us, vs = list(P[:, i]), list(P[:, j])
     for sp in supports:
-        if sp.get("kind") == "cylinder" and abs(sp["axis"][1]) > 0.99:
+        seen = sp.get("kind") == "sphere" or (
+            sp.get("kind") == "cylinder" and abs(sp["axis"][k]) > 0.99
+        )
+        if seen:
             c, R = np.asarray(sp["center"]) * C.MM, sp["radius"] * C.MM
-            xs += [c[0] - R, c[0] + R]
-            zs += [c[2] - R, c[2] + R]
-    pad = 0.05 * max(max(xs) - min(xs), max(zs) - min(zs), 1.0)
-    ax.set_xlim(min(xs) - pad, max(xs) + pad)
-    ax.set_ylim(min(zs) - pad, max(zs) + pad)
+            us += [c[i] - R, c[i] + R]
+            vs += [c[j] - R, c[j] + R]
+    pad = 0.05 * max(max(us) - min(us), max(vs) - min(vs), 1.0)
+    ax.set_xlim(min(us) - pad, max(us) + pad)
+    ax.set_ylim(min(vs) - pad, max(vs) + pad)
 
 
 def animate_robot(
@@ -161,8 +194,8 @@ def animate_robot(
 ) -> Path:
     """Write the run as an animation (``.gif`` with Pillow, ``.mp4`` with imageio-ffmpeg).
 
-    The chain is drawn in the x-z plane, each module coloured by its hottest spring; ``duration``
-    seconds of video cover the whole run (samples picked evenly in time).
+    The chain is drawn as in :func:`figure_robot_pose`, each module coloured by its hottest
+    spring; ``duration`` seconds of video cover the whole run (samples picked evenly in time).
     """
     from matplotlib import animation
     from matplotlib.cm import ScalarMappable
@@ -176,24 +209,23 @@ def animate_robot(
     frames = max(2, round(fps * duration))
     times = np.linspace(r.time[0], r.time[-1], frames)
     idx = np.clip(np.searchsorted(r.time, times), 0, r.time.shape[0] - 1)
-    fig = Figure(figsize=(6, 6), dpi=dpi, layout="constrained")
-    ax = fig.subplots()
+    planes = _planes(r)
+    fig = Figure(figsize=(5.0 * len(planes) + 1.0, 5.5), dpi=dpi, layout="constrained")
+    axes = np.atleast_1d(fig.subplots(1, len(planes)))
     norm, cmap = _temperature_norm(r)
-    supports = r.summary.get("supports", [])
-    fig.colorbar(ScalarMappable(norm, cmap), ax=ax, label="module temperature (degC)")
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (mm)")
-    ax.set_ylabel("z (mm)")
-    _support_patches(ax, r.summary, supports)
-    _fit(ax, r, supports)
+    for ax, plane in zip(axes, planes, strict=True):
+        _setup(ax, r, plane)
+    fig.colorbar(ScalarMappable(norm, cmap), ax=list(axes), label="module temperature (degC)")
     drawn: list[Any] = []
 
     def update(q: int) -> list[Any]:
         nonlocal drawn
         for a in drawn:
             a.remove()
-        drawn = _draw_chain(ax, r, int(idx[q]), norm, cmap)
-        ax.set_title(f"t = {r.time[idx[q]]:6.2f} s")
+        drawn = []
+        for ax, plane in zip(axes, planes, strict=True):
+            drawn += _draw_chain(ax, r, int(idx[q]), norm, cmap, plane)
+        fig.suptitle(f"t = {r.time[idx[q]]:6.2f} s")
         return drawn
 
     anim = animation.FuncAnimation(fig, update, frames=frames, blit=False)
