@@ -413,3 +413,37 @@ def test_validate_prints_the_robot_scenario_in_si(capsys: pytest.CaptureFixture[
     assert main(["validate", str(EXAMPLES / "robot_pole.toml")]) == 0
     out = capsys.readouterr().out
     assert "valid" in out and '"control_period": 0.1' in out
+
+
+def test_the_chain_does_not_pass_through_itself() -> None:
+    # 40 links of 1.25 mm on a 3 mm post: the wrap would need 1.4 turns in the plane
+    from tendrilsim.geometry import chain_self_distance
+
+    width = 0.5e-3
+    data = {
+        "robot": {
+            "modules": 40,
+            "controller": "angle",
+            "control_period": "10 ms",
+            "tail": 0,
+            "module": {
+                "length": "1.25 mm",
+                "hinge": "1.25 mm",
+                "width": width,
+                "limit_angle": "60 deg",
+                "actuator": {"model": "ideal", "rate": "20 deg/s"},
+                "sensors": {"threshold": "1 um"},
+            },
+        },
+        "circumnutation": {"mode": "2d", "cone_angle": "30 deg", "period": "60 s"},
+        "support": [
+            {"kind": "cylinder", "center": ["6 mm", "0 mm", "20 mm"], "axis": [0, 1, 0],
+             "radius": "3 mm"}
+        ],
+    }  # fmt: skip
+    r = simulate_robot(robot_scenario_from_dict(data))
+    pts = r.points_at(-1)
+    d, i, j = chain_self_distance(pts, 2 * 1.25e-3 + width, 2 * width)
+    assert i >= 0, "the wrap should come round to meet itself"
+    assert d >= width - 1e-9
+    assert r.summary["wrap_angle"] > math.pi

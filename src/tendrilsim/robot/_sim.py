@@ -32,7 +32,7 @@ from tendrilsim.behaviour.control import (
     UnitState,
 )
 from tendrilsim.errors import InputError
-from tendrilsim.geometry import Cylinder, Plane, Sphere
+from tendrilsim.geometry import Cylinder, Plane, Sphere, chain_self_distance
 from tendrilsim.mechanics.sma import SMAStepper
 from tendrilsim.robot._chain import ModuleChain, Shape
 from tendrilsim.robot._result import RobotResult
@@ -204,6 +204,17 @@ class RobotSimulator:
         return pressed, info
 
     # ---------------------------------------------------------------------------------------------
+    def _self_gap(self, frames: NDArray[np.float64]) -> float:
+        """Smallest distance between the bodies of links more than two pitches apart, m.
+
+        Negative: the chain passes through itself. Links closer along the chain than
+        ``2 pitch + width`` cannot meet at hinge angles below 90 deg and are not compared.
+        """
+        width = 2.0 * float(self.chain.radii.max())
+        pitch = float(self.chain.lengths.max())
+        d, _, _ = chain_self_distance(frames[:, :3, 3], 2.0 * pitch + width, 2.0 * width)
+        return d - width
+
     def _limit_by_contact(
         self,
         frames: NDArray[np.float64],
@@ -226,10 +237,8 @@ class RobotSimulator:
             self.chain.frames_from(work, j, theta)
             g = self.chain.clearance(work, self.shapes, first)
             theta[j, h] = old
-            return g
+            return min(g, self._self_gap(work))
 
-        if not self.shapes:
-            return target, False
         tiny = old + math.copysign(min(1e-7, abs(target - old)), target - old)
         if was_blocked and gap(tiny) < -_TOUCH_TOL:
             return old, True  # still held where it was (the common case while it heats on)
