@@ -264,7 +264,11 @@ def test_closed_loop_switches_off_at_the_stop() -> None:
 
 def test_pole_example_grasps_and_writes_its_files(tmp_path: Path) -> None:
     out = tmp_path / "pole"
-    assert main(["run", str(EXAMPLES / "robot_pole.toml"), "-o", str(out), "--quiet"]) == 0
+    assert (
+        main(["run", str(EXAMPLES / "robot_pole.toml"), "-o", str(out), "--quiet", "--render"]) == 0
+    )
+    assert (out / "figures" / "robot_history.png").is_file()
+    assert (out / "figures" / "robot_pose.png").is_file()
     s = json.loads((out / "summary.json").read_text())
     assert s["outcome"] == "grasped"
     assert s["wrap_angle"] >= math.pi
@@ -443,7 +447,7 @@ def test_the_chain_does_not_pass_through_itself() -> None:
     }  # fmt: skip
     r = simulate_robot(robot_scenario_from_dict(data))
     pts = r.points_at(-1)
-    d, i, j = chain_self_distance(pts, 2 * 1.25e-3 + width, 2 * width)
+    d, i, _ = chain_self_distance(pts, 2 * 1.25e-3 + width, 2 * width)
     assert i >= 0, "the wrap should come round to meet itself"
     assert d >= width - 1e-9
     assert r.summary["wrap_angle"] > math.pi

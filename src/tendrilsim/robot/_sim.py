@@ -106,6 +106,16 @@ class RobotSimulator:
                 "(see tendrilsim.behaviour.control.Controller)"
             )
         self.progress = progress
+        # the links each module's switches watch: its basal element, or its whole body
+        segs = [
+            (q, j)
+            for j, m in enumerate(self.mods)
+            for q in ((2 * j,) if m.sensors.span == "basal" else (2 * j, 2 * j + 1))
+        ]
+        self._sensing_segments = (
+            np.array([q for q, _ in segs], dtype=np.int64),
+            np.array([j for _, j in segs], dtype=np.int64),
+        )
         cn = scenario.circumnutation
         self.search_params = (
             0 if cn.mode == "3d" else 1, cn.cone_angle, cn.cone_growth, cn.period,
@@ -176,14 +186,12 @@ class RobotSimulator:
         info: list[tuple[int, int, NDArray[Any], NDArray[Any]] | None] = [None] * n
         if not self.shapes:
             return pressed, info
-        body = self.mods[0].sensors.span == "body"
-        segs = np.arange(2 * n) if body else np.arange(0, 2 * n, 2)
+        segs, owner = self._sensing_segments
         cps = self.chain.closest(frames, self.shapes, segs)
-        per_seg = 2 if body else 1
         best = np.full(n, np.inf)
         for si, cp in enumerate(cps):
             for q in range(segs.shape[0]):
-                j = q // per_seg
+                j = int(owner[q])
                 m = self.mods[j]
                 gap = float(cp.clearance[q]) - m.radius - m.sensors.threshold
                 if gap <= _TOUCH_TOL and gap < best[j]:
