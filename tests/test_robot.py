@@ -380,6 +380,10 @@ def test_robot_views(tmp_path: Path) -> None:
     assert all(p.stat().st_size > 1000 for p in files)
     gif = animate_robot(r, tmp_path / "run.gif", fps=4, duration=1.0)
     assert gif.read_bytes()[:3] == b"GIF"
+    from tendrilsim.viz.robot import write_robot_viewer
+
+    page = write_robot_viewer(r, tmp_path / "robot.html", frames=5).read_text()
+    assert "plotly" in page.lower() and "module 0:" in page and "degC" in page
 
 
 def _toml(data: dict[str, Any], prefix: str = "") -> str:

@@ -4,6 +4,8 @@
   with the heating intervals.
 - :func:`figure_robot_pose`: the chain at one instant, each module coloured by its temperature.
 - :func:`animate_robot`: the run as GIF or MP4, modules coloured by temperature.
+- :func:`write_robot_viewer`: one self-contained HTML page (plotly, offline): the chain in 3D
+  with a time slider, each module coloured by its temperature.
 - :func:`render_robot`: all of them into a folder (``tendrilsim run ROBOT.toml --render``).
 
 The tendril's figures, animation and viewer (:mod:`tendrilsim.viz`) read a tendril
@@ -27,7 +29,14 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from tendrilsim.robot import RobotResult
 
-__all__ = ["animate_robot", "figure_robot_history", "figure_robot_pose", "render_robot"]
+__all__ = [
+    "animate_robot",
+    "figure_robot_history",
+    "figure_robot_pose",
+    "render_robot",
+    "robot_viewer_html",
+    "write_robot_viewer",
+]
 
 _C0 = 273.15
 
@@ -243,8 +252,130 @@ def animate_robot(
     return out
 
 
-def render_robot(r: RobotResult, folder: str | Path, *, animation: bool = False) -> list[Path]:
-    """Write the history and the final pose (and, with ``animation``, a GIF) into ``folder``."""
+def robot_viewer_html(r: RobotResult, *, frames: int = 120) -> str:
+    """The viewer page (see :func:`write_robot_viewer`) as a string."""
+    from typing import cast
+
+    import plotly.graph_objects as go
+    import plotly.io as pio
+
+    from tendrilsim.viz import _scene as S
+
+    norm, cmap = _temperature_norm(r)
+    from matplotlib.colors import to_hex
+
+    n_f = max(2, int(frames))
+    idx = np.unique(
+        np.clip(
+            np.searchsorted(r.time, np.linspace(r.time[0], r.time[-1], n_f)), 0, r.time.size - 1
+        )
+    )
+    Tm = r.module_temperature() - _C0
+    P_all = np.concatenate([r.points_at(int(k)) for k in (idx[0], idx[-1])])
+    lo, hi = P_all.min(axis=0) - 0.05, P_all.max(axis=0) + 0.05
+
+    def chain(k: int) -> list[Any]:
+        pts = r.points_at(k) * C.MM
+        out = []
+        for m in range(r.n_modules):
+            seg = pts[2 * m : 2 * m + 3]
+            out.append(
+                go.Scatter3d(
+                    x=seg[:, 0],
+                    y=seg[:, 1],
+                    z=seg[:, 2],
+                    mode="lines+markers",
+                    line={"color": to_hex(cmap(norm(Tm[k, m]))), "width": 8},
+                    marker={"size": 2, "color": "black"},
+                    showlegend=False,
+                    name=f"module {m}: {Tm[k, m]:.1f} degC",
+                    hoverinfo="name",
+                )
+            )
+        return out
+
+    static = []
+    for sg in S.supports_of(cast(Any, r)):
+        if sg.kind == "cylinder":
+            X, Y, Z = S.cylinder_mesh(sg, lo, hi)
+        elif sg.kind == "sphere":
+            X, Y, Z = S.sphere_mesh(sg)
+        else:
+            continue
+        static.append(
+            go.Surface(
+                x=X * C.MM,
+                y=Y * C.MM,
+                z=Z * C.MM,
+                surfacecolor=np.zeros_like(X),
+                colorscale=[[0, C.SUPPORT], [1, C.SUPPORT]],
+                showscale=False,
+                opacity=0.5,
+                name=sg.label,
+                hoverinfo="name",
+            )
+        )
+    bar = go.Scatter3d(
+        x=[None], y=[None], z=[None], mode="markers", showlegend=False, hoverinfo="none",
+        marker={"color": [norm.vmin], "colorscale": "Inferno", "cmin": norm.vmin,
+                "cmax": norm.vmax, "showscale": True,
+                "colorbar": {"title": "degC"}},
+    )  # fmt: skip
+    first = int(idx[0])
+    fig = go.Figure(
+        data=[*static, bar, *chain(first)],
+        frames=[
+            go.Frame(
+                data=chain(int(k)),
+                traces=list(range(len(static) + 1, len(static) + 1 + r.n_modules)),
+                name=str(q),
+            )
+            for q, k in enumerate(idx)
+        ],
+    )
+    steps = [
+        {"args": [[str(q)], {"frame": {"duration": 0, "redraw": True}, "mode": "immediate"}],
+         "label": f"{r.time[k]:.1f} s", "method": "animate"}
+        for q, k in enumerate(idx)
+    ]  # fmt: skip
+    fig.update_layout(
+        title=f"{r.summary.get('scenario', 'robot')}: {r.summary.get('outcome', '')}",
+        scene={"aspectmode": "data", "xaxis_title": "x (mm)", "yaxis_title": "y (mm)",
+               "zaxis_title": "z (mm)"},
+        sliders=[{"steps": steps, "currentvalue": {"prefix": "t = "}}],
+        updatemenus=[{"type": "buttons", "buttons": [
+            {"label": "play", "method": "animate",
+             "args": [None, {"frame": {"duration": 80, "redraw": True}, "fromcurrent": True}]},
+            {"label": "pause", "method": "animate",
+             "args": [[None], {"frame": {"duration": 0}, "mode": "immediate"}]},
+        ]}],
+    )  # fmt: skip
+    return str(pio.to_html(fig, full_html=True, include_plotlyjs=True, auto_play=False))
+
+
+def write_robot_viewer(r: RobotResult, path: str | Path, *, frames: int = 120) -> Path:
+    """Write the interactive 3D viewer of a robot run as one self-contained HTML file.
+
+    Each module is drawn as its two links, coloured by its hottest spring at the slider's time;
+    supports and spheres as surfaces. Written atomically.
+    """
+    out = Path(path)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(f".{out.name}.partial")
+    try:
+        tmp.write_text(robot_viewer_html(r, frames=frames), encoding="utf-8")
+        tmp.replace(out)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return out
+
+
+def render_robot(
+    r: RobotResult, folder: str | Path, *, animation: bool = False, viewer: bool = False
+) -> list[Path]:
+    """Write the history and the final pose (with ``animation`` a GIF, with ``viewer`` the HTML
+    viewer) into ``folder``."""
     d = Path(folder)
     d.mkdir(parents=True, exist_ok=True)
     written = []
@@ -259,4 +390,6 @@ def render_robot(r: RobotResult, folder: str | Path, *, animation: bool = False)
         written.append(p)
     if animation:
         written.append(animate_robot(r, d / "robot.gif"))
+    if viewer:
+        written.append(write_robot_viewer(r, d / "robot.html"))
     return written
