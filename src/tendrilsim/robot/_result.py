@@ -237,7 +237,9 @@ def build_result(
                 else ""
             )
         else:
-            f0, last = order[0], max(order)
+            # the front of the reflex: the furthest module that touched or was driven
+            acted = [j for j in range(n) if st.heat_intervals[j]]
+            f0, last = order[0], max(order + acted)
             if isinstance(spec, CylinderSpec):
                 pts = [np.asarray(first["point"]) if first is not None else frames[2 * f0, :3, 3]]
                 pts += [frames[2 * j + 1, :3, 3] for j in range(f0, last + 1)]
