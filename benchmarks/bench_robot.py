@@ -3,8 +3,9 @@
 Measures, on this machine and in the same run:
 
 - one control period of one spring with :class:`tendrilsim.mechanics.sma.SMAStepper` (50 ms
-  at 2 A; the wire heats on through the batches toward its 2 A equilibrium), against the baseline: the same 10 s drive solved at once by ``simulate_sma`` (solve_ivp),
-  divided by its 200 periods;
+  at 2 A; the wire heats on through the batches toward its 2 A equilibrium), against the
+  baseline: the same 10 s drive solved at once by ``simulate_sma`` (solve_ivp), divided by its
+  200 periods;
 - a whole robot run of ``examples/robot_pole.toml`` (22 paper modules, timer), per run and per
   control period.
 
