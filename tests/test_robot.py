@@ -284,10 +284,26 @@ def test_pole_example_grasps_and_writes_its_files(tmp_path: Path) -> None:
 
 
 def test_thin_pole_saturates_a_module() -> None:
+    # modules whose whole body carries the switches (pin at the top): on a 150 mm pole the next
+    # link needs about 2 atan(39 / 162) = 27 deg (docs/robot.md), more than the 17 deg stop
     data = _pole(150.0)
+    data["robot"]["module"]["hinge"] = "78 mm"
+    data["robot"]["controller"] = {"name": "timer", "on_time": "20 s"}
     s = simulate_robot(robot_scenario_from_dict(data)).summary
-    assert s["outcome"] in ("saturated", "wrap_not_closed")
-    assert s["outcome"] != "grasped"
+    assert s["outcome"] == "saturated"
+    k = s["contact_order"][-1]
+    assert s["per_module"][k]["saturated"]
+    assert abs(s["per_module"][k]["final_angle"][0]) == pytest.approx(math.radians(17.0))
+    assert s["per_module"][k + 1]["touched_at"] is None
+
+
+def test_short_timer_leaves_the_wrap_open() -> None:
+    # 2 A for 4 s turns the hinge by about 2 deg: the next module of a 400 mm pole needs about 11
+    data = _pole(400.0)
+    data["robot"]["controller"] = {"name": "timer", "on_time": "4 s"}
+    s = simulate_robot(robot_scenario_from_dict(data)).summary
+    assert s["outcome"] == "wrap_not_closed"
+    assert "below its stop" in s["reason"]
 
 
 def _pole(radius_mm: float) -> dict[str, Any]:
