@@ -365,3 +365,24 @@ def test_chain_self_distance_against_brute_force() -> None:
     far = (s[None, :-1] - s[1:, None]) >= 0.5  # start of the later minus end of the earlier
     assert d == pytest.approx(D[far].min(), abs=1e-12)
     assert far[i, j] and D[i, j] == pytest.approx(d, abs=1e-12)
+
+
+def test_a_python_reflex_coils_like_the_compiled_one() -> None:
+    # a controller registered in Python that does what the reflex does goes through the same law
+    from tendrilsim.behaviour.control import CONTROLLERS, Bend, Contact, ControllerBase
+
+    class PyReflex(ControllerBase):
+        def reset(self, units: int) -> None:
+            self.units = units
+
+        def on_contact(self, contact: Contact) -> list[Bend]:
+            return [] if contact.unit + 1 >= self.units else [Bend(contact.unit + 1)]
+
+    if "py-reflex-test" not in CONTROLLERS:
+        CONTROLLERS.add("py-reflex-test", PyReflex)
+    for law in ("geodesic", "tight"):
+        ref = run({"coiling.law": law}).summary
+        py = run({"coiling.law": law, "coiling.controller": "py-reflex-test"}).summary
+        assert py["outcome"] == ref["outcome"] == "grasped"
+        assert py["contact_sections"] == ref["contact_sections"]
+        assert py["coils"] == pytest.approx(ref["coils"], rel=1e-12)

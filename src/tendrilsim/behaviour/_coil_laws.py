@@ -55,21 +55,14 @@ import math
 import numpy as np
 from numba import njit
 
-from tendrilsim._registry import Registry
-from tendrilsim.behaviour._kernels import (
-    CHORD,
-    REST,
-    _record,
-    _xtol,
-    bend_pieces,
-    first_root,
-    segment_contact_all,
-    split_first_root,
-)
+from tendrilsim.behaviour._dispatch import segment_contact_all
+from tendrilsim.behaviour._pieces import CHORD, REST, bend_pieces
+from tendrilsim.behaviour._roots import first_root, split_first_root
+from tendrilsim.behaviour._roots import xtol_for as _xtol
+from tendrilsim.behaviour.coiling import LAW_GEODESIC, LAW_TIGHT, _record
 from tendrilsim.kinematics._kernels import section_into
 
 __all__ = [
-    "COILING_LAWS",
     "GEODESIC",
     "LIMIT_REACHED",
     "OFF_END",
@@ -82,19 +75,11 @@ __all__ = [
 
 _jit = njit(cache=True, error_model="numpy")
 
-#: law codes of the compiled kernel
-GEODESIC, TIGHT = 0, 1
 #: what :func:`plan_coil` returns: the coil reached the tip, a section would pass the limit
 #: angle, the coil reached the end of a finite support
 TIP, LIMIT_REACHED, OFF_END = 0, 1, 2
-
-#: coiling laws by the name a scenario uses (``[coiling] law``); ``touch`` is the scheme of the
-#: first simulator (bend until the next piece touches), kept for comparison and for supports that
-#: are not cylinders
-COILING_LAWS: Registry[int] = Registry("coiling law")
-COILING_LAWS.add("geodesic", GEODESIC)
-COILING_LAWS.add("tight", TIGHT)
-COILING_LAWS.add("touch", -1)
+#: the law codes (of :data:`tendrilsim.behaviour.coiling.COILING_LAWS`)
+GEODESIC, TIGHT = LAW_GEODESIC, LAW_TIGHT
 
 # critically damped radial correction, double eigenvalue LAMBDA per section (see module doc)
 _LAMBDA = 0.25
@@ -454,7 +439,8 @@ def bend_planned(
     p1 = np.empty(3)
     row = np.empty((1, support.shape[0]))
     row[0] = support
-    dummy = np.zeros(6)
+    dummy_law = np.zeros(8)
+    dummy_growth = np.zeros(3)
     t = t0
     m = m0
     for j in range(j0, j1):
@@ -476,8 +462,8 @@ def bend_planned(
             else:
                 h = theta / 16.0
                 x = first_root(
-                    CHORD, 0.0, theta, h, ls, _xtol(tol, ls, theta), target, dummy, others,
-                    p0, 0.0, 0.0, F, ph, ls,
+                    CHORD, 0.0, theta, h, ls, _xtol(tol, ls, theta), target, dummy_law,
+                    dummy_growth, others, p0, 0.0, 0.0, F, ph, ls,
                 )  # fmt: skip
                 if not math.isnan(x):
                     hit = x
@@ -485,8 +471,8 @@ def bend_planned(
                 if rest > 0.0:
                     upper = theta if math.isnan(hit) else hit
                     x, sa, sb = split_first_root(
-                        REST, upper, h, 1.0, ls, 0.0, rest, 4.0 * ls, tol, target, dummy,
-                        others, p0, F, ph, ls,
+                        REST, upper, h, 1.0, ls, 0.0, rest, 4.0 * ls, tol, target, dummy_law,
+                        dummy_growth, others, p0, F, ph, ls,
                     )  # fmt: skip
                     if not math.isnan(x) and (math.isnan(hit) or x < hit):
                         hit = x

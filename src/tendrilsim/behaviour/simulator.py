@@ -1,72 +1,95 @@
 """The tendril simulator: the state machine of the paper's Fig. 7.
 
-search (circumnutation) -> touch -> support rules -> reflex coiling, section by section ->
-grasp -> free-coiling pull (Eq. 10). See ``docs/scenario.md`` for the rules and
+::
+
+    SEARCH ──touch──> RULES ──none applies──> COILING ──grasped──> FREE_COILING ──> DONE
+       │                │                        │
+       └─no touch──> DONE   └─a rule applies──> DONE  └─limit / obstructed / stopped──> DONE
+
+Each state is one method of :class:`Simulator` and one module of :mod:`tendrilsim.behaviour`:
+the search (:mod:`~tendrilsim.behaviour.search`, along a circumnutation law), the support rules
+(:mod:`~tendrilsim.behaviour.rules`), coiling (:mod:`~tendrilsim.behaviour.coiling`, driven by
+a controller of :mod:`~tendrilsim.behaviour.control`) and free coiling
+(:mod:`~tendrilsim.behaviour.free_coiling`). See ``docs/scenario.md`` for the rules and
 ``docs/paper-comparison.md`` for how they reproduce the paper's cases.
 """
 
 from __future__ import annotations
 
+import enum
 import math
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
-from typing import Any
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
 
 from tendrilsim import mechanics as mech
 from tendrilsim.behaviour import _coil_laws as CL
-from tendrilsim.behaviour import _kernels as K
-from tendrilsim.geometry import ClosestPoints, Cylinder, Plane, Sphere, chain_self_distance
+from tendrilsim.behaviour import coiling as C
+from tendrilsim.behaviour._dispatch import frames_and_clearance
+from tendrilsim.behaviour._touch import Touch
+from tendrilsim.behaviour.control import CONTROLLERS, Bend, Contact, ControllerBase, Reflex, Stop
+from tendrilsim.behaviour.free_coiling import Pull, free_coiling_numbers, plan_pull
+from tendrilsim.behaviour.rules import RuleInput, first_rule
+from tendrilsim.behaviour.search import Search
+from tendrilsim.errors import InputError
+from tendrilsim.geometry import ClosestPoints, chain_self_distance
 from tendrilsim.kinematics import chain_frames
 from tendrilsim.result import FORMAT_VERSION, OUTCOMES, PHASES, Event, Result
-from tendrilsim.scenario import CylinderSpec, PlaneSpec, Scenario, SphereSpec
+from tendrilsim.scenario import Scenario
+from tendrilsim.shapes import SHAPES, shape_table
+from tendrilsim.summary import (
+    Bending,
+    Capstan,
+    CoilGap,
+    EventRecord,
+    FinalState,
+    FirstContact,
+    FreeCoilingInfo,
+    Summary,
+    SupportInfo,
+    TendrilInfo,
+)
+from tendrilsim.trajectory import SEARCH_MODES, Growth, tips_into
 
-__all__ = ["Simulator", "simulate"]
+__all__ = ["Simulator", "State", "simulate"]
 
-Shape = Cylinder | Sphere | Plane
 Progress = Callable[[str, float], None]
+F64 = NDArray[np.float64]
 
-SEARCH, COILING, FREE_COILING, STOPPED = range(4)
-
-
-def _shape(spec: CylinderSpec | SphereSpec | PlaneSpec) -> Shape:
-    if isinstance(spec, CylinderSpec):
-        return Cylinder(spec.center, spec.axis, spec.radius, spec.length)
-    if isinstance(spec, SphereSpec):
-        return Sphere(spec.center, spec.radius)
-    return Plane(spec.point, spec.normal)
+# sample phases of Result.phase
+_SEARCH, _COILING, _FREE_COILING, _STOPPED = range(4)
 
 
-def _shape_table(shapes: Sequence[Shape], roles: Sequence[str]) -> NDArray[np.float64]:
-    table = np.zeros((max(len(shapes), 0), 10))
-    for i, (s, role) in enumerate(zip(shapes, roles, strict=True)):
-        row = table[i]
-        row[1] = 1.0 if role == "obstacle" else 0.0
-        if isinstance(s, Cylinder):
-            row[0] = K.CYLINDER
-            row[2:5], row[5:8], row[8], row[9] = s.center, s.axis, s.radius, s.half_length
-        elif isinstance(s, Sphere):
-            row[0] = K.SPHERE
-            row[2:5], row[8] = s.center, s.radius
-        else:
-            row[0] = K.PLANE
-            row[2:5], row[5:8] = s.point, s.normal
-    return table
+class State(enum.Enum):
+    """The simulator's states (paper Fig. 7)."""
+
+    SEARCH = "search"
+    RULES = "rules"
+    COILING = "coiling"
+    FREE_COILING = "free_coiling"
+    DONE = "done"
 
 
 @dataclass
-class _Touch:
-    """A contact found by the search or the coiling."""
+class _Run:
+    """What a run changes (the model -- the scenario -- stays fixed)."""
 
-    time: float
-    section: int
-    shape: int
-    point: NDArray[np.float64]  # on the tendril
-    normal: NDArray[np.float64]  # outward normal of the surface
-    arclength: float
-    clearance: float = 0.0  # at the touch (negative: the support started inside the tendril)
+    k: F64
+    phi: F64
+    bend_start: F64
+    bend_end: F64
+    touch: Touch | None = None  # the first touch
+    touches: list[Touch] = field(default_factory=list)  # the first and every later one
+    outcome: str = ""
+    stop_reason: str = ""
+    t_search: float = 0.0  # when the search ended, s
+    t_end: float = 0.0  # when the run ended, s
+    base: F64 = field(default_factory=lambda: np.eye(4))  # stem pose after the search
+    fc_info: dict[str, Any] | None = None
+    pull: Pull = field(default_factory=Pull)
 
 
 class Simulator:
@@ -89,45 +112,30 @@ class Simulator:
         self.L = td.length
         self.limit = td.limit_angle
         self.target = td.radius + scenario.coiling.contact_tolerance
-        self.shapes = [_shape(s) for s in scenario.support]
+        self.kinds = [SHAPES[s.kind] for s in scenario.support]
+        self.shapes = [k.from_spec(s) for k, s in zip(self.kinds, scenario.support, strict=True)]
         self.roles = [s.role for s in scenario.support]
-        self.table = _shape_table(self.shapes, self.roles)
+        self.table = shape_table(self.shapes, [k.name for k in self.kinds], self.roles)
         cn = scenario.circumnutation
-        self.params = np.array(
-            [
-                0.0 if cn.mode == "3d" else 1.0,
-                cn.cone_angle,
-                cn.cone_growth,
-                cn.period,
-                cn.start_azimuth,
-                1.0 if cn.direction == "ccw" else -1.0,
-                td.growth_rate,
-                td.length,
-                td.max_length if td.max_length is not None else td.length,
-            ]
+        self.law = SEARCH_MODES[cn.mode].from_scenario(cn)
+        self.growth = Growth(
+            td.growth_rate, td.length, td.max_length if td.max_length is not None else td.length
         )
+        self.searcher = Search(
+            self.law, self.growth, cn.max_periods, self.n, td.length, scenario.coiling.method,
+            scenario.coiling.contact_tolerance, self.target, scenario.coiling.angle_step,
+        )  # fmt: skip
         self.origin = np.zeros(3)
         self.events: list[Event] = []
-        self.law_used = "none"  # the coiling law that ran (set by coil)
-        self.law_bend = np.full(self.n, np.nan)
+        self.law_used = "none"  # the coiling law that ran (set by the COILING state)
+        self.law_bend = np.full(self.n, np.nan)  # the law's own bending per section, rad
         self.self_distance = math.inf  # of the coil, m (inf: nothing within reach)
 
     # ---------------------------------------------------------------------------------------------
-    def _base(self, t: float) -> NDArray[np.float64]:
-        B = np.empty((4, 4))
-        p = self.params
-        K.base_pose(t, int(p[0]), p[1], p[2], p[3], p[4], p[5], B)
-        B[:3, 3] = self.origin
-        return B
-
-    def _closest(
-        self, shape: int, p0: NDArray[np.float64], p1: NDArray[np.float64]
-    ) -> ClosestPoints:
+    def _closest(self, shape: int, p0: F64, p1: F64) -> ClosestPoints:
         return self.shapes[shape].closest_points(p0, p1)
 
-    def _event(
-        self, time: float, kind: str, touch: _Touch | None = None, section: int = -1
-    ) -> None:
+    def _event(self, time: float, kind: str, touch: Touch | None = None, section: int = -1) -> None:
         if touch is None:
             self.events.append(Event(time, kind, section))
         else:
@@ -148,375 +156,419 @@ class Simulator:
             self.progress(phase, fraction)
 
     # ---------------------------------------------------------------------------------------------
-    def search(self) -> _Touch | None:
-        """Circumnutation until the straight tendril first comes within reach of a shape."""
-        cn = self.sc.circumnutation
-        t_max = cn.max_periods * cn.period
-        if self.table.shape[0] == 0:
-            return None
-        w = 2.0 * math.pi / cn.period
-        amp_max = cn.cone_angle + cn.cone_growth * cn.max_periods
-        rate = (
-            w + cn.cone_growth / cn.period
-            if cn.mode == "3d"
-            else amp_max * w + cn.cone_growth / cn.period
-        )
-        grows = self.sc.tendril.growth_rate > 0
-        L_max = self.params[8] if grows else self.L
-        if self.sc.coiling.method == "exact":
-            t, _, _ = K.split_first_root(
-                K.STRAIGHT, t_max, cn.period / 64.0, rate, 0.0, self.sc.tendril.growth_rate,
-                L_max, 4.0 * self.ls,
-                self.sc.coiling.contact_tolerance, self.target, self.params, self.table,
-                self.origin, np.eye(4), 0.0, self.ls,
-            )  # fmt: skip
-            if math.isnan(t):
-                return None
+    # the states
+
+    def _search(self, run: _Run) -> State:
+        """SEARCH: circumnutation until the straight tendril first comes within reach."""
+        touch, length = self.searcher.first_touch(self.table, self.shapes, self.origin)
+        self._grow_to(length)
+        self._progress("coiling", 0.25)
+        run.t_search = touch.time if touch is not None else self.searcher.t_max
+        run.base = self.searcher.base(run.t_search, self.origin)
+        run.t_end = run.t_search
+        if touch is None:
+            run.outcome = "not_found"
+            self._event(run.t_end, "not_found")
+            return State.DONE
+        self._event(touch.time, "contact", touch)
+        run.touch, run.touches = touch, [touch]
+        return State.RULES
+
+    def _rules(self, run: _Run) -> State:
+        """RULES: the support rules decide on the first touch whether to coil."""
+        assert run.touch is not None
+        touch = run.touch
+        spec = self.sc.support[touch.shape]
+        radius = self.kinds[touch.shape].wrap_radius(self.shapes[touch.shape])
+        rule = first_rule(RuleInput(touch, spec, self.sc.tendril, self.n, radius))
+        if rule is None:
+            return State.COILING
+        run.outcome = rule.outcome
+        self._event(touch.time, rule.event, touch)
+        return State.DONE
+
+    def _coiling(self, run: _Run) -> State:
+        """COILING: the controller bends the sections one by one from the first touch."""
+        assert run.touch is not None
+        first = run.touch
+        name = self.sc.coiling.controller
+        cls = CONTROLLERS[name]
+        self.law_used = self._law_for(first, run.base)
+        if self.law_used != "touch":
+            driver = None if cls is Reflex else (cls(), name)
+            status, table, m, t_end = self._coil_by_law(first, run, driver)
+        elif cls is Reflex:
+            status, table, m, t_end = self._reflex(first, run)
         else:
-            dt = self.sc.coiling.angle_step / w
-            t = K.step_search(dt, t_max, self.target, self.params, self.table, self.origin, self.L)
-            if math.isnan(t):
-                return None
-            t = self._refine_step(t, dt)
-        B = self._base(t)
-        self._grow_to(float(K.length_at(t, self.params, self.L)))
-        p1 = self.origin + self.L * B[:3, 2]
-        _, _, shape = K.straight_clearance(
-            t, self.params, self.table, self.origin, self.L, np.empty((4, 4)), np.empty(3)
-        )
-        cp = self._closest(shape, self.origin, p1)
-        s = max(float(cp.t[0]) * self.L, 0.0)
-        section = min(int(s / self.ls), self.n - 1)
-        return _Touch(t, section, shape, cp.on_segment[0], cp.normal[0], s, float(cp.clearance[0]))
+            status, table, m, t_end = self._drive(cls(), name, first, run)
+        n = self.n
+        run.t_end = t_end
+        for row in table[:m]:
+            touch = Touch(
+                float(row[0]), int(row[1]), int(row[2]), row[3:6].copy(), row[6:9].copy(),
+                float(row[9]),
+            )  # fmt: skip
+            run.touches.append(touch)
+            other = self.roles[touch.shape] == "obstacle" or touch.shape != first.shape
+            self._event(touch.time, "obstructed" if other else "coil_contact", touch)
+        if status == C.LIMIT_REACHED or (
+            status == C.GRASPED
+            and not np.isnan(run.bend_end[n - 1])
+            and run.touches[-1].section < n - 1
+        ):
+            self._event(t_end, "limit", section=int(np.nanargmax(run.bend_end)))
+        if status == _STOP:
+            run.outcome = "stopped"
+            self._event(t_end, "stop", section=run.touches[-1].section)
+            return State.DONE
+        run.outcome = {
+            C.GRASPED: "grasped", C.LIMIT_REACHED: "limit_reached", C.OBSTRUCTED: "obstructed"
+        }[status]  # fmt: skip
+        if run.outcome != "grasped":
+            return State.DONE
+        # the grasp criterion: no self-contact, and at least min_turns about the support's axis
+        turns = self._turns(run)
+        self.self_distance = self._coil_self_distance(run)
+        if self.self_distance < 2.0 * self.sc.tendril.radius * (1.0 - 1e-6):
+            run.outcome = "self_contact"
+            self._event(t_end, "self_contact", run.touches[-1])
+            return State.DONE
+        if turns < self.sc.coiling.min_turns:
+            run.outcome = "short_wrap"
+            self._event(t_end, "short_wrap", run.touches[-1])
+            return State.DONE
+        self._event(t_end, "grasp", run.touches[-1])
+        return State.FREE_COILING
 
-    def _refine_step(self, t: float, dt: float) -> float:
-        """The touching time within the step that detected it, by bisection (stepping search).
+    def _free_coiling(self, run: _Run) -> State:
+        """FREE_COILING: the FC part coils into a spring and pulls the stem (Eq. 10)."""
+        fc = self.sc.free_coiling
+        info = self._fc_numbers(run)
+        first = run.touches[0]
+        l0, l1 = info["l0"], info["l1"]
+        if fc.enabled and l0 > l1:
+            run.pull = plan_pull(first.section, l0, l1, run.t_end, fc.duration, run.base[:3, 2])
+            self._event(run.pull.start, "fc_start", section=first.section)
+            self._event(run.pull.end, "fc_end", section=first.section)
+            run.t_end = run.pull.end
+            info["done"] = True
+        return State.DONE
 
-        The fixed steps find the step in which the tendril first comes within reach; a grazing
-        touch's point along the tendril moves by ``sqrt(2 eps / kappa)`` for an overshoot ``eps``,
-        so the time is refined inside that step (to 1e-9 of it) before the contact is taken.
-        """
-        if t <= 0.0:
-            return t
-        R, p1 = np.empty((4, 4)), np.empty(3)
-
-        def touching(x: float) -> bool:
-            c, _, _ = K.straight_clearance(x, self.params, self.table, self.origin, self.L, R, p1)
-            return bool(c <= self.target)
-
-        lo, hi = max(t - dt, 0.0), t
-        if touching(lo):
-            return lo
-        for _ in range(60):
-            mid = 0.5 * (lo + hi)
-            if touching(mid):
-                hi = mid
-            else:
-                lo = mid
-            if hi - lo <= 1e-9 * dt:
-                break
-        return hi
+    _STATES: ClassVar[dict[State, Callable[[Simulator, _Run], State]]] = {
+        State.SEARCH: _search,
+        State.RULES: _rules,
+        State.COILING: _coiling,
+        State.FREE_COILING: _free_coiling,
+    }
 
     # ---------------------------------------------------------------------------------------------
-    def coil(
-        self, first: _Touch, base: NDArray[np.float64], k: NDArray[np.float64],
-        phi: NDArray[np.float64], bend_start: NDArray[np.float64], bend_end: NDArray[np.float64],
-    ) -> tuple[str, list[_Touch], float]:  # fmt: skip
-        """Reflex coiling from the first touch; fills ``k``, ``phi`` and the bending times.
+    def run(self) -> Result:
+        """Run the scenario and return its result."""
+        n = self.n
+        run = _Run(np.zeros(n), np.zeros(n), np.full(n, np.nan), np.full(n, np.nan))
+        self.events = [Event(0.0, "start")]
+        self._progress("search", 0.0)
+        state = State.SEARCH
+        for _ in range(len(State)):  # every state is visited at most once
+            if state is State.DONE:
+                break
+            state = self._STATES[state](self, run)
+        if run.touch is not None:
+            self._fc_numbers(run)
+        return self._result(run)
 
-        Returns the outcome, the touches (first included) and the time coiling ended.
-        """
-        n, ls = self.n, self.ls
+    def _fc_numbers(self, run: _Run) -> dict[str, Any]:
+        """The free-coiling numbers of the first touch (reported for every touched run)."""
+        if run.fc_info is None:
+            run.fc_info = free_coiling_numbers(run.touches[0].arclength, self.sc.free_coiling)
+        return run.fc_info
+
+    # ---------------------------------------------------------------------------------------------
+    # coiling: the compiled reflex, or any controller driven from Python
+
+    def _coil_args(self) -> tuple[Any, ...]:
         co = self.sc.coiling
-        self.law_used = self._law_for(first, base)
-        if self.law_used != "touch":
-            return self._coil_by_law(first, base, k, phi, bend_start, bend_end)
-        F = base.copy()
-        F[:3, 3] += base[:3, 2] * (first.section + 1) * ls
-        table = np.empty((n + 1, len(K.TOUCH_COLUMNS)))
+        return (
+            self.n, self.ls, self.limit, self.target, co.contact_tolerance, self.table,
+            co.method == "stepping", co.angle_step, self.law.planar, co.rate, C.LAW_TOUCH,
+        )  # fmt: skip
+
+    def _start_frame(self, first: Touch, run: _Run) -> F64:
+        """Frame at the start of the section after the first touch (the tendril is straight)."""
+        F = run.base.copy()
+        F[:3, 3] += run.base[:3, 2] * (first.section + 1) * self.ls
+        return F
+
+    def _reflex(self, first: Touch, run: _Run) -> tuple[int, F64, int, float]:
+        """The paper's reflex, compiled (:func:`tendrilsim.behaviour.coiling.coil_loop`)."""
+        n = self.n
+        F = self._start_frame(first, run)
+        table = np.empty((n + 1, len(C.TOUCH_COLUMNS)))
         normal = first.normal.copy()
         touched, t, m = first.section, first.time, 0
         chunk = max(1000, n // 50)  # return to Python now and then to show progress
+        n_, ls, limit, target, tol, shapes, stepping, dtheta, planar, rate, law = self._coil_args()
         while True:
-            status, m, t, touched = K.coil_loop(
-                F, normal, touched, first.shape, n, ls, self.limit, self.target,
-                co.contact_tolerance, self.table, co.method == "stepping", co.angle_step,
-                self.sc.circumnutation.mode == "2d", co.rate, t,
-                k, phi, bend_start, bend_end, table, m, touched + 1 + chunk,
+            status, m, t, touched = C.coil_loop(
+                F, normal, touched, first.shape, n_, ls, limit, target, tol, shapes, stepping,
+                dtheta, planar, rate, law, t, run.k, run.phi, run.bend_start, run.bend_end,
+                table, m, touched + 1 + chunk,
             )  # fmt: skip
-            if status != K.PAUSED:
-                break
+            if status != C.PAUSED:
+                return status, table, m, t
             self._progress("coiling", 0.25 + 0.5 * (touched + 1) / n)
-        t_end = t
-        touches = [first]
-        for row in table[:m]:
-            touch = _Touch(
-                float(row[0]), int(row[1]), int(row[2]), row[3:6].copy(), row[6:9].copy(),
-                float(row[9]),
-            )  # fmt: skip
-            touches.append(touch)
-            other = self.roles[touch.shape] == "obstacle" or touch.shape != first.shape
-            kind = "obstructed" if other else "coil_contact"
-            self._event(touch.time, kind, touch)
-        if status == K.LIMIT_REACHED or (
-            status == K.GRASPED and not np.isnan(bend_end[n - 1]) and touches[-1].section < n - 1
-        ):
-            last_bent = int(np.nanargmax(bend_end))
-            self._event(t_end, "limit", section=last_bent)
-        outcome = {
-            K.GRASPED: "grasped",
-            K.LIMIT_REACHED: "limit_reached",
-            K.OBSTRUCTED: "obstructed",
-        }
-        return outcome[status], touches, t_end
 
-    def _law_for(self, first: _Touch, base: NDArray[np.float64]) -> str:
+    def _drive(
+        self, controller: ControllerBase, name: str, first: Touch, run: _Run
+    ) -> tuple[int, F64, int, float]:
+        """Any other controller: called once per contact; ``Bend`` bends that section with the
+        coiling law (:func:`tendrilsim.behaviour.coiling.coil_section`), ``Stop`` stops."""
+        n = self.n
+        F = self._start_frame(first, run)
+        table = np.empty((n + 1, len(C.TOUCH_COLUMNS)))
+        normal = first.normal.copy()
+        touched, t, m = first.section, first.time, 0
+        _, ls, limit, target, tol, shapes, stepping, dtheta, planar, rate, law = self._coil_args()
+        controller.reset(n)
+        contact = Contact(
+            first.time, first.section, first.shape, tuple(map(float, first.point)),  # type: ignore[arg-type]
+            tuple(map(float, first.normal)),  # type: ignore[arg-type]
+        )  # fmt: skip
+        last_bent = first.section
+        for _ in range(n + 1):  # every Bend moves on by one section at least
+            commands = list(controller.on_contact(contact))
+            bends = [c for c in commands if isinstance(c, Bend)]
+            stops = [c for c in commands if isinstance(c, Stop)]
+            others = [c for c in commands if not isinstance(c, Bend | Stop)]
+            if others:
+                kinds = sorted({type(c).__name__ for c in others})
+                raise InputError(
+                    f"controller {name!r} returned {', '.join(kinds)}: the tendril simulator "
+                    "carries out Bend and Stop only"
+                )
+            if stops:
+                run.stop_reason = stops[0].reason or f"controller {name!r} stopped"
+                return _STOP, table, m, t
+            if not bends:
+                if touched >= n - 1:
+                    return C.GRASPED, table, m, t
+                run.stop_reason = f"controller {name!r} gave no command"
+                return _STOP, table, m, t
+            if len(bends) > 1:
+                raise InputError(
+                    f"controller {name!r} returned {len(bends)} Bend commands for one contact: "
+                    "the tendril bends one section at a time"
+                )
+            u = bends[0].unit
+            if not last_bent < u < n:
+                raise InputError(
+                    f"controller {name!r}: Bend({u}) after a touch on section {touched}: only a "
+                    f"section after every bent or touched one can bend "
+                    f"({last_bent + 1}..{n - 1})"
+                )
+            F[:3, 3] += F[:3, 2] * (u - touched - 1) * self.ls  # the sections between: straight
+            status, m, t, now = C.coil_section(
+                F, normal, u, first.shape, n, ls, limit, target, tol, shapes, stepping, dtheta,
+                planar, rate, law, t, run.k, run.phi, run.bend_start, run.bend_end, table, m,
+            )  # fmt: skip
+            last_bent = max(u, now)
+            if status != C.TOUCHED:
+                return status, table, m, t
+            touched = now
+            row = table[m - 1]
+            contact = Contact(
+                float(row[0]), now, int(row[2]), (float(row[3]), float(row[4]), float(row[5])),
+                (float(row[6]), float(row[7]), float(row[8])),
+            )  # fmt: skip
+            self._progress("coiling", 0.25 + 0.5 * (touched + 1) / n)
+        raise AssertionError("unreachable: a Bend always moves on")  # pragma: no cover
+
+    # ---------------------------------------------------------------------------------------------
+    # coiling by a law (geodesic, tight): tendrilsim.behaviour._coil_laws
+
+    def _law_for(self, first: Touch, base: F64) -> str:
         """The coiling law that applies to this touch (``touch`` where a law cannot)."""
         law = self.sc.coiling.law
-        shape = self.shapes[first.shape]
-        if law == "touch" or not isinstance(shape, Cylinder):
-            return "touch"
-        if self.sc.circumnutation.mode == "2d" and abs(float(shape.axis @ base[:3, 1])) < 1 - 1e-9:
-            return "touch"  # a planar tendril can wind only about an axis normal to its plane
+        kind, shape = self.kinds[first.shape], self.shapes[first.shape]
+        wrap = kind.wrap_axis(shape)
+        if law == "touch" or wrap is None or kind.wrap_radius(shape) is None:
+            return "touch"  # the laws follow a curve on a cylinder: a shape with a wrap axis
+        if self.law.planar:
+            axis = np.asarray(wrap[1], dtype=float)
+            if abs(float(axis @ base[:3, 1])) < 1 - 1e-9:
+                return "touch"  # a planar tendril can wind only about an axis normal to its plane
         return law
 
-    def _coil_by_law(
-        self, first: _Touch, base: NDArray[np.float64], k: NDArray[np.float64],
-        phi: NDArray[np.float64], bend_start: NDArray[np.float64], bend_end: NDArray[np.float64],
-    ) -> tuple[str, list[_Touch], float]:  # fmt: skip
-        """Reflex coiling on a cylinder by the ``geodesic`` or ``tight`` law (``_coil_laws``)."""
-        n, ls = self.n, self.ls
+    def _plan(self, F: F64, contact: F64, shape: int, b0: int) -> tuple[int, int, F64, F64]:
+        """The law's arcs of sections ``b0 ..`` from frame ``F`` (not changed)."""
+        n, r = self.n, self.sc.tendril.radius
         co = self.sc.coiling
-        r = self.sc.tendril.radius
-        b0 = first.section + 1
-        F = base.copy()
-        F[:3, 3] += base[:3, 2] * b0 * ls
-        others_index = np.array([i for i in range(len(self.shapes)) if i != first.shape], np.int64)
-        others = self.table[others_index] if others_index.size else np.zeros((0, 10))
+        kind, geom = self.kinds[shape], self.shapes[shape]
+        wrap, radius = kind.wrap_axis(geom), kind.wrap_radius(geom)
+        assert wrap is not None and radius is not None
+        center, axis = (np.ascontiguousarray(v, dtype=float) for v in wrap)
+        axis = axis / np.linalg.norm(axis)
+        half = float(getattr(geom, "half_length", math.inf))
         gap = co.pitch if co.pitch is not None else 2.0 * r
-        table = np.empty((n - b0 + 2, len(K.TOUCH_COLUMNS)))
-        self.law_bend = np.full(n, np.nan)
-        row = self.table[first.shape]
         kp, pp = np.zeros(n - b0), np.zeros(n - b0)
         status, planned, _, _ = CL.plan_coil(
-            CL.COILING_LAWS[self.law_used], F.copy(), np.asarray(first.point, float),
-            row[2:5].copy(), row[5:8].copy(), float(row[8]) + r, gap, float(row[9]), ls, n - b0,
-            self.limit, self.sc.circumnutation.mode == "2d", kp, pp, self.law_bend[b0:],
+            C.COILING_LAWS[self.law_used], F.copy(), np.asarray(contact, float), center, axis,
+            radius + r, gap, half, self.ls, n - b0, self.limit, self.law.planar, kp, pp,
+            self.law_bend[b0:],
         )  # fmt: skip
-        j, m, t_end = 0, 0, first.time
-        chunk = max(1000, n // 50)  # return to Python now and then to show progress
-        obstructed = False
-        while j < planned and not obstructed:
-            j1 = min(planned, j + chunk)
-            obstructed, m, t_end = CL.bend_planned(
-                j, j1, kp, pp, F, row.copy(), first.shape, others, others_index, b0, n, ls,
-                co.method == "stepping", co.angle_step, co.contact_tolerance, self.target,
-                co.rate, t_end, k, phi, bend_start, bend_end, table, m,
-            )  # fmt: skip
-            j = j1
-            self._progress("coiling", 0.25 + 0.5 * (b0 + j) / n)
-        if obstructed:
-            status = -1
-        touches = [first]
-        for row in table[:m]:
-            touch = _Touch(
-                float(row[0]), int(row[1]), int(row[2]), row[3:6].copy(), row[6:9].copy(),
-                float(row[9]),
-            )  # fmt: skip
-            touches.append(touch)
-            if touch.shape != first.shape:
-                self._event(touch.time, "obstructed", touch)
-            else:
-                self._event(touch.time, "coil_contact", touch)
-        if status == -1:
-            return "obstructed", touches, t_end
-        if status == CL.LIMIT_REACHED:
-            self._event(t_end, "limit", section=int(np.nanargmax(bend_end)))
-            return "limit_reached", touches, t_end
-        if status == CL.OFF_END:
-            self._event(t_end, "off_end", section=touches[-1].section)
-        return "grasped", touches, t_end
+        return status, planned, kp, pp
 
-    def _self_distance(
-        self, k: NDArray[np.float64], phi: NDArray[np.float64], base: NDArray[np.float64],
-        touches: list[_Touch],
-    ) -> float:  # fmt: skip
+    def _coil_by_law(
+        self, first: Touch, run: _Run, driver: tuple[ControllerBase, str] | None
+    ) -> tuple[int, F64, int, float]:
+        """Coiling on a cylinder by the ``geodesic`` or ``tight`` law.
+
+        The reflex (``driver`` None) bends the planned sections one after the other, compiled,
+        returning now and then to report progress; another controller is asked at every contact
+        (``Bend(u)``: section ``u`` bends by the law, replanned from there if sections were
+        skipped; ``Stop``: stop).
+        """
+        n, ls = self.n, self.ls
+        co = self.sc.coiling
+        b0 = first.section + 1
+        F = self._start_frame(first, run)
+        others_index = np.array([i for i in range(len(self.shapes)) if i != first.shape], np.int64)
+        others = self.table[others_index]
+        row = self.table[first.shape].copy()
+        table = np.empty((n - b0 + 2, len(C.TOUCH_COLUMNS)))
+        status, planned, kp, pp = self._plan(F, first.point, first.shape, b0)
+        stepping = co.method == "stepping"
+        m, t = 0, first.time
+
+        def bend(j0: int, j1: int) -> bool:
+            nonlocal m, t
+            hit, m, t = CL.bend_planned(
+                j0, j1, kp, pp, F, row, first.shape, others, others_index, b0, n, ls, stepping,
+                co.angle_step, co.contact_tolerance, self.target, co.rate, t, run.k, run.phi,
+                run.bend_start, run.bend_end, table, m,
+            )  # fmt: skip
+            return bool(hit)
+
+        def finish(j: int) -> tuple[int, F64, int, float]:
+            if status == CL.LIMIT_REACHED and j >= planned:
+                return C.LIMIT_REACHED, table, m, t
+            if status == CL.OFF_END and j >= planned:
+                self._event(t, "off_end", section=b0 + planned - 1)
+            return C.GRASPED, table, m, t
+
+        if driver is None:
+            chunk = max(1000, n // 50)  # return to Python now and then to show progress
+            for j in range(0, planned, chunk):
+                if bend(j, min(planned, j + chunk)):
+                    return C.OBSTRUCTED, table, m, t
+                self._progress("coiling", 0.25 + 0.5 * (b0 + min(planned, j + chunk)) / n)
+            return finish(planned)
+        controller, name = driver
+        controller.reset(n)
+        contact = _contact_of(first)
+        touched, j = first.section, 0
+        for _ in range(n + 1):  # every Bend moves on by one section at least
+            cmd = self._command(controller, name, contact, touched)
+            if isinstance(cmd, str):
+                run.stop_reason = cmd
+                return _STOP, table, m, t
+            if cmd < 0:  # no command at the tip
+                return finish(j)
+            if cmd != b0 + j:  # sections skipped stay straight: plan again from the new one
+                F[:3, 3] += F[:3, 2] * (cmd - (b0 + j)) * ls
+                b0, j = cmd, 0
+                status, planned, kp, pp = self._plan(F, F[:3, 3].copy(), first.shape, b0)
+            if j >= planned:
+                return finish(j)
+            if bend(j, j + 1):
+                return C.OBSTRUCTED, table, m, t
+            touched, j = b0 + j, j + 1
+            contact = _contact_of_row(table[m - 1])
+            self._progress("coiling", 0.25 + 0.5 * (touched + 1) / n)
+        raise AssertionError("unreachable: a Bend always moves on")  # pragma: no cover
+
+    def _command(
+        self, controller: ControllerBase, name: str, contact: Contact, touched: int
+    ) -> int | str:
+        """The section the controller bends next (-1: none, at the tip), or why it stops."""
+        commands = list(controller.on_contact(contact))
+        bends = [c for c in commands if isinstance(c, Bend)]
+        stops = [c for c in commands if isinstance(c, Stop)]
+        others = [c for c in commands if not isinstance(c, Bend | Stop)]
+        if others:
+            kinds = sorted({type(c).__name__ for c in others})
+            raise InputError(
+                f"controller {name!r} returned {', '.join(kinds)}: the tendril simulator "
+                "carries out Bend and Stop only"
+            )
+        if stops:
+            return stops[0].reason or f"controller {name!r} stopped"
+        if not bends:
+            return -1 if touched >= self.n - 1 else f"controller {name!r} gave no command"
+        if len(bends) > 1:
+            raise InputError(
+                f"controller {name!r} returned {len(bends)} Bend commands for one contact: "
+                "the tendril bends one section at a time"
+            )
+        u = bends[0].unit
+        if not touched < u < self.n:
+            raise InputError(
+                f"controller {name!r}: Bend({u}) after a touch on section {touched}: only a "
+                f"section after every bent or touched one can bend ({touched + 1}..{self.n - 1})"
+            )
+        return u
+
+    def _coil_frames(self, run: _Run) -> F64:
+        """The chain's frames when the coiling ended."""
+        return chain_frames(run.k, np.full(self.n, self.ls), run.phi, base=run.base)
+
+    def _turns(self, run: _Run) -> float:
+        """Turns about the coiled support's axis from the first contact to the last."""
+        first = run.touches[0]
+        on = [t for t in run.touches if t.shape == first.shape]
+        axis = self.kinds[first.shape].wrap_axis(self.shapes[first.shape])
+        if axis is None or len(on) < 2:
+            return 0.0
+        return _wrap_turns(
+            self._coil_frames(run), first, on[-1], *axis, to_end=self.law_used != "touch"
+        )
+
+    def _coil_self_distance(self, run: _Run) -> float:
         """Smallest distance between coiled chords more than half a turn apart (``inf``: none
         within reach), m; from the first contact's section to the tip."""
-        first = touches[0]
-        shape = self.shapes[first.shape]
+        first = run.touches[0]
         r = self.sc.tendril.radius
-        a = (shape.radius if isinstance(shape, Cylinder | Sphere) else self.L) + r
-        frames = chain_frames(k, np.full(self.n, self.ls), phi, base=base)
+        radius = self.kinds[first.shape].wrap_radius(self.shapes[first.shape])
+        a = (radius if radius is not None else self.L) + r
+        frames = self._coil_frames(run)
         d, _, _ = chain_self_distance(
             frames[first.section :, :3, 3], math.pi * a, 2.0 * r + 4.0 * self.ls
         )
         return d
 
-    def _turns(
-        self, k: NDArray[np.float64], phi: NDArray[np.float64], base: NDArray[np.float64],
-        touches: list[_Touch],
-    ) -> float:  # fmt: skip
-        """Turns about the coiled cylinder's axis from the first contact to the last."""
-        first = touches[0]
-        shape = self.shapes[first.shape]
-        on = [t for t in touches if t.shape == first.shape]
-        if not isinstance(shape, Cylinder) or len(on) < 2:
-            return 0.0
-        frames = chain_frames(k, np.full(self.n, self.ls), phi, base=base)
-        return _wrap_turns(frames, first, on[-1], shape, to_end=self.law_used != "touch")
-
     # ---------------------------------------------------------------------------------------------
-    def run(self) -> Result:
-        """Run the scenario and return its result."""
-        sc = self.sc
+    def _result(self, run: _Run) -> Result:
         n, ls = self.n, self.ls
-        k = np.zeros(n)
-        phi = np.zeros(n)
-        bend_start = np.full(n, np.nan)
-        bend_end = np.full(n, np.nan)
-        self.events = [Event(0.0, "start")]
-        self._progress("search", 0.0)
-        touch = self.search()
-        if touch is None:
-            t_max = sc.circumnutation.max_periods * sc.circumnutation.period
-            self._grow_to(float(K.length_at(t_max, self.params, self.L)))
-        ls = self.ls  # the length the tendril grew to while it searched
-        self._progress("coiling", 0.25)
-        cn = sc.circumnutation
-        t_end_search = touch.time if touch is not None else cn.max_periods * cn.period
-        base = self._base(t_end_search)
-        touches: list[_Touch] = []
-        outcome: str
-        t_end = t_end_search
-        if touch is None:
-            outcome = "not_found"
-            self._event(t_end, "not_found")
-        else:
-            self._event(touch.time, "contact", touch)
-            touches = [touch]
-            spec = sc.support[touch.shape]
-            td = sc.tendril
-            if spec.role == "obstacle":
-                outcome = "obstructed"
-                self._event(touch.time, "obstructed", touch)
-            elif (
-                isinstance(spec, CylinderSpec)
-                and td.max_support_diameter is not None
-                and (2.0 * spec.radius > td.max_support_diameter)
-            ):
-                outcome = "slipped"
-                self._event(touch.time, "slip", touch)
-            elif isinstance(spec, CylinderSpec) and spec.radius < td.min_coilable_radius:
-                outcome = "too_thin"
-                self._event(touch.time, "too_thin", touch)
-            elif touch.arclength < td.min_free_length:
-                outcome = "too_close"
-                self._event(touch.time, "too_close", touch)
-            elif touch.section >= n - 1:
-                outcome = "tip_contact"
-                self._event(touch.time, "tip_contact", touch)
-            else:
-                outcome, touches, t_end = self.coil(touch, base, k, phi, bend_start, bend_end)
-                if outcome == "grasped":
-                    turns = self._turns(k, phi, base, touches)
-                    self.self_distance = self._self_distance(k, phi, base, touches)
-                    if self.self_distance < 2.0 * sc.tendril.radius * (1.0 - 1e-6):
-                        outcome = "self_contact"
-                        self._event(t_end, "self_contact", touches[-1])
-                    elif turns < sc.coiling.min_turns:
-                        outcome = "short_wrap"
-                        self._event(t_end, "short_wrap", touches[-1])
-                    else:
-                        self._event(t_end, "grasp", touches[-1])
-        # free coiling
-        fc = sc.free_coiling
-        fc_info: dict[str, Any] | None = None
-        fc_sections, fc_start, fc_stop, pull = 0, math.nan, math.nan, 0.0
-        direction = np.zeros(3)
-        if touch is not None and touches:
-            first = touches[0]
-            l0 = first.arclength
-            n_c = l1 = 0.0  # a contact at the stem leaves no free-coiling part
-            if l0 > 0:
-                n_c = float(mech.coils_from_length(l0, fc.coil_diameter))
-                l1 = float(mech.coiled_length(n_c, fc.wire_diameter, fc.packing))  # Eq. (10)
-            fc_info = {
-                "l0": l0,
-                "n_c": n_c,
-                "l1": l1,
-                "pull_distance": max(l0 - l1, 0.0),
-                "coil_diameter": fc.coil_diameter,
-                "wire_diameter": fc.wire_diameter,
-                "packing": fc.packing,
-                "done": False,
-            }
-            if fc.shear_modulus is not None and l0 > 0:
-                stiffness = float(
-                    mech.spring_stiffness_from_length(
-                        fc.shear_modulus, fc.wire_diameter, fc.coil_diameter, l0
-                    )
-                )  # Eq. (2)
-                fc_info["stiffness"] = stiffness
-                fc_info.update(self._pull_force(stiffness, l0, l1))
-            if outcome == "grasped" and fc.enabled and l0 > l1:
-                pull = l0 - l1
-                fc_sections = first.section + 1
-                fc_start, fc_stop = t_end, t_end + fc.duration
-                direction = base[:3, 2].copy()
-                self._event(fc_start, "fc_start", section=first.section)
-                self._event(fc_stop, "fc_end", section=first.section)
-                t_end = fc_stop
-                fc_info["done"] = True
+        pull = run.pull
         result = Result(
             time=np.zeros(0), phase=np.zeros(0, dtype=np.int64), base_transform=np.zeros((0, 4, 4)),
             fc_length=np.zeros(0), stem_position=np.zeros((0, 3)), tip_position=np.zeros((0, 3)),
-            section_length=np.full(n, ls), curvature=k, phi=phi, bend_start=bend_start,
-            bend_end=bend_end, final_clearance=np.zeros(n), events=self.events, summary={},
-            search_params=self.params.copy(), search_end=t_end_search,
-            base_after_search=base.copy(), fc_sections=fc_sections, fc_start=fc_start,
-            fc_end=fc_stop, fc_pull=pull, fc_direction=direction,
+            section_length=np.full(n, ls), curvature=run.k, phi=run.phi,
+            bend_start=run.bend_start, bend_end=run.bend_end, final_clearance=np.zeros(n),
+            events=self.events, summary={}, search=self.law, growth=self.growth,
+            search_end=run.t_search, base_after_search=run.base.copy(),
+            fc_sections=pull.sections, fc_start=pull.start, fc_end=pull.end,
+            fc_pull=pull.distance, fc_direction=pull.direction.copy(),
         )  # fmt: skip
         self._progress("sampling", 0.75)
-        self._sample(result, t_end_search, t_end, touches)
+        self._sample(result, run.t_search, run.t_end, run.touches)
         self._progress("done", 1.0)
-        result.summary = self._summary(result, outcome, touches, fc_info, t_end)
+        result.summary = self._summary(result, run.outcome, run.touches, run.fc_info, run.t_end)
+        if run.outcome == "stopped":
+            result.summary["outcome_meaning"] = f"{OUTCOMES['stopped']}: {run.stop_reason}"
         return result
 
-    def _pull_force(self, stiffness: float, l0: float, l1: float) -> dict[str, Any]:
-        """The FC spring's pull: linear ``K (L - l1)`` up to the wire's force limit.
-
-        The spring, closed at ``l1``, is stretched to ``l0`` when the pull starts; its force is
-        bounded by the allowed shear stress of the wire (Wahl-corrected) and by the SMA's
-        recovery stress (as a shear stress, ``sigma / sqrt(3)``), whichever is lower.
-        """
-        fc = self.sc.free_coiling
-        mat = mech.materials.nitinol_table3()
-        tau_allowed = fc.allowed_shear_stress or mat.allowed_shear_stress
-        sigma_rec = fc.recovery_stress or mat.recovery_stress
-        assert tau_allowed is not None and sigma_rec is not None
-        tau_rec = sigma_rec / math.sqrt(3.0)
-        tau = min(tau_allowed, tau_rec)
-        limit = float(mech.spring_force_limit(fc.coil_diameter, fc.wire_diameter, tau))
-        linear = float(mech.spring_force(stiffness, l0, l1))
-        force = min(linear, limit)
-        # length of the FC part at which the force reaches the limit while it shortens
-        elastic_from = l1 + limit / stiffness if stiffness > 0 else l0
-        return {
-            "pull_force": force,
-            "pull_force_linear": linear,
-            "pull_force_limit": limit,
-            "pull_force_limited_by": "linear"
-            if linear <= limit
-            else ("allowed_shear_stress" if tau_allowed <= tau_rec else "recovery_stress"),
-            "pull_force_elastic_below": min(elastic_from, l0),
-            "pull_work": _pull_work(stiffness, l0, l1, limit),
-            "allowed_shear_stress": tau_allowed,
-            "recovery_stress": sigma_rec,
-        }
-
-    # ---------------------------------------------------------------------------------------------
-    def _sample(self, r: Result, t_search: float, t_end: float, touches: list[_Touch]) -> None:
+    def _sample(self, r: Result, t_search: float, t_end: float, touches: list[Touch]) -> None:
         sc = self.sc
         cn = sc.circumnutation
         n_search = max(2, math.ceil(sc.output.samples_per_period * t_search / cn.period) + 1)
@@ -531,16 +583,16 @@ class Simulator:
         times.append(np.array([e.time for e in self.events if e.kind != "coil_contact"] + [t_end]))
         t = np.unique(np.concatenate(times))
         N = t.shape[0]
-        phase = np.full(N, SEARCH, dtype=np.int64)
-        phase[t >= t_search] = COILING if np.any(bent) else STOPPED
+        phase = np.full(N, _SEARCH, dtype=np.int64)
+        phase[t >= t_search] = _COILING if np.any(bent) else _STOPPED
         if r.fc_sections > 0:
-            phase[t > r.fc_start] = FREE_COILING
-        phase[t >= t_end] = STOPPED
+            phase[t > r.fc_start] = _FREE_COILING
+        phase[t >= t_end] = _STOPPED
         base = np.empty((N, 4, 4))
         tip = np.empty((N, 3))
-        K.tips_into(
-            t, r.search_params, r.search_end, r.base_after_search, r.curvature, r.phi,
-            r.section_length, r.bend_start, r.bend_end, r.fc_vector(), base, tip,
+        tips_into(
+            t, r.search.pack(), r.growth.pack(), r.search_end, r.base_after_search, r.curvature,
+            r.phi, r.section_length, r.bend_start, r.bend_end, r.fc_vector(), base, tip,
         )  # fmt: skip
         l0 = touches[0].arclength if touches else self.L
         fc_len = np.full(N, l0)
@@ -555,13 +607,13 @@ class Simulator:
         clr = np.empty(self.n)
         idx = np.empty(self.n, dtype=np.int64)
         if self.table.shape[0] > 0:
-            K.frames_and_clearance(kk, ll, pp, B, self.table, fr, clr, idx)
+            frames_and_clearance(kk, ll, pp, B, self.table, fr, clr, idx)
         else:
             clr[:] = np.inf
         r.final_clearance = clr
 
     def _summary(
-        self, r: Result, outcome: str, touches: list[_Touch], fc_info: dict[str, Any] | None,
+        self, r: Result, outcome: str, touches: list[Touch], fc_info: dict[str, Any] | None,
         t_end: float,
     ) -> dict[str, Any]:  # fmt: skip
         sc = self.sc
@@ -571,34 +623,29 @@ class Simulator:
         rep = sc.coiling.report_tolerance
         rep = 0.05 * self.ls if rep is None else rep
         contact_sections: list[int] = []
-        coil_gap: dict[str, float] | None = None
-        if touches and outcome in (
-            "grasped",
-            "short_wrap",
-            "self_contact",
-            "limit_reached",
-            "obstructed",
-        ):
+        coiling_outcomes = (
+            "grasped", "short_wrap", "self_contact", "limit_reached", "obstructed", "stopped"
+        )  # fmt: skip
+        coil_gap: CoilGap | None = None
+        if touches and outcome in coiling_outcomes:
             # the final chords within the report tolerance of a support (free coiling does not
             # move the grasping part); see docs/scenario.md
             supports = self.table[self.table[:, 1] < 0.5]
             clr = np.empty(self.n)
             t_grasp = r.fc_start if r.fc_sections > 0 else t_end  # before the pull
             Bg, kg, pg, lg = r.state_at(t_grasp)
-            K.frames_and_clearance(
+            frames_and_clearance(
                 kg, lg, pg, Bg, supports, np.empty((self.n + 1, 4, 4)), clr,
                 np.empty(self.n, dtype=np.int64),
             )  # fmt: skip
             in_reach = clr <= sc.tendril.radius + rep
             first = touches[0]
             contact_sections = [int(i) for i in np.nonzero(in_reach)[0] if i >= first.section]
-            if self.law_used in ("geodesic", "tight"):
-                # how close the law laid its sections on the support (the first few land on it:
-                # docs/scenario.md)
-                laid = [t.section for t in touches[1:] if t.shape == first.shape]
-                if laid:
-                    gaps = clr[laid] - sc.tendril.radius
-                    coil_gap = {"min": float(np.min(gaps)), "max": float(np.max(gaps))}
+            laid = [t.section for t in touches[1:] if t.shape == first.shape]
+            if self.law_used in ("geodesic", "tight") and laid:
+                # how close the law laid its sections on the support (docs/scenario.md)
+                gaps = clr[laid] - sc.tendril.radius
+                coil_gap = CoilGap(smallest=float(np.min(gaps)), largest=float(np.max(gaps)))
         elif touches:
             contact_sections = [touches[0].section]
         coils: float | None = None
@@ -606,155 +653,118 @@ class Simulator:
         circumferences: float | None = None
         support: dict[str, Any] | None = None
         on_first = [t for t in touches if first is not None and t.shape == first.shape]
-        coiled = (
-            outcome in ("grasped", "short_wrap", "self_contact", "limit_reached", "obstructed")
-            and len(on_first) > 1
-        )
+        coiled = outcome in coiling_outcomes and len(on_first) > 1
         if first is not None and self.roles[first.shape] == "support":
             spec = sc.support[first.shape]
             support = {"index": first.shape, "kind": spec.kind, "name": spec.name}
             last = [t for t in touches if t.shape == first.shape][-1]  # on the coiled support
-            shape = self.shapes[first.shape]
+            shape, kind = self.shapes[first.shape], self.kinds[first.shape]
+            radius, axis = kind.wrap_radius(shape), kind.wrap_axis(shape)
             by_law = self.law_used in ("geodesic", "tight")
             # a law's coil ends at the end of its last section on the support
             s_last = (last.section + 1) * self.ls if by_law else last.arclength
             if coiled:
                 wrapped = max(s_last - first.arclength, 0.0)
-            if isinstance(spec, CylinderSpec) and isinstance(shape, Cylinder) and coiled:
+            if radius is not None and axis is not None and coiled:
                 frames = r.frames_at(t_end) if r.fc_sections == 0 else r.frames_at(r.fc_start)
-                coils = _wrap_turns(frames, first, last, shape, to_end=by_law)
-                circumferences = max(s_last - first.arclength, 0.0) / (2.0 * math.pi * spec.radius)
-            if isinstance(spec, CylinderSpec):
-                support["radius"] = spec.radius
-                support["diameter"] = 2 * spec.radius
-        summary: dict[str, Any] = {
-            "format_version": FORMAT_VERSION,
-            "scenario": sc.name,
-            "outcome": outcome,
-            "outcome_meaning": OUTCOMES[outcome],
-            "method": sc.coiling.method,
-            "sections": self.n,
-            "length": self.L,
-            "duration": t_end,
-            "support": support,
-            "supports": [_support_geometry(spec) for spec in sc.support],
-            "first_contact": None
+                coils = _wrap_turns(frames, first, last, *axis, to_end=by_law)
+                circumferences = max(s_last - first.arclength, 0.0) / (2.0 * math.pi * radius)
+            if radius is not None:
+                support["radius"] = radius
+                support["diameter"] = 2 * radius
+        capstan = None
+        if coils is not None and sc.tendril.friction is not None:
+            wrap = 2.0 * math.pi * coils
+            capstan = Capstan(
+                friction=sc.tendril.friction, wrap_angle=wrap,
+                holding_ratio=float(mech.capstan_ratio(sc.tendril.friction, wrap)),
+            )  # fmt: skip
+        summary = Summary(
+            format_version=FORMAT_VERSION,
+            scenario=sc.name,
+            outcome=outcome,
+            outcome_meaning=OUTCOMES[outcome],
+            method=sc.coiling.method,
+            sections=self.n,
+            length=self.L,
+            duration=t_end,
+            support=None if support is None else SupportInfo(**support),
+            supports=[k.to_dict(s) for k, s in zip(self.kinds, sc.support, strict=True)],
+            first_contact=None
             if first is None
-            else {
-                "section": first.section,
-                "arclength": first.arclength,
-                "point": first.point.tolist(),
-                "time": first.time,
-                "support": first.shape,
-                "clearance": first.clearance,
-            },
-            "capstan": None
-            if coils is None or sc.tendril.friction is None
-            else {
-                "friction": sc.tendril.friction,
-                "wrap_angle": 2.0 * math.pi * coils,
-                "holding_ratio": float(
-                    mech.capstan_ratio(sc.tendril.friction, 2.0 * math.pi * coils)
-                ),
-            },
-            "coiling_law": self.law_used,
-            "min_turns": sc.coiling.min_turns,
-            "bending": _bending_stats(kk, self.ls, self.law_bend, touches),
-            "contact_sections": contact_sections,
-            "coil_gap": coil_gap,
-            "self_distance": None if math.isinf(self.self_distance) else self.self_distance,
-            "touch_order": touch_order,
-            "report_tolerance": rep,
-            "coils": coils,
-            "wrapped_length": wrapped,
-            "wrapped_circumferences": circumferences,
-            "min_coilable_radius": sc.tendril.min_coilable_radius,
-            "tendril": {
-                "sections": self.n,
-                "length": self.L,
-                "section_length": self.ls,
-                "radius": sc.tendril.radius,
-                "limit_angle": sc.tendril.limit_angle,
-            },
-            "free_coiling": fc_info,
-            "final": {
-                "base_transform": B.tolist(),
-                "curvature": kk.tolist(),
-                "phi": pp.tolist(),
-                "length": ll.tolist(),
-                "min_clearance": float(np.min(r.final_clearance)) if self.n else None,
-            },
-            "events": [
-                {
-                    "time": e.time,
-                    "kind": e.kind,
-                    "section": e.section,
-                    "point": None if math.isnan(e.point[0]) else list(e.point),
-                    "support": e.support,
-                }
+            else FirstContact(
+                section=first.section,
+                arclength=first.arclength,
+                point=first.point.tolist(),
+                time=first.time,
+                support=first.shape,
+                clearance=first.clearance,
+            ),
+            capstan=capstan,
+            contact_sections=contact_sections,
+            touch_order=touch_order,
+            report_tolerance=rep,
+            coils=coils,
+            wrapped_length=wrapped,
+            wrapped_circumferences=circumferences,
+            coiling_law=self.law_used,
+            min_turns=sc.coiling.min_turns,
+            bending=_bending(kk, self.ls, self.law_bend, touches),
+            coil_gap=coil_gap,
+            self_distance=None if math.isinf(self.self_distance) else self.self_distance,
+            min_coilable_radius=sc.tendril.min_coilable_radius,
+            tendril=TendrilInfo(
+                sections=self.n,
+                length=self.L,
+                section_length=self.ls,
+                radius=sc.tendril.radius,
+                limit_angle=sc.tendril.limit_angle,
+            ),
+            free_coiling=None if fc_info is None else FreeCoilingInfo(**fc_info),
+            final=FinalState(
+                base_transform=B.tolist(),
+                curvature=kk.tolist(),
+                phi=pp.tolist(),
+                length=ll.tolist(),
+                min_clearance=float(np.min(r.final_clearance)) if self.n else None,
+            ),
+            events=[
+                EventRecord(
+                    time=e.time,
+                    kind=e.kind,
+                    section=e.section,
+                    point=None if math.isnan(e.point[0]) else list(e.point),
+                    support=e.support,
+                )
                 for e in self.events
             ],
-            "phases": list(PHASES),
-            "units": {
-                "length": "m",
-                "arclength": "m",
-                "point": "m",
-                "time": "s",
-                "duration": "s",
-                "wrapped_length": "m",
-                "curvature": "1/m",
-                "phi": "rad",
-                "base_transform": "m (translation)",
-                "l0": "m",
-                "l1": "m",
-                "pull_distance": "m",
-                "stiffness": "N/m",
-                "pull_force": "N",
-                "pull_force_linear": "N",
-                "pull_force_limit": "N",
-                "pull_force_elastic_below": "m",
-                "pull_work": "J",
-                "allowed_shear_stress": "Pa",
-                "recovery_stress": "Pa",
-                "bending": "rad (per section)",
-                "radius": "m",
-                "diameter": "m",
-                "min_clearance": "m",
-                "self_distance": "m (closest centre lines of coiled chords half a turn apart)",
-                "coil_gap": "m (coiled chords' clearance; negative: inside the offset surface)",
-                "section_length": "m",
-                "limit_angle": "rad",
-                "coils": "turns about the support axis (wrap angle / 2 pi)",
-                "wrapped_circumferences": "wrapped length / support circumference",
-                "wrap_angle": "rad",
-                "holding_ratio": "1 (tension at the first contact / tension at the tip)",
-                "coil_diameter": "m",
-                "wire_diameter": "m",
-            },
-        }
-        return summary
+            phases=list(PHASES),
+        )
+        return summary.to_dict()
 
 
-def _support_geometry(spec: CylinderSpec | SphereSpec | PlaneSpec) -> dict[str, Any]:
-    """A shape of the scenario as plain data (SI, unit axis/normal) for views of the result."""
-    d: dict[str, Any] = {"kind": spec.kind, "role": spec.role, "name": spec.name}
-    if isinstance(spec, CylinderSpec):
-        axis = np.asarray(spec.axis, dtype=float)
-        d.update(
-            center=list(spec.center), axis=(axis / np.linalg.norm(axis)).tolist(),
-            radius=spec.radius, length=spec.length,
-        )  # fmt: skip
-    elif isinstance(spec, SphereSpec):
-        d.update(center=list(spec.center), radius=spec.radius)
-    else:
-        normal = np.asarray(spec.normal, dtype=float)
-        d.update(point=list(spec.point), normal=(normal / np.linalg.norm(normal)).tolist())
-    return d
+#: status of the Python-driven coiling when the controller stops it
+_STOP = -1
 
 
-def _bending_stats(
-    k: NDArray[np.float64], ls: float, law_bend: NDArray[np.float64], touches: list[_Touch]
-) -> dict[str, Any] | None:
+def _contact_of(touch: Touch) -> Contact:
+    """A touch as a controller's :class:`~tendrilsim.behaviour.control.Contact`."""
+    p, q = touch.point, touch.normal
+    return Contact(
+        touch.time, touch.section, touch.shape, (float(p[0]), float(p[1]), float(p[2])),
+        (float(q[0]), float(q[1]), float(q[2])),
+    )  # fmt: skip
+
+
+def _contact_of_row(row: F64) -> Contact:
+    """A row of the touch table (:data:`~tendrilsim.behaviour.coiling.TOUCH_COLUMNS`)."""
+    return Contact(
+        float(row[0]), int(row[1]), int(row[2]), (float(row[3]), float(row[4]), float(row[5])),
+        (float(row[6]), float(row[7]), float(row[8])),
+    )  # fmt: skip
+
+
+def _bending(k: F64, ls: float, law_bend: F64, touches: list[Touch]) -> Bending | None:
     """Bending angle per coiled section (rad): what the sections took and the law's own curve."""
     if len(touches) < 2:
         return None
@@ -763,28 +773,22 @@ def _bending_stats(
         return None
     theta = np.asarray(k)[idx] * ls
     lb = np.asarray(law_bend)[idx]
-    out: dict[str, Any] = {
-        "sections": len(idx),
-        "median": float(np.median(theta)),
-        "min": float(np.min(theta)),
-        "max": float(np.max(theta)),
-        "first": float(theta[0]),
-    }
-    if np.all(np.isfinite(lb)):
-        out["law_median"] = float(np.median(lb))
-    return out
+    return Bending(
+        sections=len(idx), median=float(np.median(theta)), min=float(np.min(theta)),
+        max=float(np.max(theta)), first=float(theta[0]),
+        law_median=float(np.median(lb)) if np.all(np.isfinite(lb)) else None,
+    )  # fmt: skip
 
 
 def _wrap_turns(
-    frames: NDArray[np.float64], first: _Touch, last: _Touch, cyl: Cylinder, to_end: bool = False
+    frames: F64, first: Touch, last: Touch, center: F64, a: F64, to_end: bool = False
 ) -> float:
-    """Turns about the cylinder's axis of the tendril from the first contact point to the last
-    (``to_end``: to the end of the last touching section)."""
+    """Turns about the support's axis (through ``center``, unit ``a``) of the tendril from the
+    first contact point to the last (``to_end``: to the end of the last touching section)."""
     pts = [first.point]
     pts += [frames[i, :3, 3] for i in range(first.section + 1, last.section + 1)]
     pts.append(frames[last.section + 1, :3, 3] if to_end else last.point)
-    P = np.asarray(pts) - cyl.center
-    a = cyl.axis
+    P = np.asarray(pts) - center
     e1 = np.cross(a, [1.0, 0.0, 0.0])
     if np.linalg.norm(e1) < 1e-6:
         e1 = np.cross(a, [0.0, 1.0, 0.0])
@@ -792,15 +796,6 @@ def _wrap_turns(
     e2 = np.cross(a, e1)
     ang = np.unwrap(np.arctan2(P @ e2, P @ e1))
     return float(abs(ang[-1] - ang[0]) / (2.0 * math.pi))
-
-
-def _pull_work(stiffness: float, l0: float, l1: float, limit: float) -> float:
-    """Work of the pull from ``l0`` to ``l1``, J: ``int min(K (L - l1), F_max) dL``."""
-    if l0 <= l1:
-        return 0.0
-    x = l0 - l1  # stretch at the start
-    xe = min(x, limit / stiffness) if stiffness > 0 else x  # stretch below which it is linear
-    return float(limit * (x - xe) + 0.5 * stiffness * xe * xe)
 
 
 def simulate(scenario: Scenario, progress: Progress | None = None) -> Result:

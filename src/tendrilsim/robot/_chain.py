@@ -23,12 +23,13 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import NDArray
 
-from tendrilsim.geometry import ClosestPoints, Cylinder, Plane, Sphere
+from tendrilsim.geometry import ClosestPoints, Obstacle
 from tendrilsim.kinematics import section_transforms
 
 __all__ = ["ModuleChain", "Shape"]
 
-Shape = Cylinder | Sphere | Plane
+#: anything with the geometry protocol (the shape registry's kinds)
+Shape = Obstacle
 
 
 class ModuleChain:

@@ -194,23 +194,11 @@ def _wrap_angle(points: NDArray[np.float64], center: Any, axis: Any) -> float:
     return float(abs(ang[-1] - ang[0]))
 
 
-def _geometry(spec: Any) -> dict[str, Any]:
-    """A shape of the scenario as plain data (SI, unit axis or normal), for the views."""
-    d: dict[str, Any] = spec.model_dump()
-    for key in ("axis", "normal"):
-        if key in d:
-            v = np.asarray(d[key], dtype=float)
-            d[key] = (v / np.linalg.norm(v)).tolist()
-    return d
-
-
 def build_result(
     sim: RobotSimulator, rec: _Recorder, events: list[dict[str, Any]], st: _State, outcome: str,
     reason: str, first: dict[str, Any] | None, t_search: float, t_end: float,
 ) -> RobotResult:  # fmt: skip
     """Assemble the arrays and the summary of a run."""
-    from tendrilsim.scenario import CylinderSpec
-
     sc, rb, n = sim.sc, sim.sc.robot, sim.n
     res = RobotResult(
         time=np.asarray(rec.t), base_transform=np.asarray(rec.base), angle=np.asarray(rec.theta),
@@ -240,10 +228,14 @@ def build_result(
             # the front of the reflex: the furthest module that touched or was driven
             acted = [j for j in range(n) if st.heat_intervals[j]]
             f0, last = order[0], max(order + acted)
-            if isinstance(spec, CylinderSpec):
+            axis = None
+            if first is not None:
+                si = first["support"]
+                axis = sim.kinds[si].wrap_axis(sim.shapes[si])
+            if axis is not None:  # a shape one can coil about (a cylinder)
                 pts = [np.asarray(first["point"]) if first is not None else frames[2 * f0, :3, 3]]
                 pts += [frames[2 * j + 1, :3, 3] for j in range(f0, last + 1)]
-                wrap = _wrap_angle(np.asarray(pts), spec.center, spec.axis)
+                wrap = _wrap_angle(np.asarray(pts), axis[0], axis[1])
             if last == n - 1:
                 if wrap is None or wrap >= rb.grasp_wrap - 1e-9:
                     outcome = "grasped"
@@ -360,7 +352,7 @@ def build_result(
             "middle needs 2 atan(pitch / (2 (R + width/2))) of hinge angle; a wrap of "
             "grasp_wrap needs about (modules after the first contact) * pitch of chain",
         },
-        "supports": [_geometry(sp) for sp in sc.support],
+        "supports": [k.to_dict(sp) for k, sp in zip(sim.kinds, sc.support, strict=True)],
         "per_module": modules,
         "notes": notes,
         "events": events,

@@ -18,7 +18,6 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from tendrilsim.behaviour._kernels import base_pose
 from tendrilsim.behaviour.control import (
     CONTROLLERS,
     Bend,
@@ -32,12 +31,13 @@ from tendrilsim.behaviour.control import (
     UnitState,
 )
 from tendrilsim.errors import InputError
-from tendrilsim.geometry import Cylinder, Plane, Sphere, chain_self_distance
+from tendrilsim.geometry import chain_self_distance
 from tendrilsim.mechanics.sma import SMAStepper
-from tendrilsim.robot._chain import ModuleChain, Shape
+from tendrilsim.robot._chain import ModuleChain
 from tendrilsim.robot._result import RobotResult
 from tendrilsim.robot._scenario import RobotScenario
-from tendrilsim.scenario import CylinderSpec, SphereSpec
+from tendrilsim.shapes import SHAPES
+from tendrilsim.trajectory import SEARCH_MODES
 
 __all__ = ["RobotSimulator", "simulate_robot"]
 
@@ -47,14 +47,6 @@ Progress = Callable[[str, float], None]
 _TOUCH_TOL = 1e-9
 #: the search stops when the straight chain comes this close to touching, m
 _SEARCH_TOL = 1e-9
-
-
-def _shape(spec: Any) -> Shape:
-    if isinstance(spec, CylinderSpec):
-        return Cylinder(spec.center, spec.axis, spec.radius, spec.length)
-    if isinstance(spec, SphereSpec):
-        return Sphere(spec.center, spec.radius)
-    return Plane(spec.point, spec.normal)
 
 
 def make_controller(sc: RobotScenario) -> Controller:
@@ -94,7 +86,8 @@ class RobotSimulator:
             [m.radius for m in self.mods],
             self.H,
         )
-        self.shapes = [_shape(s) for s in scenario.support]
+        self.kinds = [SHAPES[s.kind] for s in scenario.support]
+        self.shapes = [k.from_spec(s) for k, s in zip(self.kinds, scenario.support, strict=True)]
         self.roles = [s.role for s in scenario.support]
         self.controller = make_controller(scenario) if controller is None else controller
         self.controller_name = (
@@ -116,11 +109,8 @@ class RobotSimulator:
             np.array([q for q, _ in segs], dtype=np.int64),
             np.array([j for _, j in segs], dtype=np.int64),
         )
-        cn = scenario.circumnutation
-        self.search_params = (
-            0 if cn.mode == "3d" else 1, cn.cone_angle, cn.cone_growth, cn.period,
-            cn.start_azimuth, 1.0 if cn.direction == "ccw" else -1.0,
-        )  # fmt: skip
+        #: the circumnutation law, the tendril's (``tendrilsim.trajectory``)
+        self.law = SEARCH_MODES[scenario.circumnutation.mode].from_scenario(scenario.circumnutation)
         B0 = self.base(0.0)
         c0 = self.chain.clearance(self.chain.frames(B0, np.zeros((self.n, self.H))), self.shapes)
         if c0 < -_TOUCH_TOL:
@@ -132,10 +122,7 @@ class RobotSimulator:
     # ---------------------------------------------------------------------------------------------
     def base(self, t: float) -> NDArray[np.float64]:
         """Pose of the chain's base at time ``t`` of the search (the tendril's law)."""
-        B = np.empty((4, 4))
-        mode, cone, growth, period, start, sign = self.search_params
-        base_pose(t, int(mode), cone, growth, period, start, sign, B)
-        return B
+        return np.asarray(self.law.rotation(t), dtype=np.float64)
 
     def _straight_gap(self, t: float) -> float:
         """Smallest clearance - radius of the straight chain at time ``t`` (0: it touches).
@@ -338,10 +325,11 @@ class RobotSimulator:
         j = first["module"]
         if spec.role == "obstacle":
             return "obstructed"
+        radius = self.kinds[first["support"]].wrap_radius(self.shapes[first["support"]])
         if (
-            isinstance(spec, CylinderSpec)
+            radius is not None
             and rb.max_support_diameter is not None
-            and 2.0 * spec.radius > rb.max_support_diameter
+            and 2.0 * radius > rb.max_support_diameter
         ):
             return "slipped"
         if first["arclength"] < rb.min_free_length:

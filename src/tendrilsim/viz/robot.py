@@ -259,6 +259,7 @@ def robot_viewer_html(r: RobotResult, *, frames: int = 120) -> str:
     import plotly.graph_objects as go
     import plotly.io as pio
 
+    from tendrilsim.shapes import SHAPES
     from tendrilsim.viz import _scene as S
 
     norm, cmap = _temperature_norm(r)
@@ -296,12 +297,10 @@ def robot_viewer_html(r: RobotResult, *, frames: int = 120) -> str:
 
     static = []
     for sg in S.supports_of(cast(Any, r)):
-        if sg.kind == "cylinder":
-            X, Y, Z = S.cylinder_mesh(sg, lo, hi)
-        elif sg.kind == "sphere":
-            X, Y, Z = S.sphere_mesh(sg)
-        else:
+        mesh = SHAPES[sg.kind].surface(sg, lo, hi, 48)  # each kind draws itself
+        if mesh is None:
             continue
+        X, Y, Z = mesh
         static.append(
             go.Surface(
                 x=X * C.MM,
