@@ -22,6 +22,8 @@ from tendrilsim.viz import save_figures
 
 ROOT = Path(__file__).resolve().parents[1]
 CASES = {"case1": "paper_case1.toml", "case2": "paper_case2.toml"}
+#: case 1 again, with the tight coiling law and a 0.25 mm tendril radius: the coiling figure only
+TIGHT = {"coiling.law": "tight", "tendril.radius": "0.25 mm"}
 
 
 def main() -> int:
@@ -40,6 +42,17 @@ def main() -> int:
             p.replace(target)
             print(f"wrote {target.relative_to(ROOT) if target.is_relative_to(ROOT) else target}")
         tmp.rmdir()
+    data = tendrilsim.scenario.read_toml(ROOT / "examples" / CASES["case1"])
+    for key, value in TIGHT.items():
+        table, field = key.split(".")
+        data[table][field] = value
+    tight = tendrilsim.simulate(tendrilsim.scenario.scenario_from_dict(data, "case 1, tight"))
+    target = out / "case1_tight_coiling.png"
+    fig = tight.plot("coiling")["coiling"]
+    tmp_png = out / ".case1_tight_coiling.png"
+    fig.savefig(tmp_png, dpi=args.dpi, format="png")
+    tmp_png.replace(target)
+    print(f"wrote {target.relative_to(ROOT) if target.is_relative_to(ROOT) else target}")
     page = ROOT / "docs" / "gallery.md"
     missing = []
     if page.is_file() and out.resolve() == (ROOT / "docs" / "gallery").resolve():
