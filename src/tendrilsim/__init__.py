@@ -24,6 +24,7 @@ _SUBMODULES = {
     "errata",
     "scenario",
     "result",
+    "sweep",
 }
 
 #: top-level functions, imported on first use: name -> module

@@ -26,6 +26,8 @@ COMMANDS: dict[str, str] = {
     "render": "render",
     "view": "view",
     "export": "export",
+    "sweep": "sweep",
+    "sweep-plot": "sweep",
 }
 
 
@@ -39,7 +41,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"tendrilsim {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for module in COMMANDS.values():
+    for module in dict.fromkeys(COMMANDS.values()):
         mod = importlib.import_module(f"tendrilsim._cli.{module}")
         mod.register(sub)
     return parser

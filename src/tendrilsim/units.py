@@ -16,7 +16,7 @@ from typing import Any
 
 from tendrilsim.errors import InputError
 
-__all__ = ["DIMENSIONS", "format_si", "to_si"]
+__all__ = ["DIMENSIONS", "dimension_of", "format_si", "to_si"]
 
 #: The dimensions tendrilsim knows, with the SI unit each is returned in.
 DIMENSIONS: dict[str, str] = {
@@ -59,6 +59,38 @@ def _plain_number(text: str) -> bool:
     return True
 
 
+@lru_cache(maxsize=8192)
+def _text_to_si(value: str, dimension: str) -> float:
+    """A quantity string in the SI unit of ``dimension`` (cached: sweeps validate the same
+    strings thousands of times, and pint takes about 0.1 ms per string).
+
+    Raises InputError without the field name (:func:`to_si` adds it); errors are not cached.
+    """
+    text = value.strip()
+    if dimension == "dimensionless" and text.endswith("%"):
+        text = text[:-1].strip() + " percent"
+    ureg = _registry()
+    try:
+        q = ureg.Quantity(text)
+    except Exception as exc:  # pint raises several types for bad text
+        raise InputError(
+            f"cannot read {value!r} as a {dimension} "
+            f"(write a number and a unit, e.g. '5 {DIMENSIONS[dimension] or '%'}')"
+        ) from exc
+    target = DIMENSIONS[dimension]
+    try:
+        if dimension == "angle" and q.dimensionless:
+            return float(q.to("radian").magnitude)
+        if target:
+            return float(q.to(target).magnitude)
+        return float(q.to("dimensionless").magnitude)
+    except Exception as exc:
+        raise InputError(
+            f"{value!r} is not a {dimension} (expected units convertible to "
+            f"{target or 'a pure number'}, got '{q.units:~}')"
+        ) from exc
+
+
 def to_si(value: Any, dimension: str, field: str) -> float:
     """Convert a quantity to a float in the SI unit of ``dimension``.
 
@@ -93,30 +125,10 @@ def to_si(value: Any, dimension: str, field: str) -> float:
     elif isinstance(value, str) and _plain_number(value):
         out = float(value)  # a number without a unit (a CLI flag such as "10") is SI
     elif isinstance(value, str):
-        text = value.strip()
-        if dimension == "dimensionless" and text.endswith("%"):
-            text = text[:-1].strip() + " percent"
-        ureg = _registry()
         try:
-            q = ureg.Quantity(text)
-        except Exception as exc:  # pint raises several types for bad text
-            raise InputError(
-                f"{pre}cannot read {value!r} as a {dimension} "
-                f"(write a number and a unit, e.g. '5 {DIMENSIONS[dimension] or '%'}')"
-            ) from exc
-        target = DIMENSIONS[dimension]
-        try:
-            if dimension == "angle" and q.dimensionless:
-                out = float(q.to("radian").magnitude)
-            elif target:
-                out = float(q.to(target).magnitude)
-            else:
-                out = float(q.to("dimensionless").magnitude)
-        except Exception as exc:
-            raise InputError(
-                f"{pre}{value!r} is not a {dimension} (expected units convertible to "
-                f"{target or 'a pure number'}, got '{q.units:~}')"
-            ) from exc
+            out = _text_to_si(value, dimension)
+        except InputError as exc:
+            raise InputError(f"{pre}{exc}") from exc.__cause__
     else:
         raise InputError(
             f"{pre}expected a {dimension} as a number or a string with units, got {value!r}"
@@ -124,6 +136,46 @@ def to_si(value: Any, dimension: str, field: str) -> float:
     if not math.isfinite(out):
         raise InputError(f"{pre}must be finite, got {value!r}")
     return out
+
+
+def dimension_of(value: Any, field: str = "") -> str | None:
+    """The dimension of a quantity as written: ``"5 mm"`` -> ``"length"``.
+
+    Parameters
+    ----------
+    value : str or float or int
+        A quantity string, or a plain number.
+    field : str
+        The name of the field, used in error messages ("" for none).
+
+    Returns
+    -------
+    str or None
+        One of :data:`DIMENSIONS` (angles before pure numbers: ``"60 deg"`` is an angle,
+        ``"30 %"`` is dimensionless); None for a plain number, which has no unit.
+
+    Raises
+    ------
+    InputError
+        If the text is not a quantity of any dimension tendrilsim knows.
+    """
+    pre = f"{field}: " if field else ""
+    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+        raise InputError(f"{pre}expected a number or a quantity with units, got {value!r}")
+    if isinstance(value, (int, float)) or _plain_number(value):
+        return None
+    if value.strip().endswith("%"):
+        return "dimensionless"
+    for dimension in DIMENSIONS:
+        try:
+            _text_to_si(value, dimension)
+        except InputError:
+            continue
+        return dimension
+    raise InputError(
+        f"{pre}cannot read {value!r} as a quantity (write a number and a unit, e.g. '5 mm', "
+        "'60 deg', '20 s')"
+    )
 
 
 def format_si(value: float, unit: str, *, scale: str | None = None, digits: int = 4) -> str:

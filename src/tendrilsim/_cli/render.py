@@ -27,9 +27,13 @@ def register(sub: Any) -> None:
         description="Draw the figures of a result folder (written by `tendrilsim run`): "
         "circumnutation, first touch, coiling, free coiling, tip trajectory, joint angles (those "
         "that apply to the run). With --animate, write a video of the whole run instead (and the "
-        "figures as well if -o is given). Exit 2 for a folder that is not a result.",
+        "figures as well if -o is given). For a sweep folder (written by `tendrilsim sweep`), "
+        "draw its design maps (see sweep-plot: --x, --y, --at, --maps). Exit 2 for a folder that "
+        "is neither.",
     )
-    p.add_argument("result", help="result folder (result.npz and summary.json)")
+    p.add_argument(
+        "result", help="result folder (result.npz and summary.json), or a sweep folder (its maps)"
+    )
     p.add_argument("-o", "--output", help="figures folder (default: RESULT/figures)")
     p.add_argument(
         "--format", choices=["png", "svg", "pdf"], default="png", help="figure format (png)"
@@ -52,6 +56,9 @@ def register(sub: Any) -> None:
         "--size", default="960x720", help="animation size in pixels, WIDTHxHEIGHT (960x720)"
     )
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    from tendrilsim._cli.sweep import add_plot_options
+
+    add_plot_options(p, with_common=False)
 
 
 def render_result(result: Result, out_dir: str | Path, fmt: str = "png") -> list[Path]:
@@ -76,29 +83,6 @@ def _size(text: str) -> tuple[int, int]:
     return w, h
 
 
-class ProgressBar:
-    """A one-line progress bar on stderr (only when stderr is a terminal)."""
-
-    def __init__(self, label: str, enabled: bool) -> None:
-        self.label = label
-        self.enabled = enabled and sys.stderr.isatty()
-        self.t0 = time.perf_counter()
-
-    def __call__(self, done: int, total: int) -> None:
-        """Show ``done`` of ``total``."""
-        if not self.enabled:
-            return
-        f = done / max(total, 1)
-        bar = "#" * int(30 * f)
-        el = time.perf_counter() - self.t0
-        eta = el / f - el if f > 0 else 0.0
-        print(
-            f"\r{self.label} [{bar:<30}] {done}/{total} frames, {el:5.1f} s, eta {eta:5.1f} s",
-            end="" if done < total else "\n",
-            file=sys.stderr,
-        )
-
-
 def run(args: argparse.Namespace) -> int:
     """Render; return the exit code."""
     import math
@@ -107,6 +91,14 @@ def run(args: argparse.Namespace) -> int:
     from tendrilsim.result import load_result
     from tendrilsim.units import to_si
 
+    from tendrilsim.sweep import is_sweep_folder
+
+    if is_sweep_folder(args.result):
+        from tendrilsim._cli.sweep import plot
+
+        if args.animate:
+            raise InputError("--animate: a sweep folder has maps, not a run to animate")
+        return plot(args)
     result = load_result(args.result)
     say = (lambda *a: None) if args.quiet else print
     args.duration = to_si(args.duration, "time", "--duration")
@@ -142,7 +134,9 @@ def run(args: argparse.Namespace) -> int:
         for p in paths:
             say(f"wrote {p}")
     if args.animate:
-        bar = ProgressBar("encoding", not args.quiet)
+        from tendrilsim._cli._progress import ProgressBar
+
+        bar = ProgressBar("encoding", not args.quiet, unit="frames")
         t0 = time.perf_counter()
         try:
             path = viz.animate(

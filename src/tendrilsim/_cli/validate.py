@@ -10,11 +10,13 @@ def register(sub: Any) -> None:
     """Add the ``validate`` subcommand."""
     p = sub.add_parser(
         "validate",
-        help="check a scenario file",
+        help="check a scenario or sweep file",
         description="Check a scenario file: one message per problem (field, value, what is "
-        "allowed), exit 2 if any; otherwise print the scenario in SI units and exit 0.",
+        "allowed), exit 2 if any; otherwise print the scenario in SI units and exit 0. A sweep "
+        "file (one with [[axis]] tables) is checked with its base scenario, naming the axis and "
+        "the field; the number of scenarios is printed.",
     )
-    p.add_argument("scenario", nargs="+", help="scenario file(s) (TOML)")
+    p.add_argument("scenario", nargs="+", help="scenario or sweep file(s) (TOML)")
     p.add_argument("--quiet", action="store_true", help="print nothing when valid")
 
 
@@ -25,8 +27,16 @@ def run(args: argparse.Namespace) -> int:
     from tendrilsim.errors import InputError
     from tendrilsim.scenario import load_scenario
 
+    from tendrilsim.sweep import is_sweep_file
+
     problems: list[str] = []
     for path in args.scenario:
+        if is_sweep_file(path):
+            try:
+                _validate_sweep(path, args.quiet)
+            except InputError as exc:
+                problems.extend(exc.problems)
+            continue
         try:
             sc = load_scenario(path)
         except InputError as exc:
@@ -38,3 +48,30 @@ def run(args: argparse.Namespace) -> int:
     if problems:
         raise InputError(problems)
     return 0
+
+
+def _validate_sweep(path: str, quiet: bool) -> None:
+    from tendrilsim.sweep import MAX_WITHOUT_YES, load_sweep
+    from tendrilsim.viz._sweep_maps import _axis_display
+
+    sw = load_sweep(path)
+    if quiet:
+        return
+    print(f"{path}: valid sweep: {sw.describe()}")
+    if sw.count > MAX_WITHOUT_YES:
+        print(f"  more than {MAX_WITHOUT_YES:,} scenarios: `tendrilsim sweep` needs --yes")
+    for a in sw.axes:
+        what = ".".join(str(p) for p in a.field) if a.field else "(named, for [derived])"
+        label, f = _axis_display({"column": a.column, "dimension": a.dimension, "unit": a.unit})
+        unit = label.rsplit("[", 1)[-1].rstrip("]") if "[" in label else ""
+        if a.bounds is not None:
+            lo, hi = a.bounds
+            span = f"{'log-' if a.log else ''}uniform in [{lo * f:.4g}, {hi * f:.4g}] {unit}"
+        elif a.kind == "categorical":
+            span = f"{len(a.si)} values: {', '.join(map(str, a.si))}"
+        else:
+            lo, hi = min(a.si), max(a.si)
+            span = f"{len(a.si)} values, {lo * f:.4g} .. {hi * f:.4g} {unit}"
+        print(f"  axis {a.column}: sets {what}; {span.rstrip()}")
+    for d in sw.derived:
+        print(f"  derived {'.'.join(str(p) for p in d.field)} = {d.expression.text}")

@@ -8,6 +8,8 @@ Views read a :class:`~tendrilsim.result.Result` (from :func:`tendrilsim.simulate
 - :func:`animate`: the whole run as MP4 or GIF (ffmpeg from the ``imageio-ffmpeg`` package).
 - :func:`write_viewer`: one self-contained HTML file with the run in 3D (plotly), a time slider
   and the summary.
+- :func:`sweep_maps` / :func:`save_sweep_maps`: design maps of a sweep folder (the outcome over two
+  axes, heat maps of coils and pull).
 
 The plotting libraries (matplotlib, plotly, imageio-ffmpeg: ``pip install 'tendrilsim[viz]'``)
 are imported only when a view is drawn.
@@ -37,6 +39,7 @@ from tendrilsim.viz._scene import (
     tendril_centreline,
     tendril_shape,
 )
+from tendrilsim.viz._sweep_maps import save_sweep_maps, sweep_maps
 from tendrilsim.viz._viewer import viewer_html, write_viewer
 
 __all__ = [
@@ -58,7 +61,9 @@ __all__ = [
     "plot",
     "render_frame",
     "save_figures",
+    "save_sweep_maps",
     "supports_of",
+    "sweep_maps",
     "tendril_centreline",
     "tendril_shape",
     "viewer_html",

@@ -1,0 +1,123 @@
+"""What a worker does: apply a row's overrides to the raw scenario, validate it, simulate it.
+
+Only public functions are used (:func:`tendrilsim.scenario.scenario_from_dict`,
+:func:`tendrilsim.simulate` and the result's summary), and only plain Python values cross the
+wire, so that any Dask worker with tendrilsim installed can run a batch.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Any
+
+from tendrilsim.sweep._spec import FieldPath, set_path
+
+__all__ = ["RESULT_COLUMNS", "RESULT_UNITS", "result_row", "run_batch", "warm_up"]
+
+#: the result columns of the table, after the axes and before ``scenario``
+RESULT_COLUMNS = (
+    "outcome",
+    "coils",
+    "first_contact_arclength",
+    "wrapped_length",
+    "pull_distance",
+    "error",
+    "run_time",
+)
+#: their units
+RESULT_UNITS = {
+    "outcome": "",
+    "coils": "turns",
+    "first_contact_arclength": "m",
+    "wrapped_length": "m",
+    "pull_distance": "m",
+    "error": "",
+    "run_time": "s",
+}
+
+Batch = list[tuple[int, list[tuple[FieldPath | None, Any]]]]
+
+
+def _num(v: Any) -> float:
+    return math.nan if v is None else float(v)
+
+
+def result_row(summary: dict[str, Any]) -> dict[str, Any]:
+    """The table's result columns from a run's ``summary`` (NaN where the run has no value).
+
+    ``pull_distance`` is the free-coiling pull actually performed (NaN when there was none).
+    """
+    fc = summary.get("first_contact") or {}
+    free = summary.get("free_coiling") or {}
+    return {
+        "outcome": str(summary["outcome"]),
+        "coils": _num(summary.get("coils")),
+        "first_contact_arclength": _num(fc.get("arclength")),
+        "wrapped_length": _num(summary.get("wrapped_length")),
+        "pull_distance": _num(free.get("pull_distance")) if free.get("done") else math.nan,
+        "error": None,
+    }
+
+
+def _failed(message: str) -> dict[str, Any]:
+    return {
+        "outcome": None,
+        "coils": math.nan,
+        "first_contact_arclength": math.nan,
+        "wrapped_length": math.nan,
+        "pull_distance": math.nan,
+        "error": message,
+    }
+
+
+def run_one(prepared: dict[str, Any], index: int, overrides: list[tuple[Any, Any]]) -> dict[str, Any]:
+    """Validate and simulate one scenario; an invalid one gives its error message instead."""
+    from tendrilsim.behaviour import simulate
+    from tendrilsim.errors import InputError
+    from tendrilsim.scenario import scenario_from_dict
+
+    t0 = time.perf_counter()
+    raw = prepared
+    bad = [v for p, v in overrides if p is None]
+    if bad:
+        row = _failed("; ".join(bad))
+    else:
+        for path, value in overrides:
+            raw = set_path(raw, path, value)
+        try:
+            sc = scenario_from_dict(raw, f"scenario {index}")
+        except InputError as exc:
+            row = _failed("; ".join(exc.problems))
+        else:
+            try:
+                row = result_row(simulate(sc).summary)
+            except Exception as exc:  # a simulator failure must not lose the rest of the sweep
+                row = _failed(f"scenario {index}: simulation failed: {type(exc).__name__}: {exc}")
+    row["run_time"] = time.perf_counter() - t0
+    return row
+
+
+def run_batch(prepared: dict[str, Any], batch: Batch) -> dict[str, list[Any]]:
+    """Run a batch of rows ``[(index, overrides), ...]``; return the result columns as lists."""
+    out: dict[str, list[Any]] = {c: [] for c in ("scenario", *RESULT_COLUMNS)}
+    for index, overrides in batch:
+        row = run_one(prepared, index, overrides)
+        out["scenario"].append(index)
+        for c in RESULT_COLUMNS:
+            out[c].append(row[c])
+    return out
+
+
+def warm_up(prepared: dict[str, Any]) -> dict[str, Any]:
+    """Import tendrilsim and run the base scenario once (numba loads or compiles its kernels).
+
+    Returns the worker's tendrilsim version, process id and the time it took (s).
+    """
+    import os
+
+    import tendrilsim
+
+    t0 = time.perf_counter()
+    run_one(prepared, -1, [])
+    return {"version": tendrilsim.__version__, "pid": os.getpid(), "seconds": time.perf_counter() - t0}

@@ -1,0 +1,219 @@
+"""Sweep files: parsing, checks, designs (no Dask needed)."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tendrilsim.cli import main
+from tendrilsim.errors import InputError
+from tendrilsim.sweep import Design, load_sweep
+from tendrilsim.sweep._expr import Expression
+from tendrilsim.sweep._spec import set_path
+
+ROOT = Path(__file__).resolve().parents[1]
+CASE1 = (ROOT / "examples" / "paper_case1.toml").as_posix()
+
+
+def write(tmp_path: Path, body: str, name: str = "s.toml") -> Path:
+    p = tmp_path / name
+    p.write_text(f'scenario = "{CASE1}"\n' + body, encoding="utf-8")
+    return p
+
+
+def test_grid_order_and_si_columns(tmp_path: Path) -> None:
+    p = write(
+        tmp_path,
+        """
+[[axis]]
+field = "support.0.radius"
+values = ["1 mm", "2 mm"]
+[[axis]]
+field = "support.0.center.0"
+linspace = ["6 mm", "14 mm", 3]
+""",
+    )
+    sw = load_sweep(p)
+    assert len(sw) == 6 and sw.shape == (2, 3)
+    d = Design(sw)
+    cols = [d.row(i).columns for i in range(6)]
+    # C order, last axis fastest; SI metres (1 mm = 1e-3 m)
+    assert [c["support.0.radius"] for c in cols] == [1e-3] * 3 + [2e-3] * 3
+    assert np.allclose([c["support.0.center.0"] for c in cols[:3]], [6e-3, 10e-3, 14e-3])
+    # values are applied as written (units kept), linspace values with their SI unit
+    assert d.row(4).overrides[0] == (("support", 0, "radius"), "2 mm")
+    assert d.row(4).overrides[1][1] == f"{0.01!r} m"
+
+
+def test_zip_pairs_axes_and_needs_equal_lengths(tmp_path: Path) -> None:
+    body = """
+[[axis]]
+field = "support.0.radius"
+values = ["1 mm", "2 mm"]
+[[axis]]
+field = "tendril.length"
+values = ["40 mm", "50 mm"{extra}]
+[design]
+zip = true
+"""
+    sw = load_sweep(write(tmp_path, body.format(extra="")))
+    assert len(sw) == 2
+    assert Design(sw).row(1).columns == {"support.0.radius": 2e-3, "tendril.length": 0.05}
+    with pytest.raises(InputError, match="same number of values"):
+        load_sweep(write(tmp_path, body.format(extra=', "60 mm"')))
+
+
+def test_lhs_one_sample_per_stratum_and_seeded(tmp_path: Path) -> None:
+    body = """
+[[axis]]
+field = "support.0.radius"
+range = ["1 mm", "3 mm"]
+[[axis]]
+field = "circumnutation.cone_angle"
+range = ["20 deg", "40 deg"]
+[[axis]]
+field = "tendril.sections"
+values = [50, 100]
+[design]
+method = "{method}"
+count = 40
+seed = 7
+"""
+    sw = load_sweep(write(tmp_path, body.format(method="lhs")))
+    d = Design(sw)
+    r = np.array([d.row(i).columns["support.0.radius"] for i in range(40)])
+    a = np.array([d.row(i).columns["circumnutation.cone_angle"] for i in range(40)])
+    # Latin hypercube: each of the 40 equal strata of each range holds exactly one sample
+    assert sorted(np.floor((r - 1e-3) / 2e-3 * 40).astype(int)) == list(range(40))
+    lo, hi = math.radians(20), math.radians(40)
+    assert sorted(np.floor((a - lo) / (hi - lo) * 40).astype(int)) == list(range(40))
+    assert {d.row(i).columns["tendril.sections"] for i in range(40)} == {50, 100}
+    # same seed, same design; random design also seeded
+    assert Design(load_sweep(write(tmp_path, body.format(method="lhs")))).row(5) == d.row(5)
+    rnd = Design(load_sweep(write(tmp_path, body.format(method="random"))))
+    again = Design(load_sweep(write(tmp_path, body.format(method="random"))))
+    assert rnd.row(3) == again.row(3)
+    assert rnd.row(3).overrides[0][1].endswith(" m")  # sampled lengths are written with a unit
+
+
+def test_derived_tilt_axis(tmp_path: Path) -> None:
+    sw = load_sweep(ROOT / "examples" / "sweep_tilt_radius.toml")
+    d = Design(sw)
+    row = next(d.row(i) for i in range(len(sw)) if d.row(i).columns["tilt"] > 0.5)
+    tilt = row.columns["tilt"]
+    set_ = dict(row.overrides)
+    axis = [set_[("support", 0, "axis", k)] for k in range(3)]
+    # a unit axis tilted by `tilt` from z: cos(tilt) = its z component (hand calculation)
+    assert math.isclose(axis[2], math.cos(tilt), rel_tol=1e-12)
+    assert math.isclose(math.hypot(*axis), 1.0, rel_tol=1e-12)
+
+
+def test_expressions_are_restricted() -> None:
+    e = Expression.parse("d * cos(pi / 4)", {"d"}, "x")
+    assert math.isclose(e({"d": 2.0}), math.sqrt(2.0))
+    for bad in ("__import__('os')", "d.real", "[1][0]", "open", "lambda: 1", "'a'"):
+        with pytest.raises(InputError):
+            Expression.parse(bad, {"d"}, "x")
+    with pytest.raises(InputError, match="unknown name 'q'"):
+        Expression.parse("q + 1", {"d"}, "x")
+    with pytest.raises(ValueError, match="math domain"):
+        Expression.parse("sqrt(d)", {"d"}, "x")({"d": -1.0})
+
+
+def test_set_path_copies_only_the_path() -> None:
+    base = {"a": {"b": [1, 2, 3]}, "c": {"d": 4}}
+    new = set_path(base, ("a", "b", 1), 9)
+    assert new["a"]["b"] == [1, 9, 3] and base["a"]["b"] == [1, 2, 3]
+    assert new["c"] is base["c"]
+
+
+BAD = {
+    "unknown field path": (
+        '[[axis]]\nfield = "support.0.raduis"\nvalues = ["1 mm"]\n',
+        "axis 1 (support.0.raduis): field 'support.0.raduis': unknown field path",
+    ),
+    "wrong units": (
+        '[[axis]]\nfield = "support.0.radius"\nvalues = ["1 mm", "2 s"]\n',
+        "axis 1 (support.0.radius): the values mix dimensions",
+    ),
+    "wrong units for the field": (
+        '[[axis]]\nfield = "support.0.radius"\nvalues = ["2 s"]\n',
+        "axis 1 (support.0.radius): value '2 s' is not accepted by the scenario",
+    ),
+    "empty axis": (
+        '[[axis]]\nfield = "support.0.radius"\nvalues = []\n',
+        "axis 1 (support.0.radius): values is empty",
+    ),
+    "10^9 without --yes": (
+        "".join(
+            f'[[axis]]\nfield = "{f}"\nlinspace = ["1 mm", "2 mm", 1000]\n'
+            for f in ("support.0.radius", "support.0.center.0", "support.0.center.1")
+        ),
+        "1,000,000,000 scenarios",
+    ),
+    "list index out of range": (
+        '[[axis]]\nfield = "support.3.radius"\nvalues = ["1 mm"]\n',
+        "support is a list of 1 item(s)",
+    ),
+    "unknown derived name": (
+        '[[axis]]\nname = "tilt"\nvalues = ["1 deg"]\n[derived]\n"support.0.axis.0" = "tlt"\n',
+        "unknown name 'tlt'",
+    ),
+}
+
+
+@pytest.mark.parametrize("case", list(BAD), ids=list(BAD))
+def test_bad_sweep_files_exit_2_with_one_message(
+    case: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    body, message = BAD[case]
+    p = write(tmp_path, body)
+    rc = main(["sweep", str(p), "-o", str(tmp_path / "out"), "--quiet"])
+    err = capsys.readouterr().err
+    assert rc == 2
+    assert err.count("error:") == 1 and "Traceback" not in err
+    assert message in err, err
+    assert not (tmp_path / "out").exists()  # nothing written
+
+
+def test_yes_lets_a_big_sweep_through_the_check(tmp_path: Path) -> None:
+    from tendrilsim.sweep import check_size
+
+    body, _ = BAD["10^9 without --yes"]
+    sw = load_sweep(write(tmp_path, body))
+    check_size(sw, yes=True)
+    with pytest.raises(InputError, match="--yes"):
+        check_size(sw, yes=False)
+    # the design of a huge grid is made by index, not held in memory
+    last = Design(sw).row(len(sw) - 1).columns
+    assert last == {"support.0.radius": 2e-3, "support.0.center.0": 2e-3, "support.0.center.1": 2e-3}
+
+
+def test_validate_recognises_a_sweep(capsys: pytest.CaptureFixture[str]) -> None:
+    rc = main(["validate", str(ROOT / "examples" / "sweep_radius_distance.toml")])
+    out = capsys.readouterr().out
+    assert rc == 0
+    assert "valid sweep: 168 scenarios (grid 12 x 14)" in out
+    assert "axis support.0.radius" in out
+
+
+def test_library_imports_without_the_sweep_extra(tmp_path: Path) -> None:
+    code = (
+        "import sys\n"
+        "for m in ('dask', 'distributed', 'pandas', 'pyarrow'): sys.modules[m] = None\n"
+        "import tendrilsim, tendrilsim.sweep\n"
+        f"sw = tendrilsim.sweep.load_sweep({str(ROOT / 'examples' / 'sweep_radius_distance.toml')!r})\n"
+        "print(len(sw))\n"
+        "from tendrilsim.cli import main\n"
+        f"sys.exit(main(['sweep', {str(ROOT / 'examples' / 'sweep_radius_distance.toml')!r}, "
+        f"'-o', {str(tmp_path / 'o')!r}]))\n"
+    )
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert p.stdout.strip() == "168"
+    assert p.returncode == 2, p.stderr
+    assert "pip install 'tendrilsim[sweep]'" in p.stderr and "Traceback" not in p.stderr
