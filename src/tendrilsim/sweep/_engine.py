@@ -98,15 +98,43 @@ def _start(
                 f"one with: dask worker {scheduler}"
             ) from None
         return c, None, max(1, sum(c.nthreads().values()))
+    import dask
+
     n = workers or default_workers()
-    cluster = LocalCluster(
-        n_workers=n,
-        threads_per_worker=1,
-        processes=True,
-        dashboard_address=None,
-        silence_logs=logging.ERROR,
-    )
+    method = _fork_server()
+    with dask.config.set({"distributed.worker.multiprocessing-method": method}):
+        cluster = LocalCluster(
+            n_workers=n,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=logging.ERROR,
+        )
     return Client(cluster), cluster, n
+
+
+def _fork_server() -> str:
+    """Start local workers from a fork server that has tendrilsim warm (where there is one).
+
+    The fork server imports :mod:`tendrilsim.sweep._preload` once, which runs a small scenario, so
+    every worker forked from it starts with numba's kernels and the unit registry loaded: the
+    start-up costs one warm-up in all instead of one per worker (half the CPU on two cores).
+    Returns the multiprocessing method to use: ``"forkserver"``, or ``"spawn"`` without it.
+    """
+    import multiprocessing
+
+    import dask
+
+    if "forkserver" not in multiprocessing.get_all_start_methods():  # pragma: no cover
+        return "spawn"
+    from distributed.utils import get_mp_context
+
+    with dask.config.set({"distributed.worker.multiprocessing-method": "forkserver"}):
+        ctx = get_mp_context()  # distributed sets its preload list once; ours replaces it
+    ctx.set_forkserver_preload(  # type: ignore[attr-defined]
+        ["distributed", "numpy", "pandas", "pyarrow", "tendrilsim.sweep._preload"]
+    )
+    return "forkserver"
 
 
 def _close(client: Any, cluster: Any, own_client: bool) -> None:

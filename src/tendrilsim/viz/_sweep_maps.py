@@ -200,8 +200,7 @@ def sweep_maps(
             )  # fmt: skip
         else:
             val = rows[w].to_numpy(dtype=float) * factor
-            cmap = plt.get_cmap("viridis").copy()
-            cmap.set_bad("#E6E6E6")
+            cmap = plt.get_cmap("viridis").with_extremes(bad="#E6E6E6")
             finite = val[np.isfinite(val)]
             vmin, vmax = (float(finite.min()), float(finite.max())) if finite.size else (0, 1)
             if grid is not None:
