@@ -5,23 +5,33 @@ Run (CI runs it)::
     MPLBACKEND=Agg python scripts/make_gallery.py [--out docs/gallery] [--dpi 110]
 
 Simulates ``examples/paper_case1.toml`` and ``paper_case2.toml`` and writes every figure that
-applies to each run as ``docs/gallery/case1_<figure>.png`` and ``case2_<figure>.png``, then
-checks that each image named in ``docs/gallery.md`` exists (exit 1 if one is missing).
+applies to each run as ``docs/gallery/case1_<figure>.png`` and ``case2_<figure>.png``; runs the
+example sweeps ``examples/sweep_radius_distance.toml`` and ``sweep_tilt_radius.toml`` (coarse
+grids of a few hundred scenarios, on a local Dask cluster) and writes their design maps as
+``docs/gallery/<sweep>_<map>.png``; then checks that each image named in ``docs/gallery.md``
+exists (exit 1 if one is missing).
 """
 
 from __future__ import annotations
 
 import argparse
 import re
+import shutil
 import sys
+import tempfile
 import time
 from pathlib import Path
 
 import tendrilsim
-from tendrilsim.viz import save_figures
+from tendrilsim.viz import save_figures, save_sweep_maps
 
 ROOT = Path(__file__).resolve().parents[1]
 CASES = {"case1": "paper_case1.toml", "case2": "paper_case2.toml"}
+#: example sweep -> (horizontal axis, maps)
+SWEEPS = {
+    "sweep_radius_distance": ("support.0.radius", ("outcome", "coils", "pull_distance")),
+    "sweep_tilt_radius": ("tilt", ("outcome", "coils")),
+}
 
 
 def main() -> int:
@@ -40,6 +50,14 @@ def main() -> int:
             p.replace(target)
             print(f"wrote {target.relative_to(ROOT) if target.is_relative_to(ROOT) else target}")
         tmp.rmdir()
+    with tempfile.TemporaryDirectory() as folder:
+        for name, (x, maps) in SWEEPS.items():
+            table = Path(folder) / name
+            tendrilsim.sweep(ROOT / "examples" / f"{name}.toml", table)
+            for p in save_sweep_maps(table, table / "maps", "png", dpi=args.dpi, which=maps, x=x):
+                target = out / f"{name}_{p.stem.removeprefix('map_')}.png"
+                shutil.copyfile(p, target)
+                print(f"wrote {target.relative_to(ROOT) if target.is_relative_to(ROOT) else target}")
     page = ROOT / "docs" / "gallery.md"
     missing = []
     if page.is_file() and out.resolve() == (ROOT / "docs" / "gallery").resolve():

@@ -296,6 +296,8 @@ def _execute(
     import pyarrow as pa
     from distributed import as_completed
 
+    from tendrilsim import __version__
+
     design = Design(sw)
     prepared = cl.scatter(sw.prepared, broadcast=True, hash=False)
     window = max(4, 4 * threads)
@@ -309,7 +311,7 @@ def _execute(
             return None
         rows = design.rows(a, b)
         fut = cl.submit(
-            run_batch, prepared, [(r.index, r.overrides) for r in rows], pure=False
+            run_batch, prepared, [(r.index, r.overrides) for r in rows], __version__, pure=False
         )
         meta[fut] = (a, b, rows)
         return fut

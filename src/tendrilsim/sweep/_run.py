@@ -98,8 +98,20 @@ def run_one(prepared: dict[str, Any], index: int, overrides: list[tuple[Any, Any
     return row
 
 
-def run_batch(prepared: dict[str, Any], batch: Batch) -> dict[str, list[Any]]:
-    """Run a batch of rows ``[(index, overrides), ...]``; return the result columns as lists."""
+def run_batch(
+    prepared: dict[str, Any], batch: Batch, version: str | None = None
+) -> dict[str, list[Any]]:
+    """Run a batch of rows ``[(index, overrides), ...]``; return the result columns as lists.
+
+    With ``version``, refuse to run under another tendrilsim version (a worker that joined the
+    cluster after the start was not checked).
+    """
+    import tendrilsim
+
+    if version is not None and tendrilsim.__version__ != version:
+        raise RuntimeError(
+            f"this worker runs tendrilsim {tendrilsim.__version__}, the sweep {version}"
+        )
     out: dict[str, list[Any]] = {c: [] for c in ("scenario", *RESULT_COLUMNS)}
     for index, overrides in batch:
         row = run_one(prepared, index, overrides)

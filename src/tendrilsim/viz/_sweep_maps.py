@@ -218,10 +218,11 @@ def sweep_maps(
                     edgecolors="none",
                 )  # fmt: skip
             fig.colorbar(mesh, ax=ax, label=f"{title} [{unit}]" if unit else title)
-            ax.legend(
-                handles=[Patch(facecolor="#E6E6E6", edgecolor="0.3", label="no value")],
-                loc="upper left", bbox_to_anchor=(1.25, 1.0), frameon=False,
-            )  # fmt: skip
+            if not np.isfinite(val).all():
+                fig.legend(
+                    handles=[Patch(facecolor="#E6E6E6", edgecolor="0.3", label="no value")],
+                    loc="outside lower right", frameon=False,
+                )  # fmt: skip
         ax.set_xlabel(xlabel)
         if ax_y is not None:
             ax.set_ylabel(ylabel)
