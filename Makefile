@@ -40,6 +40,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/bench_inner_step.py
 	$(PY) benchmarks/bench_simulator.py
 	$(PY) benchmarks/bench_animation.py
+	$(PY) benchmarks/bench_sweep.py
 
 clean:
 	rm -rf $(VENV) results

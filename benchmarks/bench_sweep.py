@@ -10,7 +10,8 @@ scaling from 1 to 2 workers.
 The baseline builds the 10,000 scenarios first (not timed in the ratio: the sweep pays for that
 validation inside its time, the baseline does not) and then times only the ``simulate`` calls.
 The sweep's time is the wall time of ``tendrilsim.sweep(...)`` from the call to the returned
-table: cluster start, warm-up, every scenario's validation and run, the Parquet chunks, the read-back.
+table: cluster start, warm-up, every scenario's validation and run, the Parquet chunks, and the
+read-back.
 
 Run: ``python benchmarks/bench_sweep.py [--quick] [--json FILE]``. Always exits 0 (a report).
 """
@@ -119,10 +120,14 @@ def main() -> None:
     tmp = Path(tempfile.mkdtemp(prefix="bench_sweep_"))
     try:
         path = sweep_file(tmp, n)
-        print(f"tendrilsim sweep benchmark: case 1, support radius x distance, {n} x {n} = {total:,}")
+        print(
+            f"tendrilsim sweep benchmark: case 1, support radius x distance, {n} x {n} = {total:,}"
+        )
         build, sim, outcomes = baseline(n)
-        print(f"baseline, one process:  simulate {sim:6.2f} s ({sim / total * 1e3:.2f} ms each); "
-              f"building the scenarios {build:.2f} s more ({build / total * 1e3:.2f} ms each)")
+        print(
+            f"baseline, one process:  simulate {sim:6.2f} s ({sim / total * 1e3:.2f} ms each); "
+            f"building the scenarios {build:.2f} s more ({build / total * 1e3:.2f} ms each)"
+        )
         wall2, rep2, df2 = timed_sweep(path, 2, tmp)
         wall1, rep1, df1 = timed_sweep(path, 1, tmp)
         assert list(df2["outcome"]) == outcomes == list(df1["outcome"]), "sweep != single runs"
@@ -145,8 +150,10 @@ def main() -> None:
         ok_ratio = "PASS" if ratio <= 0.65 else "FAIL"
         ok_wall = "PASS" if wall2 <= 30.0 else "FAIL"
         print()
-        print(f"2-worker sweep / single-process simulate calls: {ratio:.3f} (target <= 0.65): "
-              f"{ok_ratio}")
+        print(
+            f"2-worker sweep / single-process simulate calls: {ratio:.3f} (target <= 0.65): "
+            f"{ok_ratio}"
+        )
         print(f"2-worker sweep wall time: {wall2:.2f} s (target <= 30 s): {ok_wall}")
         if args.json:
             Path(args.json).write_text(

@@ -57,7 +57,9 @@ def main() -> int:
             for p in save_sweep_maps(table, table / "maps", "png", dpi=args.dpi, which=maps, x=x):
                 target = out / f"{name}_{p.stem.removeprefix('map_')}.png"
                 shutil.copyfile(p, target)
-                print(f"wrote {target.relative_to(ROOT) if target.is_relative_to(ROOT) else target}")
+                print(
+                    f"wrote {target.relative_to(ROOT) if target.is_relative_to(ROOT) else target}"
+                )
     page = ROOT / "docs" / "gallery.md"
     missing = []
     if page.is_file() and out.resolve() == (ROOT / "docs" / "gallery").resolve():

@@ -191,7 +191,11 @@ def test_yes_lets_a_big_sweep_through_the_check(tmp_path: Path) -> None:
         check_size(sw, yes=False)
     # the design of a huge grid is made by index, not held in memory
     last = Design(sw).row(len(sw) - 1).columns
-    assert last == {"support.0.radius": 2e-3, "support.0.center.0": 2e-3, "support.0.center.1": 2e-3}
+    assert last == {
+        "support.0.radius": 2e-3,
+        "support.0.center.0": 2e-3,
+        "support.0.center.1": 2e-3,
+    }
 
 
 def test_validate_recognises_a_sweep(capsys: pytest.CaptureFixture[str]) -> None:
@@ -203,14 +207,15 @@ def test_validate_recognises_a_sweep(capsys: pytest.CaptureFixture[str]) -> None
 
 
 def test_library_imports_without_the_sweep_extra(tmp_path: Path) -> None:
+    example = str(ROOT / "examples" / "sweep_radius_distance.toml")
     code = (
         "import sys\n"
         "for m in ('dask', 'distributed', 'pandas', 'pyarrow'): sys.modules[m] = None\n"
         "import tendrilsim, tendrilsim.sweep\n"
-        f"sw = tendrilsim.sweep.load_sweep({str(ROOT / 'examples' / 'sweep_radius_distance.toml')!r})\n"
+        f"sw = tendrilsim.sweep.load_sweep({example!r})\n"
         "print(len(sw))\n"
         "from tendrilsim.cli import main\n"
-        f"sys.exit(main(['sweep', {str(ROOT / 'examples' / 'sweep_radius_distance.toml')!r}, "
+        f"sys.exit(main(['sweep', {example!r}, "
         f"'-o', {str(tmp_path / 'o')!r}]))\n"
     )
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)

@@ -8,7 +8,6 @@ figures too if ``-o`` is given). Views read the saved result; they never re-run 
 from __future__ import annotations
 
 import argparse
-import sys
 import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -89,9 +88,8 @@ def run(args: argparse.Namespace) -> int:
 
     from tendrilsim.errors import InputError
     from tendrilsim.result import load_result
-    from tendrilsim.units import to_si
-
     from tendrilsim.sweep import is_sweep_folder
+    from tendrilsim.units import to_si
 
     if is_sweep_folder(args.result):
         from tendrilsim._cli.sweep import plot

@@ -14,7 +14,6 @@ import time
 from pathlib import Path
 from typing import Any
 
-
 #: the maps sweep-plot can draw (tendrilsim.viz._sweep_maps.MAP_QUANTITIES; not imported here, so
 #: that the command line starts fast)
 MAPS = (
@@ -42,11 +41,13 @@ def register(sub: Any) -> None:
     p.add_argument("sweep", help="sweep file (TOML)")
     p.add_argument("-o", "--output", help="sweep folder (default: results/<sweep file stem>)")
     p.add_argument("--workers", type=int, help="local worker processes (default: one per core)")
-    p.add_argument("--scheduler", metavar="ADDRESS", help="existing Dask scheduler, tcp://host:port")
-    p.add_argument("--batch", type=int, help="scenarios per task (default: about 16 tasks per worker, >= 20)")
     p.add_argument(
-        "--yes", action="store_true", help="run even more than 1,000,000 scenarios"
+        "--scheduler", metavar="ADDRESS", help="existing Dask scheduler, tcp://host:port"
     )
+    p.add_argument(
+        "--batch", type=int, help="scenarios per task (default: about 16 tasks per worker, >= 20)"
+    )
+    p.add_argument("--yes", action="store_true", help="run even more than 1,000,000 scenarios")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
 
     q = sub.add_parser(

@@ -26,7 +26,6 @@ def run(args: argparse.Namespace) -> int:
 
     from tendrilsim.errors import InputError
     from tendrilsim.scenario import load_scenario
-
     from tendrilsim.sweep import is_sweep_file
 
     problems: list[str] = []

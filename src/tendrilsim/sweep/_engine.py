@@ -42,7 +42,7 @@ class SweepError(RuntimeError):
     """The engine failed (a worker died, the cluster went away): finished chunks are kept."""
 
 
-class EngineReport(dict):  # type: ignore[type-arg]
+class EngineReport(dict[str, Any]):
     """Timings of the last :func:`run_sweep` (s): ``startup``, ``warm_up``, ``run``, ``tasks``,
     ``batch``, ``workers``, ``done_before`` (kept from an earlier run)."""
 
@@ -74,9 +74,7 @@ def default_workers() -> int:
         return max(1, os.cpu_count() or 1)
 
 
-def _start(
-    workers: int | None, scheduler: str | None, client: Any
-) -> tuple[Any, Any, int]:
+def _start(workers: int | None, scheduler: str | None, client: Any) -> tuple[Any, Any, int]:
     """(client, cluster or None, worker threads)."""
     from distributed import Client, LocalCluster
 
@@ -131,7 +129,7 @@ def _fork_server() -> str:
 
     with dask.config.set({"distributed.worker.multiprocessing-method": "forkserver"}):
         ctx = get_mp_context()  # distributed sets its preload list once; ours replaces it
-    ctx.set_forkserver_preload(  # type: ignore[attr-defined]
+    ctx.set_forkserver_preload(
         ["distributed", "numpy", "pandas", "pyarrow", "tendrilsim.sweep._preload"]
     )
     return "forkserver"

@@ -71,7 +71,9 @@ def _failed(message: str) -> dict[str, Any]:
     }
 
 
-def run_one(prepared: dict[str, Any], index: int, overrides: list[tuple[Any, Any]]) -> dict[str, Any]:
+def run_one(
+    prepared: dict[str, Any], index: int, overrides: list[tuple[Any, Any]]
+) -> dict[str, Any]:
     """Validate and simulate one scenario; an invalid one gives its error message instead."""
     from tendrilsim.behaviour import simulate
     from tendrilsim.errors import InputError
@@ -132,4 +134,8 @@ def warm_up(prepared: dict[str, Any]) -> dict[str, Any]:
 
     t0 = time.perf_counter()
     run_one(prepared, -1, [])
-    return {"version": tendrilsim.__version__, "pid": os.getpid(), "seconds": time.perf_counter() - t0}
+    return {
+        "version": tendrilsim.__version__,
+        "pid": os.getpid(),
+        "seconds": time.perf_counter() - t0,
+    }

@@ -4,7 +4,8 @@ A sweep file is TOML::
 
     scenario = "paper_case1.toml"          # relative to the sweep file
     [[axis]]
-    field = "support.0.radius"             # a scenario field by its dotted path (list items by index)
+    field = "support.0.radius"             # a scenario field by its dotted path (list items
+                                           # by index)
     linspace = ["0.5 mm", "3 mm", 26]      # or values = [...], logspace = [start, stop, count]
     [[axis]]
     name = "tilt"                          # a named axis: a variable for [derived] expressions
@@ -12,7 +13,8 @@ A sweep file is TOML::
     [derived]
     "support.0.axis.1" = "sin(tilt)"       # fields computed from the named axes (SI values)
     [design]
-    method = "grid"                        # or "random" / "lhs" (count, seed; axes give range = [lo, hi])
+    method = "grid"                        # or "random" / "lhs" (count, seed; the axes then
+                                           # give range = [low, high])
 
 Overrides are applied to the scenario as written (the raw TOML, units as written) before it is
 validated, so units work as in scenarios. The table stores each axis in SI (via
@@ -24,6 +26,7 @@ from __future__ import annotations
 
 import copy
 import hashlib
+import itertools
 import json
 import math
 import tomllib
@@ -254,7 +257,7 @@ def set_path(base: dict[str, Any], parts: FieldPath, value: Any) -> dict[str, An
         obj[p] = child
         obj = child
     obj[parts[-1]] = value
-    return root  # type: ignore[no-any-return]
+    return root
 
 
 def _prepare(prepared: dict[str, Any], dump: dict[str, Any], parts: FieldPath) -> None:
@@ -262,9 +265,11 @@ def _prepare(prepared: dict[str, Any], dump: dict[str, Any], parts: FieldPath) -
     defaults apply; lists copied from the validated scenario, e.g. a default ``axis``)."""
     obj: Any = prepared
     dobj: Any = dump
-    for p, nxt in zip(parts[:-1], parts[1:], strict=True):
+    for p, nxt in itertools.pairwise(parts):
         dobj = dobj[p]
-        present = (isinstance(obj, dict) and p in obj) or (isinstance(obj, list) and p < len(obj))
+        present = (isinstance(obj, dict) and p in obj) or (
+            isinstance(obj, list) and isinstance(p, int) and p < len(obj)
+        )
         if not present:
             obj[p] = {} if isinstance(nxt, str) else copy.deepcopy(dobj)
         obj = obj[p]
@@ -280,9 +285,7 @@ def _leaf_kind(value: Any) -> Kind | None:
     return None
 
 
-def _field(
-    dump: dict[str, Any], text: Any, where: str
-) -> tuple[FieldPath, Kind]:
+def _field(dump: dict[str, Any], text: Any, where: str) -> tuple[FieldPath, Kind]:
     parts = parse_path(text, where)
     found, leaf = _lookup(dump, parts)
     if not found:
@@ -302,7 +305,9 @@ def _field(
 
 def _count(v: Any, where: str) -> int:
     if isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= MAX_AXIS_VALUES:
-        raise InputError(f"{where}: the count must be a whole number in 1..{MAX_AXIS_VALUES:,}, got {v!r}")
+        raise InputError(
+            f"{where}: the count must be a whole number in 1..{MAX_AXIS_VALUES:,}, got {v!r}"
+        )
     return v
 
 
@@ -323,8 +328,9 @@ def _dims(values: list[Any], where: str) -> str | None:
     return with_unit.pop() if with_unit else None
 
 
-def _check_alone(base: dict[str, Any], prepared: dict[str, Any], parts: FieldPath, raw: Any,
-                 where: str) -> None:
+def _check_alone(
+    base: dict[str, Any], prepared: dict[str, Any], parts: FieldPath, raw: Any, where: str
+) -> None:
     """The base scenario with only this value must accept the value's units."""
     from tendrilsim.scenario import scenario_from_dict
 
@@ -356,8 +362,10 @@ def _axis(
     if name is not None and (not isinstance(name, str) or not name.isidentifier()):
         raise InputError(f"{where}: name must be an identifier such as 'tilt', got {name!r}")
     if field_text is None and name is None:
-        raise InputError(f"{where}: give the scenario field it sets (field = 'support.0.radius') "
-                         "or a name for a [derived] expression")
+        raise InputError(
+            f"{where}: give the scenario field it sets (field = 'support.0.radius') "
+            "or a name for a [derived] expression"
+        )
     parts: FieldPath | None = None
     kind: Kind = "numeric"
     if field_text is not None:
@@ -417,7 +425,9 @@ def _axis(
     ends = arg if form == "values" else arg[:2]
     for v in ends:
         if isinstance(v, bool) or not isinstance(v, (int, float, str)):
-            raise InputError(f"{where}: value {v!r}: expected a number or a quantity such as '5 mm'")
+            raise InputError(
+                f"{where}: value {v!r}: expected a number or a quantity such as '5 mm'"
+            )
     dim = _dims(list(ends), where)
     conv = dim or "dimensionless"
     si_ends = [to_si(v, conv, f"{where}: value") for v in ends]
@@ -466,9 +476,7 @@ def _axis(
     )  # fmt: skip
 
 
-def sweep_from_dict(
-    data: dict[str, Any], source: str, base_dir: Path, text: str = ""
-) -> Sweep:
+def sweep_from_dict(data: dict[str, Any], source: str, base_dir: Path, text: str = "") -> Sweep:
     """Validate a parsed sweep file (see :func:`load_sweep`)."""
     from tendrilsim.scenario import scenario_from_dict
 
@@ -481,8 +489,10 @@ def sweep_from_dict(
         )
     sc = data.get("scenario")
     if not isinstance(sc, str) or not sc.strip():
-        raise InputError(f"{source}: scenario: give the base scenario file, e.g. "
-                         "scenario = 'paper_case1.toml' (relative to the sweep file)")
+        raise InputError(
+            f"{source}: scenario: give the base scenario file, e.g. "
+            "scenario = 'paper_case1.toml' (relative to the sweep file)"
+        )
     sc_path = (base_dir / sc).resolve() if not Path(sc).is_absolute() else Path(sc)
     try:
         sc_text = sc_path.read_text(encoding="utf-8")
@@ -495,7 +505,9 @@ def sweep_from_dict(
     try:
         dump = scenario_from_dict(base, sc).model_dump()
     except InputError as exc:
-        raise InputError([f"{source}: the base scenario is invalid: {p}" for p in exc.problems])
+        raise InputError(
+            [f"{source}: the base scenario is invalid: {p}" for p in exc.problems]
+        ) from None
     design = data.get("design", {})
     if not isinstance(design, dict):
         raise InputError(f"{source}: design: expected a table [design]")

@@ -16,6 +16,7 @@ Which scenarios are done is read from the chunk names alone; resuming runs the c
 
 from __future__ import annotations
 
+import itertools
 import json
 import os
 import re
@@ -87,9 +88,7 @@ def manifest_for(sweep: Sweep) -> dict[str, Any]:
             }
             for a in sweep.axes
         ],
-        "derived": {
-            ".".join(str(p) for p in d.field): d.expression.text for d in sweep.derived
-        },
+        "derived": {".".join(str(p) for p in d.field): d.expression.text for d in sweep.derived},
         "columns": {
             **{a.column: a.unit for a in sweep.axes},
             **RESULT_UNITS,
@@ -205,7 +204,7 @@ class SweepStore:
             for p in self.root.iterdir()
             if (m := _PART.match(p.name))
         )
-        for (a0, a1), (b0, b1) in zip(ranges, ranges[1:], strict=False):
+        for (a0, a1), (b0, b1) in itertools.pairwise(ranges):
             if b0 < a1:
                 raise InputError(
                     f"{self.root}: chunks {a0}-{a1} and {b0}-{b1} overlap; the folder was "

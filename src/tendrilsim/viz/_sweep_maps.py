@@ -200,21 +200,21 @@ def sweep_maps(
             )  # fmt: skip
         else:
             val = rows[w].to_numpy(dtype=float) * factor
-            cmap = plt.get_cmap("viridis").with_extremes(bad="#E6E6E6")
+            heat = plt.get_cmap("viridis").with_extremes(bad="#E6E6E6")
             finite = val[np.isfinite(val)]
             vmin, vmax = (float(finite.min()), float(finite.max())) if finite.size else (0, 1)
             if grid is not None:
                 xe, ye, (iy, ix) = grid
                 img = np.full((len(ye) - 1, len(xe) - 1), np.nan)
                 img[iy, ix] = val
-                mesh = ax.pcolormesh(
-                    xe, ye, np.ma.masked_invalid(img), cmap=cmap, vmin=vmin, vmax=vmax
+                mesh: Any = ax.pcolormesh(
+                    xe, ye, np.ma.masked_invalid(img), cmap=heat, vmin=vmin, vmax=vmax
                 )
             else:
                 ok = np.isfinite(val)
                 ax.scatter(xv[~ok], yv[~ok], c="#E6E6E6", s=18, edgecolors="none")
                 mesh = ax.scatter(
-                    xv[ok], yv[ok], c=val[ok], cmap=cmap, vmin=vmin, vmax=vmax, s=18,
+                    xv[ok], yv[ok], c=val[ok], cmap=heat, vmin=vmin, vmax=vmax, s=18,
                     edgecolors="none",
                 )  # fmt: skip
             fig.colorbar(mesh, ax=ax, label=f"{title} [{unit}]" if unit else title)
