@@ -222,3 +222,13 @@ def test_library_imports_without_the_sweep_extra(tmp_path: Path) -> None:
     assert p.stdout.strip() == "168"
     assert p.returncode == 2, p.stderr
     assert "pip install 'tendrilsim[sweep]'" in p.stderr and "Traceback" not in p.stderr
+
+
+def test_every_outcome_has_a_map_colour() -> None:
+    from tendrilsim._cli.sweep import MAPS
+    from tendrilsim.result import OUTCOMES
+    from tendrilsim.viz._sweep_maps import MAP_QUANTITIES, OUTCOME_COLOURS
+
+    assert set(OUTCOMES) <= set(OUTCOME_COLOURS)
+    assert len(set(OUTCOME_COLOURS.values())) == len(OUTCOME_COLOURS)
+    assert set(MAPS) == set(MAP_QUANTITIES)  # the CLI's list is the view's

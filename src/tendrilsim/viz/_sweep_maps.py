@@ -32,9 +32,11 @@ MAP_QUANTITIES: dict[str, tuple[str, str, float]] = {
 }
 DEFAULT_MAPS = ("outcome", "coils", "pull_distance")
 
-#: one colour per outcome (colour-blind friendly, Okabe-Ito), and for invalid scenarios
+#: one colour per outcome (colour-blind friendly, Okabe-Ito), and for invalid scenarios; an
+#: outcome not listed here gets a colour of matplotlib's tab10 cycle
 OUTCOME_COLOURS: dict[str, str] = {
     "grasped": "#009E73",
+    "short_wrap": "#B3E2CD",
     "limit_reached": "#56B4E9",
     "too_close": "#E69F00",
     "too_thin": "#CC79A7",
@@ -180,7 +182,8 @@ def sweep_maps(
         if w == "outcome":
             present = [o for o in OUTCOME_COLOURS if o in set(outcome.tolist())]
             present += sorted(set(outcome.tolist()) - set(present))
-            colours = [OUTCOME_COLOURS.get(o, "#777777") for o in present]
+            extra = iter(plt.get_cmap("tab10").colors)  # type: ignore[attr-defined]
+            colours = [OUTCOME_COLOURS.get(o) or next(extra) for o in present]
             code = np.array([present.index(o) for o in outcome], dtype=float)
             cmap = ListedColormap(colours)
             if grid is not None:
