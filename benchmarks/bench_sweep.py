@@ -21,6 +21,7 @@ from __future__ import annotations
 import argparse
 import copy
 import json
+import os
 import shutil
 import tempfile
 import time
@@ -33,6 +34,7 @@ from tendrilsim.scenario import scenario_from_dict
 from tendrilsim.sweep import load_sweep
 from tendrilsim.sweep._engine import last_report
 
+CPU: dict[str, float] = {}
 CASE1 = Path(__file__).resolve().parents[1] / "examples" / "paper_case1.toml"
 
 
@@ -67,8 +69,10 @@ def baseline(n: int) -> tuple[float, float, list[str]]:
             d["support"][0]["center"][0] = f"{float(x)!r} m"
             scenarios.append(scenario_from_dict(d))
     t1 = time.perf_counter()
+    c1 = time.process_time()
     outcomes = [tendrilsim.simulate(sc).outcome for sc in scenarios]
     t2 = time.perf_counter()
+    CPU["baseline"] = time.process_time() - c1
     return t1 - t0, t2 - t1, outcomes
 
 
@@ -144,6 +148,14 @@ def main() -> None:
             f"write {over['chunk_write_s'] * 1e3:.2f} ms, against {task_s:.2f} s per task "
             f"({(over['dask_task_s'] + over['chunk_write_s']) / task_s * 100:.2f} %)"
         )
+        cpu = CPU["baseline"]
+        cpu2 = rep2.get("cpu_workers", float("nan")) + rep2["cpu_client"]
+        print(
+            f"CPU time:               baseline {cpu:.2f} s; 2-worker sweep: workers "
+            f"{rep2.get('cpu_workers', float('nan')):.2f} s + this process "
+            f"{rep2['cpu_client']:.2f} s = x{cpu2 / cpu:.2f} of the baseline (load-independent)"
+        )
+        print(f"load average (1, 5, 15 min) at the end: {os.getloadavg()}")
         scale_run = rep1["run"] / rep2["run"]
         print(f"scaling 1 -> 2 workers: run phase x{scale_run:.2f}, wall x{wall1 / wall2:.2f}")
         ratio = wall2 / sim
@@ -166,6 +178,8 @@ def main() -> None:
                         "sweep1": {"wall_s": wall1, **rep1},
                         "overhead": over,
                         "ratio": ratio,
+                        "baseline_cpu_s": cpu,
+                        "loadavg": os.getloadavg(),
                     },
                     indent=2,
                 )

@@ -232,3 +232,20 @@ def test_every_outcome_has_a_map_colour() -> None:
     assert set(OUTCOMES) <= set(OUTCOME_COLOURS)
     assert len(set(OUTCOME_COLOURS.values())) == len(OUTCOME_COLOURS)
     assert set(MAPS) == set(MAP_QUANTITIES)  # the CLI's list is the view's
+
+
+def test_progress_bar_shows_done_total_rate_eta_on_a_terminal(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from tendrilsim._cli._progress import ProgressBar
+
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True)
+    bar = ProgressBar("sweep", True, unit="scenarios")
+    bar(100, 1000)  # 100 stored before (a resumed sweep): not counted in the rate
+    bar(400, 1000)
+    err = capsys.readouterr().err
+    assert "400/1000 scenarios" in err and "/s" in err and "eta" in err
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: False)
+    quiet = ProgressBar("sweep", True, unit="scenarios")
+    quiet(400, 1000)
+    assert capsys.readouterr().err == ""  # quiet when stderr is not a terminal

@@ -24,7 +24,7 @@ from typing import Any
 
 from tendrilsim.errors import InputError
 from tendrilsim.sweep._design import Design
-from tendrilsim.sweep._run import run_batch, warm_up
+from tendrilsim.sweep._run import cpu_seconds, run_batch, warm_up
 from tendrilsim.sweep._spec import Sweep, check_size, load_sweep
 from tendrilsim.sweep._store import SweepStore, manifest_for, read_sweep, schema_for
 
@@ -44,7 +44,8 @@ class SweepError(RuntimeError):
 
 class EngineReport(dict[str, Any]):
     """Timings of the last :func:`run_sweep` (s): ``startup``, ``warm_up``, ``run``, ``tasks``,
-    ``batch``, ``workers``, ``done_before`` (kept from an earlier run)."""
+    ``batch``, ``workers``, ``done_before`` (kept from an earlier run); ``cpu_workers`` and
+    ``cpu_client``, the CPU time the run phase took in the workers and in this process."""
 
 
 #: filled by every :func:`run_sweep` (the benchmark reads it)
@@ -100,7 +101,13 @@ def _start(workers: int | None, scheduler: str | None, client: Any) -> tuple[Any
 
     n = workers or default_workers()
     method = _fork_server()
-    with dask.config.set({"distributed.worker.multiprocessing-method": method}):
+    # Dask's statistical profiler samples every worker thread every 10 ms: about 15 % of the CPU
+    # of a simulation-bound worker (measured), and nobody reads it here
+    local = {
+        "distributed.worker.multiprocessing-method": method,
+        "distributed.worker.profile.enabled": False,
+    }
+    with dask.config.set(local):
         cluster = LocalCluster(
             n_workers=n,
             threads_per_worker=1,
@@ -129,9 +136,7 @@ def _fork_server() -> str:
 
     with dask.config.set({"distributed.worker.multiprocessing-method": "forkserver"}):
         ctx = get_mp_context()  # distributed sets its preload list once; ours replaces it
-    ctx.set_forkserver_preload(
-        ["distributed", "numpy", "pandas", "pyarrow", "tendrilsim.sweep._preload"]
-    )
+    ctx.set_forkserver_preload(["distributed", "numpy", "tendrilsim.sweep._preload"])
     return "forkserver"
 
 
@@ -265,8 +270,15 @@ def run_sweep(
                 batch=size, tasks=len(ranges),
                 worker_warm_up=[i["seconds"] for i in info.values()],
             )  # fmt: skip
+            c0 = cpu_seconds()
             _execute(cl, sw, ranges, threads, schema, store, tables, done, progress)
             report["run"] = time.perf_counter() - t2
+            report["cpu_client"] = cpu_seconds() - c0
+            try:
+                after = cl.run(cpu_seconds)
+                report["cpu_workers"] = sum(after[w] - info[w]["cpu"] for w in after if w in info)
+            except Exception:  # pragma: no cover - a report, not a result
+                pass
         finally:
             _close(cl, cluster, own_client=client is None)
     finally:

@@ -13,7 +13,7 @@ from typing import Any
 
 from tendrilsim.sweep._spec import FieldPath, set_path
 
-__all__ = ["RESULT_COLUMNS", "RESULT_UNITS", "result_row", "run_batch", "warm_up"]
+__all__ = ["RESULT_COLUMNS", "RESULT_UNITS", "cpu_seconds", "result_row", "run_batch", "warm_up"]
 
 #: the result columns of the table, after the axes and before ``scenario``
 RESULT_COLUMNS = (
@@ -123,6 +123,11 @@ def run_batch(
     return out
 
 
+def cpu_seconds() -> float:
+    """CPU time (user + system) of this process so far, s."""
+    return time.process_time()
+
+
 def warm_up(prepared: dict[str, Any]) -> dict[str, Any]:
     """Import tendrilsim and run the base scenario once (numba loads or compiles its kernels).
 
@@ -138,4 +143,5 @@ def warm_up(prepared: dict[str, Any]) -> dict[str, Any]:
         "version": tendrilsim.__version__,
         "pid": os.getpid(),
         "seconds": time.perf_counter() - t0,
+        "cpu": cpu_seconds(),
     }

@@ -275,6 +275,15 @@ def _prepare(prepared: dict[str, Any], dump: dict[str, Any], parts: FieldPath) -
         obj = obj[p]
 
 
+def _only(table: dict[str, Any], allowed: set[str], where: str) -> None:
+    """Refuse keys of ``table`` not in ``allowed`` (typos must not pass silently)."""
+    unknown = sorted(set(table) - allowed)
+    if unknown:
+        raise InputError(
+            f"{where}: unknown key(s) {', '.join(unknown)}; allowed: {', '.join(sorted(allowed))}"
+        )
+
+
 def _leaf_kind(value: Any) -> Kind | None:
     if isinstance(value, bool) or isinstance(value, str):
         return "categorical"
@@ -352,11 +361,7 @@ def _axis(
     where = f"axis {i + 1}"
     if not isinstance(spec, dict):
         raise InputError(f"{where}: expected a table ([[axis]]), got {spec!r}")
-    unknown = sorted(set(spec) - _AXIS)
-    if unknown:
-        raise InputError(
-            f"{where}: unknown key(s) {', '.join(unknown)}; allowed: {', '.join(sorted(_AXIS))}"
-        )
+    _only(spec, _AXIS, where)
     field_text = spec.get("field")
     name = spec.get("name")
     if name is not None and (not isinstance(name, str) or not name.isidentifier()):
@@ -482,11 +487,7 @@ def sweep_from_dict(data: dict[str, Any], source: str, base_dir: Path, text: str
 
     if not isinstance(data, dict):
         raise InputError(f"{source}: expected a TOML table")
-    unknown = sorted(set(data) - _TOP)
-    if unknown:
-        raise InputError(
-            f"{source}: unknown key(s) {', '.join(unknown)}; allowed: {', '.join(sorted(_TOP))}"
-        )
+    _only(data, _TOP, source)
     sc = data.get("scenario")
     if not isinstance(sc, str) or not sc.strip():
         raise InputError(
@@ -494,14 +495,7 @@ def sweep_from_dict(data: dict[str, Any], source: str, base_dir: Path, text: str
             "scenario = 'paper_case1.toml' (relative to the sweep file)"
         )
     sc_path = (base_dir / sc).resolve() if not Path(sc).is_absolute() else Path(sc)
-    try:
-        sc_text = sc_path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise InputError(f"{source}: scenario: cannot read {sc!r} ({exc.strerror})") from None
-    try:
-        base = tomllib.loads(sc_text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"{source}: scenario {sc!r} is not valid TOML: {exc}") from None
+    sc_text, base = _read_toml(sc_path, f"{source}: scenario {sc!r}", "the scenario file")
     try:
         dump = scenario_from_dict(base, sc).model_dump()
     except InputError as exc:
@@ -511,12 +505,7 @@ def sweep_from_dict(data: dict[str, Any], source: str, base_dir: Path, text: str
     design = data.get("design", {})
     if not isinstance(design, dict):
         raise InputError(f"{source}: design: expected a table [design]")
-    bad = sorted(set(design) - _DESIGN)
-    if bad:
-        raise InputError(
-            f"{source}: design: unknown key(s) {', '.join(bad)}; allowed: "
-            f"{', '.join(sorted(_DESIGN))}"
-        )
+    _only(design, _DESIGN, f"{source}: design")
     method = design.get("method", "grid")
     if method not in ("grid", "random", "lhs"):
         raise InputError(
@@ -627,15 +616,20 @@ def load_sweep(path: str | Path) -> Sweep:
         Naming the axis and the field, the value as written and what is allowed.
     """
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise InputError(f"{p}: cannot read the sweep file ({exc.strerror})") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"{p}: not valid TOML: {exc}") from None
+    text, data = _read_toml(p, str(p), "the sweep file")
     return sweep_from_dict(data, str(p), p.parent, text)
+
+
+def _read_toml(path: Path, where: str, what: str) -> tuple[str, dict[str, Any]]:
+    """(text, parsed table) of a TOML file, or InputError naming ``where``."""
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise InputError(f"{where}: cannot read {what} ({exc.strerror})") from None
+    try:
+        return text, tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"{where}: not valid TOML: {exc}") from None
 
 
 def check_size(sweep: Sweep, yes: bool) -> None:
