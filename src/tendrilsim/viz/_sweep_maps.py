@@ -44,6 +44,7 @@ OUTCOME_COLOURS: dict[str, str] = {
     "tip_contact": "#F0E442",
     "not_found": "#BBBBBB",
     "obstructed": "#0072B2",
+    "self_contact": "#882255",
     "invalid": "#333333",
 }
 _SCALE = {"length": ("mm", 1e3), "angle": ("deg", 180.0 / np.pi)}
