@@ -155,7 +155,17 @@ def main() -> None:
             f"{rep2.get('cpu_workers', float('nan')):.2f} s + this process "
             f"{rep2['cpu_client']:.2f} s = x{cpu2 / cpu:.2f} of the baseline (load-independent)"
         )
-        print(f"load average (1, 5, 15 min) at the end: {os.getloadavg()}")
+        load = os.getloadavg()
+        print(
+            f"load average (1, 5, 15 min) at the end: {load[0]:.2f}, {load[1]:.2f}, {load[2]:.2f}"
+        )
+        # On an idle machine each process gets a core: the baseline's wall time is its CPU time,
+        # and the sweep's is its start-up plus the run's CPU time shared by the two cores.
+        idle = (rep2["startup"] + rep2["warm_up"] + cpu2 / 2) / cpu
+        print(
+            f"estimate for an idle 2-core machine from the CPU times (not a measurement): "
+            f"x{idle:.2f}"
+        )
         scale_run = rep1["run"] / rep2["run"]
         print(f"scaling 1 -> 2 workers: run phase x{scale_run:.2f}, wall x{wall1 / wall2:.2f}")
         ratio = wall2 / sim
@@ -167,6 +177,10 @@ def main() -> None:
             f"{ok_ratio}"
         )
         print(f"2-worker sweep wall time: {wall2:.2f} s (target <= 30 s): {ok_wall}")
+        print(
+            f"(against building and simulating the 10,000 scenarios in one process: "
+            f"{wall2 / (sim + build):.3f})"
+        )
         if args.json:
             Path(args.json).write_text(
                 json.dumps(
@@ -179,7 +193,8 @@ def main() -> None:
                         "overhead": over,
                         "ratio": ratio,
                         "baseline_cpu_s": cpu,
-                        "loadavg": os.getloadavg(),
+                        "loadavg": load,
+                        "idle_estimate": idle,
                     },
                     indent=2,
                 )
