@@ -153,7 +153,7 @@ def main() -> None:
         print(
             f"CPU time:               baseline {cpu:.2f} s; 2-worker sweep: workers "
             f"{rep2.get('cpu_workers', float('nan')):.2f} s + this process "
-            f"{rep2['cpu_client']:.2f} s = x{cpu2 / cpu:.2f} of the baseline (load-independent)"
+            f"{rep2['cpu_client']:.2f} s = x{cpu2 / cpu:.2f} of the baseline"
         )
         load = os.getloadavg()
         print(

@@ -30,6 +30,18 @@ from tendrilsim.sweep._store import SweepStore, manifest_for, read_sweep, schema
 
 __all__ = ["EngineReport", "SweepError", "run_sweep"]
 
+#: Dask settings of the local cluster. Its statistical profiler samples every worker thread
+#: every 10 ms, and the event-loop tick (20 ms), system monitor (0.5 s) and memory monitor
+#: (0.1 s) wake up often: each wake-up takes the GIL from the simulation. Measured on 2,000
+#: case-1 scenarios: about 15 % of the workers' CPU for the profiler, 15-25 % of the workers' and
+#: about half of this process's CPU for the rest. Nothing here reads them.
+QUIET_WORKERS: dict[str, Any] = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.system-monitor.interval": "2s",
+    "distributed.worker.memory.monitor-interval": "1s",
+}
+
 #: tasks per worker thread (smaller batches balance better; larger ones cost less overhead)
 TASKS_PER_THREAD = 16
 MAX_BATCH = 2000
@@ -101,12 +113,7 @@ def _start(workers: int | None, scheduler: str | None, client: Any) -> tuple[Any
 
     n = workers or default_workers()
     method = _fork_server()
-    # Dask's statistical profiler samples every worker thread every 10 ms: about 15 % of the CPU
-    # of a simulation-bound worker (measured), and nobody reads it here
-    local = {
-        "distributed.worker.multiprocessing-method": method,
-        "distributed.worker.profile.enabled": False,
-    }
+    local = {"distributed.worker.multiprocessing-method": method, **QUIET_WORKERS}
     with dask.config.set(local):
         cluster = LocalCluster(
             n_workers=n,
