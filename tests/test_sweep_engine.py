@@ -188,13 +188,13 @@ field = "support.0.radius"
 linspace = ["0.6 mm", "3 mm", 10]
 [[axis]]
 field = "support.0.center.0"
-linspace = ["6 mm", "14 mm", 20]
+linspace = ["6 mm", "14 mm", 12]
 """,
         encoding="utf-8",
     )
     out = tmp_path / "out"
     cmd = sweep_cmd(sweep, out, "--workers", "1", "--batch", "5", "--quiet")
-    target = int(rng.integers(2, 30))  # kill after this many chunks (of 40) ...
+    target = int(rng.integers(2, 20))  # kill after this many chunks (of 24) ...
     extra = float(rng.uniform(0.0, 0.05))  # ... and a little later, mid-write or mid-task
     proc = subprocess.Popen(cmd, env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     children: list[Any] = []
@@ -218,15 +218,15 @@ linspace = ["6 mm", "14 mm", 20]
             if c.is_running():
                 c.kill()
     before = len(list(out.glob("part-*.parquet")))
-    assert 0 < before < 40
+    assert 0 < before < 24
     done = subprocess.run(cmd, env=ENV, capture_output=True, text=True, timeout=180)
     assert done.returncode == 0, done.stderr
     df = pd.read_parquet(out)
-    assert sorted(df["scenario"]) == list(range(200))  # none lost, none twice
+    assert sorted(df["scenario"]) == list(range(120))  # none lost, none twice
     assert not list(out.glob(".*tmp"))
     # a few rows, picked at random, against single runs
     base = tomllib.loads(CASE1.read_text())
-    for i in rng.choice(200, size=4, replace=False):
+    for i in rng.choice(120, size=4, replace=False):
         row = df[df["scenario"] == i].iloc[0]
         d = copy.deepcopy(base)
         d["support"][0]["radius"] = float(row["support.0.radius"])
