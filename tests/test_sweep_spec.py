@@ -249,3 +249,18 @@ def test_progress_bar_shows_done_total_rate_eta_on_a_terminal(
     quiet = ProgressBar("sweep", True, unit="scenarios")
     quiet(400, 1000)
     assert capsys.readouterr().err == ""  # quiet when stderr is not a terminal
+
+
+def test_one_sweep_at_a_time_writes_a_folder(tmp_path: Path) -> None:
+    from tendrilsim.sweep._store import SweepStore
+
+    sw = load_sweep(ROOT / "examples" / "sweep_radius_distance.toml")
+    first = SweepStore.open(tmp_path / "out", sw)
+    try:
+        with pytest.raises(InputError, match="another sweep is writing"):
+            SweepStore.open(tmp_path / "out", sw)
+    finally:
+        first.close()
+    again = SweepStore.open(tmp_path / "out", sw)  # free once the first one is done
+    assert again.missing_ranges(len(sw)) == [(0, 168)]
+    again.close()
