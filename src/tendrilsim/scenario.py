@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 import tomllib
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, Union
 
 from pydantic import (
     BaseModel,
@@ -194,7 +194,9 @@ class FreeCoiling(_Model):
 class Circumnutation(_Model):
     """The search motion of the base universal joint."""
 
-    mode: Literal["3d", "2d"] = "3d"
+    mode: str = Field(
+        default="3d", description="a registered circumnutation law (tendrilsim.trajectory)"
+    )
     cone_angle: Angle = Field(
         gt=0, lt=math.pi, description="3d: cone half-angle; 2d: sweep amplitude, rad"
     )
@@ -205,6 +207,16 @@ class Circumnutation(_Model):
         default=0.0, ge=0, description="added to cone_angle every period (spiral search), rad"
     )
     direction: Literal["ccw", "cw"] = "ccw"
+
+    @field_validator("mode")
+    @classmethod
+    def _registered_mode(cls, v: str) -> str:
+        from tendrilsim.trajectory.circumnutation import SEARCH_MODES
+
+        if v not in SEARCH_MODES:
+            allowed = ", ".join(repr(n) for n in SEARCH_MODES.names())
+            raise ValueError(f"unknown circumnutation mode; allowed: {allowed}")
+        return v
 
 
 class Coiling(_Model):
@@ -242,6 +254,19 @@ class Coiling(_Model):
         le=1000,
         description="turns about the support's axis a wrap needs to hold (grasp criterion)",
     )
+    controller: str = Field(
+        default="reflex", description="a registered controller (tendrilsim.behaviour.control)"
+    )
+
+    @field_validator("controller")
+    @classmethod
+    def _registered_controller(cls, v: str) -> str:
+        from tendrilsim.behaviour.control import CONTROLLERS
+
+        if v not in CONTROLLERS:
+            allowed = ", ".join(repr(n) for n in CONTROLLERS.names())
+            raise ValueError(f"unknown controller; allowed: {allowed}")
+        return v
 
 
 class CylinderSpec(_Model):
@@ -332,6 +357,30 @@ class Scenario(_Model):
     output: Output = Field(default_factory=Output)
 
 
+_BUILT_IN_SPECS: tuple[type[_Model], ...] = (CylinderSpec, SphereSpec, PlaneSpec)
+_support_kinds: tuple[str, ...] = ("cylinder", "sphere", "plane")
+
+
+def _refresh_support_kinds() -> None:
+    """Let ``[[support]]`` take every registered shape kind (:data:`tendrilsim.shapes.SHAPES`).
+
+    The built-in kinds' entries are the models above; a kind registered later brings its own
+    pydantic model (:attr:`tendrilsim.shapes.ShapeKind.spec`), added here to the union.
+    """
+    global _support_kinds
+    from tendrilsim.shapes import SHAPES
+
+    names = SHAPES.names()
+    if names == _support_kinds:
+        return
+    extra = tuple(k.spec for _, k in SHAPES.items() if k.spec is not None)
+    specs = _BUILT_IN_SPECS + tuple(m for m in extra if m not in _BUILT_IN_SPECS)
+    union: Any = Annotated[Union[specs], Field(discriminator="kind")]  # noqa: UP007
+    Scenario.model_fields["support"].annotation = list[union]
+    Scenario.model_rebuild(force=True)
+    _support_kinds = names
+
+
 def _format_errors(err: ValidationError, source: str) -> list[str]:
     problems = []
     for e in err.errors():
@@ -341,7 +390,7 @@ def _format_errors(err: ValidationError, source: str) -> list[str]:
         for i, p in enumerate(parts):
             if p.isdigit() and pretty:
                 pretty[-1] += f"[{p}]"
-            elif i > 0 and parts[i - 1].isdigit() and p in ("cylinder", "sphere", "plane"):
+            elif i > 0 and parts[i - 1].isdigit() and p in _support_kinds:
                 continue
             else:
                 pretty.append(p)
@@ -377,6 +426,7 @@ def scenario_from_dict(data: dict[str, Any], source: str = "scenario") -> Scenar
         One message per problem.
     """
     try:
+        _refresh_support_kinds()
         return Scenario.model_validate(data)
     except ValidationError as err:
         raise InputError(_format_errors(err, source)) from None

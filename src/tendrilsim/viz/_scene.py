@@ -17,6 +17,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from tendrilsim.shapes import SHAPES, ShapeView
+from tendrilsim.shapes.cylinder import axial_range as _axial_range
+from tendrilsim.shapes.cylinder import perpendicular_basis as _basis
+
 if TYPE_CHECKING:
     from tendrilsim.result import Result
 
@@ -33,6 +37,8 @@ __all__ = [
     "plane_mesh",
     "scene_bounds",
     "sphere_mesh",
+    "support_caps",
+    "support_surface",
     "supports_of",
     "tendril_centreline",
     "tendril_shape",
@@ -47,43 +53,8 @@ F64 = NDArray[np.float64]
 
 
 # -------------------------------------------------------------------------------------------------
-@dataclass(frozen=True)
-class SupportGeometry:
-    """A support or obstacle of the run, as stored in ``summary["supports"]`` (SI units).
-
-    Attributes
-    ----------
-    kind : str
-        ``"cylinder"``, ``"sphere"`` or ``"plane"``.
-    role : str
-        ``"support"`` or ``"obstacle"``.
-    name : str or None
-    center : ndarray, shape (3,)
-        Cylinder or sphere centre (for a plane: its point).
-    axis : ndarray, shape (3,)
-        Unit cylinder axis (for a plane: its unit normal; unused for a sphere).
-    radius : float
-        m (0 for a plane).
-    length : float
-        Cylinder length, m (``inf`` for an infinite cylinder).
-    """
-
-    kind: str
-    role: str
-    name: str | None
-    center: F64
-    axis: F64
-    radius: float = 0.0
-    length: float = math.inf
-
-    @property
-    def label(self) -> str:
-        """A legend label, e.g. ``"support: cylinder, D = 2 mm"``."""
-        what = self.name or self.kind
-        if self.kind == "plane":
-            return f"{self.role}: {what}"
-        size = f"D = {2e3 * self.radius:.3g} mm"
-        return f"{self.role}: {what}, {size}"
+#: a support or obstacle as the views read it (one type for every shape kind)
+SupportGeometry = ShapeView
 
 
 def supports_of(result: Result) -> list[SupportGeometry]:
@@ -101,37 +72,7 @@ def supports_of(result: Result) -> list[SupportGeometry]:
             stacklevel=2,
         )
         return []
-    out = []
-    for s in raw:
-        kind = str(s["kind"])
-        if kind == "plane":
-            n = np.asarray(s["normal"], dtype=np.float64)
-            out.append(
-                SupportGeometry(
-                    kind,
-                    str(s["role"]),
-                    s.get("name"),
-                    np.asarray(s["point"], dtype=np.float64),
-                    n / np.linalg.norm(n),
-                    0.0,
-                    math.inf,
-                )
-            )
-        else:
-            axis = np.asarray(s.get("axis", [0.0, 0.0, 1.0]), dtype=np.float64)
-            length = s.get("length")
-            out.append(
-                SupportGeometry(
-                    kind,
-                    str(s["role"]),
-                    s.get("name"),
-                    np.asarray(s["center"], dtype=np.float64),
-                    axis / np.linalg.norm(axis),
-                    float(s["radius"]),
-                    math.inf if length is None else float(length),
-                )
-            )
-    return out
+    return [SHAPES[str(s["kind"])].view(s) for s in raw]
 
 
 # -------------------------------------------------------------------------------------------------
@@ -176,11 +117,8 @@ def tendril_centreline(result: Result, t: float, per_section: int = 4) -> F64:
     Curved sections are sampled at ``per_section`` points along their arcs (exact points of the
     constant-curvature arcs), straight ones by their ends.
     """
-    from tendrilsim.kinematics import chain_frames
-
-    base, k, phi, length = result.state_at(t)
-    frames = chain_frames(k, length, phi, base)
-    return _arc_points(frames, k, phi, length, per_section)
+    state = result.state_at(t)
+    return _arc_points(state.frames(), state.curvature, state.phi, state.length, per_section)
 
 
 @dataclass(frozen=True)
@@ -255,10 +193,8 @@ def tendril_shape(
     spring_points : int
         Points of the spring's centreline.
     """
-    from tendrilsim.kinematics import chain_frames
-
-    base, k, phi, length = result.state_at(t)
-    frames = chain_frames(k, length, phi, base)
+    state = result.state_at(t)
+    frames, k, phi, length = state.frames(), state.curvature, state.phi, state.length
     m = _fc_split(result)
     pulling = result.fc_sections > 0 and t > result.fc_start
     spring = None
@@ -287,12 +223,13 @@ def fc_spring(
     ``d_t`` are ``summary["free_coiling"]``'s ``coil_diameter`` and ``wire_diameter``. Two
     helices of opposite handedness joined by a perversion, zero net twist
     (:func:`tendrilsim.mechanics.perversion_centreline`). The helix axis is offset by ``D / 2``
-    from the stem-contact line, away from the grasped support.
+    from the stem-contact line, away from the grasped support. The shape is the behaviour's
+    (:func:`tendrilsim.behaviour.free_coiling.spring_centreline`); this reads it off the result.
 
     Returns None if there is no free coiling at ``t`` (before the pull, or none in the run) or
     the ends are as far apart as the wire is long (a straight wire).
     """
-    from tendrilsim.mechanics import perversion_centreline
+    from tendrilsim.behaviour.free_coiling import spring_centreline
 
     info = result.summary.get("free_coiling") or {}
     m = result.fc_sections
@@ -300,65 +237,12 @@ def fc_spring(
         return None
     if frames is None:
         frames = result.frames_at(t)
-    p0, p1 = frames[0, :3, 3], frames[m, :3, 3]
     wire = float(np.sum(result.section_length[:m]))
-    chord = p1 - p0
-    e = float(np.linalg.norm(chord))
-    if e >= wire * (1.0 - 1e-4) or e <= 0.0:
-        return None
-    D, d = float(info["coil_diameter"]), info.get("wire_diameter")
-    # The perversion's default length is one coil (capped at l0 / 4); near the end of the pull
-    # the closed spring is too short for it, so shorten the transition until the ends fit.
-    lt0 = min(math.pi * D, 0.25 * wire)
-    pv = None
-    for wd in (d, None):
-        for j in range(12):
-            try:
-                pv = perversion_centreline(
-                    wire, D, e, wire_diameter=wd, transition_length=lt0 * 0.6**j,
-                    n_points=n_points,
-                )  # fmt: skip
-                break
-            except ValueError:
-                continue
-        if pv is not None:
-            break
-    if pv is None:
-        return None
-    local = pv.points - np.array([0.5 * D, 0.0, 0.0])  # ends at 0 and (0, 0, e)
-    u = chord / e
-    away = _away_from_supports(p1, u, supports or [])
-    x = -away  # the helix axis is at local (-D / 2, 0): offset along `away`
-    y = np.cross(u, x)
-    R = np.column_stack((x, y, u))
-    pts: F64 = p0 + local @ R.T
-    return pts
-
-
-def _away_from_supports(p: F64, u: F64, supports: list[SupportGeometry]) -> F64:
-    """A unit vector normal to ``u`` pointing away from the support nearest to ``p``."""
-    best, direction = math.inf, None
-    for s in supports:
-        if s.kind == "cylinder":
-            w = p - s.center
-            radial = w - (w @ s.axis) * s.axis
-            dist = float(np.linalg.norm(radial)) - s.radius
-        elif s.kind == "sphere":
-            radial = p - s.center
-            dist = float(np.linalg.norm(radial)) - s.radius
-        else:
-            radial = s.axis.copy()
-            dist = abs(float((p - s.center) @ s.axis))
-        if dist < best and np.linalg.norm(radial) > 0:
-            best, direction = dist, radial
-    ref = direction if direction is not None else np.array([0.0, 0.0, 1.0])
-    v = ref - (ref @ u) * u
-    if np.linalg.norm(v) < 1e-9:
-        v = np.cross(u, [1.0, 0.0, 0.0])
-        if np.linalg.norm(v) < 1e-9:
-            v = np.cross(u, [0.0, 1.0, 0.0])
-    out: F64 = v / np.linalg.norm(v)
-    return out
+    d = info.get("wire_diameter")
+    return spring_centreline(
+        frames[0, :3, 3], frames[m, :3, 3], wire, float(info["coil_diameter"]),
+        None if d is None else float(d), supports or [], n_points=n_points,
+    )  # fmt: skip
 
 
 # -------------------------------------------------------------------------------------------------
@@ -413,26 +297,6 @@ def _near(s: SupportGeometry, P: F64, reach: float) -> bool:
     return bool(np.min(np.linalg.norm(w, axis=1)) - s.radius <= reach)
 
 
-def _axial_range(s: SupportGeometry, lo: F64, hi: F64, pad: float = 0.15) -> tuple[float, float]:
-    """Axial extent of a cylinder to draw: the box's projection on its axis, within its length."""
-    corners = np.array(
-        [[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
-    )
-    a = (corners - s.center) @ s.axis
-    span = float(a.max() - a.min())
-    a0, a1 = float(a.min()) - pad * span, float(a.max()) + pad * span
-    h = 0.5 * s.length
-    return max(a0, -h), min(a1, h)
-
-
-def _basis(axis: F64) -> tuple[F64, F64]:
-    e1 = np.cross(axis, [1.0, 0.0, 0.0])
-    if np.linalg.norm(e1) < 1e-6:
-        e1 = np.cross(axis, [0.0, 1.0, 0.0])
-    e1 = e1 / np.linalg.norm(e1)
-    return e1, np.cross(axis, e1)
-
-
 def _circle(s: SupportGeometry, a0: float, a1: float, n: int) -> F64:
     e1, e2 = _basis(s.axis)
     th = np.linspace(0.0, 2.0 * np.pi, n)
@@ -440,52 +304,45 @@ def _circle(s: SupportGeometry, a0: float, a1: float, n: int) -> F64:
     return np.stack([s.center + a * s.axis + ring for a in (a0, a1)])
 
 
+def support_surface(
+    s: SupportGeometry, lo: ArrayLike, hi: ArrayLike, n: int = 48
+) -> tuple[F64, F64, F64] | None:
+    """The surface grid ``(X, Y, Z)`` of any shape within the box (its kind's
+    :meth:`~tendrilsim.shapes.ShapeKind.surface`), ``n`` points around; None if none."""
+    return SHAPES[s.kind].surface(s, lo, hi, n)
+
+
+def support_caps(s: SupportGeometry, lo: ArrayLike, hi: ArrayLike, n: int = 48) -> list[F64]:
+    """The flat polygons drawn with a shape's surface (a finite cylinder's end caps)."""
+    return SHAPES[s.kind].caps(s, lo, hi, n)
+
+
 def cylinder_mesh(
     s: SupportGeometry, lo: ArrayLike, hi: ArrayLike, n_theta: int = 48, n_axial: int = 2
 ) -> tuple[F64, F64, F64]:
     """Grid ``(X, Y, Z)``, each (n_axial, n_theta), of a cylinder's side within a box."""
-    a0, a1 = _axial_range(s, np.asarray(lo, float), np.asarray(hi, float), pad=0.0)
-    e1, e2 = _basis(s.axis)
-    th = np.linspace(0.0, 2.0 * np.pi, n_theta)
-    a = np.linspace(a0, a1, n_axial)
-    P = (
-        s.center
-        + a[:, None, None] * s.axis
-        + s.radius * (np.cos(th)[None, :, None] * e1 + np.sin(th)[None, :, None] * e2)
-    )
-    return P[..., 0], P[..., 1], P[..., 2]
+    from tendrilsim.shapes.cylinder import CylinderKind
+
+    return CylinderKind().surface(s, lo, hi, n_theta, n_axial)
 
 
 def cylinder_caps(s: SupportGeometry, lo: ArrayLike, hi: ArrayLike, n_theta: int = 48) -> list[F64]:
     """The flat end caps of a finite cylinder that fall inside the drawn range (polygons)."""
-    a0, a1 = _axial_range(s, np.asarray(lo, float), np.asarray(hi, float), pad=0.0)
-    h = 0.5 * s.length
-    e1, e2 = _basis(s.axis)
-    th = np.linspace(0.0, 2.0 * np.pi, n_theta)
-    ring = s.radius * (np.cos(th)[:, None] * e1 + np.sin(th)[:, None] * e2)
-    return [s.center + a * s.axis + ring for a in (a0, a1) if abs(abs(a) - h) < 1e-12]
+    return support_caps(s, lo, hi, n_theta)
 
 
 def sphere_mesh(s: SupportGeometry, n: int = 32) -> tuple[F64, F64, F64]:
     """Grid ``(X, Y, Z)``, each (n, n), of a sphere."""
-    u = np.linspace(0.0, 2.0 * np.pi, n)
-    v = np.linspace(0.0, np.pi, n)
-    X = s.center[0] + s.radius * np.outer(np.cos(u), np.sin(v))
-    Y = s.center[1] + s.radius * np.outer(np.sin(u), np.sin(v))
-    Z = s.center[2] + s.radius * np.outer(np.ones_like(u), np.cos(v))
-    return X, Y, Z
+    out = SHAPES["sphere"].surface(s, s.center, s.center, n)
+    assert out is not None
+    return out
 
 
 def plane_mesh(s: SupportGeometry, lo: ArrayLike, hi: ArrayLike) -> tuple[F64, F64, F64]:
     """A square patch ``(X, Y, Z)``, each (2, 2), of a plane, sized to the box."""
-    lo_, hi_ = np.asarray(lo, float), np.asarray(hi, float)
-    c = 0.5 * (lo_ + hi_)
-    half = 0.5 * float(np.max(hi_ - lo_))
-    o = s.center + ((c - s.center) - ((c - s.center) @ s.axis) * s.axis)
-    e1, e2 = _basis(s.axis)
-    g = np.array([-half, half])
-    P = o + g[:, None, None] * e1 + g[None, :, None] * e2
-    return P[..., 0], P[..., 1], P[..., 2]
+    out = SHAPES["plane"].surface(s, lo, hi, 2)
+    assert out is not None
+    return out
 
 
 def cone_mesh(
@@ -495,29 +352,17 @@ def cone_mesh(
 
     3D circumnutation: the cone of half-angle ``cone_angle + growth * t / T`` about the stem
     frame's z axis (the angle reached at ``t_end``, by default the search's end), slant height
-    the tendril length. 2D: the fan in the x-z plane. None if the search did not move.
+    the tendril length. 2D: the fan in the x-z plane. Other laws: the directions they sweep
+    (:meth:`~tendrilsim.trajectory.SearchLaw.swept_directions`). None if the search did not move.
     """
-    mode, cone0, growth, period = (float(v) for v in result.search_params[:4])
+    law = result.search
     t1 = result.search_end if t_end is None else t_end
-    amp = cone0 + growth * t1 / period
     L = float(result.summary.get("length", np.sum(result.section_length)))
     apex = np.asarray(result.stem_position[0])
-    if amp <= 0:
-        return None
+    d = law.swept_directions(t1, n_theta)
+    if np.allclose(d, d[0], atol=1e-12):
+        return None  # the search did not move
     r = np.linspace(0.0, L, 2)
-    if mode == 0.0:
-        th = np.linspace(0.0, 2.0 * np.pi, n_theta)
-        d = np.stack(
-            [
-                np.sin(amp) * np.cos(th),
-                np.sin(amp) * np.sin(th),
-                np.full_like(th, np.cos(amp)),
-            ],
-            axis=1,
-        )
-    else:
-        al = np.linspace(-amp, amp, n_theta)
-        d = np.stack([np.sin(al), np.zeros_like(al), np.cos(al)], axis=1)
     P = apex + r[:, None, None] * d[None, :, :]
     return P[..., 0], P[..., 1], P[..., 2]
 
