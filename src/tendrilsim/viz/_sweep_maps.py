@@ -45,6 +45,7 @@ OUTCOME_COLOURS: dict[str, str] = {
     "not_found": "#BBBBBB",
     "obstructed": "#0072B2",
     "self_contact": "#882255",
+    "stopped": "#999933",
     "invalid": "#333333",
 }
 _SCALE = {"length": ("mm", 1e3), "angle": ("deg", 180.0 / np.pi)}
