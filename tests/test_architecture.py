@@ -174,8 +174,8 @@ FLOORS: list[tuple[int, tuple[str, ...]]] = [
     (3, ("tendrilsim.behaviour.", "tendrilsim.behaviour")),  # all but the simulator
     (4, ("tendrilsim.scenario", "tendrilsim.result", "tendrilsim.summary")),
     (5, ("tendrilsim.behaviour.simulator",)),
-    (6, ("tendrilsim.viz", "tendrilsim.export", "tendrilsim._cli", "tendrilsim.cli",
-         "tendrilsim.__main__", "tendrilsim")),
+    (6, ("tendrilsim.viz", "tendrilsim.export", "tendrilsim.sweep", "tendrilsim._cli",
+         "tendrilsim.cli", "tendrilsim.__main__", "tendrilsim")),
 ]  # fmt: skip
 
 #: upward imports allowed, each with its reason (docs/architecture.md)
