@@ -96,7 +96,7 @@ def task_overhead(tmp: Path) -> dict[str, float]:
 
     with (
         LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None,
-                     silence_logs=logging.ERROR) as cluster,
+                     silence_logs=logging.CRITICAL) as cluster,
         Client(cluster) as client,
     ):  # fmt: skip
         client.gather(client.map(int, range(20), pure=False))

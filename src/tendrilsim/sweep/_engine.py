@@ -120,7 +120,7 @@ def _start(workers: int | None, scheduler: str | None, client: Any) -> tuple[Any
             threads_per_worker=1,
             processes=True,
             dashboard_address=None,
-            silence_logs=logging.ERROR,
+            silence_logs=logging.CRITICAL,
         )
     return Client(cluster), cluster, n
 
