@@ -122,6 +122,10 @@ def test_units_and_version_are_recorded(small_sweep: tuple[Path, Any]) -> None:
     meta = json.loads(pq.read_schema(part).metadata[b"tendrilsim.sweep"])
     assert meta["tendrilsim"] == tendrilsim.__version__
     assert meta["units"]["support.0.radius"] == "m" and meta["units"]["run_time"] == "s"
+    # no value is a Parquet null, not a NaN (SQL readers skip nulls; NaN would poison max())
+    table = pq.read_table(tmp / "out")
+    coils = table.column("coils")
+    assert coils.null_count == int(pd.isna(table.to_pandas()["coils"]).sum()) > 0
 
 
 def test_rerun_of_a_finished_sweep_runs_nothing(small_sweep: tuple[Path, Any]) -> None:

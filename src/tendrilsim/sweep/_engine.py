@@ -351,7 +351,8 @@ def _execute(
             for r in rows:
                 for k, v in r.columns.items():
                     cols[k].append(v)
-            cols.update(res)
+            # a missing value is a Parquet null (NaN in pandas), so that SQL readers skip it
+            cols.update({k: [None if v != v else v for v in col] for k, col in res.items()})
             table = pa.Table.from_pydict(cols, schema=schema)
             if store is not None:
                 store.write_chunk(a, b, table)
