@@ -25,6 +25,8 @@ def run(args: argparse.Namespace) -> int:
     import json
 
     from tendrilsim.errors import InputError
+    from tendrilsim.robot import is_robot_scenario
+    from tendrilsim.robot._cli import load_checked
     from tendrilsim.scenario import load_scenario
     from tendrilsim.sweep import is_sweep_file
 
@@ -37,7 +39,7 @@ def run(args: argparse.Namespace) -> int:
                 problems.extend(exc.problems)
             continue
         try:
-            sc = load_scenario(path)
+            sc = load_checked(path) if is_robot_scenario(path) else load_scenario(path)
         except InputError as exc:
             problems.extend(exc.problems)
             continue
