@@ -30,6 +30,7 @@ _SUBMODULES = {
         "errata",
         "scenario",
         "result",
+        "sweep",
     )
     if importlib.util.find_spec(f"tendrilsim.{name}") is not None
 }
