@@ -58,6 +58,16 @@ FRAMES = "  * of which frames (chain_frames_into)"
 CLEARANCE = "  * of which clearances (chords_clearance_into)"
 NOOP = "  numba dispatch of 8 arrays (no-op)"
 TARGET_RATIO = 10.0
+PUBLIC = "public step, as in the README"
+PUBLIC_STMT = (
+    "F = chain_frames(kappa, lengths, phi, base=B); "
+    "c = support.clearance(F[:-1, :3, 3], F[1:, :3, 3])"
+)
+PUBLIC_OUT = "public step with out= buffers"
+PUBLIC_OUT_STMT = (
+    "F = chain_frames(kappa, lengths, phi, base=B, out=F_out); "
+    "c = support.clearance(F[:-1, :3, 3], F[1:, :3, 3], out=c_out)"
+)
 
 
 def _rz(a: float) -> NDArray[np.float64]:
@@ -314,6 +324,8 @@ def main(argv: list[str] | None = None) -> int:
     import numba
 
     from tendrilsim.behaviour._kernels import chords_clearance_into, frames_and_clearance
+    from tendrilsim.geometry import Cylinder
+    from tendrilsim.kinematics import chain_frames
     from tendrilsim.kinematics._kernels import chain_frames_into
 
     rounds = 60 if opts.quick else 400
@@ -371,6 +383,27 @@ def main(argv: list[str] | None = None) -> int:
         Bench(FRAMES, "repeat_frames(R, k, l, phi, base, frames)", ns),
         Bench(CLEARANCE, "repeat_clearance(R, frames, shapes, clearance, shape_index)", ns),
         Bench(NOOP, f"noop{call}", ns),
+    ]
+
+    # the same step written with the public API, exactly as the README shows it
+    s0 = cfg["shapes"][0]
+    support = Cylinder(s0[2:5], s0[5:8], s0[8], length=2.0 * s0[9])
+    pns: dict[str, Any] = {
+        "chain_frames": chain_frames,
+        "support": support,
+        "kappa": cfg["k"],
+        "lengths": cfg["l"],
+        "phi": cfg["phi"],
+        "B": cfg["base"],
+        "F_out": np.empty((N_MAIN + 1, 4, 4)),
+        "c_out": np.empty(N_MAIN),
+    }
+    exec(PUBLIC_STMT, pns)
+    assert np.array_equal(pns["F"], cfg["frames"]), "public frames differ from the kernel's"
+    assert np.array_equal(pns["c"], cfg["clearance"]), "public clearances differ"
+    benches += [
+        Bench(PUBLIC, PUBLIC_STMT, pns),
+        Bench(PUBLIC_OUT, PUBLIC_OUT_STMT, pns),
     ]
 
     mj: dict[str, Any] = {}
@@ -548,31 +581,36 @@ def main(argv: list[str] | None = None) -> int:
 
     # ---- verdict ------------------------------------------------------------------------------
     print()
-    med_us = ts["median_ns"] / 1e3
-    verdicts = [
-        (
-            f"median <= {TARGET_US:g} us for n = {N_MAIN}",
-            f"{med_us:.2f} us (p10 {ts['p10_ns'] / 1e3:.2f}, p90 {ts['p90_ns'] / 1e3:.2f})",
-            med_us <= TARGET_US,
+    pub = per_call[PUBLIC]
+    verdicts = []
+    for label, m in (("kernel frames_and_clearance", ts), ("public step (README)", pub)):
+        verdicts.append(
+            (
+                f"{label}: median <= {TARGET_US:g} us for n = {N_MAIN}",
+                f"{m['median_ns'] / 1e3:.2f} us (p10 {m['p10_ns'] / 1e3:.2f},"
+                f" p90 {m['p90_ns'] / 1e3:.2f})",
+                m["median_ns"] / 1e3 <= TARGET_US,
+            )
         )
-    ]
     if have_mujoco:
         best = min(
             ("contype", per_call["mujoco kinematics+collision (contype)"]["median_ns"]),
             ("pairs", per_call["mujoco kinematics+collision (pairs)"]["median_ns"]),
             key=lambda x: x[1],
         )
-        ratio = best[1] / ts["median_ns"]
         fair = all(mj[key]["ncon"] > 0 for key in mj)
-        verdicts.append(
-            (
-                f">= {TARGET_RATIO:g}x faster than mujoco (its faster variant, {best[0]})",
-                f"{ratio:.2f}x ({fmt_time(best[1])} / {fmt_time(ts['median_ns'])})"
-                + ("" if fair else " [mujoco reported no contact: unfair]"),
-                ratio >= TARGET_RATIO and fair,
+        for label, m in (("kernel", ts), ("public step", pub)):
+            ratio = best[1] / m["median_ns"]
+            verdicts.append(
+                (
+                    f"{label}: >= {TARGET_RATIO:g}x faster than mujoco ({best[0]})",
+                    f"{ratio:.2f}x ({fmt_time(best[1])} / {fmt_time(m['median_ns'])})"
+                    + ("" if fair else " [mujoco reported no contact: unfair]"),
+                    ratio >= TARGET_RATIO and fair,
+                )
             )
-        )
-        report["mujoco_ratio"] = ratio
+        report["mujoco_ratio"] = best[1] / ts["median_ns"]
+        report["mujoco_ratio_public_step"] = best[1] / pub["median_ns"]
     else:
         verdicts.append((f">= {TARGET_RATIO:g}x faster than mujoco", "mujoco not installed", False))
     per_sec = [e["ns_per_section"] for e in scaling if e["n"] >= 100]

@@ -7,10 +7,17 @@ allowed.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = ["check_finite", "check_nonnegative", "check_points", "check_transform"]
+
+
+FLOAT64 = np.dtype(np.float64)  # `a.dtype is FLOAT64`: the cheap test of the fast paths
+TRANSFORM_TOL = 1e-9  # check_transform's default tolerance
 
 
 def _describe(a: NDArray[np.float64]) -> str:
@@ -68,12 +75,48 @@ def check_points(value: ArrayLike, name: str) -> NDArray[np.float64]:
     return a
 
 
-def check_transform(value: ArrayLike, name: str, *, tol: float = 1e-9) -> NDArray[np.float64]:
+@njit(cache=True)
+def is_rigid_transform(a: np.ndarray, tol: float) -> bool:  # pragma: no cover - compiled
+    """Whether the (4, 4) array ``a`` passes :func:`check_transform` (one fused pass, no arrays).
+
+    The same tests, in the same arithmetic as the checks of :func:`check_transform`: every entry
+    finite, ``|a[3] - (0, 0, 0, 1)| <= tol``, ``|R^T R - I| <= tol`` entrywise and ``det R >= 0``.
+    """
+    for i in range(4):
+        for j in range(4):
+            if not math.isfinite(a[i, j]):
+                return False
+    if abs(a[3, 0]) > tol or abs(a[3, 1]) > tol or abs(a[3, 2]) > tol or abs(a[3, 3] - 1.0) > tol:
+        return False
+    for i in range(3):
+        for j in range(3):
+            g = a[0, i] * a[0, j] + a[1, i] * a[1, j] + a[2, i] * a[2, j]
+            if abs(g - (1.0 if i == j else 0.0)) > tol:
+                return False
+    det = (
+        a[0, 0] * (a[1, 1] * a[2, 2] - a[1, 2] * a[2, 1])
+        - a[0, 1] * (a[1, 0] * a[2, 2] - a[1, 2] * a[2, 0])
+        + a[0, 2] * (a[1, 0] * a[2, 1] - a[1, 1] * a[2, 0])
+    )
+    return det >= 0.0
+
+
+def check_transform(
+    value: ArrayLike, name: str, *, tol: float = TRANSFORM_TOL
+) -> NDArray[np.float64]:
     """Return ``value`` as a (4, 4) homogeneous rigid transform, or raise.
 
     Checks the shape, finiteness, the last row ``[0, 0, 0, 1]`` and that the rotation block is
-    orthonormal with determinant +1 to within ``tol``.
+    orthonormal with determinant +1 to within ``tol``. A float64 (4, 4) array that passes is
+    returned as it is, after one compiled check (:func:`is_rigid_transform`).
     """
+    if (
+        type(value) is np.ndarray
+        and value.dtype is FLOAT64
+        and value.shape == (4, 4)
+        and is_rigid_transform(value, tol)
+    ):
+        return value
     a = check_finite(value, name)
     if a.shape != (4, 4):
         raise ValueError(f"{name} must have shape (4, 4), got shape {a.shape}")

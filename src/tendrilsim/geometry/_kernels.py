@@ -764,6 +764,22 @@ def segment_plane_contact(
 
 
 @_jit
+def _segment_shapes_ok(p0: np.ndarray, p1: np.ndarray, out: np.ndarray) -> bool:  # pragma: no cover
+    """Whether ``p0`` and ``p1`` have shape (n, 3) and ``out`` shape (n,)."""
+    n = p0.shape[0]
+    return p0.shape[1] == 3 and p1.shape[0] == n and p1.shape[1] == 3 and out.shape[0] == n
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _zero_if_finite(
+    ax: float, ay: float, az: float, bx: float, by: float, bz: float
+) -> float:  # pragma: no cover - compiled
+    """0 if all six numbers are finite, else NaN (``x - x`` is NaN for NaN and inf): summed over
+    the segments of a batch, one test at the end checks them all, with no branch in the loop."""
+    return ((ax - ax) + (ay - ay) + (az - az)) + ((bx - bx) + (by - by) + (bz - bz))
+
+
+@_jit
 def cylinder_sdf_batch(
     points: np.ndarray,
     center: np.ndarray,
@@ -790,7 +806,7 @@ def cylinder_clearance_batch(
     radius: float,
     half_length: float,
     out: np.ndarray,
-) -> None:  # pragma: no cover - compiled
+) -> bool:  # pragma: no cover - compiled
     """Clearances of the segments ``p0[i] -> p1[i]`` to a solid capped cylinder.
 
     Parameters
@@ -807,26 +823,28 @@ def cylinder_clearance_batch(
         Half length (m), ``inf`` for an infinite cylinder.
     out : ndarray, shape (n,)
         Receives the clearances (m).
+
+    Returns
+    -------
+    valid : bool
+        Whether ``p0`` and ``p1`` are (n, 3) with every coordinate finite and ``out`` is (n,)
+        (nothing is written if a shape is wrong; ``out`` is meaningless if a point is not
+        finite). The arrays may have any strides: the public ``clearance`` passes views of the
+        frames and only when this is False checks what is wrong.
     """
+    if not _segment_shapes_ok(p0, p1, out):
+        return False
     cx, cy, cz = center[0], center[1], center[2]
     ux, uy, uz = axis[0], axis[1], axis[2]
+    nan_test = 0.0
     for i in range(p0.shape[0]):
+        ax, ay, az = p0[i, 0], p0[i, 1], p0[i, 2]
+        bx, by, bz = p1[i, 0], p1[i, 1], p1[i, 2]
+        nan_test += _zero_if_finite(ax, ay, az, bx, by, bz)
         out[i] = segment_cylinder_min(
-            p0[i, 0],
-            p0[i, 1],
-            p0[i, 2],
-            p1[i, 0],
-            p1[i, 1],
-            p1[i, 2],
-            cx,
-            cy,
-            cz,
-            ux,
-            uy,
-            uz,
-            radius,
-            half_length,
+            ax, ay, az, bx, by, bz, cx, cy, cz, ux, uy, uz, radius, half_length
         )[0]
+    return nan_test == 0.0
 
 
 @_jit
@@ -890,13 +908,21 @@ def sphere_sdf_batch(
 @_jit
 def sphere_clearance_batch(
     p0: np.ndarray, p1: np.ndarray, center: np.ndarray, radius: float, out: np.ndarray
-) -> None:  # pragma: no cover - compiled
-    """Clearances (m) of the segments ``p0[i] -> p1[i]`` (shapes (n, 3)) to a solid sphere."""
+) -> bool:  # pragma: no cover - compiled
+    """Clearances (m) of the segments ``p0[i] -> p1[i]`` (shapes (n, 3)) to a solid sphere.
+
+    Returns whether the inputs are valid (as :func:`cylinder_clearance_batch`).
+    """
+    if not _segment_shapes_ok(p0, p1, out):
+        return False
     cx, cy, cz = center[0], center[1], center[2]
+    nan_test = 0.0
     for i in range(p0.shape[0]):
-        out[i] = segment_sphere_min(
-            p0[i, 0], p0[i, 1], p0[i, 2], p1[i, 0], p1[i, 1], p1[i, 2], cx, cy, cz, radius
-        )[0]
+        ax, ay, az = p0[i, 0], p0[i, 1], p0[i, 2]
+        bx, by, bz = p1[i, 0], p1[i, 1], p1[i, 2]
+        nan_test += _zero_if_finite(ax, ay, az, bx, by, bz)
+        out[i] = segment_sphere_min(ax, ay, az, bx, by, bz, cx, cy, cz, radius)[0]
+    return nan_test == 0.0
 
 
 @_jit
@@ -940,14 +966,22 @@ def plane_sdf_batch(
 @_jit
 def plane_clearance_batch(
     p0: np.ndarray, p1: np.ndarray, point: np.ndarray, normal: np.ndarray, out: np.ndarray
-) -> None:  # pragma: no cover - compiled
-    """Clearances (m) of the segments ``p0[i] -> p1[i]`` (shapes (n, 3)) to a half space."""
+) -> bool:  # pragma: no cover - compiled
+    """Clearances (m) of the segments ``p0[i] -> p1[i]`` (shapes (n, 3)) to a half space.
+
+    Returns whether the inputs are valid (as :func:`cylinder_clearance_batch`).
+    """
+    if not _segment_shapes_ok(p0, p1, out):
+        return False
     qx, qy, qz = point[0], point[1], point[2]
     nx, ny, nz = normal[0], normal[1], normal[2]
+    nan_test = 0.0
     for i in range(p0.shape[0]):
-        out[i] = segment_plane_clearance(
-            p0[i, 0], p0[i, 1], p0[i, 2], p1[i, 0], p1[i, 1], p1[i, 2], qx, qy, qz, nx, ny, nz
-        )
+        ax, ay, az = p0[i, 0], p0[i, 1], p0[i, 2]
+        bx, by, bz = p1[i, 0], p1[i, 1], p1[i, 2]
+        nan_test += _zero_if_finite(ax, ay, az, bx, by, bz)
+        out[i] = segment_plane_clearance(ax, ay, az, bx, by, bz, qx, qy, qz, nx, ny, nz)
+    return nan_test == 0.0
 
 
 @_jit

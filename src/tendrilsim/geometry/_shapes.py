@@ -17,17 +17,18 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from typing import NamedTuple, Protocol, runtime_checkable
+from typing import Any, NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from tendrilsim._validation import check_finite, check_nonnegative, check_points
+from tendrilsim._validation import FLOAT64, check_finite, check_nonnegative, check_points
 from tendrilsim.geometry import _kernels as _k
 
 __all__ = ["ClosestPoints", "Cylinder", "Obstacle", "Plane", "Sphere"]
 
 FloatArray = NDArray[np.float64]
+_empty = np.empty
 
 
 class ClosestPoints(NamedTuple):
@@ -108,6 +109,31 @@ def _segments(p0: ArrayLike, p1: ArrayLike) -> tuple[FloatArray, FloatArray]:
             f"p0 and p1 must have the same shape, got p0 shape {a.shape} and p1 shape {b.shape}"
         )
     return np.ascontiguousarray(a), np.ascontiguousarray(b)
+
+
+def _segment_args(
+    p0: ArrayLike, p1: ArrayLike, out: FloatArray | None
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """The arguments of a clearance kernel: the end points and the output (n,).
+
+    Float64 2-d arrays, of any strides (``F[:-1, :3, 3]``), are passed as they are: the kernel
+    checks their shapes and finiteness in its loop and returns False if one is wrong, and only
+    then does the caller run :func:`_segments` to raise the error. Anything else goes through
+    :func:`_segments` here.
+    """
+    a: Any = p0
+    b: Any = p1
+    if not (
+        type(a) is type(b) is np.ndarray and a.dtype is b.dtype is FLOAT64 and a.ndim == b.ndim == 2
+    ):
+        a, b = _segments(p0, p1)
+    if out is None:
+        out = _empty(a.shape[0])
+    elif out.dtype != np.float64 or out.shape != (a.shape[0],):
+        raise ValueError(
+            f"out must be a float64 array of shape {(a.shape[0],)}, got {out.dtype} {out.shape}"
+        )
+    return a, b, out
 
 
 def _frozen(a: FloatArray) -> FloatArray:
@@ -240,13 +266,18 @@ class Cylinder:
         _k.cylinder_sdf_batch(p, self._center, self._axis, self._radius, self._half_length, out)
         return out
 
-    def clearance(self, p0: ArrayLike, p1: ArrayLike) -> FloatArray:
+    def clearance(
+        self, p0: ArrayLike, p1: ArrayLike, *, out: FloatArray | None = None
+    ) -> FloatArray:
         """Minimum of the signed distance over each segment ``p0[i] -> p1[i]``.
 
         Parameters
         ----------
         p0, p1 : array-like, shape (n, 3) or (3,)
             End points of the segments (m), same shape; a single segment is treated as (1, 3).
+            Float64 arrays of any strides are used without a copy (``F[:-1, :3, 3]``).
+        out : ndarray, shape (n,), optional
+            Float64 array to write into.
 
         Returns
         -------
@@ -254,11 +285,10 @@ class Cylinder:
             Distance from each segment to the solid (m) if positive; minus the depth of the
             deepest point of the segment if negative; zero if it touches.
         """
-        a, b = _segments(p0, p1)
-        out = np.empty(a.shape[0])
-        _k.cylinder_clearance_batch(
-            a, b, self._center, self._axis, self._radius, self._half_length, out
-        )
+        a, b, out = _segment_args(p0, p1, out)
+        c, u, r, h = self._center, self._axis, self._radius, self._half_length
+        if not _k.cylinder_clearance_batch(a, b, c, u, r, h, out):
+            _segments(p0, p1)  # raises the error of the first check that fails
         return out
 
     def closest_points(self, p0: ArrayLike, p1: ArrayLike) -> ClosestPoints:
@@ -330,13 +360,18 @@ class Sphere:
         _k.sphere_sdf_batch(p, self._center, self._radius, out)
         return out
 
-    def clearance(self, p0: ArrayLike, p1: ArrayLike) -> FloatArray:
+    def clearance(
+        self, p0: ArrayLike, p1: ArrayLike, *, out: FloatArray | None = None
+    ) -> FloatArray:
         """Minimum of the signed distance over each segment ``p0[i] -> p1[i]``.
 
         Parameters
         ----------
         p0, p1 : array-like, shape (n, 3) or (3,)
-            End points of the segments (m), same shape.
+            End points of the segments (m), same shape (float64 arrays of any strides are used
+            without a copy).
+        out : ndarray, shape (n,), optional
+            Float64 array to write into.
 
         Returns
         -------
@@ -344,9 +379,9 @@ class Sphere:
             Distance from each segment to the sphere (m) if positive; minus the depth of the
             deepest point of the segment if negative.
         """
-        a, b = _segments(p0, p1)
-        out = np.empty(a.shape[0])
-        _k.sphere_clearance_batch(a, b, self._center, self._radius, out)
+        a, b, out = _segment_args(p0, p1, out)
+        if not _k.sphere_clearance_batch(a, b, self._center, self._radius, out):
+            _segments(p0, p1)  # raises the error of the first check that fails
         return out
 
     def closest_points(self, p0: ArrayLike, p1: ArrayLike) -> ClosestPoints:
@@ -419,22 +454,27 @@ class Plane:
         _k.plane_sdf_batch(p, self._point, self._normal, out)
         return out
 
-    def clearance(self, p0: ArrayLike, p1: ArrayLike) -> FloatArray:
+    def clearance(
+        self, p0: ArrayLike, p1: ArrayLike, *, out: FloatArray | None = None
+    ) -> FloatArray:
         """Minimum of the signed distance over each segment: the smaller end-point value.
 
         Parameters
         ----------
         p0, p1 : array-like, shape (n, 3) or (3,)
-            End points of the segments (m), same shape.
+            End points of the segments (m), same shape (float64 arrays of any strides are used
+            without a copy).
+        out : ndarray, shape (n,), optional
+            Float64 array to write into.
 
         Returns
         -------
         clearance : ndarray, shape (n,)
             Height of the lower end point above the plane (m); negative below it.
         """
-        a, b = _segments(p0, p1)
-        out = np.empty(a.shape[0])
-        _k.plane_clearance_batch(a, b, self._point, self._normal, out)
+        a, b, out = _segment_args(p0, p1, out)
+        if not _k.plane_clearance_batch(a, b, self._point, self._normal, out):
+            _segments(p0, p1)  # raises the error of the first check that fails
         return out
 
     def closest_points(self, p0: ArrayLike, p1: ArrayLike) -> ClosestPoints:

@@ -2,14 +2,20 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from tendrilsim._validation import check_transform
+from tendrilsim._validation import FLOAT64, check_transform
 from tendrilsim.kinematics._constant_curvature import _broadcast
-from tendrilsim.kinematics._kernels import chain_frames_into
+from tendrilsim.kinematics._kernels import chain_frames_checked, chain_frames_into
 
 __all__ = ["chain_frames"]
+
+_empty = np.empty
+_IDENTITY = np.eye(4)
+_IDENTITY.setflags(write=False)
 
 
 def _chain_inputs(
@@ -56,15 +62,37 @@ def chain_frames(
     frames : ndarray, shape (n + 1, 4, 4)
         ``frames[0]`` is ``base``; ``frames[i + 1]`` the end of section ``i``.
     """
+    # fast path: float64 arrays (any strides) are used as they are, and the checks are fused into
+    # the kernel (shapes, finiteness, l >= 0, the base); if one fails, the general path below
+    # raises its error
+    kk: Any = curvature
+    ll: Any = length
+    pp: Any = phi
+    B: Any = _IDENTITY if base is None else base
+    if (
+        type(kk) is type(ll) is type(pp) is type(B) is np.ndarray
+        and kk.dtype is ll.dtype is pp.dtype is B.dtype is FLOAT64
+        and kk.ndim == ll.ndim == pp.ndim == 1
+        and B.ndim == 2
+        and (out is None or _good_out(out, kk.shape[0]))
+    ):
+        F = _empty((kk.shape[0] + 1, 4, 4)) if out is None else out
+        if chain_frames_checked(kk, ll, pp, B, F):
+            return F
     k, l, p = _chain_inputs(curvature, length, phi)
-    B = np.eye(4) if base is None else check_transform(base, "base")
+    B = _IDENTITY if base is None else check_transform(base, "base")
     n = k.shape[0]
     if out is None:
         out = np.empty((n + 1, 4, 4))
-    elif out.shape != (n + 1, 4, 4) or out.dtype != np.float64 or not out.flags.c_contiguous:
+    elif not _good_out(out, n):
         raise ValueError(
             f"out must be a C-contiguous float64 array of shape {(n + 1, 4, 4)}, got "
             f"{out.dtype} {out.shape}"
         )
-    chain_frames_into(k, l, p, np.ascontiguousarray(B), out)
+    chain_frames_into(k, l, p, B, out)
     return out
+
+
+def _good_out(out: NDArray[np.float64], n: int) -> bool:
+    """Whether ``out`` can hold the frames of ``n`` sections."""
+    return out.shape == (n + 1, 4, 4) and out.dtype == np.float64 and out.flags.c_contiguous

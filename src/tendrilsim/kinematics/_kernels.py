@@ -13,6 +13,8 @@ import math
 import numpy as np
 from numba import njit
 
+from tendrilsim._validation import TRANSFORM_TOL, is_rigid_transform
+
 
 @njit(cache=True, inline="always")
 def sinc(x: float) -> float:  # pragma: no cover - compiled
@@ -66,7 +68,7 @@ def section_into(k: float, l: float, phi: float, out: np.ndarray) -> None:  # pr
 @njit(cache=True)
 def chain_frames_into(
     k: np.ndarray, l: np.ndarray, phi: np.ndarray, base: np.ndarray, out: np.ndarray
-) -> None:  # pragma: no cover - compiled
+) -> bool:  # pragma: no cover - compiled
     """Frames of a chain of sections: ``out[0] = base``, ``out[i + 1] = out[i] @ A_i``.
 
     Parameters
@@ -76,39 +78,85 @@ def chain_frames_into(
     base : ndarray, shape (4, 4)
     out : ndarray, shape (n + 1, 4, 4)
         Written in place.
+
+    Returns
+    -------
+    valid : bool
+        Whether every ``k``, ``l``, ``phi`` is finite and every ``l >= 0``. The test costs
+        nothing: it is made where a value changes (NaN never equals the previous value). At the
+        first invalid value the kernel stops and returns False, with ``out`` unfinished.
     """
     n = k.shape[0]
     for r in range(4):
         for c in range(4):
             out[0, r, c] = base[r, c]
-    A = np.empty((4, 4))
     k_prev = math.nan
     l_prev = math.nan
-    sh = ch = d = 0.0
+    p_prev = math.nan
+    sh = ch = d = cp = sp = 0.0
     for i in range(n):
         # the trigonometry of the bending angle is shared by runs of equal sections (a coil, the
         # straight part): recompute it only when (k, l) changes
         if k[i] != k_prev or l[i] != l_prev:
             k_prev = k[i]
             l_prev = l[i]
+            if not (math.isfinite(k_prev) and math.isfinite(l_prev) and l_prev >= 0.0):
+                return False
             h = 0.5 * k_prev * l_prev
             sh = math.sin(h)
             ch = math.cos(h)
             d = l_prev * (sh / h if h != 0.0 else 1.0)
-        _fill_section(sh, ch, d, math.cos(phi[i]), math.sin(phi[i]), A)
-        P = out[i]
-        Q = out[i + 1]
+        if phi[i] != p_prev:  # likewise the bending plane (the straight part has phi = 0)
+            p_prev = phi[i]
+            if not math.isfinite(p_prev):
+                return False
+            cp = math.cos(p_prev)
+            sp = math.sin(p_prev)
+        # out[i + 1] = out[i] @ A with A's entries as scalars (the rows of A as _fill_section)
+        vm = -2.0 * sh * sh  # cos(2h) - 1
+        st = 2.0 * sh * ch  # sin(2h)
+        a00 = cp * cp * vm + 1.0
+        a01 = sp * cp * vm
+        a02 = cp * st
+        a03 = d * sh * cp
+        a11 = sp * sp * vm + 1.0
+        a12 = sp * st
+        a13 = d * sh * sp
+        a22 = vm + 1.0
+        a23 = d * ch
         for r in range(3):
-            p0 = P[r, 0]
-            p1 = P[r, 1]
-            p2 = P[r, 2]
-            for c in range(4):
-                Q[r, c] = p0 * A[0, c] + p1 * A[1, c] + p2 * A[2, c]
-            Q[r, 3] += P[r, 3]
-        Q[3, 0] = 0.0
-        Q[3, 1] = 0.0
-        Q[3, 2] = 0.0
-        Q[3, 3] = 1.0
+            p0 = out[i, r, 0]
+            p1 = out[i, r, 1]
+            p2 = out[i, r, 2]
+            out[i + 1, r, 0] = p0 * a00 + p1 * a01 + p2 * -a02
+            out[i + 1, r, 1] = p0 * a01 + p1 * a11 + p2 * -a12
+            out[i + 1, r, 2] = p0 * a02 + p1 * a12 + p2 * a22
+            out[i + 1, r, 3] = p0 * a03 + p1 * a13 + p2 * a23 + out[i, r, 3]
+        out[i + 1, 3, 0] = 0.0
+        out[i + 1, 3, 1] = 0.0
+        out[i + 1, 3, 2] = 0.0
+        out[i + 1, 3, 3] = 1.0
+    return True
+
+
+@njit(cache=True)
+def chain_frames_checked(
+    k: np.ndarray, l: np.ndarray, phi: np.ndarray, base: np.ndarray, out: np.ndarray
+) -> bool:  # pragma: no cover - compiled
+    """:func:`chain_frames_into` after the checks of the public ``chain_frames``, fused.
+
+    Returns False unless ``k``, ``l``, ``phi`` have one length ``n``, ``out`` has ``n + 1``
+    frames, ``base`` is (4, 4) and passes :func:`~tendrilsim._validation.is_rigid_transform`
+    with the default tolerance of ``check_transform``, and :func:`chain_frames_into` finds every
+    value valid; the caller then runs the checks that raise the error. The arrays may have any
+    strides.
+    """
+    n = k.shape[0]
+    if l.shape[0] != n or phi.shape[0] != n or out.shape[0] != n + 1:
+        return False
+    if base.shape[0] != 4 or base.shape[1] != 4 or not is_rigid_transform(base, TRANSFORM_TOL):
+        return False
+    return chain_frames_into(k, l, phi, base, out)
 
 
 @njit(cache=True)

@@ -1,0 +1,190 @@
+"""The fast paths of the public step give the general paths' results and raise their errors.
+
+``chain_frames`` and ``<shape>.clearance`` use float64 arrays as they are (any strides) and fuse
+their checks into the compiled kernels; anything else, or any input that fails a fused check,
+goes through the general checks (:mod:`tendrilsim._validation`). The references here are the
+general path itself (contiguous copies, the NumPy checks) and hand-made invalid inputs.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from tendrilsim._validation import check_transform, is_rigid_transform
+from tendrilsim.geometry import Cylinder, Plane, Sphere
+from tendrilsim.kinematics import chain_frames, section_transform
+
+MM = 1e-3
+
+
+def _rotation(rng: np.random.Generator) -> np.ndarray:
+    q, r = np.linalg.qr(rng.normal(size=(3, 3)))
+    q = q * np.sign(np.diag(r))
+    if np.linalg.det(q) < 0:
+        q[:, 0] = -q[:, 0]
+    return q
+
+
+def _pose(rng: np.random.Generator) -> np.ndarray:
+    B = np.eye(4)
+    B[:3, :3] = _rotation(rng)
+    B[:3, 3] = rng.normal(size=3) * 10 * MM
+    return B
+
+
+def _chain(rng: np.random.Generator, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    k = rng.normal(0.0, 300.0, n) * (rng.random(n) < 0.6)
+    length = rng.random(n) * MM
+    phi = rng.normal(0.0, 2.0, n)
+    return k, length, phi
+
+
+# --------------------------------------------------------------------------------------------------
+# chain_frames
+
+
+def test_strided_inputs_equal_contiguous(rng: np.random.Generator) -> None:
+    k, length, phi = _chain(rng, 60)
+    B = _pose(rng)
+    block = np.stack([k, length, phi], axis=1)  # columns: strided views
+    Bs = np.zeros((8, 8))
+    Bs[::2, ::2] = B  # a strided base
+    got = chain_frames(block[:, 0], block[:, 1], block[:, 2], base=Bs[::2, ::2])
+    ref = chain_frames(k.copy(), length.copy(), phi.copy(), base=B.copy())
+    assert np.array_equal(got, ref)
+    # reference independent of the kernel: the product of the section transforms
+    F = B.copy()
+    for i in range(k.size):
+        F = F @ section_transform(k[i], length[i], phi[i])
+    assert np.allclose(got[-1], F, atol=1e-12)
+
+
+def test_fast_and_general_paths_agree(rng: np.random.Generator) -> None:
+    k, length, phi = _chain(rng, 40)
+    B = _pose(rng)
+    fast = chain_frames(k, length, phi, base=B)
+    general = chain_frames(k.tolist(), length.tolist(), phi.tolist(), base=B.tolist())
+    assert np.array_equal(fast, general)
+    out = np.empty_like(fast)
+    assert chain_frames(k, length, phi, base=B, out=out) is out
+    assert np.array_equal(out, fast)
+
+
+def test_equal_runs_of_sections(rng: np.random.Generator) -> None:
+    """The kernel reuses the trigonometry of equal (k, l) and equal phi: same result as fresh."""
+    n = 30
+    k = np.full(n, 120.0)
+    length = np.full(n, 0.5 * MM)
+    phi = np.repeat([0.0, 0.4, -1.3], 10)
+    got = chain_frames(k, length, phi)
+    F = np.eye(4)
+    for i in range(n):
+        F = F @ section_transform(k[i], length[i], phi[i])
+        assert np.allclose(got[i + 1], F, atol=1e-14)
+
+
+@pytest.mark.parametrize(
+    ("which", "value", "match"),
+    [
+        ("k", np.nan, "curvature must be finite"),
+        ("l", np.inf, "length must be finite"),
+        ("l", -1e-3, "length must be >= 0"),
+        ("phi", np.nan, "phi must be finite"),
+    ],
+)
+def test_fast_path_bad_values_raise_general_errors(
+    rng: np.random.Generator, which: str, value: float, match: str
+) -> None:
+    k, length, phi = _chain(rng, 20)
+    arrays = {"k": k, "l": length, "phi": phi}
+    arrays[which][7] = value
+    with pytest.raises(ValueError, match=match):
+        chain_frames(k, length, phi)
+
+
+def test_fast_path_bad_shapes_and_base_raise_general_errors(rng: np.random.Generator) -> None:
+    k, length, phi = _chain(rng, 5)
+    with pytest.raises(ValueError, match="broadcast"):
+        chain_frames(k, length[:4], phi)
+    B = np.eye(4)
+    B[0, 0] = 1.1
+    with pytest.raises(ValueError, match="orthonormal"):
+        chain_frames(k, length, phi, base=B)
+    B = np.eye(4)
+    B[3, 0] = 1e-3
+    with pytest.raises(ValueError, match="last row"):
+        chain_frames(k, length, phi, base=B)
+    with pytest.raises(ValueError, match=r"shape \(4, 4\)"):
+        chain_frames(k, length, phi, base=np.eye(3))
+    B = np.eye(4)
+    B[1, 3] = np.nan
+    with pytest.raises(ValueError, match="base must be finite"):
+        chain_frames(k, length, phi, base=B)
+    with pytest.raises(ValueError, match="out must be"):
+        chain_frames(k, length, phi, out=np.empty((5, 4, 4)))
+
+
+def test_is_rigid_transform_matches_check_transform(rng: np.random.Generator) -> None:
+    """The fused check accepts exactly what the NumPy checks accept (away from the tolerance)."""
+    for trial in range(300):
+        A = _pose(rng)
+        kind = trial % 5
+        if kind == 1:
+            A[rng.integers(3), rng.integers(3)] += rng.choice([-1.0, 1.0]) * 1e-6
+        elif kind == 2:
+            A[:3, 0] = -A[:3, 0]  # a reflection: determinant -1
+        elif kind == 3:
+            A[3, rng.integers(4)] += 1e-7
+        elif kind == 4:
+            A[:3, :3] += rng.normal(size=(3, 3)) * 1e-12  # within tolerance
+        try:
+            check_transform(A.tolist(), "A")  # the general path (a list is not an array)
+            ok = True
+        except ValueError:
+            ok = False
+        assert is_rigid_transform(A, 1e-9) == ok, (trial, A)
+
+
+# --------------------------------------------------------------------------------------------------
+# clearance
+
+
+SHAPES = [
+    Cylinder([10 * MM, 10 * MM, 0.0], [0.0, 0.0, 1.0], 1 * MM, length=20 * MM),
+    Sphere([1 * MM, 2 * MM, 3 * MM], 2 * MM),
+    Plane([0.0, 0.0, 1 * MM], [0.2, 0.1, 1.0]),
+]
+
+
+@pytest.mark.parametrize("shape", SHAPES, ids=["cylinder", "sphere", "plane"])
+def test_clearance_of_frame_views(rng: np.random.Generator, shape: object) -> None:
+    k, length, phi = _chain(rng, 50)
+    F = chain_frames(k * 0.2, length * 20, phi, base=_pose(rng))
+    a, b = F[:-1, :3, 3], F[1:, :3, 3]
+    assert not a.flags.c_contiguous
+    got = shape.clearance(a, b)  # type: ignore[attr-defined]
+    ref = shape.clearance(a.tolist(), b.tolist())  # type: ignore[attr-defined]
+    assert np.array_equal(got, ref)
+    # one segment at a time: the same numbers
+    one = [shape.clearance(a[i], b[i])[0] for i in range(a.shape[0])]  # type: ignore[attr-defined]
+    assert np.array_equal(got, one)
+    out = np.empty(a.shape[0])
+    assert shape.clearance(a, b, out=out) is out  # type: ignore[attr-defined]
+    assert np.array_equal(out, got)
+
+
+@pytest.mark.parametrize("shape", SHAPES, ids=["cylinder", "sphere", "plane"])
+def test_clearance_fast_path_errors(shape: object) -> None:
+    F = chain_frames(np.full(6, 100.0), np.full(6, 1 * MM), np.zeros(6))
+    F[3, 1, 3] = np.nan
+    with pytest.raises(ValueError, match="p0 must be finite"):
+        shape.clearance(F[3:, :3, 3], F[:-3, :3, 3])  # type: ignore[attr-defined]
+    with pytest.raises(ValueError, match="p1 must be finite"):
+        shape.clearance(F[:3, :3, 3], F[3:6, :3, 3])  # type: ignore[attr-defined]
+    with pytest.raises(ValueError, match="p0 and p1"):
+        shape.clearance(np.zeros((4, 3)), np.zeros((5, 3)))  # type: ignore[attr-defined]
+    with pytest.raises(ValueError, match=r"p0 must have shape \(n, 3\)"):
+        shape.clearance(np.zeros((4, 4)), np.zeros((4, 4)))  # type: ignore[attr-defined]
+    with pytest.raises(ValueError, match="out must be"):
+        shape.clearance(np.zeros((4, 3)), np.zeros((4, 3)), out=np.empty(3))  # type: ignore[attr-defined]
