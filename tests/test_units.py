@@ -7,7 +7,7 @@ import math
 import pytest
 
 from tendrilsim.errors import InputError
-from tendrilsim.units import format_si, to_si
+from tendrilsim.units import FAST_UNITS, _fast, _with_pint, format_si, to_si
 
 
 @pytest.mark.parametrize(
@@ -59,3 +59,72 @@ def test_format_si() -> None:
     assert format_si(0.0246, "m", scale="mm") == "24.6 mm"
     assert format_si(math.pi, "rad", scale="deg") == "180 deg"
     assert format_si(298.15, "K", scale="degC") == "25 degC"
+
+
+# --------------------------------------------------------------------------------------------------
+# the fast path: common units without pint, pint's result to the last bit
+
+NUMBERS = [
+    "0", "-0", "1", "5", "17.5", "0.1", "0.5", "1.5", "23", "200", "-40", "+5", "5.", ".5",
+    "1e-3", "2.5E2", "3e+1", "123456.789", "0.000123",
+]  # fmt: skip
+
+
+def _numbers(seed: int, count: int) -> list[str]:
+    """Seeded decimal strings of the kinds scenario files use (1 to 6 decimals, any sign)."""
+    import random
+
+    r = random.Random(seed)
+    out = [f"{r.uniform(-1000.0, 1000.0):.{r.randint(0, 6)}f}" for _ in range(count)]
+    return out + [str(r.randint(0, 500)) for _ in range(count // 4)]
+
+
+def _bits(x: float) -> bytes:
+    import struct
+
+    return struct.pack("<d", x)
+
+
+@pytest.mark.parametrize(
+    ("dimension", "unit"),
+    [(d, u) for d, units in FAST_UNITS.items() for u in units],
+)
+def test_fast_units_match_pint(dimension: str, unit: str) -> None:
+    """Every unit of the fast path gives exactly what pint gives (pint: the reference)."""
+    for number in NUMBERS + _numbers(sum(map(ord, unit)), 60):
+        for text in (f"{number} {unit}", f"  {number}  {unit} ", f"{number}\t{unit}"):
+            fast = _fast(text, dimension)
+            assert fast is not None, text
+            assert _bits(fast) == _bits(_with_pint.__wrapped__(text, dimension, "")), text
+
+
+def test_fast_path_leaves_everything_else_to_pint() -> None:
+    assert _fast("5 mm", "time") is None  # the unit of another dimension: pint's error
+    assert _fast("5 MM", "length") is None
+    assert _fast("5mm", "length") is None  # no space: pint reads it
+    assert to_si("5mm", "length", "") == to_si("5 mm", "length", "")
+    assert _fast("5 mm / s", "velocity") is None
+    assert _fast("nan mm", "length") is None
+    assert _fast("1_0 mm", "length") is None
+    assert _fast("82 microohm*cm", "resistivity") is None
+    with pytest.raises(InputError, match="is not a time"):
+        to_si("5 mm", "time", "duration")
+    with pytest.raises(InputError, match="must be finite"):
+        to_si("1e400 mm", "length", "length")
+
+
+def test_case1_needs_no_pint() -> None:
+    """Loading the paper's case 1 imports no pint (a fresh interpreter: pint is not imported)."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    case = Path(__file__).resolve().parents[1] / "examples" / "paper_case1.toml"
+    code = (
+        "import sys, tendrilsim; tendrilsim.load_scenario(sys.argv[1]); "
+        "print('pint' in sys.modules)"
+    )
+    res = subprocess.run(
+        [sys.executable, "-c", code, str(case)], capture_output=True, text=True, check=True
+    )
+    assert res.stdout.strip() == "False"

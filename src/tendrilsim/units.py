@@ -5,18 +5,24 @@ Scenario files, CLI flags and presets give quantities as strings such as ``"50 m
 :func:`to_si` turns them into floats in the SI unit of the expected dimension (metres, radians,
 seconds, kelvin, amperes, pascals, ...). Nothing else in tendrilsim parses units.
 
-pint is imported on first use, so that importing tendrilsim stays fast.
+pint is the one source of truth for what a unit means. It is imported on first use, so that
+importing tendrilsim stays fast, and a quantity in one of the common units of :data:`FAST_UNITS`
+(``"50 mm"``, ``"60 deg"``, ``"25 degC"``, ``"30 %"``, ...) does not need it at all: its value is
+``number * factor + offset`` with the factor pint itself uses (``tests/test_units.py`` checks, for
+every unit there, that the result is pint's to the last bit). Every other unit string goes to pint,
+once per distinct string.
 """
 
 from __future__ import annotations
 
 import math
+import re
 from functools import lru_cache
 from typing import Any
 
 from tendrilsim.errors import InputError
 
-__all__ = ["DIMENSIONS", "format_si", "to_si"]
+__all__ = ["DIMENSIONS", "FAST_UNITS", "format_si", "to_si"]
 
 #: The dimensions tendrilsim knows, with the SI unit each is returned in.
 DIMENSIONS: dict[str, str] = {
@@ -42,6 +48,41 @@ DIMENSIONS: dict[str, str] = {
     "resistance": "ohm",
     "dimensionless": "",
 }
+
+
+_PI_180 = math.pi / 180.0
+
+#: Units converted without pint, per dimension: ``SI value = number * factor + offset``.
+FAST_UNITS: dict[str, dict[str, tuple[float, float]]] = {
+    "length": {
+        "m": (1.0, 0.0),
+        "mm": (1e-3, 0.0),
+        "cm": (1e-2, 0.0),
+        "um": (1e-6, 0.0),
+        "µm": (1e-6, 0.0),
+        "nm": (1e-9, 0.0),
+        "km": (1e3, 0.0),
+    },
+    "angle": {"rad": (1.0, 0.0), "deg": (_PI_180, 0.0), "degree": (_PI_180, 0.0)},
+    "time": {"s": (1.0, 0.0), "ms": (1e-3, 0.0), "min": (60.0, 0.0), "h": (3600.0, 0.0)},
+    "temperature": {"K": (1.0, 0.0), "degC": (1.0, 273.15)},
+    "current": {"A": (1.0, 0.0), "mA": (1e-3, 0.0)},
+    "pressure": {"Pa": (1.0, 0.0), "kPa": (1e3, 0.0), "MPa": (1e6, 0.0), "GPa": (1e9, 0.0)},
+    "force": {"N": (1.0, 0.0), "mN": (1e-3, 0.0)},
+    "energy": {"J": (1.0, 0.0)},
+    "power": {"W": (1.0, 0.0)},
+    "mass": {"kg": (1.0, 0.0), "g": (1e-3, 0.0)},
+    "specific_heat": {"J/(kg*K)": (1.0, 0.0)},
+    "specific_energy": {"J/kg": (1.0, 0.0), "J/g": (1e3, 0.0)},
+    "angular_velocity": {"rad/s": (1.0, 0.0), "deg/s": (_PI_180, 0.0)},
+    "velocity": {"m/s": (1.0, 0.0), "mm/s": (1e-3, 0.0)},
+    "voltage": {"V": (1.0, 0.0)},
+    "resistance": {"ohm": (1.0, 0.0)},
+    "dimensionless": {"%": (0.01, 0.0)},
+}
+
+# a decimal number, a space, a unit (anything else, such as "5mm", goes to pint)
+_NUMBER_UNIT = re.compile(r"([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s+(\S+)")
 
 
 @lru_cache(maxsize=1)
@@ -93,30 +134,8 @@ def to_si(value: Any, dimension: str, field: str) -> float:
     elif isinstance(value, str) and _plain_number(value):
         out = float(value)  # a number without a unit (a CLI flag such as "10") is SI
     elif isinstance(value, str):
-        text = value.strip()
-        if dimension == "dimensionless" and text.endswith("%"):
-            text = text[:-1].strip() + " percent"
-        ureg = _registry()
-        try:
-            q = ureg.Quantity(text)
-        except Exception as exc:  # pint raises several types for bad text
-            raise InputError(
-                f"{pre}cannot read {value!r} as a {dimension} "
-                f"(write a number and a unit, e.g. '5 {DIMENSIONS[dimension] or '%'}')"
-            ) from exc
-        target = DIMENSIONS[dimension]
-        try:
-            if dimension == "angle" and q.dimensionless:
-                out = float(q.to("radian").magnitude)
-            elif target:
-                out = float(q.to(target).magnitude)
-            else:
-                out = float(q.to("dimensionless").magnitude)
-        except Exception as exc:
-            raise InputError(
-                f"{pre}{value!r} is not a {dimension} (expected units convertible to "
-                f"{target or 'a pure number'}, got '{q.units:~}')"
-            ) from exc
+        fast = _fast(value, dimension)
+        out = _with_pint(value, dimension, field) if fast is None else fast
     else:
         raise InputError(
             f"{pre}expected a {dimension} as a number or a string with units, got {value!r}"
@@ -124,6 +143,46 @@ def to_si(value: Any, dimension: str, field: str) -> float:
     if not math.isfinite(out):
         raise InputError(f"{pre}must be finite, got {value!r}")
     return out
+
+
+def _fast(value: str, dimension: str) -> float | None:
+    """``value`` in SI if it is a number and one of :data:`FAST_UNITS` of ``dimension``."""
+    m = _NUMBER_UNIT.fullmatch(value.strip())
+    if m is None:
+        return None
+    unit = FAST_UNITS.get(dimension, {}).get(m.group(2))
+    if unit is None:
+        return None
+    return float(m.group(1)) * unit[0] + unit[1]
+
+
+@lru_cache(maxsize=512)
+def _with_pint(value: str, dimension: str, field: str) -> float:
+    """``value`` in the SI unit of ``dimension``, through pint (once per distinct string)."""
+    pre = f"{field}: " if field else ""
+    text = value.strip()
+    if dimension == "dimensionless" and text.endswith("%"):
+        text = text[:-1].strip() + " percent"
+    ureg = _registry()
+    try:
+        q = ureg.Quantity(text)
+    except Exception as exc:  # pint raises several types for bad text
+        raise InputError(
+            f"{pre}cannot read {value!r} as a {dimension} "
+            f"(write a number and a unit, e.g. '5 {DIMENSIONS[dimension] or '%'}')"
+        ) from exc
+    target = DIMENSIONS[dimension]
+    try:
+        if dimension == "angle" and q.dimensionless:
+            return float(q.to("radian").magnitude)
+        if target:
+            return float(q.to(target).magnitude)
+        return float(q.to("dimensionless").magnitude)
+    except Exception as exc:
+        raise InputError(
+            f"{pre}{value!r} is not a {dimension} (expected units convertible to "
+            f"{target or 'a pure number'}, got '{q.units:~}')"
+        ) from exc
 
 
 def format_si(value: float, unit: str, *, scale: str | None = None, digits: int = 4) -> str:
