@@ -8,7 +8,10 @@ The maths layer (:mod:`tendrilsim.kinematics`, :mod:`tendrilsim.geometry`,
 from __future__ import annotations
 
 import importlib
-from typing import Any
+
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing (fast --help)
+if TYPE_CHECKING:
+    from typing import Any
 
 __version__ = "0.1.0"
 

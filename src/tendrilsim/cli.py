@@ -1,8 +1,10 @@
 """The ``tendrilsim`` command line: a thin layer over the library.
 
-Each subcommand lives in its own module under :mod:`tendrilsim._cli` and is imported only when
-it is run, so that ``tendrilsim --help`` answers fast. A subcommand module defines
-``register(subparsers)`` (cheap: argparse only) and ``run(args) -> int``.
+Each subcommand lives in its own module under :mod:`tendrilsim._cli`, which imports the library
+only when the command runs, so that ``tendrilsim --help`` answers fast. A subcommand module
+defines ``HELP`` (its one-line help), ``register(subparsers)`` (argparse only) and
+``run(args) -> int``. Only the command being run registers its arguments; the others appear by
+name and help line, which is all that the top-level help and argparse's "invalid choice" need.
 
 Exit codes: 0 success (for ``run``: any outcome of a valid scenario), 2 invalid input (a message per
 problem on stderr, no traceback), 130 interrupted.
@@ -13,9 +15,12 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
-from collections.abc import Sequence
 
 from tendrilsim.errors import InputError
+
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing (fast --help)
+if TYPE_CHECKING:
+    from collections.abc import Sequence
 
 #: subcommand name -> module under tendrilsim._cli
 COMMANDS: dict[str, str] = {
@@ -29,8 +34,15 @@ COMMANDS: dict[str, str] = {
 }
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """Build the argument parser with every subcommand registered."""
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """Build the argument parser.
+
+    Parameters
+    ----------
+    command : str, optional
+        Register the arguments of this subcommand only (the others by name and help line);
+        by default every subcommand gets its arguments.
+    """
     from tendrilsim import __version__
 
     parser = argparse.ArgumentParser(
@@ -39,16 +51,28 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"tendrilsim {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for module in COMMANDS.values():
+    for name, module in COMMANDS.items():
         mod = importlib.import_module(f"tendrilsim._cli.{module}")
-        mod.register(sub)
+        if command is None or name == command:
+            mod.register(sub)
+        else:
+            sub.add_parser(name, help=mod.HELP)
     return parser
+
+
+def _command(argv: Sequence[str]) -> str:
+    """The subcommand named in ``argv`` ("" if none): its first word that is not an option."""
+    for word in argv:
+        if not word.startswith("-"):
+            return word
+    return ""
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit code."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    words = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(_command(words))
+    args = parser.parse_args(words)
     if args.command is None:
         parser.print_help()
         return 0

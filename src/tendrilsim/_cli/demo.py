@@ -3,14 +3,21 @@
 from __future__ import annotations
 
 import argparse
-from typing import Any
+
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing (fast --help)
+if TYPE_CHECKING:
+    from typing import Any
+
+
+#: the one-line help of the command (``tendrilsim --help`` lists it)
+HELP = "print the frames of a tendril coiled into a helix (kinematics demo)"
 
 
 def register(sub: Any) -> None:
     """Add the ``demo`` subcommand."""
     p = sub.add_parser(
         "demo",
-        help="print the frames of a tendril coiled into a helix (kinematics demo)",
+        help=HELP,
         description="Coil a 50 mm, 100-section tendril into a helix of 1 mm radius and 4 turns "
         "(constant curvature and torsion; the helix axis is tilted by its pitch angle since the "
         "tendril starts along z) and print every tenth section frame.",

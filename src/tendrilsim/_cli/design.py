@@ -10,7 +10,10 @@ null).
 from __future__ import annotations
 
 import argparse
-from typing import Any
+
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing (fast --help)
+if TYPE_CHECKING:
+    from typing import Any
 
 _NEED_UNIT = {"length", "temperature", "pressure"}
 _EXAMPLES = {"length": "0.5 mm", "temperature": "25 degC", "pressure": "28 GPa"}
@@ -21,11 +24,15 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--plot", metavar="FILE", help="write a figure (.png, .pdf, .svg)")
 
 
+#: the one-line help of the command (``tendrilsim --help`` lists it)
+HELP = "spring, perversion, capstan and SMA actuator calculators (paper sections 2 and 4)"
+
+
 def register(sub: Any) -> None:
     """Add the ``design`` subcommand and its four calculators."""
     p = sub.add_parser(
         "design",
-        help="spring, perversion, capstan and SMA actuator calculators (paper sections 2 and 4)",
+        help=HELP,
         description="Design calculators: the free-coiling spring (Eq. 1, 2, 10), the perversion "
         "centreline, the capstan grip of the coils, and NiTi SMA actuators (Eq. 11 and a lumped "
         "electro-thermal model with hysteresis). Quantities take units, e.g. '0.5mm', '25degC'.",

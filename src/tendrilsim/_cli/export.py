@@ -3,18 +3,24 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
-from typing import Any
+
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing (fast --help)
+if TYPE_CHECKING:
+    from typing import Any
 
 _SUFFIX = {"urdf": ".urdf", "mjcf": ".xml"}
 _FORMAT_OF_SUFFIX = {".urdf": "urdf", ".xml": "mjcf", ".mjcf": "mjcf"}
+
+
+#: the one-line help of the command (``tendrilsim --help`` lists it)
+HELP = "export a tendril state to URDF or MJCF (MuJoCo)"
 
 
 def register(sub: Any) -> None:
     """Add the ``export`` subcommand."""
     p = sub.add_parser(
         "export",
-        help="export a tendril state to URDF or MJCF (MuJoCo)",
+        help=HELP,
         description="Write the tendril of a scenario (simulated first) or of a result folder, in "
         "one state, as the paper's rigid-chain equivalent (Table 1): URDF (with the joint "
         "values in FILE's stem + .joints.json and .joints.yaml) or MJCF (the joint values are "
@@ -70,6 +76,8 @@ def _length(value: str | None, flag: str) -> float | None:
 
 def run(args: argparse.Namespace) -> int:
     """Export; return the exit code."""
+    from pathlib import Path
+
     from tendrilsim.errors import InputError
     from tendrilsim.export import export_state, joints_path, to_mjcf, to_urdf
 

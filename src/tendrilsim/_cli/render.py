@@ -10,20 +10,26 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-from pathlib import Path
-from typing import TYPE_CHECKING, Any
 
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing (fast --help)
 if TYPE_CHECKING:
+    from pathlib import Path
+    from typing import Any
+
     from tendrilsim.result import Result
 
 FIGURE_NAMES = ("circumnutation", "touch", "coiling", "free_coiling", "trajectory", "joint_angles")
+
+
+#: the one-line help of the command (``tendrilsim --help`` lists it)
+HELP = "draw the figures of a saved result, or animate it"
 
 
 def register(sub: Any) -> None:
     """Add the ``render`` subcommand."""
     p = sub.add_parser(
         "render",
-        help="draw the figures of a saved result, or animate it",
+        help=HELP,
         description="Draw the figures of a result folder (written by `tendrilsim run`): "
         "circumnutation, first touch, coiling, free coiling, tip trajectory, joint angles (those "
         "that apply to the run). With --animate, write a video of the whole run instead (and the "
@@ -102,6 +108,7 @@ class ProgressBar:
 def run(args: argparse.Namespace) -> int:
     """Render; return the exit code."""
     import math
+    from pathlib import Path
 
     from tendrilsim.errors import InputError
     from tendrilsim.result import load_result

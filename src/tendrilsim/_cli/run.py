@@ -5,14 +5,21 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-from typing import Any
+
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing (fast --help)
+if TYPE_CHECKING:
+    from typing import Any
+
+
+#: the one-line help of the command (``tendrilsim --help`` lists it)
+HELP = "run a scenario and save its result"
 
 
 def register(sub: Any) -> None:
     """Add the ``run`` subcommand."""
     p = sub.add_parser(
         "run",
-        help="run a scenario and save its result",
+        help=HELP,
         description="Run a scenario file (TOML). Prints a summary; writes result.npz and "
         "summary.json into OUTDIR atomically. Exit 0 for any outcome of a valid scenario, 2 for "
         "an invalid one.",

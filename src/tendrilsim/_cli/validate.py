@@ -3,14 +3,21 @@
 from __future__ import annotations
 
 import argparse
-from typing import Any
+
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing (fast --help)
+if TYPE_CHECKING:
+    from typing import Any
+
+
+#: the one-line help of the command (``tendrilsim --help`` lists it)
+HELP = "check a scenario file"
 
 
 def register(sub: Any) -> None:
     """Add the ``validate`` subcommand."""
     p = sub.add_parser(
         "validate",
-        help="check a scenario file",
+        help=HELP,
         description="Check a scenario file: one message per problem (field, value, what is "
         "allowed), exit 2 if any; otherwise print the scenario in SI units and exit 0.",
     )

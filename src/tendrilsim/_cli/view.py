@@ -3,14 +3,21 @@
 from __future__ import annotations
 
 import argparse
-from typing import Any
+
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing (fast --help)
+if TYPE_CHECKING:
+    from typing import Any
+
+
+#: the one-line help of the command (``tendrilsim --help`` lists it)
+HELP = "write an interactive 3D viewer (one offline HTML file) of a saved result"
 
 
 def register(sub: Any) -> None:
     """Add the ``view`` subcommand."""
     p = sub.add_parser(
         "view",
-        help="write an interactive 3D viewer (one offline HTML file) of a saved result",
+        help=HELP,
         description="Write one self-contained HTML file (works offline, from disk) with the run "
         "in 3D: rotate and zoom, a time slider and a play button, the phase, the events and the "
         "summary. Exit 2 for a folder that is not a result.",

@@ -1,0 +1,121 @@
+"""Benchmark of what a user of the command line waits for: whole processes, start to exit.
+
+This is a report, not a test: it prints medians and PASS/FAIL against the targets of the
+tracker, and always exits 0.
+
+Targets (each a ratio to a baseline process timed in the same run, interleaved):
+
+1. ``tendrilsim run examples/paper_case1.toml -o DIR`` <= 2x ``python -c "import numpy, numba"``;
+2. ``tendrilsim --help`` <= 1.5x ``python -c pass`` + 30 ms.
+
+Each round runs every command once, in turn, so that a burst of load on this noisy 2-core machine
+hits all of them alike; the statistics are over rounds. Numba's cache is warmed first (one run),
+as it is on any machine after the first run, and so is Python's bytecode of tendrilsim (this
+workplace sets ``PYTHONDONTWRITEBYTECODE``; the script unsets it for its processes, as a normal
+install has compiled bytecode). ``run`` writes into a fresh temporary folder each time.
+
+Run:  .venv/bin/python benchmarks/bench_cli.py [--quick] [--json FILE]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+CASE1 = ROOT / "examples" / "paper_case1.toml"
+
+
+def _env() -> dict[str, str]:
+    env = dict(os.environ)
+    src = str(ROOT / "src")
+    env["PYTHONPATH"] = src + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+    env.setdefault("MPLBACKEND", "Agg")
+    # as after any install: Python may cache tendrilsim's bytecode (numpy's and numba's is cached
+    # by pip), so that the processes compare like with like
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    return env
+
+
+def _time(cmd: list[str], env: dict[str, str]) -> float:
+    t = time.perf_counter()
+    subprocess.run(cmd, env=env, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    return time.perf_counter() - t
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--quick", action="store_true", help="fewer rounds")
+    ap.add_argument("--json", metavar="FILE", help="write the numbers to FILE as JSON")
+    opts = ap.parse_args(argv)
+    rounds = 5 if opts.quick else 15
+    env = _env()
+    py = sys.executable
+    # the console script that pip installs next to the interpreter, as a user types it; it imports
+    # tendrilsim from PYTHONPATH (this checkout) first. Without it, python -m tendrilsim.
+    script = Path(sys.executable).with_name("tendrilsim")
+    cli = [str(script)] if script.exists() else [py, "-m", "tendrilsim"]
+    tmp = Path(tempfile.mkdtemp(prefix="bench_cli_"))
+    try:
+        out = tmp / "case1"
+        run = [*cli, "run", str(CASE1), "-o", str(out)]
+        commands = {
+            "python -c pass": [py, "-c", "pass"],
+            'python -c "import numpy, numba"': [py, "-c", "import numpy, numba"],
+            "tendrilsim --help": [*cli, "--help"],
+            "tendrilsim run case1 -o DIR": run,
+        }
+        _time(run, env)  # warm numba's cache (and the OS's file cache)
+        samples: dict[str, list[float]] = {k: [] for k in commands}
+        for _ in range(rounds):
+            for name, cmd in commands.items():
+                if out.exists():
+                    shutil.rmtree(out)
+                samples[name].append(_time(cmd, env))
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+    med = {k: statistics.median(v) for k, v in samples.items()}
+    print(f"Processes, median of {rounds} interleaved rounds (s):")
+    width = max(map(len, med))
+    for name, m in med.items():
+        lo, hi = min(samples[name]), max(samples[name])
+        print(f"  {name:<{width}}  {m:7.3f}   (min {lo:.3f}, max {hi:.3f})")
+    r_run = med["tendrilsim run case1 -o DIR"] / med['python -c "import numpy, numba"']
+    help_budget = 1.5 * med["python -c pass"] + 0.030
+    r_help = med["tendrilsim --help"] / help_budget
+    verdicts = [
+        ("run case 1 <= 2x import numpy, numba", f"{r_run:.2f}x", r_run <= 2.0),
+        (
+            "--help <= 1.5x python -c pass + 30 ms",
+            f"{med['tendrilsim --help'] * 1e3:.0f} ms vs {help_budget * 1e3:.0f} ms"
+            f" ({r_help:.2f}x of the budget)",
+            r_help <= 1.0,
+        ),
+    ]
+    print()
+    for target, measured, ok in verdicts:
+        print(f"  {target:<42} {measured:<34} {'PASS' if ok else 'FAIL'}")
+    if opts.json:
+        report = {
+            "rounds": rounds,
+            "samples_s": samples,
+            "median_s": med,
+            "verdicts": [{"target": t, "measured": m, "pass": ok} for t, m, ok in verdicts],
+        }
+        Path(opts.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(opts.json).write_text(json.dumps(report, indent=2), encoding="utf-8")
+        print(f"wrote {opts.json}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
