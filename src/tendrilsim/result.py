@@ -54,16 +54,17 @@ import math
 import os
 import shutil
 import tempfile
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, overload
 
 import numpy as np
 from numpy.typing import NDArray
 
 from tendrilsim.errors import InputError
 
-__all__ = ["FORMAT_VERSION", "OUTCOMES", "PHASES", "Event", "Result", "load_result"]
+__all__ = ["FORMAT_VERSION", "OUTCOMES", "PHASES", "Event", "Events", "Result", "load_result"]
 
 FORMAT_VERSION = 1
 
@@ -125,6 +126,121 @@ class Event:
     support: int = -1
 
 
+class Events(Sequence[Event]):
+    """The events of a run, in order, kept as arrays (the ``event_*`` arrays of ``result.npz``).
+
+    A sequence of :class:`Event`: indexing and iterating make the objects on demand, so that a
+    run with many thousands of coil contacts holds no Python object per event.
+
+    Parameters
+    ----------
+    time : array-like, shape (m,)
+        s.
+    kind : array-like of str, shape (m,)
+    section : array-like of int, shape (m,)
+        -1 if none.
+    point : array-like, shape (m, 3)
+        m, NaN if none.
+    support : array-like of int, shape (m,)
+        -1 if none.
+    """
+
+    __slots__ = ("kind", "point", "section", "support", "time")
+
+    def __init__(
+        self,
+        time: Any,
+        kind: Any,
+        section: Any,
+        point: Any,
+        support: Any,
+    ) -> None:
+        self.time = np.asarray(time, dtype=np.float64).reshape(-1)
+        self.kind = np.asarray(kind, dtype="U16").reshape(-1)
+        self.section = np.asarray(section, dtype=np.int64).reshape(-1)
+        self.point = np.asarray(point, dtype=np.float64).reshape(-1, 3)
+        self.support = np.asarray(support, dtype=np.int64).reshape(-1)
+        m = self.time.shape[0]
+        if not (self.kind.shape[0] == self.section.shape[0] == self.point.shape[0] == m) or (
+            self.support.shape[0] != m
+        ):
+            raise ValueError("the event arrays must have one entry per event each")
+
+    @classmethod
+    def of(cls, events: Iterable[Event]) -> Events:
+        """The events of a list of :class:`Event`."""
+        ev = list(events)
+        return cls(
+            [e.time for e in ev],
+            [e.kind for e in ev],
+            [e.section for e in ev],
+            [e.point for e in ev],
+            [e.support for e in ev],
+        )
+
+    @classmethod
+    def concat(cls, parts: Iterable[Events]) -> Events:
+        """The events of ``parts``, one after the other."""
+        ps = list(parts)
+        return cls(
+            np.concatenate([p.time for p in ps]) if ps else [],
+            np.concatenate([p.kind for p in ps]) if ps else [],
+            np.concatenate([p.section for p in ps]) if ps else [],
+            np.concatenate([p.point for p in ps]) if ps else np.zeros((0, 3)),
+            np.concatenate([p.support for p in ps]) if ps else [],
+        )
+
+    def __len__(self) -> int:
+        return int(self.time.shape[0])
+
+    @overload
+    def __getitem__(self, i: int) -> Event: ...
+
+    @overload
+    def __getitem__(self, i: slice) -> Events: ...
+
+    def __getitem__(self, i: int | slice) -> Event | Events:
+        if isinstance(i, slice):
+            return Events(
+                self.time[i], self.kind[i], self.section[i], self.point[i], self.support[i]
+            )
+        p = self.point[i]
+        return Event(
+            float(self.time[i]),
+            str(self.kind[i]),
+            int(self.section[i]),
+            (float(p[0]), float(p[1]), float(p[2])),
+            int(self.support[i]),
+        )
+
+    def __iter__(self) -> Iterator[Event]:
+        return (self[i] for i in range(len(self)))
+
+    def __repr__(self) -> str:
+        return f"Events({len(self)} events: {sorted(set(self.kind.tolist()))})"
+
+    def as_dicts(self) -> list[dict[str, Any]]:
+        """The events as ``summary.json`` lists them: time, kind, section, point (None if none),
+        support."""
+        return [
+            {
+                "time": t,
+                "kind": k,
+                "section": s,
+                "point": None if math.isnan(p[0]) else p,
+                "support": sp,
+            }
+            for t, k, s, p, sp in zip(
+                self.time.tolist(),
+                self.kind.tolist(),
+                self.section.tolist(),
+                self.point.tolist(),
+                self.support.tolist(),
+                strict=True,
+            )
+        ]
+
+
 @dataclass
 class Result:
     """A run's trajectory, events, outcome and summary (SI units).
@@ -145,7 +261,7 @@ class Result:
     bend_start: NDArray[np.float64]
     bend_end: NDArray[np.float64]
     final_clearance: NDArray[np.float64]
-    events: list[Event]
+    events: Events  #: a list of Event is accepted and converted
     summary: dict[str, Any]
     search_params: NDArray[np.float64]  #: mode, cone angle, growth, period, start, sign
     search_end: float  #: time the search stopped (s)
@@ -155,6 +271,10 @@ class Result:
     fc_end: float = math.nan
     fc_pull: float = 0.0
     fc_direction: NDArray[np.float64] = field(default_factory=lambda: np.zeros(3))
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.events, Events):
+            self.events = Events.of(self.events)
 
     # ---------------------------------------------------------------------------------------------
     @property
@@ -257,13 +377,11 @@ class Result:
             "bend_start": self.bend_start,
             "bend_end": self.bend_end,
             "final_clearance": self.final_clearance,
-            "event_time": np.array([e.time for e in self.events], dtype=np.float64),
-            "event_kind": np.array([e.kind for e in self.events], dtype="U16"),
-            "event_section": np.array([e.section for e in self.events], dtype=np.int64),
-            "event_point": np.array([e.point for e in self.events], dtype=np.float64).reshape(
-                -1, 3
-            ),
-            "event_support": np.array([e.support for e in self.events], dtype=np.int64),
+            "event_time": self.events.time,
+            "event_kind": self.events.kind,
+            "event_section": self.events.section,
+            "event_point": self.events.point,
+            "event_support": self.events.support,
             "search_params": self.search_params,
             "search_end": np.float64(self.search_end),
             "base_after_search": self.base_after_search,
@@ -343,18 +461,13 @@ def load_result(directory: str | os.PathLike[str]) -> Result:
             f"{d}: result format version {version} is newer than this tendrilsim reads "
             f"({FORMAT_VERSION}); upgrade tendrilsim"
         )
-    pts = data["event_point"]
-    events = [
-        Event(float(t), str(k), int(s), (float(p[0]), float(p[1]), float(p[2])), int(sp))
-        for t, k, s, p, sp in zip(
-            data["event_time"],
-            data["event_kind"],
-            data["event_section"],
-            pts,
-            data["event_support"],
-            strict=True,
-        )
-    ]
+    events = Events(
+        data["event_time"],
+        data["event_kind"],
+        data["event_section"],
+        data["event_point"],
+        data["event_support"],
+    )
     fc = data["fc"]
     return Result(
         time=data["time"],

@@ -27,7 +27,11 @@ from tendrilsim.geometry._kernels import (
     segment_sphere_contact,
     segment_sphere_min,
 )
-from tendrilsim.kinematics._kernels import chain_frames_into, section_into
+from tendrilsim.kinematics._kernels import (
+    chain_frames_into,
+    chain_rotations_between,
+    section_into,
+)
 
 SHAPE_COLUMNS = ("kind", "obstacle", "px", "py", "pz", "ux", "uy", "uz", "radius", "half_length")
 CYLINDER, SPHERE, PLANE = 0, 1, 2
@@ -622,19 +626,95 @@ def tips_into(
     base_out: np.ndarray,
     tip_out: np.ndarray,
 ) -> None:  # pragma: no cover - compiled
-    """Stem pose (N, 4, 4) and tip position (N, 3) of a result at each of ``times``."""
+    """Stem pose (N, 4, 4) and tip position (N, 3) of a result at each of ``times``.
+
+    Incremental, and exactly :func:`chain_frames_into` on the whole chain, to the last bit. That
+    kernel computes frame ``i + 1`` as rotation ``R_{i+1} = R_i A_i`` and position
+    ``T_{i+1} = c_i + T_i`` with the increment ``c_i = R_i a_i`` (``a_i`` the section's chord);
+    this one keeps, from the previous sample, the frames and increments up to its last bent
+    section, and recomputes
+
+    - rotations and increments only from the first section whose curvature (or, if bent, length)
+      changed, or from the stem if it turned;
+    - the increments of straight sections whose length changed (``c_i = z_i l_i``), and the
+      positions (one addition each) from the first section that changed, or from the stem if it
+      moved (search, free coiling);
+    - after the last bent section, only the tip: straight sections do not turn the frame.
+    """
     n = curvature.shape[0]
     k = np.empty(n)
     l = np.empty(n)
-    frames = np.empty((n + 1, 4, 4))
+    k_done = np.empty(n)  # the chain of sections 0 .. valid - 1 that `frames` and `inc` hold
+    l_done = np.empty(n)
+    frames = np.empty((n + 1, 4, 4))  # rotations (their positions column is not used)
+    inc = np.empty((n, 3))
+    pos = np.empty((n + 1, 3))
+    valid = -1
     for j in range(times.shape[0]):
+        B = base_out[j]
         state_into(
             times[j], search_params, search_end, base_after, curvature, section_length,
-            bend_start, bend_end, fc, base_out[j], k, l,
+            bend_start, bend_end, fc, B, k, l,
         )  # fmt: skip
-        chain_frames_into(k, l, phi, base_out[j], frames)
+        s_rot = 0  # first section whose rotation or increment must be recomputed
+        s_pos = 0  # first section whose position must be recomputed
+        if valid >= 0:
+            turned = False
+            moved = False
+            for r in range(3):
+                for c in range(3):
+                    if B[r, c] != frames[0, r, c]:
+                        turned = True
+                if B[r, 3] != pos[0, r]:
+                    moved = True
+            s_rot = 0 if turned else valid
+            s_pos = 0 if (turned or moved) else valid
+            for i in range(s_rot):
+                if k[i] != k_done[i] or (l[i] != l_done[i] and k[i] != 0.0):
+                    s_rot = i
+                    break
+            for i in range(min(s_pos, s_rot)):
+                if l[i] != l_done[i]:
+                    s_pos = i
+                    break
+            s_pos = min(s_pos, s_rot)
+        for r in range(4):
+            for c in range(4):
+                frames[0, r, c] = B[r, c]
         for r in range(3):
-            tip_out[j, r] = frames[n, r, 3]
+            pos[0, r] = B[r, 3]
+        tail = n  # sections tail .. n - 1 are straight
+        while tail > 0 and k[tail - 1] == 0.0:
+            tail -= 1
+        # straight sections before s_rot whose length changed: new increments, same rotation
+        for i in range(s_pos, min(s_rot, tail)):
+            if k[i] == 0.0 and l[i] != l_done[i]:
+                for r in range(3):
+                    inc[i, r] = frames[i, r, 2] * l[i]
+        if s_rot < tail:
+            chain_rotations_between(k, l, phi, s_rot, tail, frames, inc)
+        for i in range(s_pos, tail):
+            k_done[i] = k[i]
+            l_done[i] = l[i]
+        valid = tail
+        # positions: T_{i+1} = c_i + T_i from s_pos, then the straight tail
+        s0 = min(s_pos, tail)
+        x0, x1, x2 = pos[s0, 0], pos[s0, 1], pos[s0, 2]
+        for i in range(s0, tail):
+            x0 = inc[i, 0] + x0
+            x1 = inc[i, 1] + x1
+            x2 = inc[i, 2] + x2
+            pos[i + 1, 0] = x0
+            pos[i + 1, 1] = x1
+            pos[i + 1, 2] = x2
+        z0, z1, z2 = frames[tail, 0, 2], frames[tail, 1, 2], frames[tail, 2, 2]
+        for i in range(tail, n):
+            x0 = z0 * l[i] + x0
+            x1 = z1 * l[i] + x1
+            x2 = z2 * l[i] + x2
+        tip_out[j, 0] = x0
+        tip_out[j, 1] = x1
+        tip_out[j, 2] = x2
 
 
 # --------------------------------------------------------------------------------------------------

@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 from tendrilsim import mechanics as mech
 from tendrilsim.behaviour import _kernels as K
 from tendrilsim.geometry import ClosestPoints, Cylinder, Plane, Sphere
-from tendrilsim.result import FORMAT_VERSION, OUTCOMES, PHASES, Event, Result
+from tendrilsim.result import FORMAT_VERSION, OUTCOMES, PHASES, Event, Events, Result
 from tendrilsim.scenario import CylinderSpec, PlaneSpec, Scenario, SphereSpec
 
 __all__ = ["Simulator", "simulate"]
@@ -67,6 +67,37 @@ class _Touch:
     clearance: float = 0.0  # at the touch (negative: the support started inside the tendril)
 
 
+class _Touches:
+    """The touches of a run: the search's first one and the coiling's, kept as arrays.
+
+    ``table`` holds the coiling's touches, one row each (columns ``K.TOUCH_COLUMNS``); touch 0
+    is ``first``, touch ``i > 0`` is row ``i - 1``.
+    """
+
+    def __init__(self, first: _Touch, table: NDArray[np.float64] | None = None) -> None:
+        self.first = first
+        self.table = np.zeros((0, len(K.TOUCH_COLUMNS))) if table is None else table
+        self.section = np.concatenate([[first.section], self.table[:, 1]]).astype(np.int64)
+        self.shape = np.concatenate([[first.shape], self.table[:, 2]]).astype(np.int64)
+
+    def __len__(self) -> int:
+        return 1 + self.table.shape[0]
+
+    def __getitem__(self, i: int) -> _Touch:
+        i = i + len(self) if i < 0 else i
+        if i == 0:
+            return self.first
+        row = self.table[i - 1]
+        return _Touch(
+            float(row[0]), int(row[1]), int(row[2]), row[3:6].copy(), row[6:9].copy(),
+            float(row[9]),
+        )  # fmt: skip
+
+    def last_on(self, shape: int) -> _Touch:
+        """The last touch on shape ``shape``."""
+        return self[int(np.nonzero(self.shape == shape)[0][-1])]
+
+
 class Simulator:
     """Runs one scenario: ``Simulator(scenario).run()`` returns a :class:`~tendrilsim.Result`.
 
@@ -105,7 +136,7 @@ class Simulator:
             ]
         )
         self.origin = np.zeros(3)
-        self.events: list[Event] = []
+        self._events: list[Event | Events] = []  # in order; Events: the coiling's contacts
 
     # ---------------------------------------------------------------------------------------------
     def _base(self, t: float) -> NDArray[np.float64]:
@@ -124,14 +155,26 @@ class Simulator:
         self, time: float, kind: str, touch: _Touch | None = None, section: int = -1
     ) -> None:
         if touch is None:
-            self.events.append(Event(time, kind, section))
+            self._events.append(Event(time, kind, section))
         else:
             p = touch.point
-            self.events.append(
+            self._events.append(
                 Event(
                     time, kind, touch.section, (float(p[0]), float(p[1]), float(p[2])), touch.shape
                 )
             )
+
+    def _all_events(self) -> Events:
+        """The events so far, in order, as one :class:`~tendrilsim.result.Events`."""
+        parts: list[Events] = []
+        single: list[Event] = []
+        for e in self._events:
+            if isinstance(e, Event):
+                single.append(e)
+            else:
+                parts += [Events.of(single), e]
+                single = []
+        return Events.concat([*parts, Events.of(single)])
 
     def _grow_to(self, length: float) -> None:
         """The tendril's length when the search stops (it grows only while it searches)."""
@@ -187,7 +230,7 @@ class Simulator:
     def coil(
         self, first: _Touch, base: NDArray[np.float64], k: NDArray[np.float64],
         phi: NDArray[np.float64], bend_start: NDArray[np.float64], bend_end: NDArray[np.float64],
-    ) -> tuple[str, list[_Touch], float]:  # fmt: skip
+    ) -> tuple[str, _Touches, float]:  # fmt: skip
         """Reflex coiling from the first touch; fills ``k``, ``phi`` and the bending times.
 
         Returns the outcome, the touches (first included) and the time coiling ended.
@@ -211,16 +254,21 @@ class Simulator:
                 break
             self._progress("coiling", 0.25 + 0.5 * (touched + 1) / n)
         t_end = t
-        touches = [first]
-        for row in table[:m]:
-            touch = _Touch(
-                float(row[0]), int(row[1]), int(row[2]), row[3:6].copy(), row[6:9].copy(),
-                float(row[9]),
-            )  # fmt: skip
-            touches.append(touch)
-            other = self.roles[touch.shape] == "obstacle" or touch.shape != first.shape
-            kind = "obstructed" if other else "coil_contact"
-            self._event(touch.time, kind, touch)
+        touches = _Touches(first, table[:m])
+        # one event per touch, as arrays: "obstructed" on an obstacle or another shape
+        shape = touches.shape[1:]
+        obstacle = np.array([role == "obstacle" for role in self.roles], dtype=bool)
+        other = obstacle[shape] | (shape != first.shape)
+        rows = touches.table
+        self._events.append(
+            Events(
+                rows[:, 0],
+                np.where(other, "obstructed", "coil_contact"),
+                rows[:, 1].astype(int),
+                rows[:, 3:6],
+                shape,
+            )
+        )
         if status == K.LIMIT_REACHED or (
             status == K.GRASPED and not np.isnan(bend_end[n - 1]) and touches[-1].section < n - 1
         ):
@@ -242,7 +290,7 @@ class Simulator:
         phi = np.zeros(n)
         bend_start = np.full(n, np.nan)
         bend_end = np.full(n, np.nan)
-        self.events = [Event(0.0, "start")]
+        self._events = [Event(0.0, "start")]
         self._progress("search", 0.0)
         touch = self.search()
         if touch is None:
@@ -253,7 +301,7 @@ class Simulator:
         cn = sc.circumnutation
         t_end_search = touch.time if touch is not None else cn.max_periods * cn.period
         base = self._base(t_end_search)
-        touches: list[_Touch] = []
+        touches: _Touches | None = None
         outcome: str
         t_end = t_end_search
         if touch is None:
@@ -261,7 +309,7 @@ class Simulator:
             self._event(t_end, "not_found")
         else:
             self._event(touch.time, "contact", touch)
-            touches = [touch]
+            touches = _Touches(touch)
             spec = sc.support[touch.shape]
             td = sc.tendril
             if spec.role == "obstacle":
@@ -292,8 +340,8 @@ class Simulator:
         fc_info: dict[str, Any] | None = None
         fc_sections, fc_start, fc_stop, pull = 0, math.nan, math.nan, 0.0
         direction = np.zeros(3)
-        if touch is not None and touches:
-            first = touches[0]
+        if touches is not None:
+            first = touches.first
             l0 = first.arclength
             n_c = l1 = 0.0  # a contact at the stem leaves no free-coiling part
             if l0 > 0:
@@ -331,7 +379,7 @@ class Simulator:
             time=np.zeros(0), phase=np.zeros(0, dtype=np.int64), base_transform=np.zeros((0, 4, 4)),
             fc_length=np.zeros(0), stem_position=np.zeros((0, 3)), tip_position=np.zeros((0, 3)),
             section_length=np.full(n, ls), curvature=k, phi=phi, bend_start=bend_start,
-            bend_end=bend_end, final_clearance=np.zeros(n), events=self.events, summary={},
+            bend_end=bend_end, final_clearance=np.zeros(n), events=self._all_events(), summary={},
             search_params=self.params.copy(), search_end=t_end_search,
             base_after_search=base.copy(), fc_sections=fc_sections, fc_start=fc_start,
             fc_end=fc_stop, fc_pull=pull, fc_direction=direction,
@@ -343,7 +391,7 @@ class Simulator:
         return result
 
     # ---------------------------------------------------------------------------------------------
-    def _sample(self, r: Result, t_search: float, t_end: float, touches: list[_Touch]) -> None:
+    def _sample(self, r: Result, t_search: float, t_end: float, touches: _Touches | None) -> None:
         sc = self.sc
         cn = sc.circumnutation
         n_search = max(2, math.ceil(sc.output.samples_per_period * t_search / cn.period) + 1)
@@ -355,7 +403,8 @@ class Simulator:
         if r.fc_sections > 0:
             times.append(np.linspace(r.fc_start, r.fc_end, sc.output.fc_samples))
         # every event but the many coil contacts (the coil samples cover those)
-        times.append(np.array([e.time for e in self.events if e.kind != "coil_contact"] + [t_end]))
+        ev = r.events
+        times.append(np.concatenate([ev.time[ev.kind != "coil_contact"], [t_end]]))
         t = np.unique(np.concatenate(times))
         N = t.shape[0]
         phase = np.full(N, SEARCH, dtype=np.int64)
@@ -369,7 +418,7 @@ class Simulator:
             t, r.search_params, r.search_end, r.base_after_search, r.curvature, r.phi,
             r.section_length, r.bend_start, r.bend_end, r.fc_vector(), base, tip,
         )  # fmt: skip
-        l0 = touches[0].arclength if touches else self.L
+        l0 = touches.first.arclength if touches is not None else self.L
         fc_len = np.full(N, l0)
         if r.fc_sections > 0:
             s = np.clip((t - r.fc_start) / (r.fc_end - r.fc_start), 0.0, 1.0)
@@ -388,17 +437,20 @@ class Simulator:
         r.final_clearance = clr
 
     def _summary(
-        self, r: Result, outcome: str, touches: list[_Touch], fc_info: dict[str, Any] | None,
-        t_end: float,
+        self, r: Result, outcome: str, touches: _Touches | None,
+        fc_info: dict[str, Any] | None, t_end: float,
     ) -> dict[str, Any]:  # fmt: skip
         sc = self.sc
         B, kk, pp, ll = r.state_at(t_end)
-        first = touches[0] if touches else None
-        touch_order = [t.section for t in touches if self.roles[t.shape] == "support"]
+        first = touches.first if touches is not None else None
+        support_role = np.array([role == "support" for role in self.roles], dtype=bool)
+        touch_order = (
+            touches.section[support_role[touches.shape]].tolist() if touches is not None else []
+        )
         rep = sc.coiling.report_tolerance
         rep = 0.05 * self.ls if rep is None else rep
         contact_sections: list[int] = []
-        if touches and outcome in ("grasped", "limit_reached", "obstructed"):
+        if touches is not None and outcome in ("grasped", "limit_reached", "obstructed"):
             # the final chords within the report tolerance of a support (free coiling does not
             # move the grasping part); see docs/scenario.md
             supports = self.table[self.table[:, 1] < 0.5]
@@ -410,20 +462,26 @@ class Simulator:
                 np.empty(self.n, dtype=np.int64),
             )  # fmt: skip
             in_reach = clr <= sc.tendril.radius + rep
-            first = touches[0]
-            contact_sections = [int(i) for i in np.nonzero(in_reach)[0] if i >= first.section]
-        elif touches:
-            contact_sections = [touches[0].section]
+            first = touches.first
+            reach = np.nonzero(in_reach)[0]
+            contact_sections = reach[reach >= first.section].tolist()
+        elif touches is not None:
+            contact_sections = [touches.first.section]
         coils: float | None = None
         wrapped: float | None = None
         circumferences: float | None = None
         support: dict[str, Any] | None = None
-        on_first = [t for t in touches if first is not None and t.shape == first.shape]
-        coiled = outcome in ("grasped", "limit_reached", "obstructed") and len(on_first) > 1
+        on_first = (
+            int(np.count_nonzero(touches.shape == first.shape))
+            if touches is not None and first is not None
+            else 0
+        )
+        coiled = outcome in ("grasped", "limit_reached", "obstructed") and on_first > 1
         if first is not None and self.roles[first.shape] == "support":
             spec = sc.support[first.shape]
             support = {"index": first.shape, "kind": spec.kind, "name": spec.name}
-            last = [t for t in touches if t.shape == first.shape][-1]  # on the coiled support
+            assert touches is not None
+            last = touches.last_on(first.shape)  # on the coiled support
             shape = self.shapes[first.shape]
             if coiled:
                 wrapped = max(last.arclength - first.arclength, 0.0)
@@ -488,16 +546,7 @@ class Simulator:
                 "length": ll.tolist(),
                 "min_clearance": float(np.min(r.final_clearance)) if self.n else None,
             },
-            "events": [
-                {
-                    "time": e.time,
-                    "kind": e.kind,
-                    "section": e.section,
-                    "point": None if math.isnan(e.point[0]) else list(e.point),
-                    "support": e.support,
-                }
-                for e in self.events
-            ],
+            "events": r.events.as_dicts(),
             "phases": list(PHASES),
             "units": {
                 "length": "m",
@@ -549,10 +598,12 @@ def _support_geometry(spec: CylinderSpec | SphereSpec | PlaneSpec) -> dict[str, 
 
 def _wrap_turns(frames: NDArray[np.float64], first: _Touch, last: _Touch, cyl: Cylinder) -> float:
     """Turns about the cylinder's axis of the tendril from the first to the last contact point."""
-    pts = [first.point]
-    pts += [frames[i, :3, 3] for i in range(first.section + 1, last.section + 1)]
-    pts.append(last.point)
-    P = np.asarray(pts) - cyl.center
+    P = (
+        np.concatenate(
+            [[first.point], frames[first.section + 1 : last.section + 1, :3, 3], [last.point]]
+        )
+        - cyl.center
+    )
     a = cyl.axis
     e1 = np.cross(a, [1.0, 0.0, 0.0])
     if np.linalg.norm(e1) < 1e-6:

@@ -86,33 +86,33 @@ def chain_frames_into(
         nothing: it is made where a value changes (NaN never equals the previous value). At the
         first invalid value the kernel stops and returns False, with ``out`` unfinished.
     """
-    n = k.shape[0]
     for r in range(4):
         for c in range(4):
             out[0, r, c] = base[r, c]
-    k_prev = math.nan
-    l_prev = math.nan
-    p_prev = math.nan
-    sh = ch = d = cp = sp = 0.0
-    for i in range(n):
-        # the trigonometry of the bending angle is shared by runs of equal sections (a coil, the
-        # straight part): recompute it only when (k, l) changes
-        if k[i] != k_prev or l[i] != l_prev:
-            k_prev = k[i]
-            l_prev = l[i]
-            if not (math.isfinite(k_prev) and math.isfinite(l_prev) and l_prev >= 0.0):
-                return False
-            h = 0.5 * k_prev * l_prev
-            sh = math.sin(h)
-            ch = math.cos(h)
-            d = l_prev * (sh / h if h != 0.0 else 1.0)
-        if phi[i] != p_prev:  # likewise the bending plane (the straight part has phi = 0)
-            p_prev = phi[i]
-            if not math.isfinite(p_prev):
-                return False
-            cp = math.cos(p_prev)
-            sp = math.sin(p_prev)
-        # out[i + 1] = out[i] @ A with A's entries as scalars (the rows of A as _fill_section)
+    return chain_frames_between(k, l, phi, 0, k.shape[0], out)
+
+
+@njit(cache=True, inline="always")
+def _step(
+    out: np.ndarray, i: int, sh: float, ch: float, d: float, cp: float, sp: float
+) -> tuple[float, float, float]:  # pragma: no cover - compiled
+    """Rotation (and last row) of frame ``i + 1`` from frame ``i`` and section ``i``, written into
+    ``out``; returns the position increment ``c = R_i a`` (``T_{i+1} = c + T_i``).
+
+    The section is given by ``sin h, cos h``, its chord ``d`` and ``cos phi, sin phi``
+    (:func:`_fill_section`); its entries are scalars, and a straight one (``h = 0``, ``A = (I,
+    (0, 0, d))``) is a copy and ``c = z d``: what the full product gives, to the last bit (its
+    other terms are signed zeros), at a fraction of the cost.
+    """
+    if sh == 0.0 and ch == 1.0:
+        for r in range(3):
+            out[i + 1, r, 0] = out[i, r, 0]
+            out[i + 1, r, 1] = out[i, r, 1]
+            out[i + 1, r, 2] = out[i, r, 2]
+        c0 = out[i, 0, 2] * d
+        c1 = out[i, 1, 2] * d
+        c2 = out[i, 2, 2] * d
+    else:
         vm = -2.0 * sh * sh  # cos(2h) - 1
         st = 2.0 * sh * ch  # sin(2h)
         a00 = cp * cp * vm + 1.0
@@ -131,12 +131,86 @@ def chain_frames_into(
             out[i + 1, r, 0] = p0 * a00 + p1 * a01 + p2 * -a02
             out[i + 1, r, 1] = p0 * a01 + p1 * a11 + p2 * -a12
             out[i + 1, r, 2] = p0 * a02 + p1 * a12 + p2 * a22
-            out[i + 1, r, 3] = p0 * a03 + p1 * a13 + p2 * a23 + out[i, r, 3]
-        out[i + 1, 3, 0] = 0.0
-        out[i + 1, 3, 1] = 0.0
-        out[i + 1, 3, 2] = 0.0
-        out[i + 1, 3, 3] = 1.0
+        c0 = out[i, 0, 0] * a03 + out[i, 0, 1] * a13 + out[i, 0, 2] * a23
+        c1 = out[i, 1, 0] * a03 + out[i, 1, 1] * a13 + out[i, 1, 2] * a23
+        c2 = out[i, 2, 0] * a03 + out[i, 2, 1] * a13 + out[i, 2, 2] * a23
+    out[i + 1, 3, 0] = 0.0
+    out[i + 1, 3, 1] = 0.0
+    out[i + 1, 3, 2] = 0.0
+    out[i + 1, 3, 3] = 1.0
+    return c0, c1, c2
+
+
+@njit(cache=True)
+def _chain_between(
+    k: np.ndarray,
+    l: np.ndarray,
+    phi: np.ndarray,
+    start: int,
+    stop: int,
+    out: np.ndarray,
+    inc: np.ndarray,
+    positions: bool,
+) -> bool:  # pragma: no cover - compiled
+    """Frames ``start + 1 .. stop`` from frame ``start``: rotations always; positions if
+    ``positions``, else the increments ``inc[i]`` (see :func:`chain_frames_into` for the return).
+    """
+    k_prev = math.nan
+    l_prev = math.nan
+    p_prev = math.nan
+    sh = ch = d = cp = sp = 0.0
+    for i in range(start, stop):
+        # the trigonometry of the bending angle is shared by runs of equal sections (a coil, the
+        # straight part): recompute it only when (k, l) changes
+        if k[i] != k_prev or l[i] != l_prev:
+            k_prev = k[i]
+            l_prev = l[i]
+            if not (math.isfinite(k_prev) and math.isfinite(l_prev) and l_prev >= 0.0):
+                return False
+            h = 0.5 * k_prev * l_prev
+            sh = math.sin(h)
+            ch = math.cos(h)
+            d = l_prev * (sh / h if h != 0.0 else 1.0)
+        if phi[i] != p_prev:  # likewise the bending plane (the straight part has phi = 0)
+            p_prev = phi[i]
+            if not math.isfinite(p_prev):
+                return False
+            cp = math.cos(p_prev)
+            sp = math.sin(p_prev)
+        c0, c1, c2 = _step(out, i, sh, ch, d, cp, sp)
+        if positions:
+            out[i + 1, 0, 3] = c0 + out[i, 0, 3]
+            out[i + 1, 1, 3] = c1 + out[i, 1, 3]
+            out[i + 1, 2, 3] = c2 + out[i, 2, 3]
+        else:
+            inc[i, 0] = c0
+            inc[i, 1] = c1
+            inc[i, 2] = c2
     return True
+
+
+@njit(cache=True)
+def chain_frames_between(
+    k: np.ndarray, l: np.ndarray, phi: np.ndarray, start: int, stop: int, out: np.ndarray
+) -> bool:  # pragma: no cover - compiled
+    """:func:`chain_frames_into` for sections ``start .. stop - 1`` only: writes frames
+    ``start + 1 .. stop`` from frame ``start`` (already in ``out``)."""
+    return _chain_between(k, l, phi, start, stop, out, out[0, :3, :], True)
+
+
+@njit(cache=True)
+def chain_rotations_between(
+    k: np.ndarray,
+    l: np.ndarray,
+    phi: np.ndarray,
+    start: int,
+    stop: int,
+    out: np.ndarray,
+    inc: np.ndarray,
+) -> bool:  # pragma: no cover - compiled
+    """As :func:`chain_frames_between`, but writes the position increments ``inc[i]`` (shape
+    (n, 3); ``T_{i+1} = inc[i] + T_i``) instead of the positions, which are left unchanged."""
+    return _chain_between(k, l, phi, start, stop, out, inc, False)
 
 
 @njit(cache=True)
