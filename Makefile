@@ -39,6 +39,8 @@ gallery: $(STAMP)
 bench: $(STAMP)
 	$(PY) benchmarks/bench_inner_step.py
 	$(PY) benchmarks/bench_simulator.py
+	$(PY) benchmarks/bench_large_n.py
+	$(PY) benchmarks/bench_cli.py
 	$(PY) benchmarks/bench_animation.py
 
 clean:

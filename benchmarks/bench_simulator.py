@@ -1,7 +1,9 @@
 """Benchmark of the simulator on the paper's case 1 (issue: simulator performance).
 
 Targets: case 1 with ``exact`` <= 20 ms per run after warm-up; with ``stepping`` at 0.1 deg
-<= 1 s; cost per section within 2x from n = 100 to n = 10,000 sections.
+<= 1 s; cost per section within 2x from n = 100 to n = 10,000 sections; ``load_scenario`` of
+case 1 <= 0.3x ``simulate`` of case 1 (both timed in turn, medians; after a first load, as every
+load after the first in a process: pint, if a unit needs it, is loaded once).
 
 Run: ``python benchmarks/bench_simulator.py [--quick] [--json FILE]``. Prints medians over
 repeated runs (the machine has 2 noisy cores) and the ratios; always exits 0 (a report, not a test).
@@ -41,6 +43,21 @@ def median_time(sc: Any, repeat: int) -> tuple[float, float, float]:
         times.append(time.perf_counter() - t)
     times.sort()
     return statistics.median(times), times[0], times[-1]
+
+
+def load_vs_simulate(rounds: int) -> tuple[float, float]:
+    """Medians (s) of ``load_scenario(case 1)`` and ``simulate`` of it, timed in turn."""
+    sc = tendrilsim.load_scenario(CASE1)
+    tendrilsim.simulate(sc)
+    loads, sims = [], []
+    for _ in range(rounds):
+        t = time.perf_counter()
+        tendrilsim.load_scenario(CASE1)
+        loads.append(time.perf_counter() - t)
+        t = time.perf_counter()
+        tendrilsim.simulate(sc)
+        sims.append(time.perf_counter() - t)
+    return statistics.median(loads), statistics.median(sims)
 
 
 def main() -> None:
@@ -92,10 +109,18 @@ def main() -> None:
         f"exact cost per section, n=10,000 / n=100: {ratio:.2f} (target <= 2): "
         f"{'PASS' if ratio <= 2.0 else 'FAIL'}"
     )
+    load, sim = load_vs_simulate(21 if args.quick else 101)
+    print(
+        f"load_scenario(case 1) {load * 1e3:.2f} ms / simulate(case 1) {sim * 1e3:.2f} ms ="
+        f" {load / sim:.3f} (target <= 0.3): {'PASS' if load / sim <= 0.3 else 'FAIL'}"
+    )
     out["targets"] = {
         "exact_ms": exact100 * 1e3,
         "stepping_ms": step100 * 1e3,
         "per_section_ratio": ratio,
+        "load_scenario_ms": load * 1e3,
+        "simulate_case1_ms": sim * 1e3,
+        "load_over_simulate": load / sim,
     }
     if args.json:
         Path(args.json).write_text(json.dumps(out, indent=2))
