@@ -188,3 +188,73 @@ def test_clearance_fast_path_errors(shape: object) -> None:
         shape.clearance(np.zeros((4, 4)), np.zeros((4, 4)))  # type: ignore[attr-defined]
     with pytest.raises(ValueError, match="out must be"):
         shape.clearance(np.zeros((4, 3)), np.zeros((4, 3)), out=np.empty(3))  # type: ignore[attr-defined]
+
+
+# --------------------------------------------------------------------------------------------------
+# the samples of a run: tips_into against the state and the chain at each time
+
+
+def _case1(**changes: dict[str, object]) -> object:
+    import copy
+    import tomllib
+    from pathlib import Path
+
+    from tendrilsim.scenario import scenario_from_dict
+
+    case = Path(__file__).resolve().parents[1] / "examples" / "paper_case1.toml"
+    d = copy.deepcopy(tomllib.loads(case.read_text()))
+    for table, fields in changes.items():
+        d.setdefault(table, {}).update(fields)
+    return scenario_from_dict(d)
+
+
+SAMPLED = {
+    "case 1": {},
+    "case 1, 700 sections": {"tendril": {"sections": 700}},
+    "growing, 2d": {
+        "tendril": {"growth_rate": "0.1 mm/s", "max_length": "60 mm", "sections": 150},
+        "circumnutation": {"mode": "2d"},
+    },
+    "stepping": {"coiling": {"method": "stepping", "angle_step": "0.5 deg"}},
+    "no free coiling": {"free_coiling": {"enabled": False}},
+}
+
+
+@pytest.mark.parametrize("name", list(SAMPLED))
+def test_tips_are_the_chain_at_each_sample(name: str) -> None:
+    """Reference: state_into then chain_frames_into on the whole chain, at every sample time,
+    in any order of the times (the general path) and in order (the run's), to the last bit."""
+    import tendrilsim
+    from tendrilsim.behaviour import _kernels as K
+    from tendrilsim.kinematics._kernels import chain_frames_into
+
+    r = tendrilsim.simulate(_case1(**SAMPLED[name]))  # type: ignore[arg-type]
+    n = r.n_sections
+    times = np.concatenate([r.time, np.linspace(0.0, r.time[-1], 37)])  # and between samples
+    N = times.shape[0]
+    ref_tip = np.empty((N, 3))
+    ref_base = np.empty((N, 4, 4))
+    k, length, frames = np.empty(n), np.empty(n), np.empty((n + 1, 4, 4))
+    fcv = r.fc_vector()
+    for j, t in enumerate(times):
+        K.state_into(
+            t, r.search_params, r.search_end, r.base_after_search, r.curvature,
+            r.section_length, r.bend_start, r.bend_end, fcv, ref_base[j], k, length,
+        )  # fmt: skip
+        chain_frames_into(k, length, r.phi, ref_base[j], frames)
+        ref_tip[j] = frames[n, :3, 3]
+    args = (r.search_params, r.search_end, r.base_after_search, r.curvature, r.phi)
+    more = (r.section_length, r.bend_start, r.bend_end, fcv)
+    ordered = np.argsort(times, kind="stable")
+    for f, order in (
+        (K.tips_into, np.arange(N)),  # times out of order: the general path
+        (K.tips_into, ordered),  # in order: the in-order path
+        (K._tips_general, ordered),
+        (K._tips_in_order, ordered),
+    ):
+        base, tip = np.empty((N, 4, 4)), np.empty((N, 3))
+        f(times[order], *args, *more, base, tip)
+        assert np.array_equal(tip, ref_tip[order]), name
+        assert np.array_equal(base, ref_base[order]), name
+    # the run's own samples went through the in-order path
+    assert np.array_equal(r.tip_position, ref_tip[: r.time.shape[0]])

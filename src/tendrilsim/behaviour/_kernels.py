@@ -557,6 +557,67 @@ def step_bend(
 # the state of a result at any time (used by Result.state_at and the sampling of a run)
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _curvature_at(t: float, s0: float, e: float, kappa: float) -> float:  # pragma: no cover
+    """Curvature at time ``t`` of a section bent to ``kappa`` from ``s0`` to ``e`` (NaN: never)."""
+    if math.isnan(s0) or t <= s0:
+        return 0.0
+    d = e - s0
+    f = 1.0 if (d <= 0.0 or t >= e) else (t - s0) / d
+    return kappa * f
+
+
+@_jit
+def _lengths_at(
+    t: float, search_params: np.ndarray, search_end: float, fc: np.ndarray, n: int
+) -> tuple[float, int, float]:  # pragma: no cover - compiled
+    """How the sections' lengths differ at time ``t`` from ``section_length``:
+    ``(lt, m, short)``: every length is ``lt`` if ``lt`` is not NaN (the search grows the
+    tendril), and sections ``0 .. m - 1`` are ``short`` shorter (free coiling)."""
+    lt = math.nan
+    p = search_params
+    if t < search_end and p.shape[0] > 8 and p[6] > 0.0:
+        lt = length_at(t, p, 0.0) / n
+    m = int(fc[0])
+    t0 = fc[1]
+    t1 = fc[2]
+    short = 0.0
+    if m > 0 and not math.isnan(t0) and t > t0:
+        s = 1.0 if t >= t1 else (t - t0) / (t1 - t0)
+        short = fc[3] * s / m
+    else:
+        m = 0
+    return lt, m, short
+
+
+@_jit
+def _base_at(
+    t: float,
+    search_params: np.ndarray,
+    search_end: float,
+    base_after: np.ndarray,
+    fc: np.ndarray,
+    base_out: np.ndarray,
+) -> None:  # pragma: no cover - compiled
+    """The stem pose at time ``t`` (see :func:`state_into`)."""
+    if t < search_end:
+        p = search_params
+        base_pose(t, int(p[0]), p[1], p[2], p[3], p[4], p[5], base_out)
+        for r in range(3):
+            base_out[r, 3] = base_after[r, 3]
+    else:
+        for r in range(4):
+            for c in range(4):
+                base_out[r, c] = base_after[r, c]
+    m = int(fc[0])
+    t0 = fc[1]
+    t1 = fc[2]
+    if m > 0 and not math.isnan(t0) and t > t0:
+        s = 1.0 if t >= t1 else (t - t0) / (t1 - t0)
+        for r in range(3):
+            base_out[r, 3] += fc[4 + r] * fc[3] * s
+
+
 @_jit
 def state_into(
     t: float,
@@ -578,37 +639,13 @@ def state_into(
     """
     n = curvature.shape[0]
     for i in range(n):
-        s0 = bend_start[i]
-        if math.isnan(s0) or t <= s0:
-            k_out[i] = 0.0
-        else:
-            d = bend_end[i] - s0
-            f = 1.0 if (d <= 0.0 or t >= bend_end[i]) else (t - s0) / d
-            k_out[i] = curvature[i] * f
-        l_out[i] = section_length[i]
-    if t < search_end:
-        p = search_params
-        if p.shape[0] > 8 and p[6] > 0.0:
-            lt = length_at(t, p, 0.0) / n
-            for i in range(n):
-                l_out[i] = lt
-        base_pose(t, int(p[0]), p[1], p[2], p[3], p[4], p[5], base_out)
-        for r in range(3):
-            base_out[r, 3] = base_after[r, 3]
-    else:
-        for r in range(4):
-            for c in range(4):
-                base_out[r, c] = base_after[r, c]
-    m = int(fc[0])
-    t0 = fc[1]
-    t1 = fc[2]
-    if m > 0 and not math.isnan(t0) and t > t0:
-        s = 1.0 if t >= t1 else (t - t0) / (t1 - t0)
-        short = fc[3] * s / m
-        for i in range(m):
-            l_out[i] -= short
-        for r in range(3):
-            base_out[r, 3] += fc[4 + r] * fc[3] * s
+        k_out[i] = _curvature_at(t, bend_start[i], bend_end[i], curvature[i])
+    lt, m, short = _lengths_at(t, search_params, search_end, fc, n)
+    for i in range(n):
+        l_out[i] = section_length[i] if math.isnan(lt) else lt
+    for i in range(m):
+        l_out[i] -= short
+    _base_at(t, search_params, search_end, base_after, fc, base_out)
 
 
 @_jit
@@ -627,6 +664,180 @@ def tips_into(
     tip_out: np.ndarray,
 ) -> None:  # pragma: no cover - compiled
     """Stem pose (N, 4, 4) and tip position (N, 3) of a result at each of ``times``.
+
+    Exactly what :func:`state_into` and :func:`chain_frames_into` give at each time, to the last
+    bit, without their cost per section and sample: see :func:`_tips_general`. A run's samples
+    (times in order, sections bent one after the other after the search, the free-coiling part
+    straight) take :func:`_tips_in_order`, which also finds what changed between two samples
+    without looking at every section.
+    """
+    n = curvature.shape[0]
+    ordered = True
+    for j in range(1, times.shape[0]):
+        if times[j] < times[j - 1]:
+            ordered = False
+    s_prev = -math.inf
+    e_prev = -math.inf
+    for i in range(n):
+        if not math.isnan(bend_start[i]):
+            if bend_start[i] < s_prev or bend_end[i] < e_prev or bend_start[i] < search_end:
+                ordered = False
+            s_prev = bend_start[i]
+            e_prev = bend_end[i]
+    for i in range(min(int(fc[0]), n)):
+        if not math.isnan(bend_start[i]):
+            ordered = False
+    args = (
+        times, search_params, search_end, base_after, curvature, phi, section_length,
+        bend_start, bend_end, fc, base_out, tip_out,
+    )  # fmt: skip
+    if ordered:
+        _tips_in_order(*args)
+    else:
+        _tips_general(*args)
+
+
+@_jit
+def _tips_in_order(
+    times: np.ndarray,
+    search_params: np.ndarray,
+    search_end: float,
+    base_after: np.ndarray,
+    curvature: np.ndarray,
+    phi: np.ndarray,
+    section_length: np.ndarray,
+    bend_start: np.ndarray,
+    bend_end: np.ndarray,
+    fc: np.ndarray,
+    base_out: np.ndarray,
+    tip_out: np.ndarray,
+) -> None:  # pragma: no cover - compiled
+    """:func:`_tips_general` for times in order and sections bent in order after the search,
+    with the free-coiling sections straight (what :func:`tips_into` checks).
+
+    Then only bent sections have a curvature, their lengths never change, and between two
+    samples the sections that changed are those still bending at the first whose bending had
+    started by the second: the first of them is found by a pointer that only moves forward,
+    and the last bent section by another. Every number is computed as in
+    :func:`_tips_general`.
+    """
+    n = curvature.shape[0]
+    bent = np.nonzero(~np.isnan(bend_start))[0]
+    k = np.zeros(n)
+    l = np.empty(n)
+    frames = np.empty((n + 1, 4, 4))  # rotations (their positions column is not used)
+    inc = np.empty((n, 3))
+    pos = np.empty((n + 1, 3))
+    valid = -1
+    done = 0  # bent[:done] had finished bending by the previous sample (k final)
+    started = 0  # bent[:started] have started bending (by this sample, after the update)
+    t_prev = -math.inf
+    lt_prev = math.nan
+    short_prev = math.nan
+    m_prev = 0
+    for j in range(times.shape[0]):
+        t = times[j]
+        B = base_out[j]
+        _base_at(t, search_params, search_end, base_after, fc, B)
+        lt, m, short = _lengths_at(t, search_params, search_end, fc, n)
+        # bent[:started] had started by the previous sample, so their curvature is in k
+        while done < started and bend_end[bent[done]] <= t_prev:
+            done += 1
+        while started < bent.shape[0] and bend_start[bent[started]] < t:
+            started += 1
+        s_rot = 0
+        s_pos = 0
+        if valid >= 0:
+            turned = False
+            moved = False
+            for r in range(3):
+                for c in range(3):
+                    if B[r, c] != frames[0, r, c]:
+                        turned = True
+                if B[r, 3] != pos[0, r]:
+                    moved = True
+            lengths_changed = not (
+                (lt == lt_prev or (math.isnan(lt) and math.isnan(lt_prev)))
+                and short == short_prev
+            )
+            s_rot = 0 if turned else valid
+            if done < started:  # bent[done] is the first section that bent since then
+                s_rot = min(s_rot, bent[done])
+            s_pos = 0 if (turned or moved or lengths_changed) else s_rot
+        for r in range(4):
+            for c in range(4):
+                frames[0, r, c] = B[r, c]
+        for r in range(3):
+            pos[0, r] = B[r, 3]
+        # the curvatures now: only the bent sections have one, and none after bent[started - 1]
+        tail = 0
+        if started > 0:
+            for q in range(done, started):
+                i = bent[q]
+                k[i] = _curvature_at(t, bend_start[i], bend_end[i], curvature[i])
+            tail = bent[started - 1] + 1
+            while tail > 0 and k[tail - 1] == 0.0:
+                tail -= 1
+        # straight sections before s_rot whose length changed: new increments, same rotation
+        # (without growth, only the free-coiling sections' lengths change)
+        hi = min(s_rot, tail)
+        if math.isnan(lt) and math.isnan(lt_prev):
+            hi = min(hi, max(m, m_prev))
+        for i in range(s_pos, hi):
+            if k[i] == 0.0:
+                li = section_length[i] if math.isnan(lt) else lt
+                l[i] = li - short if i < m else li
+                for r in range(3):
+                    inc[i, r] = frames[i, r, 2] * l[i]
+        for i in range(s_rot, tail):
+            li = section_length[i] if math.isnan(lt) else lt
+            l[i] = li - short if i < m else li
+        if s_rot < tail:
+            chain_rotations_between(k, l, phi, s_rot, tail, frames, inc)
+        valid = tail
+        t_prev = t
+        lt_prev = lt
+        short_prev = short
+        m_prev = m
+        # positions: T_{i+1} = c_i + T_i from s_pos, then the straight tail
+        s0 = min(s_pos, tail)
+        x0, x1, x2 = pos[s0, 0], pos[s0, 1], pos[s0, 2]
+        for i in range(s0, tail):
+            x0 = inc[i, 0] + x0
+            x1 = inc[i, 1] + x1
+            x2 = inc[i, 2] + x2
+            pos[i + 1, 0] = x0
+            pos[i + 1, 1] = x1
+            pos[i + 1, 2] = x2
+        z0, z1, z2 = frames[tail, 0, 2], frames[tail, 1, 2], frames[tail, 2, 2]
+        for i in range(tail, n):
+            li = section_length[i] if math.isnan(lt) else lt
+            if i < m:
+                li = li - short
+            x0 = z0 * li + x0
+            x1 = z1 * li + x1
+            x2 = z2 * li + x2
+        tip_out[j, 0] = x0
+        tip_out[j, 1] = x1
+        tip_out[j, 2] = x2
+
+
+@_jit
+def _tips_general(
+    times: np.ndarray,
+    search_params: np.ndarray,
+    search_end: float,
+    base_after: np.ndarray,
+    curvature: np.ndarray,
+    phi: np.ndarray,
+    section_length: np.ndarray,
+    bend_start: np.ndarray,
+    bend_end: np.ndarray,
+    fc: np.ndarray,
+    base_out: np.ndarray,
+    tip_out: np.ndarray,
+) -> None:  # pragma: no cover - compiled
+    """:func:`tips_into` for any times and bending history.
 
     Incremental, and exactly :func:`chain_frames_into` on the whole chain, to the last bit. That
     kernel computes frame ``i + 1`` as rotation ``R_{i+1} = R_i A_i`` and position
