@@ -757,8 +757,7 @@ def _tips_in_order(
                 if B[r, 3] != pos[0, r]:
                     moved = True
             lengths_changed = not (
-                (lt == lt_prev or (math.isnan(lt) and math.isnan(lt_prev)))
-                and short == short_prev
+                (lt == lt_prev or (math.isnan(lt) and math.isnan(lt_prev))) and short == short_prev
             )
             s_rot = 0 if turned else valid
             if done < started:  # bent[done] is the first section that bent since then
