@@ -258,3 +258,37 @@ def test_tips_are_the_chain_at_each_sample(name: str) -> None:
         assert np.array_equal(base, ref_base[order]), name
     # the run's own samples went through the in-order path
     assert np.array_equal(r.tip_position, ref_tip[: r.time.shape[0]])
+
+
+# --------------------------------------------------------------------------------------------------
+# events kept as arrays
+
+
+def test_events_are_a_sequence_of_event() -> None:
+    import math
+
+    from tendrilsim.result import Event, Events
+
+    listed = [
+        Event(0.0, "start"),
+        Event(1.5, "contact", 7, (1e-3, 2e-3, 3e-3), 0),
+        Event(2.0, "coil_contact", 8, (4e-3, 5e-3, 6e-3), 0),
+        Event(9.0, "grasp", 99, (7e-3, 8e-3, 9e-3), 1),
+    ]
+    ev = Events.concat([Events.of(listed[:2]), Events.of(listed[2:])])
+    assert len(ev) == 4
+    assert list(ev)[1:] == listed[1:]  # Event is a frozen dataclass: compared field by field
+    e0 = ev[0]  # its point is NaN, which equals nothing: compared apart
+    assert (e0.time, e0.kind, e0.section, e0.support) == (0.0, "start", -1, -1)
+    assert all(math.isnan(x) for x in e0.point)
+    assert ev[-1] == listed[-1] and ev[1:3][0] == listed[1]
+    dicts = ev.as_dicts()
+    assert dicts[0] == {"time": 0.0, "kind": "start", "section": -1, "point": None, "support": -1}
+    assert dicts[2] == {
+        "time": 2.0, "kind": "coil_contact", "section": 8, "point": [4e-3, 5e-3, 6e-3],
+        "support": 0,
+    }  # fmt: skip
+    assert all(isinstance(d["kind"], str) for d in dicts)
+    assert math.isnan(ev.point[0, 0])
+    with pytest.raises(ValueError, match="one entry per event"):
+        Events([0.0, 1.0], ["a"], [0], [[0.0, 0.0, 0.0]], [0])

@@ -228,19 +228,18 @@ class Events(Sequence[Event]):
     def as_dicts(self) -> list[dict[str, Any]]:
         """The events as ``summary.json`` lists them: time, kind, section, point (None if none),
         support."""
+        points: list[Any] = self.point.tolist()
+        for i in np.nonzero(np.isnan(self.point[:, 0]))[0].tolist():
+            points[i] = None
+        names, codes = np.unique(self.kind, return_inverse=True)
+        kinds = [str(k) for k in names.tolist()]
         return [
-            {
-                "time": t,
-                "kind": k,
-                "section": s,
-                "point": None if math.isnan(p[0]) else p,
-                "support": sp,
-            }
-            for t, k, s, p, sp in zip(
+            {"time": t, "kind": kinds[c], "section": s, "point": p, "support": sp}
+            for t, c, s, p, sp in zip(
                 self.time.tolist(),
-                self.kind.tolist(),
+                codes.reshape(-1).tolist(),
                 self.section.tolist(),
-                self.point.tolist(),
+                points,
                 self.support.tolist(),
                 strict=True,
             )
