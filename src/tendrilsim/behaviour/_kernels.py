@@ -27,11 +27,7 @@ from tendrilsim.geometry._kernels import (
     segment_sphere_contact,
     segment_sphere_min,
 )
-from tendrilsim.kinematics._kernels import (
-    chain_frames_into,
-    chain_rotations_between,
-    section_into,
-)
+from tendrilsim.kinematics._kernels import chain_between, chain_frames_into, section_into
 
 SHAPE_COLUMNS = ("kind", "obstacle", "px", "py", "pz", "ux", "uy", "uz", "radius", "half_length")
 CYLINDER, SPHERE, PLANE = 0, 1, 2
@@ -792,7 +788,7 @@ def _tips_in_order(
             li = section_length[i] if math.isnan(lt) else lt
             l[i] = li - short if i < m else li
         if s_rot < tail:
-            chain_rotations_between(k, l, phi, s_rot, tail, frames, inc)
+            chain_between(k, l, phi, s_rot, tail, frames, inc, False)
         valid = tail
         t_prev = t
         lt_prev = lt
@@ -902,7 +898,7 @@ def _tips_general(
                 for r in range(3):
                     inc[i, r] = frames[i, r, 2] * l[i]
         if s_rot < tail:
-            chain_rotations_between(k, l, phi, s_rot, tail, frames, inc)
+            chain_between(k, l, phi, s_rot, tail, frames, inc, False)
         for i in range(s_pos, tail):
             k_done[i] = k[i]
             l_done[i] = l[i]

@@ -89,7 +89,7 @@ def chain_frames_into(
     for r in range(4):
         for c in range(4):
             out[0, r, c] = base[r, c]
-    return chain_frames_between(k, l, phi, 0, k.shape[0], out)
+    return chain_between(k, l, phi, 0, k.shape[0], out, out[0, :3, :], True)
 
 
 @njit(cache=True, inline="always")
@@ -142,7 +142,7 @@ def _step(
 
 
 @njit(cache=True)
-def _chain_between(
+def chain_between(
     k: np.ndarray,
     l: np.ndarray,
     phi: np.ndarray,
@@ -152,8 +152,10 @@ def _chain_between(
     inc: np.ndarray,
     positions: bool,
 ) -> bool:  # pragma: no cover - compiled
-    """Frames ``start + 1 .. stop`` from frame ``start``: rotations always; positions if
-    ``positions``, else the increments ``inc[i]`` (see :func:`chain_frames_into` for the return).
+    """:func:`chain_frames_into` for sections ``start .. stop - 1`` only, from frame ``start``
+    (already in ``out``): the rotations of frames ``start + 1 .. stop`` always; their positions
+    if ``positions``, else (positions left as they are) the increments ``inc[i]``, shape (n, 3),
+    with ``T_{i+1} = inc[i] + T_i``. Used to recompute only the part of a chain that changed.
     """
     k_prev = math.nan
     l_prev = math.nan
@@ -187,30 +189,6 @@ def _chain_between(
             inc[i, 1] = c1
             inc[i, 2] = c2
     return True
-
-
-@njit(cache=True)
-def chain_frames_between(
-    k: np.ndarray, l: np.ndarray, phi: np.ndarray, start: int, stop: int, out: np.ndarray
-) -> bool:  # pragma: no cover - compiled
-    """:func:`chain_frames_into` for sections ``start .. stop - 1`` only: writes frames
-    ``start + 1 .. stop`` from frame ``start`` (already in ``out``)."""
-    return _chain_between(k, l, phi, start, stop, out, out[0, :3, :], True)
-
-
-@njit(cache=True)
-def chain_rotations_between(
-    k: np.ndarray,
-    l: np.ndarray,
-    phi: np.ndarray,
-    start: int,
-    stop: int,
-    out: np.ndarray,
-    inc: np.ndarray,
-) -> bool:  # pragma: no cover - compiled
-    """As :func:`chain_frames_between`, but writes the position increments ``inc[i]`` (shape
-    (n, 3); ``T_{i+1} = inc[i] + T_i``) instead of the positions, which are left unchanged."""
-    return _chain_between(k, l, phi, start, stop, out, inc, False)
 
 
 @njit(cache=True)
