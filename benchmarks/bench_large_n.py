@@ -48,9 +48,12 @@ def one(n: int, repeat: int) -> dict[str, Any]:
     rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     sc = scenario("exact", n)
     times = []
+    cpu = []
     for _ in range(repeat):
         t = time.perf_counter()
+        c = time.process_time()
         tendrilsim.simulate(sc)  # the result is dropped: one run's memory at a time
+        cpu.append(time.process_time() - c)
         times.append(time.perf_counter() - t)
     rss1 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     last = tendrilsim.simulate(sc)
@@ -59,6 +62,7 @@ def one(n: int, repeat: int) -> dict[str, Any]:
         "median_s": statistics.median(times),
         "min_s": min(times),
         "max_s": max(times),
+        "cpu_median_s": statistics.median(cpu),
         "runs": repeat,
         "outcome": last.outcome,
         "events": len(last.events),
@@ -92,12 +96,13 @@ def main(argv: list[str] | None = None) -> int:
 
     print("simulate(case 1, exact) with n sections of the same 50 mm tendril, one process per n:")
     print(
-        f"{'n':>10} {'median':>9} {'min':>9} {'max':>9} {'us/section':>11} {'samples':>8}"
-        f" {'events':>8} {'peak RSS':>10}  outcome"
+        f"{'n':>10} {'median':>9} {'min':>9} {'max':>9} {'cpu':>9} {'us/section':>11}"
+        f" {'samples':>8} {'events':>8} {'peak RSS':>10}  outcome"
     )
     for r in rows:
         print(
             f"{r['n']:>10,} {r['median_s']:>8.3f}s {r['min_s']:>8.3f}s {r['max_s']:>8.3f}s"
+            f" {r['cpu_median_s']:>8.3f}s"
             f" {r['median_s'] / r['n'] * 1e6:>11.2f} {r['samples']:>8} {r['events']:>8}"
             f" {r['peak_rss_kib'] / 1024:>8.0f} MiB  {r['outcome']}"
         )
@@ -117,6 +122,10 @@ def main(argv: list[str] | None = None) -> int:
             linear and by[1_000_000]["outcome"] is not None,
         ),
     ]
+    print(
+        "(median, min, max: wall time of simulate; cpu: its median process time, which a busy"
+        " machine inflates less; the verdicts use the wall medians)"
+    )
     print()
     for target, measured, ok in verdicts:
         print(f"  {target:<52} {measured:<48} {'PASS' if ok else 'FAIL'}")
