@@ -8,11 +8,14 @@ Targets (each a ratio to a baseline process timed in the same run, interleaved):
 1. ``tendrilsim run examples/paper_case1.toml -o DIR`` <= 2x ``python -c "import numpy, numba"``;
 2. ``tendrilsim --help`` <= 1.5x ``python -c pass`` + 30 ms.
 
-Each round runs every command once, in turn, so that a burst of load on this noisy 2-core machine
-hits all of them alike; the statistics are over rounds. Numba's cache is warmed first (one run),
-as it is on any machine after the first run, and so is Python's bytecode of tendrilsim (this
-workplace sets ``PYTHONDONTWRITEBYTECODE``; the script unsets it for its processes, as a normal
-install has compiled bytecode). ``run`` writes into a fresh temporary folder each time.
+A reference row, not a target, shows the floor that numba sets: a process that imports numpy and
+numba and calls one cached ``@njit`` kernel (numba then builds its compiler context, which
+imports scipy.linalg). Each round runs every command once, in turn, so that a burst of load on
+this noisy 2-core machine hits all of them alike; the statistics are over rounds. Numba's cache
+is warmed first (one run), as it is on any machine after the first run, and so is Python's
+bytecode of tendrilsim (this workplace sets ``PYTHONDONTWRITEBYTECODE``; the script unsets it
+for its processes, as a normal install has compiled bytecode). ``run`` writes into a fresh
+temporary folder each time.
 
 Run:  .venv/bin/python benchmarks/bench_cli.py [--quick] [--json FILE]
 """
@@ -32,6 +35,9 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE1 = ROOT / "examples" / "paper_case1.toml"
+#: not a target: what any use of a numba kernel costs a new process (numba's compiler context,
+#: which imports scipy.linalg, and one kernel loaded from the cache)
+FLOOR = "floor: import numpy, numba + 1 cached kernel"
 
 
 def _env() -> dict[str, str]:
@@ -70,6 +76,12 @@ def main(argv: list[str] | None = None) -> int:
         commands = {
             "python -c pass": [py, "-c", "pass"],
             'python -c "import numpy, numba"': [py, "-c", "import numpy, numba"],
+            FLOOR: [
+                py,
+                "-c",
+                "import numpy, numba; from tendrilsim.geometry._kernels import _clamp01;"
+                " _clamp01(0.5)",
+            ],
             "tendrilsim --help": [*cli, "--help"],
             "tendrilsim run case1 -o DIR": run,
         }
@@ -101,6 +113,11 @@ def main(argv: list[str] | None = None) -> int:
             r_help <= 1.0,
         ),
     ]
+    floor = med[FLOOR] / med['python -c "import numpy, numba"']
+    print(
+        f"(the floor is {floor:.2f}x import numpy, numba; run case 1 is"
+        f" {med['tendrilsim run case1 -o DIR'] / med[FLOOR]:.2f}x the floor)"
+    )
     print()
     for target, measured, ok in verdicts:
         print(f"  {target:<42} {measured:<34} {'PASS' if ok else 'FAIL'}")
