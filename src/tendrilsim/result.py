@@ -49,6 +49,7 @@ A result folder holds two files that open without tendrilsim:
 
 from __future__ import annotations
 
+import gc
 import json
 import math
 import os
@@ -228,22 +229,30 @@ class Events(Sequence[Event]):
     def as_dicts(self) -> list[dict[str, Any]]:
         """The events as ``summary.json`` lists them: time, kind, section, point (None if none),
         support."""
-        points: list[Any] = self.point.tolist()
-        for i in np.nonzero(np.isnan(self.point[:, 0]))[0].tolist():
-            points[i] = None
-        names, codes = np.unique(self.kind, return_inverse=True)
-        kinds = [str(k) for k in names.tolist()]
-        return [
-            {"time": t, "kind": kinds[c], "section": s, "point": p, "support": sp}
-            for t, c, s, p, sp in zip(
-                self.time.tolist(),
-                codes.reshape(-1).tolist(),
-                self.section.tolist(),
-                points,
-                self.support.tolist(),
-                strict=True,
-            )
-        ]
+        # Python's cycle collector would run many times over the new containers, which hold no
+        # cycle (a long coil has 10^5 events): it waits until they are built
+        enabled = gc.isenabled()
+        gc.disable()
+        try:
+            points: list[Any] = self.point.tolist()
+            for i in np.nonzero(np.isnan(self.point[:, 0]))[0].tolist():
+                points[i] = None
+            names, codes = np.unique(self.kind, return_inverse=True)
+            kinds = [str(k) for k in names.tolist()]
+            return [
+                {"time": t, "kind": kinds[c], "section": s, "point": p, "support": sp}
+                for t, c, s, p, sp in zip(
+                    self.time.tolist(),
+                    codes.reshape(-1).tolist(),
+                    self.section.tolist(),
+                    points,
+                    self.support.tolist(),
+                    strict=True,
+                )
+            ]
+        finally:
+            if enabled:
+                gc.enable()
 
 
 @dataclass
