@@ -237,13 +237,11 @@ class Events(Sequence[Event]):
             points: list[Any] = self.point.tolist()
             for i in np.nonzero(np.isnan(self.point[:, 0]))[0].tolist():
                 points[i] = None
-            names, codes = np.unique(self.kind, return_inverse=True)
-            kinds = [str(k) for k in names.tolist()]
             return [
-                {"time": t, "kind": kinds[c], "section": s, "point": p, "support": sp}
-                for t, c, s, p, sp in zip(
+                {"time": t, "kind": k, "section": s, "point": p, "support": sp}
+                for t, k, s, p, sp in zip(
                     self.time.tolist(),
-                    codes.reshape(-1).tolist(),
+                    self.kind.tolist(),
                     self.section.tolist(),
                     points,
                     self.support.tolist(),
