@@ -225,8 +225,8 @@ def test_tips_are_the_chain_at_each_sample(name: str) -> None:
     """Reference: state_into then chain_frames_into on the whole chain, at every sample time,
     in any order of the times (the general path) and in order (the run's), to the last bit."""
     import tendrilsim
-    from tendrilsim.behaviour import _kernels as K
     from tendrilsim.kinematics._kernels import chain_frames_into
+    from tendrilsim.trajectory import _state as K
 
     r = tendrilsim.simulate(_case1(**SAMPLED[name]))  # type: ignore[arg-type]
     n = r.n_sections
@@ -236,14 +236,15 @@ def test_tips_are_the_chain_at_each_sample(name: str) -> None:
     ref_base = np.empty((N, 4, 4))
     k, length, frames = np.empty(n), np.empty(n), np.empty((n + 1, 4, 4))
     fcv = r.fc_vector()
+    law, growth = r.search.pack(), r.growth.pack()
     for j, t in enumerate(times):
         K.state_into(
-            t, r.search_params, r.search_end, r.base_after_search, r.curvature,
+            t, law, growth, r.search_end, r.base_after_search, r.curvature,
             r.section_length, r.bend_start, r.bend_end, fcv, ref_base[j], k, length,
         )  # fmt: skip
         chain_frames_into(k, length, r.phi, ref_base[j], frames)
         ref_tip[j] = frames[n, :3, 3]
-    args = (r.search_params, r.search_end, r.base_after_search, r.curvature, r.phi)
+    args = (law, growth, r.search_end, r.base_after_search, r.curvature, r.phi)
     more = (r.section_length, r.bend_start, r.bend_end, fcv)
     ordered = np.argsort(times, kind="stable")
     for f, order in (

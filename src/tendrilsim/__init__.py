@@ -8,6 +8,7 @@ The maths layer (:mod:`tendrilsim.kinematics`, :mod:`tendrilsim.geometry`,
 from __future__ import annotations
 
 import importlib
+import importlib.util
 
 TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing (fast --help)
 if TYPE_CHECKING:
@@ -15,18 +16,25 @@ if TYPE_CHECKING:
 
 __version__ = "0.1.0"
 
+#: subpackages that ``from tendrilsim import *`` and attribute access load on first use; a name
+#: listed here whose module is not installed (``robot`` is being written) is left out
 _SUBMODULES = {
-    "kinematics",
-    "geometry",
-    "mechanics",
-    "behaviour",
-    "robot",
-    "viz",
-    "export",
-    "units",
-    "errata",
-    "scenario",
-    "result",
+    name
+    for name in (
+        "kinematics",
+        "geometry",
+        "mechanics",
+        "trajectory",
+        "behaviour",
+        "robot",
+        "viz",
+        "export",
+        "units",
+        "errata",
+        "scenario",
+        "result",
+    )
+    if importlib.util.find_spec(f"tendrilsim.{name}") is not None
 }
 
 #: top-level functions, imported on first use: name -> module
