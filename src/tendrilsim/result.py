@@ -58,12 +58,14 @@ A result folder holds two files that open without tendrilsim:
 
 from __future__ import annotations
 
+import gc
 import json
 import math
 import os
 import shutil
 import tempfile
 from collections.abc import Iterable, Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, overload
@@ -71,7 +73,6 @@ from typing import Any, overload
 import numpy as np
 from numpy.typing import NDArray
 
-from tendrilsim._gc import collector_paused
 from tendrilsim._json import dumps
 from tendrilsim.errors import InputError
 from tendrilsim.trajectory import ChainState, Cone3D, Growth, SearchLaw, Sweep2D, state_into
@@ -143,6 +144,24 @@ class Event:
     section: int = -1
     point: tuple[float, float, float] = (math.nan, math.nan, math.nan)
     support: int = -1
+
+
+@contextmanager
+def collector_paused() -> Iterator[None]:
+    """Pause Python's cycle collector inside the block (as it was before, after it).
+
+    For building a run's many small records at once (a long coil's touches and events): the
+    collector would run every few hundred new containers and, as the heap grows, over all of
+    them, which costs several times the building itself. The records hold no reference cycle,
+    so nothing is lost by letting it wait.
+    """
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
 
 
 class Events(Sequence[Event]):
@@ -241,7 +260,7 @@ class Events(Sequence[Event]):
     def as_dicts(self) -> list[dict[str, Any]]:
         """The events as ``summary.json`` lists them: time, kind, section, point (None if none),
         support."""
-        with collector_paused():  # many small acyclic containers (see tendrilsim._gc)
+        with collector_paused():  # many small acyclic containers
             points: list[Any] = self.point.tolist()
             for i in np.nonzero(np.isnan(self.point[:, 0]))[0].tolist():
                 points[i] = None

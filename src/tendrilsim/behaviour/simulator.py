@@ -26,7 +26,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from tendrilsim import mechanics as mech
-from tendrilsim._gc import collector_paused
 from tendrilsim.behaviour import _coil_laws as CL
 from tendrilsim.behaviour import coiling as C
 from tendrilsim.behaviour._dispatch import frames_and_clearance
@@ -38,7 +37,15 @@ from tendrilsim.behaviour.search import Search
 from tendrilsim.errors import InputError
 from tendrilsim.geometry import ClosestPoints, chain_self_distance
 from tendrilsim.kinematics import chain_frames
-from tendrilsim.result import FORMAT_VERSION, OUTCOMES, PHASES, Event, Events, Result
+from tendrilsim.result import (
+    FORMAT_VERSION,
+    OUTCOMES,
+    PHASES,
+    Event,
+    Events,
+    Result,
+    collector_paused,
+)
 from tendrilsim.scenario import Scenario
 from tendrilsim.shapes import SHAPES, shape_table
 from tendrilsim.summary import (
@@ -216,7 +223,7 @@ class Simulator:
         n = self.n
         run.t_end = t_end
         rows = table[:m]  # one touch each; their points and normals stay views of the table
-        with collector_paused():  # many small acyclic objects (see tendrilsim._gc)
+        with collector_paused():  # many small acyclic objects
             touches = [
                 Touch(t, int(sec), int(sh), p, nrm, s)
                 for t, sec, sh, p, nrm, s in zip(
