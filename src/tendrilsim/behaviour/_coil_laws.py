@@ -59,7 +59,13 @@ from tendrilsim.behaviour._dispatch import segment_contact_all
 from tendrilsim.behaviour._pieces import CHORD, REST, bend_pieces
 from tendrilsim.behaviour._roots import first_root, split_first_root
 from tendrilsim.behaviour._roots import xtol_for as _xtol
-from tendrilsim.behaviour.coiling import LAW_GEODESIC, LAW_TIGHT, _record
+from tendrilsim.behaviour.coiling import (
+    LAW_GEODESIC,
+    LAW_TIGHT,
+    _record,
+    locate_touch,
+    set_bend,
+)
 from tendrilsim.kinematics._kernels import section_into
 
 __all__ = [
@@ -481,35 +487,12 @@ def bend_planned(
                         s_b = sb
         if not math.isnan(hit):
             theta = hit
-        k[b] = theta / ls
-        phi[b] = ph
-        bend_start[b] = t
-        t = t + theta / rate
-        bend_end[b] = t
-        section_into(k[b], ls, ph, A)
-        for r in range(3):
-            for c in range(4):
-                acc = 0.0
-                for q in range(4):
-                    acc += F[r, q] * A[q, c]
-                F1[r, c] = acc
+        t = set_bend(F, b, theta, ph, ls, rate, t, k, phi, bend_start, bend_end, A, F1)
         if not math.isnan(hit):
             # the obstructing touch, on the chord or on the rest
-            if which == CHORD:
-                for r in range(3):
-                    p0[r] = F[r, 3]
-                    p1[r] = F1[r, 3]
-                _cl, tt, sh, ax, ay, az = segment_contact_all(others, p0, p1)
-                section = b
-                s = (b + tt) * ls
-            else:
-                for r in range(3):
-                    p0[r] = F1[r, 3] + s_a * F1[r, 2]
-                    p1[r] = F1[r, 3] + s_b * F1[r, 2]
-                _cl, tt, sh, ax, ay, az = segment_contact_all(others, p0, p1)
-                s_rest = s_a + tt * (s_b - s_a)
-                section = min(b + 1 + int(s_rest / ls), n - 1)
-                s = (b + 1) * ls + s_rest
+            tt, sh, ax, ay, az, section, s = locate_touch(
+                which, F, F1, s_a, s_b, b, n, ls, others, p0, p1
+            )
             _record(touches, m, t, section, other_index[sh], p0, p1, tt, ax, ay, az, s)
             m += 1
             for r in range(3):

@@ -58,6 +58,8 @@ __all__ = [
     "bend_until_touch",
     "coil_loop",
     "coil_section",
+    "locate_touch",
+    "set_bend",
 ]
 
 #: statuses of :func:`coil_section` and :func:`coil_loop`
@@ -97,6 +99,60 @@ def _record(
 
 # --------------------------------------------------------------------------------------------------
 # 1. the coiling law of one section
+
+
+@_jit
+def set_bend(
+    F: np.ndarray, b: int, theta: float, ph: float, ls: float, rate: float, t: float,
+    k: np.ndarray, phi: np.ndarray, bend_start: np.ndarray, bend_end: np.ndarray, A: np.ndarray,
+    F1: np.ndarray,
+) -> float:  # pragma: no cover - compiled  # fmt: skip
+    """Section ``b`` (starting at frame ``F``) bends by ``theta`` toward ``ph`` at ``rate`` from
+    time ``t``: writes its curvature, plane and bending times, its end frame into ``F1`` (``A``
+    scratch), and returns the time it ends bending. Every coiling law ends here."""
+    k[b] = theta / ls
+    phi[b] = ph
+    bend_start[b] = t
+    t = t + theta / rate
+    bend_end[b] = t
+    section_into(k[b], ls, ph, A)
+    for r in range(3):
+        for c in range(4):
+            acc = 0.0
+            for q in range(4):
+                acc += F[r, q] * A[q, c]
+            F1[r, c] = acc
+    F1[3, 0] = 0.0
+    F1[3, 1] = 0.0
+    F1[3, 2] = 0.0
+    F1[3, 3] = 1.0
+    return t
+
+
+@_jit
+def locate_touch(
+    which: int, F: np.ndarray, F1: np.ndarray, s_a: float, s_b: float, b: int, n: int,
+    ls: float, shapes: np.ndarray, p0: np.ndarray, p1: np.ndarray,
+) -> tuple[float, int, float, float, float, int, float]:  # pragma: no cover - compiled  # fmt: skip
+    """Where section ``b``, bent from frame ``F`` to ``F1``, touches: on its chord (``which`` is
+    ``CHORD``) or on the span ``[s_a, s_b]`` of the straight rest after it (``REST``).
+
+    Writes the touching segment into ``p0``, ``p1``; returns ``(t on it, shape, outward normal
+    (3), touching section, arc length of the touch from the stem)``.
+    """
+    if which == CHORD:
+        for r in range(3):
+            p0[r] = F[r, 3]
+            p1[r] = F1[r, 3]
+        _, tt, sh, ax, ay, az = segment_contact_all(shapes, p0, p1)
+        return tt, sh, ax, ay, az, b, (b + tt) * ls
+    for r in range(3):
+        p0[r] = F1[r, 3] + s_a * F1[r, 2]
+        p1[r] = F1[r, 3] + s_b * F1[r, 2]
+    _, tt, sh, ax, ay, az = segment_contact_all(shapes, p0, p1)
+    s_rest = s_a + tt * (s_b - s_a)
+    section = min(b + 1 + int(s_rest / ls), n - 1)
+    return tt, sh, ax, ay, az, section, (b + 1) * ls + s_rest
 
 
 @_jit
@@ -303,42 +359,13 @@ def coil_section(
     )
     done = math.isnan(theta)
     th = limit if done else theta
-    k[b] = th / ls
-    phi[b] = ph
-    bend_start[b] = t
-    t = t + th / rate
-    bend_end[b] = t
-    section_into(k[b], ls, ph, A)
-    for r in range(3):
-        for c4 in range(4):
-            acc = 0.0
-            for q in range(4):
-                acc += F[r, q] * A[q, c4]
-            F1[r, c4] = acc
-    F1[3, 0] = 0.0
-    F1[3, 1] = 0.0
-    F1[3, 2] = 0.0
-    F1[3, 3] = 1.0
+    t = set_bend(F, b, th, ph, ls, rate, t, k, phi, bend_start, bend_end, A, F1)
     if done:
         for r in range(4):
             for c4 in range(4):
                 F[r, c4] = F1[r, c4]
         return (GRASPED if b == n - 1 else LIMIT_REACHED), m, t, -1
-    if which == CHORD:
-        for r in range(3):
-            p0[r] = F[r, 3]
-            p1[r] = F1[r, 3]
-        c, tt, sh, ax, ay, az = segment_contact_all(shapes, p0, p1)
-        section = b
-        s = (b + tt) * ls
-    else:
-        for r in range(3):
-            p0[r] = F1[r, 3] + s_a * F1[r, 2]
-            p1[r] = F1[r, 3] + s_b * F1[r, 2]
-        c, tt, sh, ax, ay, az = segment_contact_all(shapes, p0, p1)
-        s_rest = s_a + tt * (s_b - s_a)
-        section = min(b + 1 + int(s_rest / ls), n - 1)
-        s = (b + 1) * ls + s_rest
+    tt, sh, ax, ay, az, section, s = locate_touch(which, F, F1, s_a, s_b, b, n, ls, shapes, p0, p1)
     _record(touches, m, t, section, sh, p0, p1, tt, ax, ay, az, s)
     m += 1
     if shapes[sh, 1] > 0.5 or sh != support:
