@@ -42,6 +42,8 @@ bench: $(STAMP)
 	$(PY) benchmarks/bench_large_n.py
 	$(PY) benchmarks/bench_cli.py
 	$(PY) benchmarks/bench_animation.py
+	$(PY) benchmarks/bench_shape_dispatch.py
+	$(PY) benchmarks/bench_robot.py
 
 clean:
 	rm -rf $(VENV) results
