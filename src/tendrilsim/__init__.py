@@ -9,7 +9,10 @@ from __future__ import annotations
 
 import importlib
 import importlib.util
-from typing import Any
+
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing (fast --help)
+if TYPE_CHECKING:
+    from typing import Any
 
 __version__ = "0.1.0"
 

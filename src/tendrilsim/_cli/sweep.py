@@ -26,11 +26,16 @@ MAPS = (
 )
 
 
+HELP = "run a design-space sweep (many scenarios) on Dask; results as Parquet"
+#: the help line of each subcommand this module registers
+HELPS = {"sweep": HELP, "sweep-plot": "draw the design maps of a sweep folder"}
+
+
 def register(sub: Any) -> None:
     """Add the ``sweep`` and ``sweep-plot`` subcommands."""
     p = sub.add_parser(
         "sweep",
-        help="run a design-space sweep (many scenarios) on Dask; results as Parquet",
+        help=HELPS["sweep"],
         description="Run every scenario of a sweep file (a base scenario and axes overriding its "
         "fields, see docs/sweeps.md) on Dask: a local cluster of processes by default, or an "
         "existing cluster with --scheduler. Results are stored in OUT as Parquet chunks while "
@@ -52,7 +57,7 @@ def register(sub: Any) -> None:
 
     q = sub.add_parser(
         "sweep-plot",
-        help="draw the design maps of a sweep folder",
+        help=HELPS["sweep-plot"],
         description="Draw the outcome over two axes of a sweep (one colour per outcome, legend) "
         "and heat maps of coils and pull over the same axes. Other axes of a grid are held at "
         "their first value unless --at gives one. Same as `tendrilsim render OUT`.",

@@ -37,14 +37,21 @@ from tendrilsim.behaviour.search import Search
 from tendrilsim.errors import InputError
 from tendrilsim.geometry import ClosestPoints, chain_self_distance
 from tendrilsim.kinematics import chain_frames
-from tendrilsim.result import FORMAT_VERSION, OUTCOMES, PHASES, Event, Result
+from tendrilsim.result import (
+    FORMAT_VERSION,
+    OUTCOMES,
+    PHASES,
+    Event,
+    Events,
+    Result,
+    collector_paused,
+)
 from tendrilsim.scenario import Scenario
 from tendrilsim.shapes import SHAPES, shape_table
 from tendrilsim.summary import (
     Bending,
     Capstan,
     CoilGap,
-    EventRecord,
     FinalState,
     FirstContact,
     FreeCoilingInfo,
@@ -126,7 +133,7 @@ class Simulator:
             scenario.coiling.contact_tolerance, self.target, scenario.coiling.angle_step,
         )  # fmt: skip
         self.origin = np.zeros(3)
-        self.events: list[Event] = []
+        self.events: list[Event | Events] = []  # in order; Events: the coiling's contacts
         self.law_used = "none"  # the coiling law that ran (set by the COILING state)
         self.law_bend = np.full(self.n, np.nan)  # the law's own bending per section, rad
         self.self_distance = math.inf  # of the coil, m (inf: nothing within reach)
@@ -145,6 +152,18 @@ class Simulator:
                     time, kind, touch.section, (float(p[0]), float(p[1]), float(p[2])), touch.shape
                 )
             )
+
+    def _all_events(self) -> Events:
+        """The events so far, in order, as one :class:`~tendrilsim.result.Events`."""
+        parts: list[Events] = []
+        single: list[Event] = []
+        for e in self.events:
+            if isinstance(e, Event):
+                single.append(e)
+            else:
+                parts += [Events.of(single), e]
+                single = []
+        return Events.concat([*parts, Events.of(single)])
 
     def _grow_to(self, length: float) -> None:
         """The tendril's length when the search stops (it grows only while it searches)."""
@@ -203,14 +222,29 @@ class Simulator:
             status, table, m, t_end = self._drive(cls(), name, first, run)
         n = self.n
         run.t_end = t_end
-        for row in table[:m]:
-            touch = Touch(
-                float(row[0]), int(row[1]), int(row[2]), row[3:6].copy(), row[6:9].copy(),
-                float(row[9]),
-            )  # fmt: skip
-            run.touches.append(touch)
-            other = self.roles[touch.shape] == "obstacle" or touch.shape != first.shape
-            self._event(touch.time, "obstructed" if other else "coil_contact", touch)
+        rows = table[:m]  # one touch each; their points and normals stay views of the table
+        with collector_paused():  # many small acyclic objects
+            touches = [
+                Touch(t, int(sec), int(sh), p, nrm, s)
+                for t, sec, sh, p, nrm, s in zip(
+                    rows[:, 0].tolist(), rows[:, 1].tolist(), rows[:, 2].tolist(),
+                    rows[:, 3:6], rows[:, 6:9], rows[:, 9].tolist(), strict=True,
+                )
+            ]  # fmt: skip
+        run.touches += touches
+        # their events, as arrays: "obstructed" on an obstacle or another shape
+        shape = rows[:, 2].astype(np.int64)
+        obstacle = np.array([role == "obstacle" for role in self.roles], dtype=bool)
+        other = obstacle[shape] | (shape != first.shape)
+        self.events.append(
+            Events(
+                rows[:, 0],
+                np.where(other, "obstructed", "coil_contact"),
+                rows[:, 1].astype(np.int64),
+                rows[:, 3:6],
+                shape,
+            )
+        )
         if status == C.LIMIT_REACHED or (
             status == C.GRASPED
             and not np.isnan(run.bend_end[n - 1])
@@ -555,7 +589,7 @@ class Simulator:
             fc_length=np.zeros(0), stem_position=np.zeros((0, 3)), tip_position=np.zeros((0, 3)),
             section_length=np.full(n, ls), curvature=run.k, phi=run.phi,
             bend_start=run.bend_start, bend_end=run.bend_end, final_clearance=np.zeros(n),
-            events=self.events, summary={}, search=self.law, growth=self.growth,
+            events=self._all_events(), summary={}, search=self.law, growth=self.growth,
             search_end=run.t_search, base_after_search=run.base.copy(),
             fc_sections=pull.sections, fc_start=pull.start, fc_end=pull.end,
             fc_pull=pull.distance, fc_direction=pull.direction.copy(),
@@ -580,7 +614,8 @@ class Simulator:
         if r.fc_sections > 0:
             times.append(np.linspace(r.fc_start, r.fc_end, sc.output.fc_samples))
         # every event but the many coil contacts (the coil samples cover those)
-        times.append(np.array([e.time for e in self.events if e.kind != "coil_contact"] + [t_end]))
+        ev = r.events
+        times.append(np.concatenate([ev.time[ev.kind != "coil_contact"], [t_end]]))
         t = np.unique(np.concatenate(times))
         N = t.shape[0]
         phase = np.full(N, _SEARCH, dtype=np.int64)
@@ -728,19 +763,14 @@ class Simulator:
                 length=ll.tolist(),
                 min_clearance=float(np.min(r.final_clearance)) if self.n else None,
             ),
-            events=[
-                EventRecord(
-                    time=e.time,
-                    kind=e.kind,
-                    section=e.section,
-                    point=None if math.isnan(e.point[0]) else list(e.point),
-                    support=e.support,
-                )
-                for e in self.events
-            ],
+            events=[],  # filled below, from the arrays
             phases=list(PHASES),
         )
-        return summary.to_dict()
+        d = summary.to_dict()
+        # the events as EventRecord lists them (time, kind, section, point, support), made from
+        # the typed arrays of Result.events without one validated model per event
+        d["events"] = r.events.as_dicts()
+        return d
 
 
 #: status of the Python-driven coiling when the controller stops it
