@@ -572,6 +572,8 @@ class Simulator:
         within reach), m; from the first contact's section to the tip."""
         first = run.touches[0]
         r = self.sc.tendril.radius
+        if r == 0.0:
+            return math.inf  # a thin tendril touches itself only where it would cross itself
         radius = self.kinds[first.shape].wrap_radius(self.shapes[first.shape])
         a = (radius if radius is not None else self.L) + r
         frames = self._coil_frames(run)
@@ -798,8 +800,10 @@ def _bending(k: F64, ls: float, law_bend: F64, touches: list[Touch]) -> Bending 
     """Bending angle per coiled section (rad): what the sections took and the law's own curve."""
     if len(touches) < 2:
         return None
-    idx = sorted({t.section for t in touches[1:] if t.shape == touches[0].shape})
-    if not idx:
+    sections = np.fromiter((t.section for t in touches[1:]), np.int64, len(touches) - 1)
+    shapes = np.fromiter((t.shape for t in touches[1:]), np.int64, len(touches) - 1)
+    idx = np.unique(sections[shapes == touches[0].shape])
+    if idx.size == 0:
         return None
     theta = np.asarray(k)[idx] * ls
     lb = np.asarray(law_bend)[idx]
@@ -815,10 +819,10 @@ def _wrap_turns(
 ) -> float:
     """Turns about the support's axis (through ``center``, unit ``a``) of the tendril from the
     first contact point to the last (``to_end``: to the end of the last touching section)."""
-    pts = [first.point]
-    pts += [frames[i, :3, 3] for i in range(first.section + 1, last.section + 1)]
-    pts.append(frames[last.section + 1, :3, 3] if to_end else last.point)
-    P = np.asarray(pts) - center
+    end = frames[last.section + 1, :3, 3] if to_end else last.point
+    P = np.concatenate(
+        [first.point[None], frames[first.section + 1 : last.section + 1, :3, 3], end[None]]
+    ) - np.asarray(center)
     e1 = np.cross(a, [1.0, 0.0, 0.0])
     if np.linalg.norm(e1) < 1e-6:
         e1 = np.cross(a, [0.0, 1.0, 0.0])
