@@ -29,7 +29,7 @@ from tendrilsim import mechanics as mech
 from tendrilsim.behaviour import _coil_laws as CL
 from tendrilsim.behaviour import coiling as C
 from tendrilsim.behaviour._dispatch import frames_and_clearance
-from tendrilsim.behaviour._touch import Touch
+from tendrilsim.behaviour._touch import Touch, Touches
 from tendrilsim.behaviour.control import CONTROLLERS, Bend, Contact, ControllerBase, Reflex, Stop
 from tendrilsim.behaviour.free_coiling import Pull, free_coiling_numbers, plan_pull
 from tendrilsim.behaviour.rules import RuleInput, first_rule
@@ -44,7 +44,6 @@ from tendrilsim.result import (
     Event,
     Events,
     Result,
-    collector_paused,
 )
 from tendrilsim.scenario import Scenario
 from tendrilsim.shapes import SHAPES, shape_table
@@ -89,7 +88,7 @@ class _Run:
     bend_start: F64
     bend_end: F64
     touch: Touch | None = None  # the first touch
-    touches: list[Touch] = field(default_factory=list)  # the first and every later one
+    touches: Touches = field(default_factory=Touches.empty)  # the first and every later one
     outcome: str = ""
     stop_reason: str = ""
     t_search: float = 0.0  # when the search ended, s
@@ -190,7 +189,7 @@ class Simulator:
             self._event(run.t_end, "not_found")
             return State.DONE
         self._event(touch.time, "contact", touch)
-        run.touch, run.touches = touch, [touch]
+        run.touch, run.touches = touch, Touches.of(touch)
         return State.RULES
 
     def _rules(self, run: _Run) -> State:
@@ -222,16 +221,8 @@ class Simulator:
             status, table, m, t_end = self._drive(cls(), name, first, run)
         n = self.n
         run.t_end = t_end
-        rows = table[:m]  # one touch each; their points and normals stay views of the table
-        with collector_paused():  # many small acyclic objects
-            touches = [
-                Touch(t, int(sec), int(sh), p, nrm, s)
-                for t, sec, sh, p, nrm, s in zip(
-                    rows[:, 0].tolist(), rows[:, 1].tolist(), rows[:, 2].tolist(),
-                    rows[:, 3:6], rows[:, 6:9], rows[:, 9].tolist(), strict=True,
-                )
-            ]  # fmt: skip
-        run.touches += touches
+        rows = table[:m]  # one touch each
+        run.touches = Touches.of(first, rows)
         # their events, as arrays: "obstructed" on an obstacle or another shape
         shape = rows[:, 2].astype(np.int64)
         obstacle = np.array([role == "obstacle" for role in self.roles], dtype=bool)
@@ -559,13 +550,14 @@ class Simulator:
     def _turns(self, run: _Run) -> float:
         """Turns about the coiled support's axis from the first contact to the last."""
         first = run.touches[0]
-        on = [t for t in run.touches if t.shape == first.shape]
+        on = run.touches.on(first.shape)
         axis = self.kinds[first.shape].wrap_axis(self.shapes[first.shape])
         if axis is None or len(on) < 2:
             return 0.0
         return _wrap_turns(
-            self._coil_frames(run), first, on[-1], *axis, to_end=self.law_used != "touch"
-        )
+            self._coil_frames(run), first, run.touches[int(on[-1])], *axis,
+            to_end=self.law_used != "touch",
+        )  # fmt: skip
 
     def _coil_self_distance(self, run: _Run) -> float:
         """Smallest distance between coiled chords more than half a turn apart (``inf``: none
@@ -604,7 +596,7 @@ class Simulator:
             result.summary["outcome_meaning"] = f"{OUTCOMES['stopped']}: {run.stop_reason}"
         return result
 
-    def _sample(self, r: Result, t_search: float, t_end: float, touches: list[Touch]) -> None:
+    def _sample(self, r: Result, t_search: float, t_end: float, touches: Touches) -> None:
         sc = self.sc
         cn = sc.circumnutation
         n_search = max(2, math.ceil(sc.output.samples_per_period * t_search / cn.period) + 1)
@@ -650,13 +642,14 @@ class Simulator:
         r.final_clearance = clr
 
     def _summary(
-        self, r: Result, outcome: str, touches: list[Touch], fc_info: dict[str, Any] | None,
+        self, r: Result, outcome: str, touches: Touches, fc_info: dict[str, Any] | None,
         t_end: float,
     ) -> dict[str, Any]:  # fmt: skip
         sc = self.sc
         B, kk, pp, ll = r.state_at(t_end)
-        first = touches[0] if touches else None
-        touch_order = [t.section for t in touches if self.roles[t.shape] == "support"]
+        first = touches[0] if len(touches) else None
+        is_support = np.array([role == "support" for role in self.roles] + [False], dtype=bool)
+        touch_order = touches.section[is_support[touches.shape]].tolist()
         rep = sc.coiling.report_tolerance
         rep = 0.05 * self.ls if rep is None else rep
         contact_sections: list[int] = []
@@ -664,7 +657,7 @@ class Simulator:
             "grasped", "short_wrap", "self_contact", "limit_reached", "obstructed", "stopped"
         )  # fmt: skip
         coil_gap: CoilGap | None = None
-        if touches and outcome in coiling_outcomes:
+        if len(touches) and outcome in coiling_outcomes:
             # the final chords within the report tolerance of a support (free coiling does not
             # move the grasping part); see docs/scenario.md
             supports = self.table[self.table[:, 1] < 0.5]
@@ -678,23 +671,23 @@ class Simulator:
             in_reach = clr <= sc.tendril.radius + rep
             first = touches[0]
             contact_sections = [int(i) for i in np.nonzero(in_reach)[0] if i >= first.section]
-            laid = [t.section for t in touches[1:] if t.shape == first.shape]
-            if self.law_used in ("geodesic", "tight") and laid:
+            laid = touches.section[1:][touches.shape[1:] == first.shape]
+            if self.law_used in ("geodesic", "tight") and laid.size:
                 # how close the law laid its sections on the support (docs/scenario.md)
                 gaps = clr[laid] - sc.tendril.radius
                 coil_gap = CoilGap(smallest=float(np.min(gaps)), largest=float(np.max(gaps)))
-        elif touches:
+        elif len(touches):
             contact_sections = [touches[0].section]
         coils: float | None = None
         wrapped: float | None = None
         circumferences: float | None = None
         support: dict[str, Any] | None = None
-        on_first = [t for t in touches if first is not None and t.shape == first.shape]
+        on_first = touches.on(first.shape) if first is not None else np.zeros(0, np.int64)
         coiled = outcome in coiling_outcomes and len(on_first) > 1
         if first is not None and self.roles[first.shape] == "support":
             spec = sc.support[first.shape]
             support = {"index": first.shape, "kind": spec.kind, "name": spec.name}
-            last = [t for t in touches if t.shape == first.shape][-1]  # on the coiled support
+            last = touches[int(on_first[-1])]  # the last touch on the coiled support
             shape, kind = self.shapes[first.shape], self.kinds[first.shape]
             radius, axis = kind.wrap_radius(shape), kind.wrap_axis(shape)
             by_law = self.law_used in ("geodesic", "tight")
@@ -796,13 +789,11 @@ def _contact_of_row(row: F64) -> Contact:
     )  # fmt: skip
 
 
-def _bending(k: F64, ls: float, law_bend: F64, touches: list[Touch]) -> Bending | None:
+def _bending(k: F64, ls: float, law_bend: F64, touches: Touches) -> Bending | None:
     """Bending angle per coiled section (rad): what the sections took and the law's own curve."""
     if len(touches) < 2:
         return None
-    sections = np.fromiter((t.section for t in touches[1:]), np.int64, len(touches) - 1)
-    shapes = np.fromiter((t.shape for t in touches[1:]), np.int64, len(touches) - 1)
-    idx = np.unique(sections[shapes == touches[0].shape])
+    idx = np.unique(touches.section[1:][touches.shape[1:] == touches.shape[0]])
     if idx.size == 0:
         return None
     theta = np.asarray(k)[idx] * ls
