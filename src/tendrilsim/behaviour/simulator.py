@@ -670,7 +670,8 @@ class Simulator:
             )  # fmt: skip
             in_reach = clr <= sc.tendril.radius + rep
             first = touches[0]
-            contact_sections = [int(i) for i in np.nonzero(in_reach)[0] if i >= first.section]
+            reach = np.nonzero(in_reach)[0]
+            contact_sections = reach[reach >= first.section].tolist()
             laid = touches.section[1:][touches.shape[1:] == first.shape]
             if self.law_used in ("geodesic", "tight") and laid.size:
                 # how close the law laid its sections on the support (docs/scenario.md)
