@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pytest
 
+from tendrilsim._io import MANIFEST
 from tendrilsim.cli import main
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
@@ -31,7 +32,9 @@ def test_scenario_to_mjcf(tmp_path: Path, capsys: pytest.CaptureFixture[str]) ->
     root = ET.parse(out).getroot()
     assert root.tag == "mujoco" and root.find("compiler").get("angle") == "radian"
     assert root.find("keyframe/key").get("name") == "final"
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["c1.xml"]  # no temporary files left
+    assert sorted(p.name for p in tmp_path.iterdir() if p.name != MANIFEST) == [
+        "c1.xml"
+    ]  # no temporary files left
 
 
 def test_result_to_urdf_at_a_time(
@@ -42,7 +45,7 @@ def test_result_to_urdf_at_a_time(
         main(["export", str(result_dir), "--at", "10s", "-o", str(out), "--radius", "0.1 mm"]) == 0
     )
     assert "t = 10 s" in capsys.readouterr().out
-    assert sorted(p.name for p in tmp_path.iterdir()) == [
+    assert sorted(p.name for p in tmp_path.iterdir() if p.name != MANIFEST) == [
         "t.joints.json",
         "t.joints.yaml",
         "t.urdf",

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 import tendrilsim
+from tendrilsim._io import MANIFEST
 from tendrilsim.errors import InputError
 from tendrilsim.export import MAX_SECTIONS, ExportState, _mjcf, export_state, to_mjcf
 from tendrilsim.geometry import Cylinder, Plane, Sphere
@@ -189,7 +190,7 @@ def test_long_chain_is_split_into_included_parts(rng: np.random.Generator, tmp_p
         to_mjcf(st)
     to_mjcf(st, tmp_path / "long.xml")
     names = ["long.part1.xml", "long.part2.xml", "long.xml"]
-    assert sorted(p.name for p in tmp_path.iterdir()) == names
+    assert sorted(p.name for p in tmp_path.iterdir() if p.name != MANIFEST) == names
     for name in names:
         assert _depth(ET.parse(tmp_path / name).getroot()) < 500
     # (MuJoCo takes ~10 s to compile a 2250-dof chain: load a shorter one, cut into 20-body parts)
@@ -202,7 +203,9 @@ def test_included_parts_load(
     st = _random_state(rng, 50)
     m, d = _load(st, tmp_path / "parts.xml")
     names = [f"parts.part{k}.xml" for k in range(1, 6)] + ["parts.xml"]
-    assert sorted(p.name for p in tmp_path.iterdir()) == names  # base + 100 bodies, 20 a file
+    assert (
+        sorted(p.name for p in tmp_path.iterdir() if p.name != MANIFEST) == names
+    )  # base + 100 bodies, 20 a file
     assert m.nbody == 102
     mujoco.mj_kinematics(m, d)
     ep, eo = _frame_errors(m, d, st.frames())

@@ -228,7 +228,7 @@ class TestExportState:
         st = ExportState([0.0, 100.0], [0.0, 1.0], [1e-3, 1e-3], limit_angle=1.0, radius=1e-4)
         to_urdf(st, tmp_path / "t.urdf")
         names = sorted(p.name for p in tmp_path.iterdir())
-        assert names == ["t.joints.json", "t.joints.yaml", "t.urdf"]
+        assert names == [".tendrilsim-manifest.json", "t.joints.json", "t.joints.yaml", "t.urdf"]
         assert (tmp_path / "t.urdf").stat().st_mode & 0o044  # readable by others, like open()
 
 

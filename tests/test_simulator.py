@@ -425,9 +425,16 @@ def test_save_refuses_a_file_or_a_foreign_folder(case1: Result, tmp_path: Path) 
     d = tmp_path / "foreign"
     d.mkdir()
     (d / "data.txt").write_text("keep me")
-    with pytest.raises(InputError, match="not a tendrilsim result"):
+    (d / "summary.json").write_text("{}")  # the user's own file of that name
+    with pytest.raises(InputError, match="was not written by tendrilsim"):
         case1.save(d)
     assert f.read_text() == "keep me" and (d / "data.txt").read_text() == "keep me"
+    assert (d / "summary.json").read_text() == "{}"
+    # without the clash the result is written beside the user's files, which stay
+    (d / "summary.json").unlink()
+    case1.save(d)
+    assert (d / "data.txt").read_text() == "keep me"
+    assert tendrilsim.load_result(d).outcome == case1.outcome
 
 
 def test_touching_another_support_while_coiling_stops_it() -> None:

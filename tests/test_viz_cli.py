@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from tendrilsim._io import MANIFEST
 from tendrilsim.cli import main
 
 pytest.importorskip("matplotlib")
@@ -40,7 +41,7 @@ def test_render_figures(result2: Path, tmp_path: Path, capsys: pytest.CaptureFix
     out = tmp_path / "figs"
     code = main(["render", str(result2), "-o", str(out), "--which", "touch", "--dpi", "40"])
     assert code == 0
-    assert [p.name for p in out.iterdir()] == ["touch.png"]
+    assert [p.name for p in out.iterdir() if p.name != MANIFEST] == ["touch.png"]
     assert "wrote" in capsys.readouterr().out
 
 
@@ -65,7 +66,7 @@ def test_run_render(tmp_path: Path):
         main(["run", str(EXAMPLES / "paper_case2.toml"), "-o", str(out), "--render", "--quiet"])
         == 0
     )
-    names = sorted(p.name for p in (out / "figures").iterdir())
+    names = sorted(p.name for p in (out / "figures").iterdir() if p.name != MANIFEST)
     assert names == ["circumnutation.png", "joint_angles.png", "touch.png", "trajectory.png"]
 
 

@@ -70,7 +70,8 @@ def test_self_contained_with_summary_and_frames(case1: Result, page1: Path):
 
 def test_write_is_atomic(case1: Result, tmp_path: Path):
     out = viz.write_viewer(case1, tmp_path / "v.html", frames=5)
-    assert out.is_file() and [p.name for p in tmp_path.iterdir()] == ["v.html"]
+    names = sorted(p.name for p in tmp_path.iterdir())
+    assert out.is_file() and names == [".tendrilsim-manifest.json", "v.html"]
 
 
 def _shot(page, selector: str) -> np.ndarray:

@@ -52,8 +52,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import shutil
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -63,7 +61,7 @@ from numpy.typing import NDArray
 
 from tendrilsim.errors import InputError
 
-__all__ = ["FORMAT_VERSION", "OUTCOMES", "PHASES", "Event", "Result", "load_result"]
+__all__ = ["FORMAT_VERSION", "OUTCOMES", "PHASES", "RESULT_FILES", "Event", "Result", "load_result"]
 
 FORMAT_VERSION = 1
 
@@ -273,41 +271,103 @@ class Result:
     def save(self, directory: str | os.PathLike[str]) -> Path:
         """Write ``result.npz`` and ``summary.json`` into ``directory``, atomically.
 
-        Everything is written into a temporary folder next to ``directory`` first, then moved into
-        place; on any failure (or Ctrl-C) ``directory`` is left as it was.
+        Both files are written into a staging folder inside ``directory`` first, then moved into
+        place together (:func:`tendrilsim._io.staged`): on any failure (or Ctrl-C, or the process
+        being killed) ``directory`` keeps its previous result. Only files tendrilsim wrote are
+        replaced (other files in the folder are left alone); concurrent saves to one folder are
+        serialised by a lock.
 
         Returns
         -------
         Path
             The folder written.
         """
+        from tendrilsim import _io
+
         out = Path(directory)
-        if out.exists() and not out.is_dir():
-            raise InputError(f"{out}: exists and is not a folder; not overwriting it")
-        parent = out.resolve().parent
-        parent.mkdir(parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".tmp", dir=parent))
-        try:
-            with open(tmp / "result.npz", "wb") as f:
-                np.savez_compressed(f, **self.arrays())
-            with open(tmp / "summary.json", "w", encoding="utf-8") as f:
-                json.dump(self.summary, f, indent=2, allow_nan=False, default=_json_default)
-                f.write("\n")
-            old = None
-            if out.exists():
-                if not (out / "summary.json").exists() and any(out.iterdir()):
-                    raise InputError(
-                        f"{out}: exists and is not a tendrilsim result folder; not overwriting it"
-                    )
-                old = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".old", dir=parent))
-                os.replace(out, old / "previous")
-            os.replace(tmp, out)
-            if old is not None:
-                shutil.rmtree(old, ignore_errors=True)
-        except BaseException:
-            shutil.rmtree(tmp, ignore_errors=True)
-            raise
+        summary, moved = _split_summary(self.summary)
+        arrays = self.arrays()
+        arrays.update(moved)
+        with _io.staged(out, RESULT_FILES) as st:
+            with open(st.file("result.npz"), "wb") as f:
+                np.savez_compressed(f, **arrays)
+            text = json.dumps(summary, indent=2, allow_nan=False, default=_json_default)
+            st.file("summary.json").write_text(text + "\n", encoding="utf-8")
         return out
+
+
+#: the files of a result folder
+RESULT_FILES = ("result.npz", "summary.json")
+
+#: summary entries that are per-section lists, stored in ``result.npz`` (as ``summary.<path>``)
+#: so that ``summary.json`` stays small; the others only when longer than _JSON_LIST_MAX
+_PER_SECTION = (("final", "curvature"), ("final", "phi"), ("final", "length"))
+_LONG_LISTS = (("contact_sections",), ("touch_order",))
+_JSON_LIST_MAX = 100
+
+
+def _split_summary(summary: dict[str, Any]) -> tuple[dict[str, Any], dict[str, Any]]:
+    """The summary for ``summary.json`` and the arrays moved out of it into ``result.npz``."""
+    out = json.loads(json.dumps(summary, default=_json_default))  # a deep copy of plain data
+    moved: dict[str, Any] = {}
+    for path in (*_PER_SECTION, *_LONG_LISTS):
+        node = out
+        for key in path[:-1]:
+            node = node.get(key) if isinstance(node, dict) else None
+        if not isinstance(node, dict) or not isinstance(node.get(path[-1]), list):
+            continue
+        values = node[path[-1]]
+        if path in _LONG_LISTS and len(values) <= _JSON_LIST_MAX:
+            continue
+        name = "summary." + ".".join(path)
+        moved[name] = np.asarray(values)
+        node[path[-1]] = {"stored_in": "result.npz", "array": name, "count": len(values)}
+    events = out.get("events")
+    if isinstance(events, list) and len(events) > _JSON_LIST_MAX:
+        out["events"] = {
+            "stored_in": "result.npz",
+            "arrays": "event_time, event_kind, event_section, event_point, event_support",
+            "count": len(events),
+        }
+    return out, moved
+
+
+def _join_summary(summary: dict[str, Any], data: Any, where: str) -> None:
+    """Put the arrays :func:`_split_summary` moved back into ``summary`` (in place)."""
+
+    def walk(node: Any) -> None:
+        items = node.items() if isinstance(node, dict) else []
+        for key, value in list(items):
+            if isinstance(value, dict) and value.get("stored_in") == "result.npz":
+                name = value.get("array")
+                if name is None:
+                    continue
+                if name not in data:
+                    raise InputError(
+                        f"{where}: summary.json refers to an array {name!r} "
+                        "that result.npz does not hold"
+                    )
+                node[key] = data[name].tolist()
+            else:
+                walk(value)
+
+    walk(summary)
+    ev = summary.get("events")
+    if isinstance(ev, dict) and ev.get("stored_in") == "result.npz":
+        pts = data["event_point"]
+        summary["events"] = [
+            {
+                "time": float(t),
+                "kind": str(k),
+                "section": int(s),
+                "point": None if math.isnan(p[0]) else [float(x) for x in p],
+                "support": int(sp),
+            }
+            for t, k, s, p, sp in zip(
+                data["event_time"], data["event_kind"], data["event_section"], pts,
+                data["event_support"], strict=True,
+            )
+        ]  # fmt: skip
 
 
 def _json_default(o: Any) -> Any:
@@ -318,30 +378,154 @@ def _json_default(o: Any) -> Any:
     raise TypeError(f"cannot write {type(o).__name__} to JSON")
 
 
+#: the arrays of result.npz: name -> (dtype kind, shape; "N" samples, "n" sections, "E" events)
+_ARRAYS: dict[str, tuple[str, tuple[int | str, ...]]] = {
+    "format_version": ("i", ()),
+    "time": ("f", ("N",)),
+    "phase": ("i", ("N",)),
+    "base_transform": ("f", ("N", 4, 4)),
+    "fc_length": ("f", ("N",)),
+    "stem_position": ("f", ("N", 3)),
+    "tip_position": ("f", ("N", 3)),
+    "section_length": ("f", ("n",)),
+    "curvature": ("f", ("n",)),
+    "phi": ("f", ("n",)),
+    "bend_start": ("f", ("n",)),
+    "bend_end": ("f", ("n",)),
+    "final_clearance": ("f", ("n",)),
+    "event_time": ("f", ("E",)),
+    "event_kind": ("U", ("E",)),
+    "event_section": ("i", ("E",)),
+    "event_point": ("f", ("E", 3)),
+    "event_support": ("i", ("E",)),
+    "search_params": ("f", ("P",)),
+    "search_end": ("f", ()),
+    "base_after_search": ("f", (4, 4)),
+    "fc": ("f", ("F",)),
+}
+
+
+def _read_arrays(npz: Path) -> dict[str, Any]:
+    """The arrays of ``result.npz``, checked (names, kinds, shapes); InputError if damaged."""
+    import zipfile
+
+    where = str(npz)
+    try:
+        with np.load(npz, allow_pickle=False) as data:
+            if not isinstance(data, np.lib.npyio.NpzFile):
+                raise InputError(f"{where}: not a NumPy .npz archive")
+            names = set(data.files)
+            missing = [k for k in _ARRAYS if k not in names]
+            if missing:
+                raise InputError(
+                    f"{where}: not a complete tendrilsim result (missing arrays: "
+                    f"{', '.join(missing)})"
+                )
+            out = {k: data[k] for k in data.files if k != "units"}
+    except InputError:
+        raise
+    except ValueError as exc:
+        if "pickle" in str(exc):
+            raise InputError(
+                f"{where}: holds Python objects, which tendrilsim never loads (not a tendrilsim "
+                "result)"
+            ) from None
+        raise InputError(f"{where}: damaged or not a NumPy .npz archive ({exc})") from None
+    except (OSError, EOFError, zipfile.BadZipFile, KeyError, RuntimeError) as exc:
+        raise InputError(
+            f"{where}: damaged or truncated (cannot read it: {exc or type(exc).__name__})"
+        ) from None
+    except Exception as exc:  # zlib.error and the like from a corrupted member
+        raise InputError(f"{where}: damaged ({type(exc).__name__}: {exc})") from None
+    sizes: dict[str, int] = {}
+    for name, (kind, shape) in _ARRAYS.items():
+        a = out[name]
+        ok = a.dtype.kind == kind or (kind == "f" and a.dtype.kind == "i")
+        ok = ok or (kind == "i" and a.dtype.kind == "u")
+        ok = ok and a.ndim == len(shape)
+        for dim, want in zip(a.shape, shape, strict=False):
+            if not ok:
+                break
+            if isinstance(want, str):
+                ok = sizes.setdefault(want, dim) == dim
+            else:
+                ok = dim == want
+        if not ok:
+            raise InputError(
+                f"{where}: array {name!r} has dtype {a.dtype} and shape {a.shape}; expected "
+                f"{'numbers' if kind != 'U' else 'text'} of shape "
+                f"({', '.join(str(d) for d in shape)}) (damaged, or not a tendrilsim result)"
+            )
+    return out
+
+
 def load_result(directory: str | os.PathLike[str]) -> Result:
     """Load a result folder written by :meth:`Result.save`.
+
+    Never unpickles anything; checks every array's kind and shape.
 
     Raises
     ------
     InputError
-        If the folder is not a tendrilsim result, or was written by a newer format version.
+        If the folder is not a tendrilsim result, is damaged (naming the file and what is wrong),
+        or was written by a newer format version.
     """
+    from tendrilsim import _io
+
     d = Path(directory)
     npz, js = d / "result.npz", d / "summary.json"
-    if not d.is_dir() or not npz.is_file() or not js.is_file():
+    if not d.is_dir():
+        what = "it does not exist" if not d.exists() else "it is a file"
         raise InputError(
-            f"{d}: not a tendrilsim result folder (expected result.npz and summary.json in it)"
+            f"{d}: not a tendrilsim result folder ({what}; a result folder holds result.npz "
+            "and summary.json)"
         )
     try:
-        summary = json.loads(js.read_text(encoding="utf-8"))
-        data = np.load(npz, allow_pickle=False)
-        version = int(data["format_version"])
-    except (OSError, ValueError, KeyError) as exc:
-        raise InputError(f"{d}: unreadable result files ({exc})") from None
+        lock = _io.locked_folder(d, create=False)
+        lock.__enter__()
+    except InputError:
+        lock = None  # a read-only or foreign folder: read it without the lock
+    try:
+        missing = [p.name for p in (npz, js) if not p.is_file()]
+        if missing:
+            raise InputError(
+                f"{d}: not a tendrilsim result folder (no {' and no '.join(missing)} in it)"
+            )
+        try:
+            raw = js.read_bytes()
+            summary = json.loads(raw.decode("utf-8"))
+        except (OSError, UnicodeDecodeError, ValueError) as exc:
+            raise InputError(f"{js}: damaged or not JSON ({exc})") from None
+        if not isinstance(summary, dict) or "outcome" not in summary:
+            raise InputError(
+                f"{js}: not a tendrilsim summary (expected a JSON object with an 'outcome')"
+            )
+        data = _read_arrays(npz)
+    finally:
+        if lock is not None:
+            lock.__exit__(None, None, None)
+    version = int(data["format_version"])
     if version > FORMAT_VERSION:
         raise InputError(
             f"{d}: result format version {version} is newer than this tendrilsim reads "
             f"({FORMAT_VERSION}); upgrade tendrilsim"
+        )
+    if summary["outcome"] not in OUTCOMES:
+        raise InputError(
+            f"{js}: unknown outcome {summary['outcome']!r} (known: {', '.join(OUTCOMES)})"
+        )
+    _join_summary(summary, data, str(js))
+    fin = summary.get("final")
+    n = data["curvature"].shape[0]
+    try:
+        ok = isinstance(fin, dict) and all(len(fin[k]) == n for k in ("curvature", "phi", "length"))
+        ok = ok and np.asarray(fin["base_transform"], dtype=np.float64).shape == (4, 4)
+    except (KeyError, TypeError, ValueError):
+        ok = False
+    if not ok:
+        raise InputError(
+            f"{js}: 'final' must hold base_transform (4 x 4) and curvature, phi, length of the "
+            f"{n} sections (damaged, or not a tendrilsim result)"
         )
     pts = data["event_point"]
     events = [

@@ -29,8 +29,10 @@ def _save(fig: Any, path: str | Path) -> Path:
     p = Path(path)
     if not p.parent.exists():
         raise InputError(f"plot: directory {str(p.parent)!r} does not exist")
+    from tendrilsim import _io
+
     try:
-        fig.savefig(p, dpi=120, bbox_inches="tight")
+        _io.write_with(p, lambda tmp: fig.savefig(tmp, dpi=120, bbox_inches="tight"))
     except (OSError, ValueError) as exc:
         raise InputError(f"plot: cannot write {str(p)!r} ({exc})") from exc
     return p

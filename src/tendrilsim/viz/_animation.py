@@ -246,8 +246,6 @@ def animate(
     size = _even(size, block)
     anim = _Animator(result, size, dpi, elev, azim)
     times = S.frame_times(result, n)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(f".{out.stem}.partial{suffix}")
     if suffix == ".mp4":
         kw: dict[str, Any] = {"codec": "libx264", "quality": 7, "macro_block_size": 16}
         kw["output_params"] = ["-movflags", "+faststart"]
@@ -264,22 +262,24 @@ def animate(
                 "0",
             ],
         }
-    writer = imageio_ffmpeg.write_frames(str(tmp), size, fps=fps, ffmpeg_log_level="error", **kw)
-    try:
-        writer.send(None)
-        for i, t in enumerate(times):
-            img = anim.frame(float(t))
-            if img.shape[1] != size[0] or img.shape[0] != size[1]:
-                img = _fit(img, size)
-            writer.send(img.tobytes())
-            if progress is not None:
-                progress(i + 1, n)
-        writer.close()
-        os.replace(tmp, out)
-    except BaseException:
-        writer.close()
-        tmp.unlink(missing_ok=True)
-        raise
+    from tendrilsim import _io
+
+    with _io.staged(out.parent, [out.name]) as st:
+        tmp = st.file(out.name)
+        writer = imageio_ffmpeg.write_frames(
+            str(tmp), size, fps=fps, ffmpeg_log_level="error", **kw
+        )
+        try:
+            writer.send(None)
+            for i, t in enumerate(times):
+                img = anim.frame(float(t))
+                if img.shape[1] != size[0] or img.shape[0] != size[1]:
+                    img = _fit(img, size)
+                writer.send(img.tobytes())
+                if progress is not None:
+                    progress(i + 1, n)
+        finally:
+            writer.close()
     return out
 
 

@@ -949,12 +949,13 @@ def save_figures(
     """
     if fmt not in ("png", "svg", "pdf"):
         raise ValueError(f"format must be png, svg or pdf, got {fmt!r}")
+    from tendrilsim import _io
+
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    paths = []
-    for name in _names(result, which):
-        fig = plot(result, name, **kw)[name]
-        path = out / f"{name}.{fmt}"
-        fig.savefig(path, dpi=dpi, format=fmt, metadata=None)
-        paths.append(path)
-    return paths
+    names = _names(result, which)
+    files = [f"{name}.{fmt}" for name in names]
+    with _io.staged(out, files) as st:  # all the figures appear together, each one whole
+        for name, file in zip(names, files, strict=True):
+            fig = plot(result, name, **kw)[name]
+            fig.savefig(st.file(file), dpi=dpi, format=fmt, metadata=None)
+    return [out / f for f in files]

@@ -449,14 +449,7 @@ def write_viewer(result: Result, path: str | os.PathLike[str], *, frames: int = 
     -------
     Path
     """
+    from tendrilsim import _io
+
     out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    text = viewer_html(result, frames=frames)
-    tmp = out.with_name(f".{out.name}.partial")
-    try:
-        tmp.write_text(text, encoding="utf-8")
-        os.replace(tmp, out)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-    return out
+    return _io.write_text(out, viewer_html(result, frames=frames))
