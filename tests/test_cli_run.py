@@ -91,7 +91,9 @@ def test_not_toml_and_missing_file(tmp_path: Path, capsys: pytest.CaptureFixture
 def test_validate_ok(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["validate", str(EXAMPLES / "paper_case1.toml")]) == 0
     out = capsys.readouterr().out
-    assert "valid" in out
+    assert out.strip().endswith("paper_case1.toml: valid")  # quiet: no scenario dump
+    assert main(["validate", "--show", str(EXAMPLES / "paper_case1.toml")]) == 0
+    out = capsys.readouterr().out
     assert '"min_free_length": 0.015' in out  # 30 % of 50 mm, in SI
 
 

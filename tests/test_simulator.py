@@ -187,13 +187,25 @@ def test_support_behind_the_stem() -> None:
     assert r.outcome == "not_found"
 
 
-def test_support_through_the_stem() -> None:
-    r = run({}, cyl(["0 mm", "0 mm", "0 mm"], "1 mm", (1, 0, 0)))
-    assert r.outcome == "too_close"
-    assert r.summary["first_contact"]["time"] == 0.0
-    assert r.summary["first_contact"]["section"] == 0
-    # it starts inside: the deepest point of the straight tendril is 1 mm deep (the stem itself)
-    assert r.summary["first_contact"]["clearance"] == pytest.approx(-1e-3)
+def test_support_through_the_stem_is_refused() -> None:
+    from tendrilsim.errors import InputError
+
+    # the stem (origin) is 1 mm inside a 1 mm cylinder through it (its axis): depth 1 mm
+    with pytest.raises(InputError, match=r"support\[0\].*goes through the stem.*1 mm inside"):
+        scenario({}, cyl(["0 mm", "0 mm", "0 mm"], "1 mm", (1, 0, 0)))
+
+
+def test_start_inside_a_support_is_refused() -> None:
+    from tendrilsim.errors import InputError
+
+    # case 1 started at azimuth 45 deg: the straight tendril's axis passes through the support's
+    # axis (at (10, 10) mm, radius 1 mm), so it goes 1 mm deep into it (issue 9, point 5)
+    with pytest.raises(InputError, match=r"support\[0\].*t = 0 goes 1 mm deep"):
+        scenario({"circumnutation.start_azimuth": "45 deg"})
+    # a 20 mm thick tendril at azimuth 0: the support's axis is 10 sqrt(2) mm from the stem, so
+    # the stem is within the tendril's radius of it: 20 - (10 sqrt(2) - 1) = 6.858 mm deep
+    with pytest.raises(InputError, match=r"goes through the stem.*depth 6\.858 mm"):
+        scenario({"tendril.radius": "20 mm"})
 
 
 def test_obstacle_stops_the_motion() -> None:

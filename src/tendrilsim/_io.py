@@ -49,6 +49,7 @@ __all__ = [
     "staged",
     "write_bytes",
     "write_text",
+    "write_with",
 ]
 
 #: the manifest of the files tendrilsim wrote in a folder
@@ -61,12 +62,15 @@ _COMMIT = "COMMIT.json"
 _TEST_HOOK = "TENDRILSIM_TEST_PAUSE"  # "point:seconds", used only by the fault tests
 
 
-def _pause(point: str) -> None:
-    """Fault-test hook: sleep at ``point`` when ``$TENDRILSIM_TEST_PAUSE`` is ``point:seconds``."""
+def _pause(point: str, names: Sequence[str] = ()) -> None:
+    """Fault-test hook: sleep at ``point`` when ``$TENDRILSIM_TEST_PAUSE`` is ``point:seconds``.
+
+    ``point@name:seconds`` pauses only a staging that writes ``name``.
+    """
     spec = os.environ.get(_TEST_HOOK)
     if spec:
-        name, _, seconds = spec.partition(":")
-        if name == point:
+        name, _, seconds = spec.rpartition(":")
+        if name == point or name in {f"{point}@{n}" for n in names}:
             time.sleep(float(seconds or 0))
 
 
@@ -233,7 +237,11 @@ def _recover(folder: Path) -> None:
 
 @contextlib.contextmanager
 def locked_folder(
-    folder: str | os.PathLike[str], *, create: bool = True, flag: str = "", wait: float = LOCK_WAIT
+    folder: str | os.PathLike[str],
+    *,
+    create: bool = True,
+    flag: str = "",
+    wait: float | None = None,
 ) -> Iterator[Path]:
     """Lock ``folder`` (creating it if asked), tidy leftovers of killed runs, yield it.
 
@@ -242,7 +250,7 @@ def locked_folder(
     d = Path(folder)
     if create:
         _mkdirs(d, flag)
-    lock = _Lock(d, flag, wait)
+    lock = _Lock(d, flag, LOCK_WAIT if wait is None else wait)
     try:
         with contextlib.suppress(OSError):
             _recover(d)
@@ -353,7 +361,7 @@ def staged(
             mode = 0o666 & ~_umask()
             for n in names:
                 os.chmod(tmp / n, mode)
-            _pause("staged")
+            _pause("staged", names)
             record = tmp / f"{_COMMIT}.part"
             record.write_text(json.dumps(names), encoding="utf-8")
             os.replace(record, tmp / _COMMIT)  # from here on the new set wins
@@ -361,7 +369,7 @@ def staged(
             for i, n in enumerate(names):
                 os.replace(tmp / n, d / n)
                 if i == 0:
-                    _pause("committing")
+                    _pause("committing", names)
             manifest.record(names)
             manifest.save()
         except OSError as exc:

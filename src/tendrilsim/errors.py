@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-__all__ = ["InputError"]
+__all__ = ["InputError", "WorkLimitError"]
 
 
 class InputError(ValueError):
@@ -19,3 +19,7 @@ class InputError(ValueError):
     def __init__(self, problems: list[str] | str) -> None:
         self.problems = [problems] if isinstance(problems, str) else list(problems)
         super().__init__("\n".join(self.problems))
+
+
+class WorkLimitError(InputError):
+    """A computation reached its work limit; the message says what to reduce (CLI: exit 2)."""

@@ -515,10 +515,11 @@ def load_result(directory: str | os.PathLike[str]) -> Result:
             f"{js}: unknown outcome {summary['outcome']!r} (known: {', '.join(OUTCOMES)})"
         )
     _join_summary(summary, data, str(js))
-    fin = summary.get("final")
+    fin: Any = summary.get("final")
     n = data["curvature"].shape[0]
+    ok = isinstance(fin, dict)
     try:
-        ok = isinstance(fin, dict) and all(len(fin[k]) == n for k in ("curvature", "phi", "length"))
+        ok = ok and all(len(fin[k]) == n for k in ("curvature", "phi", "length"))
         ok = ok and np.asarray(fin["base_transform"], dtype=np.float64).shape == (4, 4)
     except (KeyError, TypeError, ValueError):
         ok = False

@@ -22,11 +22,21 @@ from pydantic import (
     ConfigDict,
     Field,
     ValidationError,
+    ValidationInfo,
     field_validator,
     model_validator,
 )
 
 from tendrilsim.errors import InputError
+from tendrilsim.limits import (
+    MAX_FILE_BYTES,
+    MAX_SHAPES,
+    RANGES,
+    describe_range,
+    in_range,
+    quoted,
+    show,
+)
 from tendrilsim.units import to_si
 
 __all__ = [
@@ -44,38 +54,137 @@ __all__ = [
 ]
 
 
-def _quantity(dimension: str) -> BeforeValidator:
-    def convert(v: Any) -> Any:
-        if isinstance(v, (str, int, float)) and not isinstance(v, bool):
-            return to_si(v, dimension, "")
-        raise ValueError(f"expected a {dimension} as a number or a string with units, got {v!r}")
+_STRICT = "units_required"  # validation context key: scenario files require units
+
+
+def _is_bare_number(v: Any) -> bool:
+    if isinstance(v, bool):
+        return False
+    if isinstance(v, (int, float)):
+        return True
+    if isinstance(v, str):
+        try:
+            float(v)
+        except ValueError:
+            return False
+        return True
+    return False
+
+
+def _example_unit(dimension: str) -> str:
+    return {
+        "length": "mm",
+        "angle": "deg",
+        "time": "s",
+        "angular_velocity": "deg/s",
+        "velocity": "mm/s",
+        "pressure": "MPa",
+    }.get(dimension, "")
+
+
+def _convert(
+    v: Any,
+    dimension: str,
+    info: ValidationInfo,
+    rng: tuple[float, float, bool, bool] | None,
+) -> float:
+    """A quantity as written -> SI float, with the range check; ValueError in the user's terms."""
+    shown = quoted(v)
+    if isinstance(v, bool) or not isinstance(v, (str, int, float)):
+        raise ValueError(
+            f"{shown} is not a {dimension.replace('_', ' ')}; write a quantity with its unit, "
+            f'e.g. "5 {_example_unit(dimension)}"'
+        )
+    strict = bool(info.context and info.context.get(_STRICT))
+    unit = _example_unit(dimension)
+    if strict and unit and _is_bare_number(v) and float(v) != 0.0:
+        number = v if not isinstance(v, str) else v.strip()
+        hint = ""
+        if dimension == "angle":
+            hint = " (a bare number is not accepted: it would be read as radians)"
+        elif dimension in ("length", "time", "velocity", "pressure", "angular_velocity"):
+            hint = " (a bare number is not accepted: it would be read in SI units)"
+        allowed = ""
+        if rng is not None:
+            allowed = "; allowed " + describe_range(
+                rng[0], rng[1], dimension, low_open=rng[2], high_open=rng[3]
+            )
+        raise ValueError(f'{shown} has no unit{hint}; write e.g. "{number} {unit}"{allowed}')
+    try:
+        out = to_si(v, dimension, "")
+    except InputError as exc:
+        raise ValueError(str(exc)) from None
+    if rng is not None and not in_range(out, rng[0], rng[1], low_open=rng[2], high_open=rng[3]):
+        raise ValueError(
+            f"{shown} is outside the allowed range "
+            f"{describe_range(rng[0], rng[1], dimension, low_open=rng[2], high_open=rng[3])}"
+            + (
+                f" (it is {show(out, dimension)})"
+                if isinstance(v, str) and show(out, dimension) != " ".join(v.split())
+                else ""
+            )
+        )
+    return out
+
+
+def _quantity(
+    dimension: str,
+    low: float | None = None,
+    high: float | None = None,
+    *,
+    low_open: bool = False,
+    high_open: bool = False,
+) -> BeforeValidator:
+    rng = None if low is None or high is None else (low, high, low_open, high_open)
+
+    def convert(v: Any, info: ValidationInfo) -> Any:
+        return _convert(v, dimension, info, rng)
 
     return BeforeValidator(convert)
 
 
-Length = Annotated[float, _quantity("length")]
-Angle = Annotated[float, _quantity("angle")]
-Time = Annotated[float, _quantity("time")]
-Pressure = Annotated[float, _quantity("pressure")]
-AngularVelocity = Annotated[float, _quantity("angular_velocity")]
-Velocity = Annotated[float, _quantity("velocity")]
-Number = Annotated[float, _quantity("dimensionless")]
+_L = RANGES["length"]
+_S = RANGES["small_length"]
+_SH = RANGES["shape_size"]
+_T = RANGES["time"]
+_W = RANGES["angular_velocity"]
+_V = RANGES["velocity"]
+_P = RANGES["pressure"]
+_R = RANGES["ratio"]
+
+TendrilLength = Annotated[float, _quantity("length", *_L)]
+SmallLength = Annotated[float, _quantity("length", *_S)]
+ShapeSize = Annotated[float, _quantity("length", *_SH, low_open=True)]
+Length = Annotated[float, _quantity("length", 0.0, _L[1])]
+Angle = Annotated[float, _quantity("angle", -4 * math.pi, 4 * math.pi)]
+Time = Annotated[float, _quantity("time", *_T)]
+Pressure = Annotated[float, _quantity("pressure", *_P)]
+AngularVelocity = Annotated[float, _quantity("angular_velocity", *_W)]
+Velocity = Annotated[float, _quantity("velocity", *_V)]
+Ratio = Annotated[float, _quantity("dimensionless", *_R)]
+PositiveRatio = Annotated[float, _quantity("dimensionless", *_R, low_open=True)]
+WireSize = Annotated[float, _quantity("length", 0.0, 1.0, low_open=True)]
 
 
 def _vector(dimension: str | None) -> BeforeValidator:
-    def convert(v: Any) -> Any:
+    def convert(v: Any, info: ValidationInfo) -> Any:
         if not isinstance(v, (list, tuple)) or len(v) != 3:
-            raise ValueError(f"expected a list of 3 values, got {v!r}")
+            raise ValueError(f"expected a list of 3 values, got {quoted(v)}")
         if dimension is None:
             out = []
             for x in v:
                 if isinstance(x, bool) or not isinstance(x, (int, float)):
-                    raise ValueError(f"expected 3 plain numbers, got {v!r}")
-                if not math.isfinite(x):
-                    raise ValueError(f"must be finite, got {v!r}")
+                    raise ValueError(f"expected 3 plain numbers (a direction), got {quoted(v)}")
+                if not math.isfinite(x) or abs(x) > 1e100:
+                    raise ValueError(f"must be 3 finite numbers of sensible size, got {quoted(v)}")
                 out.append(float(x))
             return out
-        return [to_si(x, dimension, "") for x in v]
+        lo, hi = RANGES["position"]
+        rng = (lo, hi, False, False)
+        try:
+            return [_convert(x, dimension, info, rng) for x in v]
+        except ValueError as exc:
+            raise ValueError(f"in {quoted(v)}: {exc}") from None
 
     return BeforeValidator(convert)
 
@@ -91,29 +200,29 @@ class _Model(BaseModel):
 class Tendril(_Model):
     """The tendril: its length, sections and the paper's support-size rules (SI)."""
 
-    length: Length = Field(gt=0, description="total length L, m")
+    length: TendrilLength = Field(description="total length L, m")
     sections: int = Field(ge=1, le=1_000_000, description="number n of equal sections")
-    limit_angle: Angle = Field(
-        gt=0, le=2 * math.pi, description="largest bending angle of one section, rad"
+    limit_angle: Annotated[float, _quantity("angle", 0.0, 2 * math.pi, low_open=True)] = Field(
+        description="largest bending angle of one section, rad"
     )
     min_free_length: Length = Field(
-        ge=0, description="l_min, m (a percentage in the file is of the length)"
+        description="l_min, m (a percentage in the file is of the length)"
     )
-    max_support_diameter: Length | None = Field(
-        default=None, gt=0, description="D_max, m; None: no slip limit"
+    max_support_diameter: ShapeSize | None = Field(
+        default=None, description="D_max, m; None: no slip limit"
     )
-    radius: Length = Field(default=0.0, ge=0, description="tendril radius used for contact, m")
-    slip_ratio: Number = Field(
-        default=3.5, gt=0, description="Goriely-Neukirch ratio for max_support_diameter = 'auto'"
+    radius: SmallLength = Field(default=0.0, description="tendril radius used for contact, m")
+    slip_ratio: PositiveRatio = Field(
+        default=3.5, description="Goriely-Neukirch ratio for max_support_diameter = 'auto'"
     )
     growth_rate: Velocity = Field(
-        default=0.0, ge=0, description="growth of the length while it searches, m/s"
+        default=0.0, description="growth of the length while it searches, m/s"
     )
-    max_length: Length | None = Field(
-        default=None, gt=0, description="growth stops at this length, m (default: no limit)"
+    max_length: TendrilLength | None = Field(
+        default=None, description="growth stops at this length, m (default: no limit)"
     )
-    friction: Number | None = Field(
-        default=None, ge=0, description="friction coefficient with the support (capstan grip)"
+    friction: Ratio | None = Field(
+        default=None, description="friction coefficient with the support (capstan grip)"
     )
 
     @model_validator(mode="before")
@@ -136,22 +245,26 @@ class Tendril(_Model):
         mfl = data.get("min_free_length", 0.0)
         if isinstance(mfl, str) and mfl.strip().endswith("%"):
             frac, L = si("min_free_length", "dimensionless"), si("length", "length")
-            if frac is not None:
-                data["min_free_length"] = frac * L if L is not None else 0.0
+            lo, hi = RANGES["length"]
+            if frac is not None and L is not None and lo <= L <= hi and 0 <= frac <= 1e3:
+                data["min_free_length"] = f"{frac * L!r} m"
+            elif frac is not None:
+                data["min_free_length"] = 0.0  # the length (or the %) gets its own message
         dmax = data.get("max_support_diameter")
         if isinstance(dmax, str) and dmax.strip() == "auto":
             radius, ratio = si("radius", "length", 0.0), si("slip_ratio", "dimensionless", 3.5)
             if radius is not None and radius <= 0:
                 raise ValueError("max_support_diameter = 'auto' needs tendril.radius > 0")
             if radius is not None and ratio is not None:
-                data["max_support_diameter"] = 2.0 * ratio * radius
+                data["max_support_diameter"] = f"{2.0 * ratio * radius!r} m"
         return data
 
     @model_validator(mode="after")
     def _max_length_above_length(self) -> Tendril:
         if self.max_length is not None and self.max_length < self.length:
             raise ValueError(
-                f"max_length ({self.max_length:g} m) must be >= length ({self.length:g} m)"
+                f"max_length ({show(self.max_length, 'length')}) must be >= length "
+                f"({show(self.length, 'length')})"
             )
         return self
 
@@ -169,12 +282,12 @@ class Tendril(_Model):
 class FreeCoiling(_Model):
     """The free-coiling (FC) spring of Eq. (10) and the pull it drives."""
 
-    wire_diameter: Length = Field(gt=0, description="d_t, m")
-    coil_diameter: Length = Field(gt=0, description="mean coil diameter D, m")
-    packing: Number = Field(default=1.0, gt=0, description="spring-packing coefficient c1")
-    duration: Time = Field(default=20.0, gt=0, description="time the pull takes, s")
+    wire_diameter: WireSize = Field(description="d_t, m")
+    coil_diameter: WireSize = Field(description="mean coil diameter D, m")
+    packing: PositiveRatio = Field(default=1.0, description="spring-packing coefficient c1")
+    duration: Time = Field(default=20.0, description="time the pull takes, s")
     shear_modulus: Pressure | None = Field(
-        default=None, gt=0, description="G of the tendril material, Pa (for K and pull force)"
+        default=None, description="G of the tendril material, Pa (for K and pull force)"
     )
     enabled: bool = True
 
@@ -183,14 +296,14 @@ class Circumnutation(_Model):
     """The search motion of the base universal joint."""
 
     mode: Literal["3d", "2d"] = "3d"
-    cone_angle: Angle = Field(
-        gt=0, lt=math.pi, description="3d: cone half-angle; 2d: sweep amplitude, rad"
-    )
-    period: Time = Field(gt=0, description="one revolution (3d) or one back-and-forth (2d), s")
+    cone_angle: Annotated[
+        float, _quantity("angle", 0.0, math.pi, low_open=True, high_open=True)
+    ] = Field(description="3d: cone half-angle; 2d: sweep amplitude, rad")
+    period: Time = Field(description="one revolution (3d) or one back-and-forth (2d), s")
     start_azimuth: Angle = Field(default=0.0, description="3d: start azimuth; 2d: start phase")
     max_periods: float = Field(default=3.0, gt=0, le=10_000)
-    cone_growth: Angle = Field(
-        default=0.0, ge=0, description="added to cone_angle every period (spiral search), rad"
+    cone_growth: Annotated[float, _quantity("angle", 0.0, math.pi)] = Field(
+        default=0.0, description="added to cone_angle every period (spiral search), rad"
     )
     direction: Literal["ccw", "cw"] = "ccw"
 
@@ -199,18 +312,17 @@ class Coiling(_Model):
     """Reflex coiling: how the touching angle of each section is found, and how fast it bends."""
 
     method: Literal["exact", "stepping"] = "exact"
-    angle_step: Angle = Field(
-        default=math.radians(0.1), gt=0, le=math.radians(10), description="stepping: rad"
+    angle_step: Annotated[float, _quantity("angle", 0.0, math.radians(10), low_open=True)] = Field(
+        default=math.radians(0.1), description="stepping: rad"
     )
     rate: AngularVelocity = Field(
-        default=math.radians(20.0), gt=0, description="bending speed of a section, rad/s"
+        default=math.radians(20.0), description="bending speed of a section, rad/s"
     )
-    contact_tolerance: Length = Field(
-        default=1e-9, ge=0, le=1e-3, description="clearance counted as touching, m"
+    contact_tolerance: Annotated[float, _quantity("length", 0.0, 1e-3)] = Field(
+        default=1e-9, description="clearance counted as touching, m"
     )
-    report_tolerance: Length | None = Field(
+    report_tolerance: SmallLength | None = Field(
         default=None,
-        ge=0,
         description="final chords within this of a support are reported as contact sections, "
         "m; a percentage in the file is of the section length; default 5 % of it",
     )
@@ -222,8 +334,8 @@ class CylinderSpec(_Model):
     kind: Literal["cylinder"]
     center: Point
     axis: Direction = Field(default_factory=lambda: [0.0, 0.0, 1.0])
-    radius: Length = Field(gt=0)
-    length: Length | None = Field(default=None, gt=0)
+    radius: ShapeSize
+    length: ShapeSize | None = None
     role: Literal["support", "obstacle"] = "support"
     name: str | None = None
 
@@ -240,7 +352,7 @@ class SphereSpec(_Model):
 
     kind: Literal["sphere"]
     center: Point
-    radius: Length = Field(gt=0)
+    radius: ShapeSize
     role: Literal["obstacle"] = "obstacle"
     name: str | None = None
 
@@ -292,7 +404,7 @@ class Scenario(_Model):
                 ls = to_si(td.get("length"), "length", "") / int(td.get("sections", 0))
             except (InputError, TypeError, ValueError, ZeroDivisionError):
                 return data  # the field validators report what is wrong
-            data = {**data, "coiling": {**co, "report_tolerance": frac * ls}}
+            data = {**data, "coiling": {**co, "report_tolerance": f"{frac * ls!r} m"}}
         return data
 
     name: str = "scenario"
@@ -300,11 +412,62 @@ class Scenario(_Model):
     free_coiling: FreeCoiling
     circumnutation: Circumnutation
     coiling: Coiling = Field(default_factory=Coiling)
-    support: list[ShapeSpec] = Field(default_factory=list)
+    support: list[ShapeSpec] = Field(default_factory=list, max_length=MAX_SHAPES)
     output: Output = Field(default_factory=Output)
 
 
-def _format_errors(err: ValidationError, source: str) -> list[str]:
+_KINDS = ("cylinder", "sphere", "plane")
+
+
+def _key_problem(key: str, allowed: list[str]) -> str:
+    """Why an unknown key is unknown: a typo (closest allowed key) or a look-alike letter."""
+    import difflib
+    import unicodedata
+
+    odd = [(i, c) for i, c in enumerate(key) if ord(c) > 127 or not c.isprintable()]
+    hint = ""
+    if odd:
+        shown = ", ".join(
+            f"{c!r} (U+{ord(c):04X} {unicodedata.name(c, 'unnamed character')}) at position {i + 1}"
+            for i, c in odd
+        )
+        hint = f"; the key contains non-ASCII or invisible characters: {shown}"
+    close = difflib.get_close_matches(key, allowed, n=1, cutoff=0.6)
+    if close:
+        hint += f"; did you mean {close[0]!r}?"
+    return f"unknown field{hint} (allowed here: {', '.join(allowed)}; see docs/scenario.md)"
+
+
+def _allowed_keys(data: Any, parts: list[str]) -> list[str]:
+    """The field names of the table at ``parts`` (a pydantic location without the last key)."""
+    model: Any = Scenario
+    i = 0
+    while i < len(parts):
+        p = parts[i]
+        if p == "support":
+            i += 1  # the index
+            node = data.get("support") if isinstance(data, dict) else None
+            idx = int(parts[i]) if i < len(parts) and parts[i].isdigit() else 0
+            kind = None
+            if isinstance(node, list) and idx < len(node) and isinstance(node[idx], dict):
+                kind = node[idx].get("kind")
+            model = {"cylinder": CylinderSpec, "sphere": SphereSpec, "plane": PlaneSpec}.get(
+                str(kind), CylinderSpec
+            )
+            i += 1
+            if i < len(parts) and parts[i] in _KINDS:
+                i += 1
+            continue
+        field = getattr(model, "model_fields", {}).get(p)
+        ann = getattr(field, "annotation", None)
+        if isinstance(ann, type) and issubclass(ann, BaseModel):
+            model = ann
+        i += 1
+    return list(getattr(model, "model_fields", {}))
+
+
+def _format_errors(err: ValidationError, source: str, data: Any = None) -> list[str]:
+    """pydantic's errors in the user's terms: field path, value as written, what is allowed."""
     problems = []
     for e in err.errors():
         # tagged unions add the tag to the location: support.0.cylinder.radius -> support[0].radius
@@ -313,31 +476,198 @@ def _format_errors(err: ValidationError, source: str) -> list[str]:
         for i, p in enumerate(parts):
             if p.isdigit() and pretty:
                 pretty[-1] += f"[{p}]"
-            elif i > 0 and parts[i - 1].isdigit() and p in ("cylinder", "sphere", "plane"):
+            elif i > 0 and parts[i - 1].isdigit() and p in _KINDS:
                 continue
             else:
                 pretty.append(p)
         loc = ".".join(pretty) or "(top level)"
-        msg = e["msg"].removeprefix("Value error, ")
+        kind = e["type"]
         value = e.get("input")
-        shown = "" if e["type"] == "missing" or isinstance(value, dict) else f" (got {value!r})"
-        if e["type"] == "missing":
-            msg = "required field is missing"
-        elif e["type"] == "extra_forbidden":
-            msg = "unknown field (see docs/scenario.md for the allowed fields)"
-        problems.append(f"{source}: {loc}: {msg}{shown}")
+        ctx = e.get("ctx") or {}
+        got = f" (got {quoted(value)})"
+        if kind == "missing":
+            msg, got = "required field is missing", ""
+        elif kind == "extra_forbidden":
+            msg, got = _key_problem(parts[-1], _allowed_keys(data, parts[:-1])), ""
+        elif kind == "value_error":
+            msg = e["msg"].removeprefix("Value error, ")
+            got = ""  # our validators show the value themselves
+        elif kind in ("union_tag_invalid", "union_tag_not_found"):
+            loc = f"{loc}.kind"
+            msg = 'must be "cylinder", "sphere" or "plane"'
+            got = (
+                " (missing)"
+                if kind == "union_tag_not_found"
+                else f" (got {quoted(ctx.get('tag', '?'))})"
+            )
+        elif kind in ("model_type", "model_attributes_type", "dict_type"):
+            table = loc.split(".")[-1]
+            msg = f"must be a table ([{table}] with its fields, or {{ key = value }})"
+        elif kind == "list_type" and loc == "support":
+            msg = (
+                "write [[support]] (double brackets: a list of tables, one per support), "
+                "not [support]"
+            )
+            got = ""
+        elif kind == "list_type":
+            msg = "must be a list [ ... ]"
+        elif kind == "too_long":
+            msg = f"at most {ctx.get('max_length')} entries (got {ctx.get('actual_length')})"
+            got = ""
+        elif kind == "literal_error":
+            msg = f"must be one of {ctx.get('expected', '')}".replace("'", '"')
+        elif kind in ("int_type", "int_parsing", "int_from_float"):
+            msg = "must be a whole number"
+        elif kind in ("float_type", "float_parsing", "finite_number"):
+            msg = "must be a plain finite number"
+        elif kind in ("bool_type", "bool_parsing"):
+            msg = "must be true or false"
+        elif kind in ("string_type",):
+            msg = "must be text in quotes"
+        elif kind in ("greater_than", "greater_than_equal", "less_than", "less_than_equal"):
+            op = {"greater_than": ">", "greater_than_equal": ">=", "less_than": "<"}.get(kind, "<=")
+            bound = next(iter(ctx.values()), "?")
+            msg = f"must be {op} {bound}"
+        else:
+            msg = e["msg"].replace("Input should be", "must be")
+        problems.append(f"{source}: {loc}: {msg}{got}")
     return problems
 
 
-def scenario_from_dict(data: dict[str, Any], source: str = "scenario") -> Scenario:
+def _start_direction(cn: Circumnutation) -> list[float]:
+    """Unit direction of the straight tendril at t = 0 (the base pose of docs/scenario.md)."""
+    if cn.mode == "3d":
+        a, psi = cn.cone_angle, cn.start_azimuth
+        return [math.sin(a) * math.cos(psi), math.sin(a) * math.sin(psi), math.cos(a)]
+    b = cn.cone_angle * math.sin(cn.start_azimuth)
+    return [math.sin(b), 0.0, math.cos(b)]
+
+
+def _segment_distance(p0: Any, p1: Any, q0: Any, q1: Any) -> float:
+    """Distance between segments ``[p0, p1]`` and ``[q0, q1]`` (3D)."""
+    import numpy as np
+
+    p0, p1, q0, q1 = (np.asarray(v, dtype=np.float64) for v in (p0, p1, q0, q1))
+    d1, d2, r = p1 - p0, q1 - q0, p0 - q0
+    a, e, f = d1 @ d1, d2 @ d2, d2 @ r
+    c, b = d1 @ r, d1 @ d2
+    den = a * e - b * b
+    s = float(np.clip((b * f - c * e) / den, 0, 1)) if den > 1e-300 * max(a * e, 1e-300) else 0.0
+    t = (b * s + f) / e if e > 0 else 0.0
+    if t < 0:
+        t, s = 0.0, float(np.clip(-c / a, 0, 1)) if a > 0 else 0.0
+    elif t > 1:
+        t, s = 1.0, float(np.clip((b - c) / a, 0, 1)) if a > 0 else 0.0
+    return float(np.linalg.norm(p0 + s * d1 - (q0 + t * d2)))
+
+
+def _name_of(i: int, spec: Any) -> str:
+    label = f" {spec.name!r}" if spec.name else ""
+    return f"support[{i}]{label} ({spec.kind}, {spec.role})"
+
+
+def consistency_problems(sc: Scenario) -> list[str]:
+    """Rules between fields, checked before any work (see docs/scenario.md, "Consistency").
+
+    * ``min_free_length < length``; ``radius < length / 2``;
+    * nothing through the stem (the base point), nothing in or touching the straight start pose
+      (t = 0): the clearance of the stem and of the start pose to every shape must be at least
+      the tendril radius (and > 0);
+    * supports do not overlap: the distance between two support cylinders' axes (segments for
+      finite ones) is at least the sum of their radii.
+    """
+    import numpy as np
+
+    from tendrilsim.geometry import Cylinder, Plane, Sphere
+
+    td, cn = sc.tendril, sc.circumnutation
+    out: list[str] = []
+    if td.min_free_length >= td.length:
+        out.append(
+            f"tendril.min_free_length ({show(td.min_free_length, 'length')}) must be shorter "
+            f"than tendril.length ({show(td.length, 'length')}): no contact could ever start "
+            "coiling"
+        )
+    if td.radius >= td.length / 2:
+        out.append(
+            f"tendril.radius ({show(td.radius, 'length')}) must be smaller than half of "
+            f"tendril.length ({show(td.length, 'length')})"
+        )
+    origin = np.zeros(3)
+    tip = td.length * np.asarray(_start_direction(cn))
+    shapes: list[Any] = []
+    for i, spec in enumerate(sc.support):
+        shape: Any
+        if isinstance(spec, CylinderSpec):
+            shape = Cylinder(spec.center, spec.axis, spec.radius, spec.length)
+        elif isinstance(spec, SphereSpec):
+            shape = Sphere(spec.center, spec.radius)
+        else:
+            shape = Plane(spec.point, spec.normal)
+        shapes.append(shape)
+        stem = float(shape.signed_distance(origin)[0])
+        if stem < td.radius or stem <= 0.0:
+            where = (
+                f"the stem is {show(-stem, 'length')} inside it"
+                if stem < 0
+                else f"it is {show(stem, 'length')} from the stem, within the tendril radius"
+            )
+            out.append(
+                f"{_name_of(i, spec)} goes through the stem (the base point, at the origin): "
+                f"{where}; depth {show(td.radius - stem, 'length')} with the tendril radius "
+                f"{show(td.radius, 'length')}; move the shape away from the origin"
+            )
+            continue
+        clearance = float(shape.clearance(origin, tip)[0])
+        if clearance < td.radius or clearance <= 0.0:
+            out.append(
+                f"{_name_of(i, spec)}: the straight tendril at t = 0 goes "
+                f"{show(td.radius - clearance, 'length')} deep into it (clearance of its axis "
+                f"{show(clearance, 'length')}, tendril radius {show(td.radius, 'length')}; start "
+                f"pose: cone_angle {show(cn.cone_angle, 'angle')}, start_azimuth "
+                f"{show(cn.start_azimuth, 'angle')}); start the tendril outside every shape "
+                "(change circumnutation.start_azimuth or move the shape)"
+            )
+    cyl = [
+        (i, s, shapes[i])
+        for i, s in enumerate(sc.support)
+        if isinstance(s, CylinderSpec) and s.role == "support"
+    ]
+    if len(cyl) <= 200:  # pairs: at most 20,000
+        for a in range(len(cyl)):
+            for b in range(a + 1, len(cyl)):
+                (i, si, ci), (j, sj, cj) = cyl[a], cyl[b]
+                hi = ci.half_length if ci.is_finite else 1e4
+                hj = cj.half_length if cj.is_finite else 1e4
+                d = _segment_distance(
+                    ci.center - hi * ci.axis, ci.center + hi * ci.axis,
+                    cj.center - hj * cj.axis, cj.center + hj * cj.axis,
+                )  # fmt: skip
+                overlap = si.radius + sj.radius - d
+                if overlap > 0:
+                    out.append(
+                        f"{_name_of(i, si)} and {_name_of(j, sj)} overlap by "
+                        f"{show(overlap, 'length')}: supports must not overlap (their axes at "
+                        "least the sum of their radii apart); make one of them an obstacle "
+                        '(role = "obstacle") or move it'
+                    )
+    return out
+
+
+def scenario_from_dict(
+    data: dict[str, Any], source: str = "scenario", *, units_required: bool = False
+) -> Scenario:
     """Validate a scenario given as a dictionary (the parsed TOML).
 
     Parameters
     ----------
     data : dict
-        The scenario's tables and fields, quantities as numbers (SI) or strings with units.
+        The scenario's tables and fields, quantities as strings with units, or (unless
+        ``units_required``) numbers taken as SI.
     source : str
         Name used in error messages (the file path).
+    units_required : bool
+        Refuse bare numbers for dimensional quantities (what a scenario file must follow).
 
     Returns
     -------
@@ -346,16 +676,83 @@ def scenario_from_dict(data: dict[str, Any], source: str = "scenario") -> Scenar
     Raises
     ------
     InputError
-        One message per problem.
+        One message per problem, each with the field path, the value and what is allowed.
     """
+    if not isinstance(data, dict):
+        raise InputError(f"{source}: a scenario is a table of tables, got {quoted(data)}")
     try:
-        return Scenario.model_validate(data)
+        sc = Scenario.model_validate(data, context={_STRICT: units_required})
     except ValidationError as err:
-        raise InputError(_format_errors(err, source)) from None
+        raise InputError(_format_errors(err, source, data)) from None
+    problems = consistency_problems(sc)
+    if problems:
+        raise InputError([f"{source}: {p}" for p in problems])
+    return sc
+
+
+def _decode(raw: bytes, p: Path) -> str:
+    """The text of a scenario file, or an InputError saying what the file is instead."""
+    if raw.startswith((b"\xff\xfe", b"\xfe\xff")) or (
+        len(raw) >= 4 and (raw[1::2].count(0) > len(raw) // 4 or raw[0::2].count(0) > len(raw) // 4)
+    ):
+        raise InputError(
+            f"{p}: is UTF-16 encoded text; save it as UTF-8 (a scenario is a UTF-8 TOML file)"
+        )
+    if b"\x00" in raw:
+        raise InputError(
+            f"{p}: is a binary file (a zero byte at offset {raw.index(0)}), not a scenario; "
+            "a scenario is a UTF-8 TOML text file (see docs/scenario.md)"
+        )
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = raw[: exc.start].count(b"\n") + 1
+        raise InputError(
+            f"{p}: line {line}: byte 0x{raw[exc.start]:02x} is not UTF-8; save the file as UTF-8 "
+            "(a scenario is a UTF-8 TOML text file)"
+        ) from None
+    return text.removeprefix("\ufeff")  # a UTF-8 byte-order mark (some editors write one)
+
+
+def _toml_problem(exc: tomllib.TOMLDecodeError, text: str, p: Path) -> str:
+    """A TOML syntax error with the line, and the key for duplicate keys and tables."""
+    import re
+
+    msg = str(exc)
+    m = re.search(r"\(at line (\d+), column (\d+)\)", msg)
+    line_no = int(m.group(1)) if m else 0
+    lines = text.splitlines()
+    line = lines[line_no - 1].strip() if 0 < line_no <= len(lines) else ""
+    where = f"line {line_no}" if line_no else "end of file"
+    base = re.sub(r"\s*\(at .*\)$", "", msg)
+    if base.startswith("Cannot overwrite a value") or base.startswith("Cannot declare"):
+        key = re.match(r"\[*\s*([^=\]]+?)\s*(\]|=)", line)
+        name = key.group(1).strip() if key else line
+        if line.startswith("["):
+            return (
+                f"{p}: {where}: the table [{name}] is declared twice (give each table once; use "
+                "[[support]] for several supports)"
+            )
+        return f"{p}: {where}: duplicate key {name!r} (each key may be given once per table)"
+    odd = [c for c in line.split("=")[0] if ord(c) > 127]
+    if odd:
+        import unicodedata
+
+        chars = ", ".join(
+            f"{c!r} (U+{ord(c):04X} {unicodedata.name(c, 'unnamed character')})"
+            for c in dict.fromkeys(odd)
+        )
+        return (
+            f"{p}: {where}: the key in {line!r} contains non-ASCII characters: {chars}; keys are "
+            "plain ASCII letters (a look-alike letter from another alphabet?)"
+        )
+    return f"{p}: {where}: not valid TOML: {base}" + (f" in: {line}" if line else "")
 
 
 def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a scenario TOML file.
+
+    Dimensional fields require units (``"50 mm"``; a bare number is refused with the fix).
 
     Parameters
     ----------
@@ -370,16 +767,25 @@ def load_scenario(path: str | Path) -> Scenario:
     Raises
     ------
     InputError
-        If the file is missing, is not valid TOML, or does not satisfy the schema (one message per
-        problem).
+        If the file is missing, too large, not UTF-8 text, not valid TOML, or does not satisfy
+        the schema and the consistency rules (one message per problem).
     """
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
+        if p.is_dir():
+            raise InputError(f"{p}: is a folder, not a scenario file (a .toml file)")
+        size = p.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise InputError(
+                f"{p}: {size / 1e6:.1f} MB is too large for a scenario (at most "
+                f"{MAX_FILE_BYTES / 1e6:g} MB; at most {MAX_SHAPES} supports)"
+            )
+        raw = p.read_bytes()
     except OSError as exc:
         raise InputError(f"{p}: cannot read the scenario file ({exc.strerror})") from None
+    text = _decode(raw, p)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"{p}: not valid TOML: {exc}") from None
-    return scenario_from_dict(data, str(p))
+        raise InputError(_toml_problem(exc, text, p)) from None
+    return scenario_from_dict(data, str(p), units_required=True)

@@ -89,6 +89,12 @@ def run(args: argparse.Namespace) -> int:
     src = Path(args.source)
     if out is None:
         out = Path(src.resolve().name if src.is_dir() else src.stem).with_suffix(_SUFFIX[fmt])
+    from tendrilsim import _io
+
+    _io.check_output_file(out, flag="-o: ")
+    if fmt == "urdf":
+        for extra in (joints_path(out), joints_path(out, ".yaml")):
+            _io.check_output_file(extra, flag="-o: ")
     state = export_state(src, args.at, radius=radius, flag="--at")
     opts: dict[str, Any] = {
         "visual_radius": visual,

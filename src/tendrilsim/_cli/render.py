@@ -120,12 +120,21 @@ def run(args: argparse.Namespace) -> int:
     if not (math.isfinite(args.dpi) and 10 <= args.dpi <= 1200):
         raise InputError(f"--dpi: must be in 10..1200, got {args.dpi:g}")
     size = _size(args.size)
+    from tendrilsim import _io
+
+    figures_out = None
+    if not args.animate or args.output:
+        figures_out = Path(args.output) if args.output else Path(args.result) / "figures"
+        names = FIGURE_NAMES if "all" in args.which else args.which
+        _io.check_output_folder(figures_out, [f"{n}.{args.format}" for n in names], flag="-o: ")
+    if args.animate:
+        _io.check_output_file(args.animate, flag="--animate: ")
     try:
         from tendrilsim import viz
     except ImportError as exc:  # pragma: no cover - depends on the environment
         raise InputError(f"{exc}; install the views with: pip install 'tendrilsim[viz]'") from None
-    if not args.animate or args.output:
-        out = Path(args.output) if args.output else Path(args.result) / "figures"
+    if figures_out is not None:
+        out = figures_out
         which: list[str] | str = "all" if "all" in args.which else list(args.which)
         available = viz.available_figures(result)
         if which != "all":
@@ -152,5 +161,8 @@ def run(args: argparse.Namespace) -> int:
         except ImportError as exc:  # pragma: no cover - depends on the environment
             raise InputError(str(exc)) from None
         n = max(1, round(args.fps * args.duration))
-        say(f"wrote {path} ({n} frames at {args.fps:g} fps, {time.perf_counter() - t0:.1f} s)")
+        say(
+            f"wrote {path}: a {n / args.fps:.1f} s video ({n} frames at {args.fps:g} fps) of "
+            f"{result.time[-1]:.1f} s of the run; encoded in {time.perf_counter() - t0:.1f} s"
+        )
     return 0

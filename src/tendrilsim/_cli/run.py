@@ -110,6 +110,18 @@ def run(args: argparse.Namespace) -> int:
             update={"coiling": sc.coiling.model_copy(update={"method": args.method})}
         )
     out = Path(args.output) if args.output else Path("results") / Path(args.scenario).stem
+    # everything that can be checked is checked before the simulation starts
+    from tendrilsim import _io
+    from tendrilsim._cli.render import FIGURE_NAMES
+    from tendrilsim.limits import check_budget
+    from tendrilsim.result import RESULT_FILES
+
+    check_budget(sc, source=args.scenario)
+    _io.check_output_folder(out, RESULT_FILES, flag="-o: ")
+    if args.render:
+        _io.check_output_folder(
+            out / "figures", [f"{n}.png" for n in FIGURE_NAMES], flag="--render: "
+        )
     show = sys.stderr.isatty() and not args.quiet
     t0 = time.perf_counter()
 

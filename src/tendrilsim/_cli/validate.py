@@ -1,8 +1,9 @@
-"""``tendrilsim validate FILE``: check a scenario file without running it."""
+"""``tendrilsim validate FILE...``: check scenario files without running them."""
 
 from __future__ import annotations
 
 import argparse
+import sys
 from typing import Any
 
 
@@ -10,12 +11,15 @@ def register(sub: Any) -> None:
     """Add the ``validate`` subcommand."""
     p = sub.add_parser(
         "validate",
-        help="check a scenario file",
-        description="Check a scenario file: one message per problem (field, value, what is "
-        "allowed), exit 2 if any; otherwise print the scenario in SI units and exit 0.",
+        help="check scenario files",
+        description="Check scenario files: one message per problem (field, value as written, "
+        "what is allowed), for every file even when another cannot be read; exit 2 if any file "
+        "has a problem. Prints 'FILE: valid' for each good file (--show: also the scenario as "
+        "resolved, in SI units, as JSON).",
     )
     p.add_argument("scenario", nargs="+", help="scenario file(s) (TOML)")
-    p.add_argument("--quiet", action="store_true", help="print nothing when valid")
+    p.add_argument("--show", action="store_true", help="print each valid scenario in SI units")
+    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -23,18 +27,27 @@ def run(args: argparse.Namespace) -> int:
     import json
 
     from tendrilsim.errors import InputError
+    from tendrilsim.limits import check_budget
     from tendrilsim.scenario import load_scenario
 
-    problems: list[str] = []
+    bad = 0
     for path in args.scenario:
         try:
             sc = load_scenario(path)
+            check_budget(sc, source=path)
         except InputError as exc:
-            problems.extend(exc.problems)
+            bad += 1
+            for problem in exc.problems:
+                print(f"tendrilsim validate: error: {problem}", file=sys.stderr)
             continue
         if not args.quiet:
             print(f"{path}: valid")
-            print(json.dumps(sc.model_dump(), indent=2))
-    if problems:
-        raise InputError(problems)
+            if args.show:
+                print(json.dumps(sc.model_dump(), indent=2))
+    if bad and len(args.scenario) > 1:
+        print(
+            f"tendrilsim validate: {bad} of {len(args.scenario)} file(s) invalid", file=sys.stderr
+        )
+    if bad:
+        return 2
     return 0

@@ -37,6 +37,9 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.output) if args.output else Path(args.result) / "viewer.html"
     if out.suffix.lower() not in (".html", ".htm"):
         raise InputError(f"-o: the viewer is an .html file, got {str(out)!r}")
+    from tendrilsim import _io
+
+    _io.check_output_file(out, flag="-o: ")
     try:
         from tendrilsim.viz import write_viewer
     except ImportError as exc:  # pragma: no cover - depends on the environment

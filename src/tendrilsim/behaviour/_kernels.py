@@ -314,6 +314,12 @@ def _piece_value(
     return c - target
 
 
+#: evaluations one root search may spend (about a second); then it returns GAVE_UP
+MAX_EVALUATIONS = 20_000_000
+#: what a root search returns when it reached MAX_EVALUATIONS
+GAVE_UP = -1.0
+
+
 @_jit
 def first_root(
     kind: int,
@@ -340,8 +346,12 @@ def first_root(
     and is discarded, any other is halved, leftmost first. The search is therefore guaranteed to
     find the first root, grazing (tangent) contacts included, to within ``xtol``; it returns the
     right end of the final bracket (where ``g <= 0``), or NaN if there is no root in ``[a, b]``.
+
+    Work is bounded: after :data:`MAX_EVALUATIONS` evaluations of ``g`` it gives up and returns
+    :data:`GAVE_UP` (negative, never a root).
     """
     A = np.empty((4, 4))
+    evaluations = 0
     w3 = np.empty((3, 3))
     w4 = np.empty(3)
     ga = _piece_value(kind, a, target, params, shapes, origin, s_a, s_b, Fb, phi, ls, A, w3, w4)
@@ -352,6 +362,9 @@ def first_root(
     gx = ga
     while x < b:
         y = min(x + h, b)
+        evaluations += 1
+        if evaluations > MAX_EVALUATIONS:
+            return GAVE_UP
         gy = _piece_value(kind, y, target, params, shapes, origin, s_a, s_b, Fb, phi, ls, A, w3, w4)
         stack[0, 0] = x
         stack[0, 1] = gx
@@ -371,6 +384,9 @@ def first_root(
                     return x1
                 continue  # within tolerance of touching but not touching
             m = 0.5 * (x0 + x1)
+            evaluations += 1
+            if evaluations > MAX_EVALUATIONS:
+                return GAVE_UP
             gm = _piece_value(
                 kind, m, target, params, shapes, origin, s_a, s_b, Fb, phi, ls, A, w3, w4
             )
@@ -415,8 +431,12 @@ def split_first_root(
     Fb: np.ndarray,
     phi: float,
     ls: float,
+    start: float,
 ) -> tuple[float, float, float]:  # pragma: no cover - compiled
     """First root over a long straight piece ``[0, total]``, split into pieces of doubling length.
+
+    The root is searched in ``[start, b]`` (the caller goes through a long interval in windows,
+    so that it can answer Ctrl-C between them).
 
     A point at arc length ``s`` moves at most ``rate (offset + s)`` per unit ``x``, so the piece
     ``[s_a, s_b]`` has Lipschitz constant ``rate (offset + s_b) + extra`` (``extra``: how fast a
@@ -435,9 +455,11 @@ def split_first_root(
         lip = rate * (offset + s_b) + extra
         upper = b if math.isnan(best) else best
         x = first_root(
-            kind, 0.0, upper, h, lip, _xtol(tol, lip, b), target, params, shapes, origin,
+            kind, start, upper, h, lip, _xtol(tol, lip, b), target, params, shapes, origin,
             s_a, s_b, Fb, phi, ls,
         )  # fmt: skip
+        if x < 0.0:
+            return GAVE_UP, s_a, s_b
         if not math.isnan(x) and (math.isnan(best) or x < best):
             best = x
             best_a = s_a
@@ -497,11 +519,12 @@ def step_search(
     shapes: np.ndarray,
     origin: np.ndarray,
     length: float,
+    m_start: int,
 ) -> float:  # pragma: no cover - compiled
-    """First step time ``m dt <= t_max`` at which the straight tendril is within ``target``."""
+    """First step ``m dt <= t_max`` (``m >= m_start``) where the tendril is within ``target``."""
     R = np.empty((4, 4))
     p1 = np.empty(3)
-    m = 0
+    m = m_start
     while True:
         t = m * dt
         if t > t_max:
@@ -640,7 +663,7 @@ def tips_into(
 # --------------------------------------------------------------------------------------------------
 # reflex coiling, section by section
 
-GRASPED, LIMIT_REACHED, OBSTRUCTED, PAUSED = 0, 1, 2, 3
+GRASPED, LIMIT_REACHED, OBSTRUCTED, PAUSED, WORK_LIMIT = 0, 1, 2, 3, 4
 #: columns of the touch table written by coil_loop
 TOUCH_COLUMNS = ("time", "section", "shape", "px", "py", "pz", "nx", "ny", "nz", "arclength")
 
@@ -772,14 +795,18 @@ def coil_loop(
                     CHORD, 0.0, limit, h, ls, _xtol(tol, ls, limit), target, dummy_params,
                     shapes, p0, 0.0, 0.0, F, ph, ls,
                 )  # fmt: skip
+                if theta < 0.0:
+                    return WORK_LIMIT, m, t, touched
                 if not math.isnan(theta):
                     which = CHORD
             if use_rest and rest > 0.0:
                 upper = limit if math.isnan(theta) else theta
                 x, sa, sb = split_first_root(
                     REST, upper, h, 1.0, ls, 0.0, rest, 4.0 * ls, tol, target, dummy_params, shapes,
-                    p0, F, ph, ls,
+                    p0, F, ph, ls, 0.0,
                 )  # fmt: skip
+                if x < 0.0:
+                    return WORK_LIMIT, m, t, touched
                 if not math.isnan(x) and (math.isnan(theta) or x < theta):
                     theta = x
                     which = REST

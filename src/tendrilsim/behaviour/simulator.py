@@ -8,6 +8,7 @@ grasp -> free-coiling pull (Eq. 10). See ``docs/scenario.md`` for the rules and
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -17,6 +18,7 @@ from numpy.typing import NDArray
 
 from tendrilsim import mechanics as mech
 from tendrilsim.behaviour import _kernels as K
+from tendrilsim.errors import WorkLimitError
 from tendrilsim.geometry import ClosestPoints, Cylinder, Plane, Sphere
 from tendrilsim.result import FORMAT_VERSION, OUTCOMES, PHASES, Event, Result
 from tendrilsim.scenario import CylinderSpec, PlaneSpec, Scenario, SphereSpec
@@ -158,20 +160,36 @@ class Simulator:
         )
         grows = self.sc.tendril.growth_rate > 0
         L_max = self.params[8] if grows else self.L
-        if self.sc.coiling.method == "exact":
-            t, _, _ = K.split_first_root(
-                K.STRAIGHT, t_max, cn.period / 64.0, rate, 0.0, self.sc.tendril.growth_rate,
-                L_max, 4.0 * self.ls,
-                self.sc.coiling.contact_tolerance, self.target, self.params, self.table,
-                self.origin, np.eye(4), 0.0, self.ls,
-            )  # fmt: skip
-            if math.isnan(t):
-                return None
-        else:
-            dt = self.sc.coiling.angle_step / w
-            t = K.step_search(dt, t_max, self.target, self.params, self.table, self.origin, self.L)
-            if math.isnan(t):
-                return None
+        # the search goes through [0, t_max] in windows of at most a period, so that Ctrl-C is
+        # answered between them (a compiled kernel cannot be interrupted)
+        window = cn.period
+        t0, t = 0.0, math.nan
+        while t0 < t_max and math.isnan(t):
+            t1 = min(t0 + window, t_max)
+            if self.sc.coiling.method == "exact":
+                t, _, _ = K.split_first_root(
+                    K.STRAIGHT, t1, cn.period / 64.0, rate, 0.0, self.sc.tendril.growth_rate,
+                    L_max, 4.0 * self.ls,
+                    self.sc.coiling.contact_tolerance, self.target, self.params, self.table,
+                    self.origin, np.eye(4), 0.0, self.ls, t0,
+                )  # fmt: skip
+                if t < 0.0:
+                    raise WorkLimitError(
+                        f"the contact search near t = {t0:.6g} s needed more than "
+                        f"{K.MAX_EVALUATIONS:,} evaluations (a piece moving too fast for the "
+                        "contact tolerance); raise coiling.contact_tolerance, or use fewer or "
+                        "nearer supports"
+                    )
+            else:
+                dt = self.sc.coiling.angle_step / w
+                t = K.step_search(
+                    dt, t1, self.target, self.params, self.table, self.origin, self.L,
+                    math.ceil(t0 / dt - 1e-9),
+                )  # fmt: skip
+            self._progress("search", 0.25 * t1 / t_max)
+            t0 = t1
+        if math.isnan(t):
+            return None
         B = self._base(t)
         self._grow_to(float(K.length_at(t, self.params, self.L)))
         p1 = self.origin + self.L * B[:3, 2]
@@ -199,16 +217,26 @@ class Simulator:
         table = np.empty((n + 1, len(K.TOUCH_COLUMNS)))
         normal = first.normal.copy()
         touched, t, m = first.section, first.time, 0
-        chunk = max(1000, n // 50)  # return to Python now and then to show progress
+        # return to Python about 5 times a second (progress, and Ctrl-C is answered at once)
+        chunk = 64
         while True:
+            tic = time.perf_counter()
             status, m, t, touched = K.coil_loop(
                 F, normal, touched, first.shape, n, ls, self.limit, self.target,
                 co.contact_tolerance, self.table, co.method == "stepping", co.angle_step,
                 self.sc.circumnutation.mode == "2d", co.rate, t,
                 k, phi, bend_start, bend_end, table, m, touched + 1 + chunk,
             )  # fmt: skip
+            if status == K.WORK_LIMIT:
+                raise WorkLimitError(
+                    f"the reflex coiling of section {touched + 1} needed more than "
+                    f"{K.MAX_EVALUATIONS:,} evaluations of the clearance; raise "
+                    "coiling.contact_tolerance, or use fewer sections"
+                )
             if status != K.PAUSED:
                 break
+            elapsed = time.perf_counter() - tic
+            chunk = max(1, min(4 * chunk, int(chunk * 0.2 / max(elapsed, 1e-6))))
             self._progress("coiling", 0.25 + 0.5 * (touched + 1) / n)
         t_end = t
         touches = [first]

@@ -381,7 +381,8 @@ def _load_path(path: Path, what: str) -> Scenario | Result:
     try:
         return load_scenario(path)
     except InputError as exc:
-        if path.suffix.lower() != ".toml" and any("not valid TOML" in p for p in exc.problems):
+        unreadable = ("not valid TOML", "binary file", "UTF-16", "is not UTF-8")
+        if path.suffix.lower() != ".toml" and any(u in p for p in exc.problems for u in unreadable):
             raise InputError(
                 f"{what}: {str(path)!r} is neither a scenario file (TOML) nor a result folder "
                 "(with result.npz and summary.json)"

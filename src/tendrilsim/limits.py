@@ -1,0 +1,150 @@
+"""Documented limits: physical ranges of scenario quantities, and the memory and work budgets.
+
+Everything here is checked before any work starts (``docs/scenario.md`` lists the same numbers).
+Ranges are SI; messages show them in the units people write (mm, deg, s...).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, Any
+
+from tendrilsim.errors import InputError
+
+if TYPE_CHECKING:
+    from tendrilsim.scenario import Scenario
+
+__all__ = [
+    "MAX_FILE_BYTES",
+    "MAX_SHAPES",
+    "MEMORY_BUDGET",
+    "RANGES",
+    "WORK_BUDGET",
+    "check_budget",
+    "estimate",
+    "show",
+]
+
+#: the largest scenario file read, bytes (a scenario is a few kB)
+MAX_FILE_BYTES = 1_000_000
+#: supports and obstacles in one scenario
+MAX_SHAPES = 1_000
+#: memory one run may use, bytes (estimated before it starts)
+MEMORY_BUDGET = 2_000_000_000
+#: clearance evaluations of a stepping search (steps x shapes), about a minute of work
+WORK_BUDGET = 2_000_000_000
+
+#: how a dimension is shown to people: (unit, factor from SI)
+DISPLAY: dict[str, tuple[str, float]] = {
+    "length": ("mm", 1e3),
+    "angle": ("deg", 180.0 / math.pi),
+    "time": ("s", 1.0),
+    "angular_velocity": ("deg/s", 180.0 / math.pi),
+    "velocity": ("mm/s", 1e3),
+    "pressure": ("MPa", 1e-6),
+    "dimensionless": ("", 1.0),
+}
+
+#: physical ranges, SI: name -> (low, high); the field's own rule says whether the ends are
+#: included. Chosen wide: anything outside is a typo (a unit missing, a wrong exponent).
+RANGES: dict[str, tuple[float, float]] = {
+    "length": (1e-5, 10.0),  # 10 um .. 10 m: a tendril, a robot arm
+    "small_length": (0.0, 1.0),  # radii of the tendril, wires, tolerances: 0 .. 1 m
+    "position": (-1000.0, 1000.0),  # coordinates of supports: within 1 km of the stem
+    "shape_size": (1e-6, 1000.0),  # radii and lengths of supports: 1 um .. 1 km
+    "time": (1e-3, 1e7),  # 1 ms .. 116 days
+    "angular_velocity": (1e-8, 1e5),  # bending rate: 6e-7 deg/s .. 6e6 deg/s
+    "velocity": (0.0, 1.0),  # growth: up to 1 m/s
+    "pressure": (1e3, 1e12),  # shear modulus: 1 kPa .. 1 TPa
+    "ratio": (0.0, 100.0),  # dimensionless coefficients
+}
+
+
+def show(value: float, dimension: str, digits: int = 4) -> str:
+    """``value`` (SI) in the unit people read for ``dimension``: ``0.05`` m -> ``'50 mm'``."""
+    unit, factor = DISPLAY.get(dimension, ("", 1.0))
+    text = f"{value * factor:.{digits}g}"
+    return f"{text} {unit}".rstrip()
+
+
+def estimate(sc: Scenario) -> dict[str, float]:
+    """Sizes of a run before it starts: samples, bytes of memory and of the files, search work."""
+    cn, out = sc.circumnutation, sc.output
+    n = sc.tendril.sections
+    samples = cn.max_periods * out.samples_per_period + out.coil_samples + out.fc_samples + 64
+    # per sample: base pose (16), stem and tip (6), time, phase, fc length, with temporaries (x3)
+    per_sample = 3 * 8 * 25
+    # per section: the final state, bending times, clearances, frames, touch table, summary
+    per_section = 8 * (12 + 16 + 16 + 10) + 200
+    memory = samples * per_sample + n * per_section + 50e6  # + the interpreter and libraries
+    files = samples * 8 * 25 + n * 8 * 10
+    shapes = max(1, len(sc.support))
+    if sc.coiling.method == "stepping":
+        w = 2.0 * math.pi / cn.period
+        steps = cn.max_periods * cn.period / (sc.coiling.angle_step / w)
+    else:
+        steps = cn.max_periods * 64 * math.log2(max(2.0, 64 * n))
+    return {
+        "samples": samples,
+        "memory": memory,
+        "files": files,
+        "work": steps * shapes,
+    }
+
+
+def check_budget(sc: Scenario, source: str = "scenario") -> dict[str, float]:
+    """Refuse a scenario whose run would exceed :data:`MEMORY_BUDGET` or :data:`WORK_BUDGET`.
+
+    Returns the estimate (:func:`estimate`). The message says what to reduce.
+    """
+    e = estimate(sc)
+    problems = []
+    if e["memory"] > MEMORY_BUDGET:
+        problems.append(
+            f"{source}: the run would need about {e['memory'] / 1e9:.3g} GB of memory "
+            f"({e['samples']:.4g} trajectory samples, {sc.tendril.sections} sections), more than "
+            f"the {MEMORY_BUDGET / 1e9:g} GB budget; reduce output.samples_per_period "
+            f"({sc.output.samples_per_period}) or circumnutation.max_periods "
+            f"({sc.circumnutation.max_periods:g})"
+        )
+    if e["work"] > WORK_BUDGET:
+        problems.append(
+            f"{source}: the stepping search would take about {e['work']:.3g} clearance "
+            f"evaluations ({len(sc.support)} shapes), more than the {WORK_BUDGET:.0e} budget; "
+            "raise coiling.angle_step, reduce circumnutation.max_periods, or use "
+            'coiling.method = "exact"'
+        )
+    if problems:
+        raise InputError(problems)
+    return e
+
+
+def in_range(value: float, low: float, high: float, *, low_open: bool, high_open: bool) -> bool:
+    """Whether ``low (<|<=) value (<|<=) high``."""
+    above = value > low if low_open else value >= low
+    below = value < high if high_open else value <= high
+    return above and below
+
+
+def describe_range(
+    low: float, high: float, dimension: str, *, low_open: bool, high_open: bool
+) -> str:
+    """``'(0, 360] deg'``-style text of a range in display units."""
+    unit, factor = DISPLAY.get(dimension, ("", 1.0))
+    lo = "-inf" if math.isinf(low) else f"{low * factor:.4g}"
+    hi = "inf" if math.isinf(high) else f"{high * factor:.4g}"
+    text = f"{'(' if low_open else '['}{lo}, {hi}{')' if high_open else ']'}"
+    return f"{text} {unit}".rstrip()
+
+
+def quoted(value: Any) -> str:
+    """A value as it was written in the file (TOML-like: strings in double quotes)."""
+    if isinstance(value, str):
+        return '"' + value.replace('"', '\\"') + '"'
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(quoted(v) for v in value) + "]"
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{k} = {quoted(v)}" for k, v in value.items()) + "}"
+    return repr(value)
