@@ -180,7 +180,7 @@ def test_perversion_and_capstan(tmp_path, capsys):
     [
         (
             ["sma", "--adiabatic", "--wire-diameter=-0.5mm", "--target", "80degC", "--time", "3s"],
-            "wire_diameter: must be a finite value > 0",
+            r"--wire-diameter: .-0.5mm. \(-0.5 mm\) is outside the allowed range \(0, 100\] mm",
         ),
         (
             [
@@ -228,9 +228,9 @@ def test_perversion_and_capstan(tmp_path, capsys):
                 "--end-to-end",
                 "150mm",
             ],
-            "end_to_end must be < free_length",
+            "--end-to-end: .150mm. is longer than the wire",
         ),
-        (["capstan", "--friction", "-1", "--coils", "2"], "friction_coefficient must be >= 0"),
+        (["capstan", "--friction", "-1", "--coils", "2"], "--friction: -1 is outside the allowed range"),
         (
             ["capstan", "--friction", "0.3", "--result", "/nonexistent/run"],
             "not a tendrilsim result",

@@ -15,6 +15,78 @@ from typing import Any
 _NEED_UNIT = {"length", "temperature", "pressure"}
 _EXAMPLES = {"length": "0.5 mm", "temperature": "25 degC", "pressure": "28 GPa"}
 
+_LENGTH = (0.0, 10.0, True)  # (low, high, low excluded): (0, 10 m]
+_TEMPERATURE = (0.0, 1500.0, True)  # above absolute zero, below NiTi's melting point (1583 K)
+#: documented ranges of the flags (SI); anything outside is a typo (see docs/design.md)
+_RANGES: dict[str, tuple[float, float, bool]] = {
+    "--wire-diameter": (0.0, 0.1, True),
+    "--coil-diameter": (0.0, 1.0, True),
+    "--free-length": _LENGTH,
+    "--length": _LENGTH,
+    "--end-to-end": (0.0, 10.0, False),
+    "--transition": _LENGTH,
+    "--shear-modulus": (1e3, 1e12, False),
+    "--start": _TEMPERATURE,
+    "--target": _TEMPERATURE,
+    "--ambient": _TEMPERATURE,
+    "--as": _TEMPERATURE,
+    "--af": _TEMPERATURE,
+    "--ms": _TEMPERATURE,
+    "--mf": _TEMPERATURE,
+    "--time": (0.0, 3600.0, True),  # an SMA actuation: up to an hour
+    "--current": (0.0, 100.0, True),  # the paper's wires take a few A
+    "--h": (0.0, 1e5, True),
+    "--tip-tension": (0.0, 1e6, False),
+    "--load": (0.0, 1e6, False),
+}
+#: how a dimension is shown in messages: unit, scale, offset
+_SHOW = {
+    "length": ("mm", 1e3, 0.0),
+    "temperature": ("degC", 1.0, -273.15),
+    "pressure": ("GPa", 1e-9, 0.0),
+    "time": ("s", 1.0, 0.0),
+    "current": ("A", 1.0, 0.0),
+    "force": ("N", 1.0, 0.0),
+    "heat_transfer_coefficient": ("W/(m^2 K)", 1.0, 0.0),
+}
+
+
+def _check_range(value: float, raw: str, dimension: str, flag: str) -> float:
+    from tendrilsim.errors import InputError
+
+    rng = _RANGES.get(flag)
+    if rng is None:
+        return value
+    low, high, low_open = rng
+    if (value > low if low_open else value >= low) and value <= high:
+        return value
+    unit, scale, offset = _SHOW.get(dimension, ("", 1.0, 0.0))
+    shown = f"{value * scale + offset:.4g} {unit}".strip()
+    lo, hi = f"{low * scale + offset:.6g}", f"{high * scale + offset:.6g}"
+    extra = " (absolute zero)" if dimension == "temperature" else ""
+    raise InputError(
+        f"{flag}: {raw!r} ({shown}) is outside the allowed range "
+        f"{'(' if low_open else '['}{lo}{extra}, {hi}] {unit}"
+    )
+
+
+def _count(value: int | None, flag: str, low: int, high: int) -> int | None:
+    from tendrilsim.errors import InputError
+
+    if value is not None and not low <= value <= high:
+        raise InputError(f"{flag}: {value} is outside the allowed range {low}..{high:,}")
+    return value
+
+
+def _number(value: float | None, flag: str, low: float, high: float) -> float | None:
+    import math
+
+    from tendrilsim.errors import InputError
+
+    if value is not None and not (math.isfinite(value) and low <= value <= high):
+        raise InputError(f"{flag}: {value:g} is outside the allowed range [{low:g}, {high:g}]")
+    return value
+
 
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
@@ -159,13 +231,13 @@ def _q(value: str | None, dimension: str, flag: str) -> float | None:
     try:
         number = float(text)
     except ValueError:
-        return to_si(text, dimension, flag)
+        return _check_range(to_si(text, dimension, flag), value, dimension, flag)
     if dimension in _NEED_UNIT:
         raise InputError(
             f"{flag}: {value!r} needs a unit (e.g. '{_EXAMPLES[dimension]}'); a bare number "
             "would be read in SI and is almost always a mistake here"
         )
-    return to_si(number, dimension, flag)
+    return _check_range(to_si(number, dimension, flag), value, dimension, flag)
 
 
 def _req(value: str | None, dimension: str, flag: str) -> float:
@@ -278,6 +350,14 @@ def _spring(args: argparse.Namespace) -> int:
             lambda: design_spring(G, d, D, free_length=l0, coils=args.coils, packing=args.packing)
         )
     notes = [str(w.message) for w in caught]
+    if s is not None and s > design.free_length:
+        from tendrilsim.errors import InputError
+
+        raise InputError(
+            f"--length: {args.length!r} is longer than the spring's wire (free length l0 = "
+            f"{design.free_length * 1e3:.4g} mm): a spring cannot be pulled beyond its wire"
+        )
+    _number(args.coils, "--coils", 1e-3, 1e5)
     curve = design.force_curve(21)
     force_at = None if s is None else _library_errors(lambda: float(design.force_at(s)))
     out = design.to_dict()
@@ -332,6 +412,12 @@ def _perversion(args: argparse.Namespace) -> int:
     l0 = _req(args.free_length, "length", "--free-length")
     D = _req(args.coil_diameter, "length", "--coil-diameter")
     e = _req(args.end_to_end, "length", "--end-to-end")
+    _count(args.points, "--points", 3, 1_000_000)
+    if e > l0:
+        raise InputError(
+            f"--end-to-end: {args.end_to_end!r} is longer than the wire (--free-length "
+            f"{args.free_length!r}): the ends of a wire cannot be farther apart than its length"
+        )
     d = _q(args.wire_diameter, "length", "--wire-diameter")
     lt = _q(args.transition, "length", "--transition")
     perv = _library_errors(
@@ -364,13 +450,19 @@ def _perversion(args: argparse.Namespace) -> int:
         data = np.column_stack(
             (perv.s, perv.points, perv.frames[:, :, 2], perv.frames[:, :, 0], perv.frames[:, :, 1])
         )
+        from tendrilsim import _io
+
         try:
-            np.savetxt(
+            _io.write_with(
                 args.save,
-                data,
-                delimiter=",",
-                comments="",
-                header="s,x,y,z,tx,ty,tz,nx,ny,nz,bx,by,bz",
+                lambda tmp: np.savetxt(
+                    tmp,
+                    data,
+                    delimiter=",",
+                    comments="",
+                    header="s,x,y,z,tx,ty,tz,nx,ny,nz,bx,by,bz",
+                ),
+                flag="--save: ",
             )
         except OSError as exc:
             raise InputError(f"--save: cannot write {args.save!r} ({exc.strerror})") from exc
@@ -413,6 +505,8 @@ def _capstan(args: argparse.Namespace) -> int:
     )
 
     mu = args.friction
+    _number(mu, "--friction", 0.0, 10.0)
+    _number(args.coils, "--coils", 0.0, 1e5)
     if args.result is not None:
         from tendrilsim.errors import InputError
         from tendrilsim.result import load_result
@@ -603,6 +697,7 @@ def _sma(args: argparse.Namespace) -> int:
     ambient = _q(args.ambient, "temperature", "--ambient")
     time = _q(args.time, "time", "--time")
     current = _q(args.current, "current", "--current")
+    _number(args.emissivity, "--emissivity", 0.0, 1.0)
     mat = _material(args)
     given = [
         f
@@ -793,7 +888,12 @@ def run(args: argparse.Namespace) -> int:
     """Run the chosen calculator; return the exit code."""
     from tendrilsim.errors import InputError
 
+    from tendrilsim import _io
+
     handlers = {"spring": _spring, "perversion": _perversion, "capstan": _capstan, "sma": _sma}
+    for flag in ("plot", "save"):  # output files are checked before any work
+        if getattr(args, flag, None):
+            _io.check_output_file(getattr(args, flag), flag=f"--{flag}: ")
     try:
         return int(handlers[args.calculator](args))
     except InputError:
