@@ -886,9 +886,8 @@ def _sma_adiabatic(
 
 def run(args: argparse.Namespace) -> int:
     """Run the chosen calculator; return the exit code."""
-    from tendrilsim.errors import InputError
-
     from tendrilsim import _io
+    from tendrilsim.errors import InputError
 
     handlers = {"spring": _spring, "perversion": _perversion, "capstan": _capstan, "sma": _sma}
     for flag in ("plot", "save"):  # output files are checked before any work

@@ -7,7 +7,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from tendrilsim._validation import check_transform
 from tendrilsim.kinematics._constant_curvature import _broadcast
-from tendrilsim.kinematics._kernels import chain_frames_into
+from tendrilsim.kinematics._kernels import chain_frames_at_into, chain_frames_into
 
 __all__ = ["chain_frames"]
 
@@ -32,6 +32,7 @@ def chain_frames(
     base: ArrayLike | None = None,
     *,
     out: NDArray[np.float64] | None = None,
+    at: ArrayLike | None = None,
 ) -> NDArray[np.float64]:
     """Frames of a chain of sections, from the base to the tip.
 
@@ -50,15 +51,25 @@ def chain_frames(
         Pose of the chain's base in the world (the stem frame); identity by default.
     out : ndarray, shape (n + 1, 4, 4), optional
         Array to write into (float64, C-contiguous).
+    at : array-like of int, shape (m,), optional
+        Only these frames (indices in ``0..n``, ascending): the result has shape (m, 4, 4) and
+        the memory used is O(m) (drawing a chain of a million sections). ``out`` is ignored.
 
     Returns
     -------
-    frames : ndarray, shape (n + 1, 4, 4)
+    frames : ndarray, shape (n + 1, 4, 4) (or (m, 4, 4) with ``at``)
         ``frames[0]`` is ``base``; ``frames[i + 1]`` the end of section ``i``.
     """
     k, l, p = _chain_inputs(curvature, length, phi)
     B = np.eye(4) if base is None else check_transform(base, "base")
     n = k.shape[0]
+    if at is not None:
+        idx = np.ascontiguousarray(at, dtype=np.int64).reshape(-1)
+        if idx.size and (idx[0] < 0 or idx[-1] > n or np.any(np.diff(idx) < 0)):
+            raise ValueError(f"at must be ascending frame indices in 0..{n}")
+        sel = np.empty((idx.shape[0], 4, 4))
+        chain_frames_at_into(k, l, p, np.ascontiguousarray(B), idx, sel)
+        return sel
     if out is None:
         out = np.empty((n + 1, 4, 4))
     elif out.shape != (n + 1, 4, 4) or out.dtype != np.float64 or not out.flags.c_contiguous:

@@ -112,6 +112,59 @@ def chain_frames_into(
 
 
 @njit(cache=True)
+def chain_frames_at_into(
+    k: np.ndarray,
+    l: np.ndarray,
+    phi: np.ndarray,
+    base: np.ndarray,
+    at: np.ndarray,
+    out: np.ndarray,
+) -> None:  # pragma: no cover - compiled
+    """Like :func:`chain_frames_into`, but only the frames ``at`` (ascending indices in 0..n).
+
+    ``out[j]`` is frame ``at[j]``; memory is O(len(at)), not O(n) (for drawing long chains).
+    """
+    n = k.shape[0]
+    P = np.empty((4, 4))
+    Q = np.empty((4, 4))
+    A = np.empty((4, 4))
+    for r in range(4):
+        for c in range(4):
+            P[r, c] = base[r, c]
+    j = 0
+    m = at.shape[0]
+    k_prev = math.nan
+    l_prev = math.nan
+    sh = ch = d = 0.0
+    for i in range(n + 1):
+        while j < m and at[j] == i:
+            for r in range(4):
+                for c in range(4):
+                    out[j, r, c] = P[r, c]
+            j += 1
+        if j >= m or i == n:
+            break
+        if k[i] != k_prev or l[i] != l_prev:
+            k_prev = k[i]
+            l_prev = l[i]
+            h = 0.5 * k_prev * l_prev
+            sh = math.sin(h)
+            ch = math.cos(h)
+            d = l_prev * (sh / h if h != 0.0 else 1.0)
+        _fill_section(sh, ch, d, math.cos(phi[i]), math.sin(phi[i]), A)
+        for r in range(3):
+            p0 = P[r, 0]
+            p1 = P[r, 1]
+            p2 = P[r, 2]
+            for c in range(4):
+                Q[r, c] = p0 * A[0, c] + p1 * A[1, c] + p2 * A[2, c]
+            Q[r, 3] += P[r, 3]
+        for r in range(3):
+            for c in range(4):
+                P[r, c] = Q[r, c]
+
+
+@njit(cache=True)
 def section_transforms_into(
     k: np.ndarray, l: np.ndarray, phi: np.ndarray, out: np.ndarray
 ) -> None:  # pragma: no cover - compiled

@@ -356,7 +356,9 @@ def figure_circumnutation(
     of it, if shorter).
     """
     fig, ax, side = _with_side_panel()
-    focus = np.concatenate([result.stem_position, result.frames_at(result.search_end)[:, :3, 3]])
+    focus = np.concatenate(
+        [result.stem_position, S.tendril_centreline(result, result.search_end, 1)]
+    )
     sc = Scene3D(
         result, elev=elev, azim=azim,
         bounds=S.scene_bounds(result, S.supports_of(result), points=focus, cone=True),
@@ -375,8 +377,8 @@ def figure_circumnutation(
     from tendrilsim.kinematics import chain_frames
 
     tips = np.array(
-        [chain_frames(*_straight(result, float(t)))[-1, :3, 3] for t in tt]
-    )  # the straight tendril's tip during the search
+        [chain_frames(*_straight(result, float(t)), at=[result.n_sections])[0, :3, 3] for t in tt]
+    )  # the straight tendril's tip during the search (only the last frame: O(1) memory)
     sc.line(ax, tips, C.TIP, lw=1.2, ls=":")
     last = S.tendril_shape(result, t_end, sc.supports)
     sc.tendril(ax, last)
@@ -420,7 +422,7 @@ def figure_touch(result: Result, *, elev: float | None = None, azim: float | Non
         raise ValueError(f"this run has no contact (outcome {result.outcome!r}): nothing to mark")
     fig, ax, side = _with_side_panel()
     t = float(fc["time"])
-    sc = Scene3D(result, elev=elev, azim=azim, focus=result.frames_at(t)[:, :3, 3])
+    sc = Scene3D(result, elev=elev, azim=azim, focus=S.tendril_centreline(result, t, 1))
     sc.setup(ax, "First touch")
     sc.draw_supports(ax)
     shape = S.tendril_shape(result, t, sc.supports)
@@ -459,15 +461,18 @@ def figure_touch(result: Result, *, elev: float | None = None, azim: float | Non
     return fig
 
 
-def _contact_points(result: Result, frames: F64) -> F64:
-    """Midpoints of the contact sections' chords, shape (m, 3)."""
+def _contact_points(result: Result, shape: S.TendrilShape) -> F64:
+    """Midpoints of the contact sections' chords, shape (m, 3) (those the shape holds)."""
     cs = [
         int(i) for i in result.summary.get("contact_sections") or [] if 0 <= i < result.n_sections
     ]
     if not cs:
         return np.zeros((0, 3))
     idx = np.array(cs)
-    out: F64 = 0.5 * (frames[idx, :3, 3] + frames[idx + 1, :3, 3])
+    if shape.index is not None:
+        held = np.isin(idx, shape.index) & np.isin(idx + 1, shape.index)
+        idx = idx[held]
+    out: F64 = 0.5 * (shape.section_ends(idx) + shape.section_ends(idx + 1))
     return out
 
 
@@ -498,7 +503,7 @@ def figure_coiling(
         raise ValueError(f"this run has no coiling (outcome {result.outcome!r})")
     t = _coil_end(result)
     fig = _new_figure(11.0, 5.6)
-    sc = Scene3D(result, elev=elev, azim=azim, focus=result.frames_at(t)[:, :3, 3])
+    sc = Scene3D(result, elev=elev, azim=azim, focus=S.tendril_centreline(result, t, 1))
     shape = S.tendril_shape(result, t, sc.supports)
     fc = _first_contact(result)
     s = result.summary
@@ -513,7 +518,7 @@ def figure_coiling(
         view.tendril(ax, shape, lw=2.2 if not zoom else 2.6)
         view.point(
             ax,
-            _contact_points(result, shape.frames),
+            _contact_points(result, shape),
             C.CONTACT,
             size=22.0 if zoom else 9.0,
             edge="none",
@@ -566,8 +571,8 @@ def figure_free_coiling(
     fig = _new_figure(16.0, 5.8)
     gs = fig.add_gridspec(1, 3, width_ratios=(1.0, 1.0, 0.9), wspace=0.12)
     t0, t1 = float(result.fc_start), float(result.fc_end)
-    f0, f1 = result.frames_at(t0), result.frames_at(t1)
-    sc = Scene3D(result, elev=elev, azim=azim, focus=np.concatenate([f0[:, :3, 3], f1[:, :3, 3]]))
+    f0, f1 = S.tendril_centreline(result, t0, 1), S.tendril_centreline(result, t1, 1)
+    sc = Scene3D(result, elev=elev, azim=azim, focus=np.concatenate([f0, f1]))
     start = S.tendril_shape(result, t0, sc.supports)
     end = S.tendril_shape(result, t1, sc.supports)
     mask = (result.time >= t0) & (result.time <= t1)
@@ -596,7 +601,7 @@ def figure_free_coiling(
             view.line(ax, path, C.STEM, lw=1.8)
             view.stem_marker(ax, start.stem)
         view.tendril(ax, shape)
-        view.point(ax, _contact_points(result, shape.frames), C.CONTACT, size=8.0, edge="none")
+        view.point(ax, _contact_points(result, shape), C.CONTACT, size=8.0, edge="none")
         view.point(ax, shape.stem, C.STEM, marker="D", size=40.0)
         if shape.spring:
             view.point(ax, shape.fc[shape.fc.shape[0] // 2], "white", marker="o", size=40.0)
@@ -744,11 +749,18 @@ def _tip_path(result: Result, n: int = 600) -> tuple[F64, F64, NDArray[np.int64]
     """Tip positions at the samples plus a dense grid (exact, from the result's state)."""
     from tendrilsim.kinematics import chain_frames
 
-    t = np.unique(np.concatenate([result.time, S.frame_times(result, n)]))
+    # the samples' tips are in the result; the dense grid is computed, with a work limit of
+    # about 2e7 section transforms (a million-section chain gets 20 extra times, not 600)
+    extra = min(n, int(2e7 // max(result.n_sections, 1)))
+    grid = S.frame_times(result, extra) if extra > 1 else np.zeros(0)
+    t = np.unique(np.concatenate([result.time, grid]))
     tips = np.empty((t.shape[0], 3))
-    for i, ti in enumerate(t):
-        base, k, phi, length = result.state_at(float(ti))
-        tips[i] = chain_frames(k, length, phi, base)[-1, :3, 3]
+    at_sample = np.searchsorted(result.time, t).clip(0, result.time.size - 1)
+    sampled = result.time[at_sample] == t
+    tips[sampled] = result.tip_position[at_sample[sampled]]
+    for i in np.nonzero(~sampled)[0]:
+        base, k, phi, length = result.state_at(float(t[i]))
+        tips[i] = chain_frames(k, length, phi, base, at=[k.shape[0]])[0, :3, 3]
     ph = np.array([S.phase_at(result, float(ti)) for ti in t], dtype=np.int64)
     return t, tips, ph
 
@@ -783,11 +795,13 @@ def figure_joint_angles(result: Result, *, samples: int = 500) -> Figure:
     axs = fig.subplots(3, 1, sharex=True, height_ratios=(1.0, 1.6, 1.0))
     t = np.unique(np.concatenate([result.time, S.frame_times(result, samples)]))
     n = result.n_sections
-    theta = np.empty((t.shape[0], n))
+    # at most DRAW_SECTIONS evenly spaced columns: an image cannot show more
+    cols = np.unique(np.round(np.linspace(0, n - 1, min(n, S.DRAW_SECTIONS))).astype(np.int64))
+    theta = np.empty((t.shape[0], cols.size))
     zdir = np.empty((t.shape[0], 3))
     for i, ti in enumerate(t):
         base, k, _, length = result.state_at(float(ti))
-        theta[i] = k * length
+        theta[i] = (k * length)[cols]
         zdir[i] = base[:3, 2]
     mode = float(result.search_params[0])
     ax = axs[0]
@@ -836,8 +850,8 @@ def figure_joint_angles(result: Result, *, samples: int = 500) -> Figure:
         )  # fmt: skip
     ok = np.isfinite(result.bend_start)
     if np.any(ok):
-        idx = np.nonzero(ok)[0]
-        bx.plot(result.bend_start[ok], idx, color="white", lw=0.8, ls=":", label="bending starts")
+        idx = S._subsample(np.nonzero(ok)[0])
+        bx.plot(result.bend_start[idx], idx, color="white", lw=0.8, ls=":", label="bending starts")
         bx.legend(fontsize=8, loc="lower right")
     bx.set_ylabel("section")
     bx.set_title("Bending angle of every section", fontsize=10, loc="left")

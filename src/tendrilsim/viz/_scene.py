@@ -24,8 +24,10 @@ __all__ = [
     "PHASE_LABELS",
     "SupportGeometry",
     "TendrilShape",
+    "chain_at",
     "cone_mesh",
     "cylinder_mesh",
+    "draw_indices",
     "fc_spring",
     "frame_times",
     "occluded",
@@ -170,16 +172,59 @@ def _arc_points(frames: F64, k: F64, phi: F64, length: F64, per_section: int) ->
     return np.concatenate(pts, axis=0)
 
 
+#: a chain of more sections than this is drawn through that many of its section ends, evenly
+#: spaced (plus the ends that matter: the stem, the first contact, the tip): a screen shows a
+#: few thousand points along a curve, and a million-section result stays fast to view
+DRAW_SECTIONS = 2000
+
+
+def draw_indices(n: int, keep: ArrayLike = ()) -> NDArray[np.int64] | None:
+    """The section ends (frame indices in 0..n) drawn of an ``n``-section chain; None: all."""
+    if n <= DRAW_SECTIONS:
+        return None
+    even = np.round(np.linspace(0, n, DRAW_SECTIONS + 1)).astype(np.int64)
+    extra = np.asarray(keep, dtype=np.int64).reshape(-1)
+    idx = np.unique(np.concatenate([even, extra[(extra >= 0) & (extra <= n)]]))
+    return idx
+
+
+def _subsample(values: ArrayLike, m: int = DRAW_SECTIONS) -> NDArray[np.int64]:
+    v = np.asarray(values, dtype=np.int64).reshape(-1)
+    if v.size <= m:
+        return v
+    return v[np.round(np.linspace(0, v.size - 1, m)).astype(np.int64)]
+
+
+def chain_at(
+    result: Result, t: float, keep: ArrayLike = ()
+) -> tuple[NDArray[np.int64] | None, F64, tuple[F64, F64, F64, F64]]:
+    """Frames of the chain at ``t`` to draw: ``(index, frames, state)``.
+
+    ``index`` is None and ``frames`` (n + 1, 4, 4) for a chain of up to :data:`DRAW_SECTIONS`;
+    otherwise ``frames[j]`` is frame ``index[j]`` (:func:`draw_indices`, with ``keep``).
+    ``state`` is ``result.state_at(t)``.
+    """
+    from tendrilsim.kinematics import chain_frames
+
+    state = result.state_at(t)
+    base, k, phi, length = state
+    idx = draw_indices(int(k.shape[0]), keep)
+    if idx is None:
+        return None, chain_frames(k, length, phi, base), state
+    return idx, chain_frames(k, length, phi, base, at=idx), state
+
+
 def tendril_centreline(result: Result, t: float, per_section: int = 4) -> F64:
     """Centreline of the whole chain at time ``t``, shape (m, 3), m: from the stem to the tip.
 
     Curved sections are sampled at ``per_section`` points along their arcs (exact points of the
-    constant-curvature arcs), straight ones by their ends.
+    constant-curvature arcs), straight ones by their ends. A chain longer than
+    :data:`DRAW_SECTIONS` is drawn through that many section ends (:func:`draw_indices`).
     """
-    from tendrilsim.kinematics import chain_frames
-
-    base, k, phi, length = result.state_at(t)
-    frames = chain_frames(k, length, phi, base)
+    idx, frames, (_, k, phi, length) = chain_at(result, t)
+    if idx is not None:
+        out: F64 = frames[:, :3, 3].copy()
+        return out
     return _arc_points(frames, k, phi, length, per_section)
 
 
@@ -201,8 +246,11 @@ class TendrilShape:
         contact, the FC part is the whole tendril and ``gc`` holds its tip only.
     spring : bool
         Whether ``fc`` is a spring.
-    frames : ndarray, shape (n + 1, 4, 4)
-        The chain's frames (``frames[0]`` the stem, ``frames[-1]`` the tip).
+    frames : ndarray, shape (n + 1, 4, 4) or (m, 4, 4)
+        The chain's frames (``frames[0]`` the stem, ``frames[-1]`` the tip); for a long chain
+        only those of ``index``.
+    index : ndarray of int, shape (m,), or None
+        Which frames ``frames`` holds (:func:`draw_indices`); None: all of them.
     """
 
     time: float
@@ -211,6 +259,19 @@ class TendrilShape:
     gc: F64
     spring: bool
     frames: F64
+    index: NDArray[np.int64] | None = None
+
+    def section_ends(self, ends: ArrayLike) -> F64:
+        """Positions (k, 3) of the section ends ``ends`` (frame indices) that this shape holds."""
+        e = np.asarray(ends, dtype=np.int64).reshape(-1)
+        if self.index is None:
+            out: F64 = self.frames[e, :3, 3]
+            return out
+        j = np.searchsorted(self.index, e)
+        j = np.clip(j, 0, self.index.size - 1)
+        ok = self.index[j] == e
+        held: F64 = self.frames[j[ok], :3, 3]
+        return held
 
     @property
     def stem(self) -> F64:
@@ -255,21 +316,32 @@ def tendril_shape(
     spring_points : int
         Points of the spring's centreline.
     """
-    from tendrilsim.kinematics import chain_frames
-
-    base, k, phi, length = result.state_at(t)
-    frames = chain_frames(k, length, phi, base)
     m = _fc_split(result)
+    n = result.n_sections
+    keep: list[Any] = [0, m, n]
+    if n > DRAW_SECTIONS:  # the contact sections' ends, for the contact markers
+        cs = _subsample(result.summary.get("contact_sections") or [])
+        keep += [cs, cs + 1]
+    idx, frames, (_, k, phi, length) = chain_at(
+        result, t, np.concatenate([np.atleast_1d(np.asarray(v)) for v in keep])
+    )
     pulling = result.fc_sections > 0 and t > result.fc_start
     spring = None
+    j = m if idx is None else int(np.searchsorted(idx, m))
     if pulling:
-        spring = fc_spring(result, t, supports, n_points=spring_points, frames=frames)
+        spring = fc_spring(
+            result, t, supports, n_points=spring_points,
+            ends=(frames[0, :3, 3], frames[j, :3, 3]),
+        )  # fmt: skip
     if spring is not None:
         fc = spring
     else:
-        fc = frames[: m + 1, :3, 3].copy()
-    gc = _arc_points(frames[m:], k[m:], phi[m:], length[m:], per_section)
-    return TendrilShape(float(t), phase_at(result, t), fc, gc, spring is not None, frames)
+        fc = frames[: j + 1, :3, 3].copy()
+    if idx is None:
+        gc = _arc_points(frames[m:], k[m:], phi[m:], length[m:], per_section)
+    else:
+        gc = frames[j:, :3, 3].copy()
+    return TendrilShape(float(t), phase_at(result, t), fc, gc, spring is not None, frames, idx)
 
 
 def fc_spring(
@@ -279,6 +351,7 @@ def fc_spring(
     *,
     n_points: int = 301,
     frames: F64 | None = None,
+    ends: tuple[F64, F64] | None = None,
 ) -> F64 | None:
     """Centreline of the FC part as a perverted helical spring at time ``t``, shape (n_points, 3).
 
@@ -298,9 +371,14 @@ def fc_spring(
     m = result.fc_sections
     if m <= 0 or not (t > result.fc_start) or "coil_diameter" not in info:
         return None
-    if frames is None:
-        frames = result.frames_at(t)
-    p0, p1 = frames[0, :3, 3], frames[m, :3, 3]
+    if ends is not None:
+        p0, p1 = ends
+    elif frames is None:
+        idx, fr, _ = chain_at(result, t, [0, m])
+        j = m if idx is None else int(np.searchsorted(idx, m))
+        p0, p1 = fr[0, :3, 3], fr[j, :3, 3]
+    else:
+        p0, p1 = frames[0, :3, 3], frames[m, :3, 3]
     wire = float(np.sum(result.section_length[:m]))
     chord = p1 - p0
     e = float(np.linalg.norm(chord))
@@ -381,7 +459,7 @@ def scene_bounds(
     if points is None:
         pts = [result.stem_position, result.tip_position]
         for t in (0.0, result.search_end, float(result.time[-1])):
-            pts.append(result.frames_at(t)[:, :3, 3])
+            pts.append(tendril_centreline(result, t, 1))
         P = np.concatenate(pts, axis=0)
     else:
         P = np.asarray(points, dtype=np.float64).reshape(-1, 3)

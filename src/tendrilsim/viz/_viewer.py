@@ -83,9 +83,10 @@ def _dynamic(result: Result, t: float, supports: list[S.SupportGeometry], tips: 
     else:
         fc, fc2 = shape.fc, np.zeros((0, 3))
         fc_line = {"width": 6, "color": C.TENDRIL}
-    tt, tp = tips
+    tt, tp, ct, cp = tips
     k = int(np.searchsorted(tt, t, side="right"))
-    contacts = [e for e in result.events if e.kind in ("contact", "coil_contact") and e.time <= t]
+    # the contact points so far, at most DRAW_SECTIONS of them (evenly chosen)
+    shown = S._subsample(np.arange(int(np.searchsorted(ct, t, side="right"))))
     first = result.summary.get("first_contact")
     touch = np.asarray([first["point"]]) if first and t >= first["time"] else np.zeros((0, 3))
     return [
@@ -93,7 +94,7 @@ def _dynamic(result: Result, t: float, supports: list[S.SupportGeometry], tips: 
         _xyz(fc2),
         _xyz(shape.gc),
         _xyz(tp[: max(k, 1)]),
-        _xyz(np.array([e.point for e in contacts]).reshape(-1, 3)),
+        _xyz(cp[shown].reshape(-1, 3)),
         _xyz(touch),
         _xyz(shape.stem),
     ]
@@ -137,7 +138,11 @@ def _figure(result: Result, frames: int) -> tuple[Any, F64]:
         )  # fmt: skip
     first_dynamic = len(data)
     tt, tp, _ = _tip_path(result, 600)
-    tips = (tt, tp)
+    touches = [e for e in result.events if e.kind in ("contact", "coil_contact")]
+    touches.sort(key=lambda e: e.time)
+    ct = np.array([e.time for e in touches], dtype=np.float64)
+    cp = np.array([e.point for e in touches], dtype=np.float64).reshape(-1, 3)
+    tips = (tt, tp, ct, cp)
     times = _times(result, frames)
     d0 = _dynamic(result, float(times[0]), supports, tips)
     line = {"mode": "lines", "hoverinfo": "name"}
