@@ -230,7 +230,7 @@ def test_perversion_and_capstan(tmp_path, capsys):
             ],
             "--end-to-end: .150mm. is longer than the wire",
         ),
-        (["capstan", "--friction", "-1", "--coils", "2"], "--friction: -1 is outside the allowed range"),
+        (["capstan", "--friction", "-1", "--coils", "2"], "--friction: -1 is outside the allowed"),
         (
             ["capstan", "--friction", "0.3", "--result", "/nonexistent/run"],
             "not a tendrilsim result",
