@@ -94,10 +94,16 @@ def case1() -> tendrilsim.result.Result:
 
 @pytest.fixture(scope="module")
 def thick() -> tuple[tendrilsim.result.Result, float]:
-    """Case 1 with a tendril of radius 0.1 mm (it coils at that clearance from the support)."""
+    """Case 1 with a tendril of radius 0.1 mm, coiled by the ``touch`` law: each section stops
+    at clearance ``radius + 1e-9 m``, a razor-thin band that checks MuJoCo's distances (the
+    geodesic and tight laws lay the arcs on the surface, so their chords sag inside it)."""
     data = tomllib.loads(CASE1.read_text())
     radius = 1e-4
     data["tendril"]["radius"] = radius
+    data["coiling"]["law"] = "touch"
+    # on case 1's 1 mm support the touch law's thick coil passes through itself (self_contact);
+    # a 1.5 mm support it wraps cleanly, 2.2 turns
+    data["support"][0]["radius"] = "1.5 mm"
     return tendrilsim.simulate(scenario_from_dict(data)), radius
 
 
@@ -277,7 +283,7 @@ def test_contact_set_equals_the_simulators(thick: Any, tmp_path: Path) -> None:
     m, d = _load(st, tmp_path / "grasp.xml")
     first = summary["first_contact"]["section"]
     got = sorted(i for i, _ in _contacts(m, d) if i >= first)
-    assert got == summary["contact_sections"] and len(got) == 51
+    assert got == summary["contact_sections"] and len(got) == 52
 
 
 def test_contact_sets_random_shapes(rng: np.random.Generator, tmp_path: Path) -> None:

@@ -462,7 +462,13 @@ def figure_touch(result: Result, *, elev: float | None = None, azim: float | Non
 
 
 def _contact_points(result: Result, shape: S.TendrilShape) -> F64:
-    """Midpoints of the contact sections' chords, shape (m, 3) (those the shape holds)."""
+    """Midpoints of the contact sections' arcs (the tendril itself, not its chords), (m, 3).
+
+    A section is a circular arc from frame ``i`` to ``i + 1``; its midpoint lies off the chord's
+    midpoint by the sagitta ``|c| tan(theta / 4) / 2`` toward ``z_i - z_{i+1}`` (``theta`` the
+    angle between the end tangents). A coiled arc lies on the support's offset surface while its
+    chord dips inside it. For a long chain, only the sections whose ends ``shape`` holds.
+    """
     cs = [
         int(i) for i in result.summary.get("contact_sections") or [] if 0 <= i < result.n_sections
     ]
@@ -472,7 +478,15 @@ def _contact_points(result: Result, shape: S.TendrilShape) -> F64:
     if shape.index is not None:
         held = np.isin(idx, shape.index) & np.isin(idx + 1, shape.index)
         idx = idx[held]
-    out: F64 = 0.5 * (shape.section_ends(idx) + shape.section_ends(idx + 1))
+    f0, f1 = shape.section_frames(idx), shape.section_frames(idx + 1)
+    p0, p1 = f0[:, :3, 3], f1[:, :3, 3]
+    z0, z1 = f0[:, :3, 2], f1[:, :3, 2]
+    theta = np.arccos(np.clip(np.sum(z0 * z1, axis=1), -1.0, 1.0))
+    out_dir = z0 - z1
+    norm = np.linalg.norm(out_dir, axis=1)
+    out_dir = np.divide(out_dir, norm[:, None], out=np.zeros_like(out_dir), where=norm[:, None] > 0)
+    sag = 0.5 * np.linalg.norm(p1 - p0, axis=1) * np.tan(0.25 * theta)
+    out: F64 = 0.5 * (p0 + p1) + sag[:, None] * out_dir
     return out
 
 

@@ -261,17 +261,22 @@ class TendrilShape:
     frames: F64
     index: NDArray[np.int64] | None = None
 
-    def section_ends(self, ends: ArrayLike) -> F64:
-        """Positions (k, 3) of the section ends ``ends`` (frame indices) that this shape holds."""
+    def section_frames(self, ends: ArrayLike) -> F64:
+        """Frames (k, 4, 4) of the section ends ``ends`` (frame indices) this shape holds."""
         e = np.asarray(ends, dtype=np.int64).reshape(-1)
         if self.index is None:
-            out: F64 = self.frames[e, :3, 3]
+            out: F64 = self.frames[e]
             return out
         j = np.searchsorted(self.index, e)
-        j = np.clip(j, 0, self.index.size - 1)
+        j = np.clip(j, 0, max(self.index.size - 1, 0))
         ok = self.index[j] == e
-        held: F64 = self.frames[j[ok], :3, 3]
+        held: F64 = self.frames[j[ok]]
         return held
+
+    def section_ends(self, ends: ArrayLike) -> F64:
+        """Positions (k, 3) of the section ends ``ends`` (frame indices) this shape holds."""
+        out: F64 = self.section_frames(ends)[:, :3, 3]
+        return out
 
     @property
     def stem(self) -> F64:
