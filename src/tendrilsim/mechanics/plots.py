@@ -27,8 +27,6 @@ def _figure(**kwargs: Any) -> Any:
 
 def _save(fig: Any, path: str | Path) -> Path:
     p = Path(path)
-    if not p.parent.exists():
-        raise InputError(f"plot: directory {str(p.parent)!r} does not exist")
     from tendrilsim import _io
 
     try:
