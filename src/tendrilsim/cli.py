@@ -62,6 +62,21 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BrokenPipeError:  # output piped into `head` and the like
         sys.stderr.close()
         return 0
+    except MemoryError:
+        print(
+            f"tendrilsim {args.command}: error: out of memory; reduce the run's size (sections, "
+            "output samples, max_periods); no output written",
+            file=sys.stderr,
+        )
+        return 2
+    except OSError as exc:  # a full disk, a folder removed underneath us...
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(
+            f"tendrilsim {args.command}: error: {where}{exc.strerror or exc}; no partial output "
+            "was left",
+            file=sys.stderr,
+        )
+        return 2
     except KeyboardInterrupt:
         print(f"tendrilsim {args.command}: interrupted; no output written", file=sys.stderr)
         return 130

@@ -134,6 +134,14 @@ def run(args: argparse.Namespace) -> int:
     if show and time.perf_counter() - t0 > 0.5:
         print(file=sys.stderr)
     result.save(out)
+    stale = [n for n in ("figures", "viewer.html") if (out / n).exists()]
+    if stale and not args.quiet and not (args.render and stale == ["figures"]):
+        left = [n for n in stale if not (args.render and n == "figures")]
+        print(
+            f"note: {', '.join(left)} in {out} are from the previous result (kept); "
+            "draw them again with `tendrilsim render` / `tendrilsim view`",
+            file=sys.stderr,
+        )
     if args.render:
         from tendrilsim._cli.render import render_result
 

@@ -577,10 +577,16 @@ class Simulator:
         phase[t >= t_end] = STOPPED
         base = np.empty((N, 4, 4))
         tip = np.empty((N, 3))
-        K.tips_into(
-            t, r.search_params, r.search_end, r.base_after_search, r.curvature, r.phi,
-            r.section_length, r.bend_start, r.bend_end, r.fc_vector(), base, tip,
-        )  # fmt: skip
+        # in chunks of about 2e6 section transforms, so that Ctrl-C is answered between them
+        step = max(1, int(2e6 // max(self.n, 1)))
+        fc_vec = r.fc_vector()
+        for i0 in range(0, N, step):
+            i1 = min(N, i0 + step)
+            K.tips_into(
+                t[i0:i1], r.search_params, r.search_end, r.base_after_search, r.curvature, r.phi,
+                r.section_length, r.bend_start, r.bend_end, fc_vec, base[i0:i1], tip[i0:i1],
+            )  # fmt: skip
+            self._progress("sampling", 0.75 + 0.25 * i1 / N)
         l0 = touches[0].arclength if touches else self.L
         fc_len = np.full(N, l0)
         if r.fc_sections > 0:
