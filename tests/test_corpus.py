@@ -146,7 +146,7 @@ SCENARIOS: dict[str, tuple[bytes, list[str]]] = {
     ),
     "bad-mode": (
         sub('mode = "3d"', 'mode = "4d"'),
-        ["circumnutation.mode", "must be one of", '"4d"'],
+        ["circumnutation.mode", "unknown circumnutation mode", '(got "4d")'],
     ),
     "bad-method": (
         sub('method = "exact"', 'method = "magic"'),

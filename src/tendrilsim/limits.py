@@ -7,12 +7,9 @@ Ranges are SI; messages show them in the units people write (mm, deg, s...).
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from tendrilsim.errors import InputError
-
-if TYPE_CHECKING:
-    from tendrilsim.scenario import Scenario
 
 __all__ = [
     "MAX_FILE_BYTES",
@@ -67,8 +64,11 @@ def show(value: float, dimension: str, digits: int = 4) -> str:
     return f"{text} {unit}".rstrip()
 
 
-def estimate(sc: Scenario) -> dict[str, float]:
-    """Sizes of a run before it starts: samples, bytes of memory and of the files, search work."""
+def estimate(sc: Any) -> dict[str, float]:
+    """Sizes of a run before it starts: samples, bytes of memory and of the files, search work.
+
+    ``sc`` is a :class:`tendrilsim.scenario.Scenario` (this module sits below it).
+    """
     cn, out = sc.circumnutation, sc.output
     n = sc.tendril.sections
     samples = cn.max_periods * out.samples_per_period + out.coil_samples + out.fc_samples + 64
@@ -92,7 +92,7 @@ def estimate(sc: Scenario) -> dict[str, float]:
     }
 
 
-def check_budget(sc: Scenario, source: str = "scenario") -> dict[str, float]:
+def check_budget(sc: Any, source: str = "scenario") -> dict[str, float]:
     """Refuse a scenario whose run would exceed :data:`MEMORY_BUDGET` or :data:`WORK_BUDGET`.
 
     Returns the estimate (:func:`estimate`). The message says what to reduce.

@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 import tomllib
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, Union
 
 from pydantic import (
     BaseModel,
@@ -307,7 +307,9 @@ class FreeCoiling(_Model):
 class Circumnutation(_Model):
     """The search motion of the base universal joint."""
 
-    mode: Literal["3d", "2d"] = "3d"
+    mode: str = Field(
+        default="3d", description="a registered circumnutation law (tendrilsim.trajectory)"
+    )
     cone_angle: Annotated[
         float, _quantity("angle", 0.0, math.pi, low_open=True, high_open=True)
     ] = Field(description="3d: cone half-angle; 2d: sweep amplitude, rad")
@@ -318,6 +320,16 @@ class Circumnutation(_Model):
         default=0.0, description="added to cone_angle every period (spiral search), rad"
     )
     direction: Literal["ccw", "cw"] = "ccw"
+
+    @field_validator("mode")
+    @classmethod
+    def _registered_mode(cls, v: str) -> str:
+        from tendrilsim.trajectory.circumnutation import SEARCH_MODES
+
+        if v not in SEARCH_MODES:
+            allowed = ", ".join(repr(n) for n in SEARCH_MODES.names())
+            raise ValueError(f"unknown circumnutation mode; allowed: {allowed}")
+        return v
 
 
 class Coiling(_Model):
@@ -354,6 +366,19 @@ class Coiling(_Model):
         le=1000,
         description="turns about the support's axis a wrap needs to hold (grasp criterion)",
     )
+    controller: str = Field(
+        default="reflex", description="a registered controller (tendrilsim.behaviour.control)"
+    )
+
+    @field_validator("controller")
+    @classmethod
+    def _registered_controller(cls, v: str) -> str:
+        from tendrilsim.behaviour.control import CONTROLLERS
+
+        if v not in CONTROLLERS:
+            allowed = ", ".join(repr(n) for n in CONTROLLERS.names())
+            raise ValueError(f"unknown controller; allowed: {allowed}")
+        return v
 
 
 class CylinderSpec(_Model):
@@ -444,6 +469,30 @@ class Scenario(_Model):
     output: Output = Field(default_factory=Output)
 
 
+_BUILT_IN_SPECS: tuple[type[_Model], ...] = (CylinderSpec, SphereSpec, PlaneSpec)
+_support_kinds: tuple[str, ...] = ("cylinder", "sphere", "plane")
+
+
+def _refresh_support_kinds() -> None:
+    """Let ``[[support]]`` take every registered shape kind (:data:`tendrilsim.shapes.SHAPES`).
+
+    The built-in kinds' entries are the models above; a kind registered later brings its own
+    pydantic model (:attr:`tendrilsim.shapes.ShapeKind.spec`), added here to the union.
+    """
+    global _support_kinds
+    from tendrilsim.shapes import SHAPES
+
+    names = SHAPES.names()
+    if names == _support_kinds:
+        return
+    extra = tuple(k.spec for _, k in SHAPES.items() if k.spec is not None)
+    specs = _BUILT_IN_SPECS + tuple(m for m in extra if m not in _BUILT_IN_SPECS)
+    union: Any = Annotated[Union[specs], Field(discriminator="kind")]  # noqa: UP007
+    Scenario.model_fields["support"].annotation = list[union]
+    Scenario.model_rebuild(force=True)
+    _support_kinds = names
+
+
 _KINDS = ("cylinder", "sphere", "plane")
 
 
@@ -504,7 +553,7 @@ def _format_errors(err: ValidationError, source: str, data: Any = None) -> list[
         for i, p in enumerate(parts):
             if p.isdigit() and pretty:
                 pretty[-1] += f"[{p}]"
-            elif i > 0 and parts[i - 1].isdigit() and p in _KINDS:
+            elif i > 0 and parts[i - 1].isdigit() and p in _support_kinds:
                 continue
             else:
                 pretty.append(p)
@@ -519,7 +568,9 @@ def _format_errors(err: ValidationError, source: str, data: Any = None) -> list[
             msg, got = _key_problem(parts[-1], _allowed_keys(data, parts[:-1])), ""
         elif kind == "value_error":
             msg = e["msg"].removeprefix("Value error, ")
-            got = ""  # our validators show the value themselves
+            scalar = isinstance(value, (str, int, float)) and not isinstance(value, bool)
+            if not scalar or quoted(value) in msg:
+                got = ""  # the validator shows the value itself
         elif kind in ("union_tag_invalid", "union_tag_not_found"):
             loc = f"{loc}.kind"
             msg = 'must be "cylinder", "sphere" or "plane"'
@@ -563,12 +614,11 @@ def _format_errors(err: ValidationError, source: str, data: Any = None) -> list[
 
 
 def _start_direction(cn: Circumnutation) -> list[float]:
-    """Unit direction of the straight tendril at t = 0 (the base pose of docs/scenario.md)."""
-    if cn.mode == "3d":
-        a, psi = cn.cone_angle, cn.start_azimuth
-        return [math.sin(a) * math.cos(psi), math.sin(a) * math.sin(psi), math.cos(a)]
-    b = cn.cone_angle * math.sin(cn.start_azimuth)
-    return [math.sin(b), 0.0, math.cos(b)]
+    """Unit direction of the straight tendril at t = 0 (the search law's base pose)."""
+    from tendrilsim.trajectory import SEARCH_MODES
+
+    law = SEARCH_MODES[cn.mode].from_scenario(cn)
+    return [float(v) for v in law.rotation(0.0)[:3, 2]]
 
 
 def _segment_distance(p0: Any, p1: Any, q0: Any, q1: Any) -> float:
@@ -606,7 +656,7 @@ def consistency_problems(sc: Scenario) -> list[str]:
     """
     import numpy as np
 
-    from tendrilsim.geometry import Cylinder, Plane, Sphere
+    from tendrilsim.shapes import SHAPES
 
     td, cn = sc.tendril, sc.circumnutation
     out: list[str] = []
@@ -625,14 +675,10 @@ def consistency_problems(sc: Scenario) -> list[str]:
     tip = td.length * np.asarray(_start_direction(cn))
     shapes: list[Any] = []
     for i, spec in enumerate(sc.support):
-        shape: Any
-        if isinstance(spec, CylinderSpec):
-            shape = Cylinder(spec.center, spec.axis, spec.radius, spec.length)
-        elif isinstance(spec, SphereSpec):
-            shape = Sphere(spec.center, spec.radius)
-        else:
-            shape = Plane(spec.point, spec.normal)
+        shape = SHAPES[spec.kind].from_spec(spec)
         shapes.append(shape)
+        if not hasattr(shape, "signed_distance") or not hasattr(shape, "clearance"):
+            continue  # a registered kind without the distance queries: not checked here
         stem = float(shape.signed_distance(origin)[0])
         if stem < td.radius or stem <= 0.0:
             where = (
@@ -709,6 +755,7 @@ def scenario_from_dict(
     if not isinstance(data, dict):
         raise InputError(f"{source}: a scenario is a table of tables, got {quoted(data)}")
     try:
+        _refresh_support_kinds()
         sc = Scenario.model_validate(data, context={_STRICT: units_required})
     except ValidationError as err:
         raise InputError(_format_errors(err, source, data)) from None
