@@ -356,3 +356,17 @@ def test_helix_chain_follows_a_helix() -> None:
     np.testing.assert_allclose(np.linalg.norm(radial, axis=1), a, rtol=2e-2)
     with pytest.raises(ValueError, match="cannot wind"):
         helix_chain(0.005, 10, 1e-3, 4.0)
+
+
+def test_chain_frames_at_selected_ends_equal_the_full_chain() -> None:
+    # reference: the full chain's frames at the same indices (repeated and end indices included)
+    rng = np.random.default_rng(3)
+    n = 500
+    k = rng.normal(0.0, 50.0, n)
+    k[100:200] = 30.0  # a run of equal sections (the cached trigonometry)
+    length, phi = np.full(n, 1e-3), rng.uniform(-3.0, 3.0, n)
+    full = chain_frames(k, length, phi)
+    idx = np.array([0, 0, 3, 150, 250, 499, 500])
+    np.testing.assert_allclose(chain_frames(k, length, phi, at=idx), full[idx], atol=1e-15)
+    with pytest.raises(ValueError, match="ascending"):
+        chain_frames(k, length, phi, at=[3, 2])

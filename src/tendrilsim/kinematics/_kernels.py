@@ -63,6 +63,35 @@ def section_into(k: float, l: float, phi: float, out: np.ndarray) -> None:  # pr
     _fill_section(sh, ch, d, cp, sp, out)
 
 
+@njit(cache=True, inline="always")
+def _section_cached(
+    k: float, l: float, phi: float, st: np.ndarray, A: np.ndarray
+) -> None:  # pragma: no cover - compiled
+    """``A`` = the section's transform; the trigonometry of the bending angle is shared by runs
+    of equal sections (a coil, the straight part): ``st`` = (k, l, sin h, cos h, chord) of the
+    last one, recomputed only when (k, l) changes (start with NaN)."""
+    if k != st[0] or l != st[1]:
+        st[0] = k
+        st[1] = l
+        h = 0.5 * k * l
+        st[2] = math.sin(h)
+        st[3] = math.cos(h)
+        st[4] = l * (st[2] / h if h != 0.0 else 1.0)
+    _fill_section(st[2], st[3], st[4], math.cos(phi), math.sin(phi), A)
+
+
+@njit(cache=True, inline="always")
+def _compose_into(P: np.ndarray, A: np.ndarray, Q: np.ndarray) -> None:  # pragma: no cover
+    """``Q[:3] = (P @ A)[:3]`` for rigid transforms (the last row of ``Q`` is not written)."""
+    for r in range(3):
+        p0 = P[r, 0]
+        p1 = P[r, 1]
+        p2 = P[r, 2]
+        for c in range(4):
+            Q[r, c] = p0 * A[0, c] + p1 * A[1, c] + p2 * A[2, c]
+        Q[r, 3] += P[r, 3]
+
+
 @njit(cache=True)
 def chain_frames_into(
     k: np.ndarray, l: np.ndarray, phi: np.ndarray, base: np.ndarray, out: np.ndarray
@@ -82,29 +111,11 @@ def chain_frames_into(
         for c in range(4):
             out[0, r, c] = base[r, c]
     A = np.empty((4, 4))
-    k_prev = math.nan
-    l_prev = math.nan
-    sh = ch = d = 0.0
+    st = np.full(5, np.nan)
     for i in range(n):
-        # the trigonometry of the bending angle is shared by runs of equal sections (a coil, the
-        # straight part): recompute it only when (k, l) changes
-        if k[i] != k_prev or l[i] != l_prev:
-            k_prev = k[i]
-            l_prev = l[i]
-            h = 0.5 * k_prev * l_prev
-            sh = math.sin(h)
-            ch = math.cos(h)
-            d = l_prev * (sh / h if h != 0.0 else 1.0)
-        _fill_section(sh, ch, d, math.cos(phi[i]), math.sin(phi[i]), A)
-        P = out[i]
+        _section_cached(k[i], l[i], phi[i], st, A)
         Q = out[i + 1]
-        for r in range(3):
-            p0 = P[r, 0]
-            p1 = P[r, 1]
-            p2 = P[r, 2]
-            for c in range(4):
-                Q[r, c] = p0 * A[0, c] + p1 * A[1, c] + p2 * A[2, c]
-            Q[r, 3] += P[r, 3]
+        _compose_into(out[i], A, Q)
         Q[3, 0] = 0.0
         Q[3, 1] = 0.0
         Q[3, 2] = 0.0
@@ -125,43 +136,21 @@ def chain_frames_at_into(
     ``out[j]`` is frame ``at[j]``; memory is O(len(at)), not O(n) (for drawing long chains).
     """
     n = k.shape[0]
-    P = np.empty((4, 4))
-    Q = np.empty((4, 4))
+    P = base.copy()
+    Q = base.copy()  # its last row stays [0, 0, 0, 1]
     A = np.empty((4, 4))
-    for r in range(4):
-        for c in range(4):
-            P[r, c] = base[r, c]
+    st = np.full(5, np.nan)
     j = 0
     m = at.shape[0]
-    k_prev = math.nan
-    l_prev = math.nan
-    sh = ch = d = 0.0
     for i in range(n + 1):
         while j < m and at[j] == i:
-            for r in range(4):
-                for c in range(4):
-                    out[j, r, c] = P[r, c]
+            out[j] = P
             j += 1
         if j >= m or i == n:
             break
-        if k[i] != k_prev or l[i] != l_prev:
-            k_prev = k[i]
-            l_prev = l[i]
-            h = 0.5 * k_prev * l_prev
-            sh = math.sin(h)
-            ch = math.cos(h)
-            d = l_prev * (sh / h if h != 0.0 else 1.0)
-        _fill_section(sh, ch, d, math.cos(phi[i]), math.sin(phi[i]), A)
-        for r in range(3):
-            p0 = P[r, 0]
-            p1 = P[r, 1]
-            p2 = P[r, 2]
-            for c in range(4):
-                Q[r, c] = p0 * A[0, c] + p1 * A[1, c] + p2 * A[2, c]
-            Q[r, 3] += P[r, 3]
-        for r in range(3):
-            for c in range(4):
-                P[r, c] = Q[r, c]
+        _section_cached(k[i], l[i], phi[i], st, A)
+        _compose_into(P, A, Q)
+        P[:3] = Q[:3]
 
 
 @njit(cache=True)
