@@ -72,7 +72,16 @@ from tendrilsim._json import dumps, jsonable
 from tendrilsim.errors import InputError
 from tendrilsim.trajectory import ChainState, Cone3D, Growth, SearchLaw, Sweep2D, state_into
 
-__all__ = ["FORMAT_VERSION", "OUTCOMES", "PHASES", "RESULT_FILES", "Event", "Result", "load_result"]
+__all__ = [
+    "FORMAT_VERSION",
+    "OUTCOMES",
+    "PHASES",
+    "RESULT_FILES",
+    "Event",
+    "Result",
+    "load_result",
+    "write_result_folder",
+]
 
 FORMAT_VERSION = 2
 
@@ -299,17 +308,36 @@ class Result:
         Path
             The folder written.
         """
-        from tendrilsim import _io
+        return write_result_folder(directory, self.arrays(), self.summary)
 
-        out = Path(directory)
-        summary, moved = _split_summary(self.summary)
-        arrays = self.arrays()
-        arrays.update(moved)
-        with _io.staged(out, RESULT_FILES) as st:
-            with open(st.file("result.npz"), "wb") as f:
-                np.savez_compressed(f, **arrays)
-            st.file("summary.json").write_text(dumps(summary) + "\n", encoding="utf-8")
-        return out
+
+def write_result_folder(
+    directory: str | os.PathLike[str], arrays: dict[str, Any], summary: dict[str, Any]
+) -> Path:
+    """Write ``result.npz`` (``arrays``) and ``summary.json`` into ``directory``, atomically.
+
+    Both files are staged inside ``directory`` and moved into place together
+    (:func:`tendrilsim._io.staged`): on any failure (or Ctrl-C, or the process being killed)
+    ``directory`` keeps its previous result. Only files tendrilsim wrote are replaced (other
+    files in the folder are left alone; a ``result.npz`` or ``summary.json`` it did not write is
+    refused); concurrent writers are serialised by a lock. Per-section lists of the summary go
+    into ``result.npz`` (see :func:`_split_summary`). Shared by every kind of result (the
+    tendril's :class:`Result`, the robot's).
+
+    Returns
+    -------
+    Path
+        The folder written.
+    """
+    from tendrilsim import _io
+
+    out = Path(directory)
+    small, moved = _split_summary(summary)
+    with _io.staged(out, RESULT_FILES) as st:
+        with open(st.file("result.npz"), "wb") as f:
+            np.savez_compressed(f, **arrays, **moved)
+        st.file("summary.json").write_text(dumps(small) + "\n", encoding="utf-8")
+    return out
 
 
 #: the files of a result folder

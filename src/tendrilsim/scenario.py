@@ -50,6 +50,7 @@ __all__ = [
     "SphereSpec",
     "Tendril",
     "load_scenario",
+    "read_toml",
     "scenario_from_dict",
 ]
 
@@ -845,6 +846,17 @@ def load_scenario(path: str | Path) -> Scenario:
         If the file is missing, too large, not UTF-8 text, not valid TOML, or does not satisfy
         the schema and the consistency rules (one message per problem).
     """
+    return scenario_from_dict(read_toml(path), str(path), units_required=True)
+
+
+def read_toml(path: str | Path) -> dict[str, Any]:
+    """The parsed TOML of a scenario file (tendril or robot).
+
+    Raises
+    ------
+    InputError
+        If the file cannot be read or is not valid TOML.
+    """
     p = Path(path)
     try:
         if p.is_dir():
@@ -860,7 +872,6 @@ def load_scenario(path: str | Path) -> Scenario:
         raise InputError(f"{p}: cannot read the scenario file ({exc.strerror})") from None
     text = _decode(raw, p)
     try:
-        data = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputError(_toml_problem(exc, text, p)) from None
-    return scenario_from_dict(data, str(p), units_required=True)

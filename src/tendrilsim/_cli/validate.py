@@ -28,13 +28,19 @@ def run(args: argparse.Namespace) -> int:
 
     from tendrilsim.errors import InputError
     from tendrilsim.limits import check_budget
+    from tendrilsim.robot import is_robot_scenario
+    from tendrilsim.robot._cli import load_checked
     from tendrilsim.scenario import load_scenario
 
     bad = 0
     for path in args.scenario:
         try:
-            sc = load_scenario(path)
-            check_budget(sc, source=path)
+            sc: Any
+            if is_robot_scenario(path):
+                sc = load_checked(path)
+            else:
+                sc = load_scenario(path)
+                check_budget(sc, source=path)
         except InputError as exc:
             bad += 1
             for problem in exc.problems:
