@@ -219,3 +219,20 @@ def test_concurrent_saves_are_serialised(tmp_path: Path) -> None:
     npz = np.load(d / "result.npz", allow_pickle=False)
     assert npz["curvature"].shape[0] == r.summary["sections"]
     assert sorted(x.name for x in d.iterdir()) == [_io.MANIFEST, "result.npz", "summary.json"]
+
+
+def test_a_result_from_before_manifests_is_replaced(tmp_path: Path) -> None:
+    # a result folder an older tendrilsim wrote (no manifest) is recognised and replaced; the
+    # same names holding something else are refused
+    d = tmp_path / "old"
+    assert _cli("run", str(CASE2), "-o", str(d), "--quiet").wait(120) == 0
+    (d / _io.MANIFEST).unlink()
+    assert _cli("run", str(CASE1), "-o", str(d), "--quiet").wait(120) == 0
+    assert load_result(d).outcome == "grasped"
+    e = tmp_path / "foreign"
+    e.mkdir()
+    np.savez(e / "result.npz", x=np.arange(3))
+    (e / "summary.json").write_text('{"mine": true}')
+    p = _cli("run", str(CASE1), "-o", str(e))
+    assert p.wait(120) == 2
+    assert json.loads((e / "summary.json").read_text()) == {"mine": True}

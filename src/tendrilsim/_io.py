@@ -43,6 +43,7 @@ __all__ = [
     "MANIFEST",
     "TMP_PREFIX",
     "Stage",
+    "adopt",
     "check_output_file",
     "check_output_folder",
     "locked_folder",
@@ -298,12 +299,17 @@ def _nearest_existing(path: Path, flag: str) -> Path:
 
 
 def check_output_folder(
-    folder: str | os.PathLike[str], names: Sequence[str] = (), *, flag: str = ""
+    folder: str | os.PathLike[str],
+    names: Sequence[str] = (),
+    *,
+    flag: str = "",
+    adoptable: Callable[[], bool] | None = None,
 ) -> None:
     """Check, before any work, that ``names`` can be written into ``folder``.
 
     Nothing is created. Raises :class:`InputError` if the folder cannot be created or written,
-    or if one of ``names`` exists there and is not tendrilsim's to replace.
+    or if one of ``names`` exists there and is not tendrilsim's to replace. ``adoptable``: as
+    for :func:`adopt`, files an older tendrilsim wrote (they will be adopted when written).
     """
     d = Path(folder)
     if d.exists() and not d.is_dir():
@@ -312,7 +318,13 @@ def check_output_folder(
     if d.is_dir():
         manifest = _Manifest(d)
         problems = [m for n in names if (m := _foreign(d, n, manifest, flag))]
-        if problems:
+        legacy = (
+            adoptable is not None
+            and not any(n in manifest.files for n in names)
+            and all((d / n).is_file() for n in names)
+            and adoptable()
+        )
+        if problems and not legacy:
             raise InputError(problems)
 
 
@@ -379,6 +391,27 @@ def staged(
         finally:
             if not committed or not any((tmp / n).exists() for n in names):
                 shutil.rmtree(tmp, ignore_errors=True)
+
+
+def adopt(folder: str | os.PathLike[str], names: Sequence[str], verify: Callable[[], bool]) -> bool:
+    """Record ``names`` in ``folder``'s manifest if they exist, are not in it, and ``verify()``.
+
+    For files an older tendrilsim wrote before manifests existed: ``verify`` must check that
+    they really are tendrilsim's (e.g. a result folder that loads as one). Returns whether they
+    were adopted.
+    """
+    d = Path(folder)
+    if not d.is_dir():
+        return False
+    with locked_folder(d, create=False) as d:
+        manifest = _Manifest(d)
+        if any(n in manifest.files for n in names):
+            return False
+        if not all((d / n).is_file() for n in names) or not verify():
+            return False
+        manifest.record(list(names))
+        manifest.save()
+    return True
 
 
 def write_bytes(path: str | os.PathLike[str], data: bytes, *, flag: str = "") -> Path:

@@ -79,6 +79,7 @@ __all__ = [
     "RESULT_FILES",
     "Event",
     "Result",
+    "is_old_result",
     "load_result",
     "write_result_folder",
 ]
@@ -333,6 +334,7 @@ def write_result_folder(
 
     out = Path(directory)
     small, moved = _split_summary(summary)
+    _io.adopt(out, RESULT_FILES, lambda: is_old_result(out))  # a result from before
     with _io.staged(out, RESULT_FILES) as st:
         with open(st.file("result.npz"), "wb") as f:
             np.savez_compressed(f, **arrays, **moved)
@@ -342,6 +344,23 @@ def write_result_folder(
 
 #: the files of a result folder
 RESULT_FILES = ("result.npz", "summary.json")
+
+
+def is_old_result(d: Path) -> bool:
+    """Whether ``d`` holds a result an older tendrilsim wrote (before the manifest existed).
+
+    ``result.npz`` must open without unpickling and hold ``format_version``, and
+    ``summary.json`` must be a JSON object with ``format_version`` or ``outcome``.
+    """
+    try:
+        with np.load(d / "result.npz", allow_pickle=False) as z:
+            if "format_version" not in z.files:
+                return False
+        js = json.loads((d / "summary.json").read_text(encoding="utf-8"))
+    except Exception:  # anything unreadable is not ours to replace
+        return False
+    return isinstance(js, dict) and ("format_version" in js or "outcome" in js)
+
 
 #: summary entries that are per-section lists, stored in ``result.npz`` (as ``summary.<path>``)
 #: so that ``summary.json`` stays small; the others only when longer than _JSON_LIST_MAX

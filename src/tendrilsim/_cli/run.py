@@ -147,12 +147,12 @@ def _simulate_and_save(
     from tendrilsim import _io
     from tendrilsim._cli.render import FIGURE_NAMES
     from tendrilsim.limits import check_budget
-    from tendrilsim.result import RESULT_FILES
+    from tendrilsim.result import RESULT_FILES, is_old_result
     from tendrilsim.scenario import Scenario
 
     if isinstance(scenario, Scenario):  # (a robot scenario has its own checks)
         check_budget(scenario, source=args.scenario)
-    _io.check_output_folder(out, RESULT_FILES, flag="-o: ")
+    _io.check_output_folder(out, RESULT_FILES, flag="-o: ", adoptable=lambda: is_old_result(out))
     if args.render:
         _io.check_output_folder(
             out / "figures", [f"{n}.png" for n in FIGURE_NAMES], flag="--render: "
