@@ -39,7 +39,12 @@ gallery: $(STAMP)
 bench: $(STAMP)
 	$(PY) benchmarks/bench_inner_step.py
 	$(PY) benchmarks/bench_simulator.py
+	$(PY) benchmarks/bench_large_n.py
+	$(PY) benchmarks/bench_cli.py
 	$(PY) benchmarks/bench_animation.py
+	$(PY) benchmarks/bench_shape_dispatch.py
+	$(PY) benchmarks/bench_robot.py
+	$(PY) benchmarks/bench_sweep.py
 
 clean:
 	rm -rf $(VENV) results
