@@ -434,7 +434,7 @@ def test_hinge_holds_its_angle_when_the_spring_cools() -> None:
 
 
 def test_validate_prints_the_robot_scenario_in_si(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["validate", str(EXAMPLES / "robot_pole.toml")]) == 0
+    assert main(["validate", "--show", str(EXAMPLES / "robot_pole.toml")]) == 0
     out = capsys.readouterr().out
     assert "valid" in out and '"control_period": 0.1' in out
 

@@ -150,6 +150,20 @@ def _simulate_and_save(
     from pathlib import Path
 
     out = Path(args.output) if args.output else Path("results") / Path(args.scenario).stem
+    # everything that can be checked is checked before the simulation starts
+    from tendrilsim import _io
+    from tendrilsim._cli.render import FIGURE_NAMES
+    from tendrilsim.limits import check_budget
+    from tendrilsim.result import RESULT_FILES, is_old_result
+    from tendrilsim.scenario import Scenario
+
+    if isinstance(scenario, Scenario):  # (a robot scenario has its own checks)
+        check_budget(scenario, source=args.scenario)
+    _io.check_output_folder(out, RESULT_FILES, flag="-o: ", adoptable=lambda: is_old_result(out))
+    if args.render:
+        _io.check_output_folder(
+            out / "figures", [f"{n}.png" for n in FIGURE_NAMES], flag="--render: "
+        )
     show = sys.stderr.isatty() and not args.quiet
     t0 = time.perf_counter()
 
@@ -162,6 +176,14 @@ def _simulate_and_save(
     if show and time.perf_counter() - t0 > 0.5:
         print(file=sys.stderr)
     result.save(out)
+    stale = [n for n in ("figures", "viewer.html") if (out / n).exists()]
+    if stale and not args.quiet and not (args.render and stale == ["figures"]):
+        left = [n for n in stale if not (args.render and n == "figures")]
+        print(
+            f"note: {', '.join(left)} in {out} are from the previous result (kept); "
+            "draw them again with `tendrilsim render` / `tendrilsim view`",
+            file=sys.stderr,
+        )
     if args.render:
         render(result, out / "figures")
     if not args.quiet:

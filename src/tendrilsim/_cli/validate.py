@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 
 TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing (fast --help)
 if TYPE_CHECKING:
@@ -10,7 +11,7 @@ if TYPE_CHECKING:
 
 
 #: the one-line help of the command (``tendrilsim --help`` lists it)
-HELP = "check a scenario or sweep file"
+HELP = "check scenario or sweep files"
 
 
 def register(sub: Any) -> None:
@@ -18,13 +19,16 @@ def register(sub: Any) -> None:
     p = sub.add_parser(
         "validate",
         help=HELP,
-        description="Check a scenario file: one message per problem (field, value, what is "
-        "allowed), exit 2 if any; otherwise print the scenario in SI units and exit 0. A sweep "
-        "file (one with [[axis]] tables) is checked with its base scenario, naming the axis and "
-        "the field; the number of scenarios is printed.",
+        description="Check scenario files: one message per problem (field, value as written, "
+        "what is allowed), for every file even when another cannot be read; exit 2 if any file "
+        "has a problem. Prints 'FILE: valid' for each good file (--show: also the scenario as "
+        "resolved, in SI units, as JSON). A sweep file (one with [[axis]] tables) is checked "
+        "with its base scenario, naming the axis and the field; the number of scenarios is "
+        "printed.",
     )
     p.add_argument("scenario", nargs="+", help="scenario or sweep file(s) (TOML)")
-    p.add_argument("--quiet", action="store_true", help="print nothing when valid")
+    p.add_argument("--show", action="store_true", help="print each valid scenario in SI units")
+    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -32,29 +36,39 @@ def run(args: argparse.Namespace) -> int:
     import json
 
     from tendrilsim.errors import InputError
+    from tendrilsim.limits import check_budget
     from tendrilsim.robot import is_robot_scenario
     from tendrilsim.robot._cli import load_checked
     from tendrilsim.scenario import load_scenario
     from tendrilsim.sweep import is_sweep_file
 
-    problems: list[str] = []
+    bad = 0
     for path in args.scenario:
-        if is_sweep_file(path):
-            try:
-                _validate_sweep(path, args.quiet)
-            except InputError as exc:
-                problems.extend(exc.problems)
-            continue
         try:
-            sc = load_checked(path) if is_robot_scenario(path) else load_scenario(path)
+            if is_sweep_file(path):
+                _validate_sweep(path, args.quiet)
+                continue
+            sc: Any
+            if is_robot_scenario(path):
+                sc = load_checked(path)
+            else:
+                sc = load_scenario(path)
+                check_budget(sc, source=path)
         except InputError as exc:
-            problems.extend(exc.problems)
+            bad += 1
+            for problem in exc.problems:
+                print(f"tendrilsim validate: error: {problem}", file=sys.stderr)
             continue
         if not args.quiet:
             print(f"{path}: valid")
-            print(json.dumps(sc.model_dump(), indent=2))
-    if problems:
-        raise InputError(problems)
+            if args.show:
+                print(json.dumps(sc.model_dump(), indent=2))
+    if bad and len(args.scenario) > 1:
+        print(
+            f"tendrilsim validate: {bad} of {len(args.scenario)} file(s) invalid", file=sys.stderr
+        )
+    if bad:
+        return 2
     return 0
 
 

@@ -478,7 +478,7 @@ def bend_planned(
                     upper = theta if math.isnan(hit) else hit
                     x, sa, sb = split_first_root(
                         REST, upper, h, 1.0, ls, 0.0, rest, 4.0 * ls, tol, target, dummy_law,
-                        dummy_growth, others, p0, F, ph, ls,
+                        dummy_growth, others, p0, F, ph, ls, 0.0,
                     )  # fmt: skip
                     if not math.isnan(x) and (math.isnan(hit) or x < hit):
                         hit = x

@@ -22,7 +22,15 @@ from numba import njit
 
 from tendrilsim.behaviour._pieces import piece_value
 
-__all__ = ["RootSearchError", "first_root", "split_first_root", "stack_levels", "xtol_for"]
+__all__ = [
+    "MAX_EVALUATIONS",
+    "RootSearchError",
+    "RootSearchLimit",
+    "first_root",
+    "split_first_root",
+    "stack_levels",
+    "xtol_for",
+]
 
 _jit = njit(cache=True, error_model="numpy")
 
@@ -30,8 +38,17 @@ _jit = njit(cache=True, error_model="numpy")
 _MAX_LEVELS = 1100
 
 
+#: evaluations of ``g`` one root search may spend (about a second of work); then it raises
+#: :class:`RootSearchLimit`, which the simulator reports as a work limit (exit 2)
+MAX_EVALUATIONS = 20_000_000
+
+
 class RootSearchError(RuntimeError):
     """The root finder could not keep its guarantee (it ran out of stack)."""
+
+
+class RootSearchLimit(RootSearchError):
+    """A root search reached :data:`MAX_EVALUATIONS` (a piece too fast for the tolerance)."""
 
 
 @_jit
@@ -79,6 +96,8 @@ def first_root(
     ------
     RootSearchError
         If the bisection ran out of stack (it cannot: see the module documentation).
+    RootSearchLimit
+        After :data:`MAX_EVALUATIONS` evaluations (bounded work).
     """
     A = np.empty((4, 4))
     w3 = np.empty((3, 3))
@@ -86,11 +105,15 @@ def first_root(
     ga = piece_value(kind, a, target, law, growth, shapes, origin, s_a, s_b, Fb, phi, ls, A, w3, w4)
     if ga <= 0.0:
         return a
+    evaluations = 0
     stack = np.empty((stack_levels(h, xtol), 4))
     x = a
     gx = ga
     while x < b:
         y = min(x + h, b)
+        evaluations += 1
+        if evaluations > MAX_EVALUATIONS:
+            raise RootSearchLimit("first_root: work limit reached")
         gy = piece_value(
             kind, y, target, law, growth, shapes, origin, s_a, s_b, Fb, phi, ls, A, w3, w4
         )
@@ -112,6 +135,9 @@ def first_root(
                 if g1 <= 0.0:
                     return x1
                 continue  # within tolerance of touching but not touching
+            evaluations += 1
+            if evaluations > MAX_EVALUATIONS:
+                raise RootSearchLimit("first_root: work limit reached")
             gm = piece_value(
                 kind, m, target, law, growth, shapes, origin, s_a, s_b, Fb, phi, ls, A, w3, w4
             )
@@ -158,8 +184,12 @@ def split_first_root(
     Fb: np.ndarray,
     phi: float,
     ls: float,
+    start: float,
 ) -> tuple[float, float, float]:  # pragma: no cover - compiled
     """First root over a long straight piece ``[0, total]``, split into pieces of doubling length.
+
+    The root is searched in ``[start, b]``: a caller goes through a long interval in windows, so
+    that it can answer Ctrl-C between them.
 
     A point at arc length ``s`` moves at most ``rate (offset + s)`` per unit ``x``, so the piece
     ``[s_a, s_b]`` has Lipschitz constant ``rate (offset + s_b) + extra`` (``extra``: how fast a
@@ -178,7 +208,7 @@ def split_first_root(
         lip = rate * (offset + s_b) + extra
         upper = b if math.isnan(best) else best
         x = first_root(
-            kind, 0.0, upper, h, lip, xtol_for(tol, lip, b), target, law, growth, shapes,
+            kind, start, upper, h, lip, xtol_for(tol, lip, b), target, law, growth, shapes,
             origin, s_a, s_b, Fb, phi, ls,
         )  # fmt: skip
         if not math.isnan(x) and (math.isnan(best) or x < best):

@@ -243,7 +243,7 @@ def bend_until_touch(
             upper = limit if math.isnan(theta) else theta
             x, sa, sb = split_first_root(
                 REST, upper, h, 1.0, ls, 0.0, rest, 4.0 * ls, tol, target, dummy_law,
-                dummy_growth, shapes, origin, F, ph, ls,
+                dummy_growth, shapes, origin, F, ph, ls, 0.0,
             )  # fmt: skip
             if not math.isnan(x) and (math.isnan(theta) or x < theta):
                 theta = x

@@ -127,19 +127,28 @@ class Search:
             return None, self.length_at(self.t_max)
         law, growth = self.law.pack(), self.growth.pack()
         ls = self.length / self.sections
-        if self.method == "exact":
-            grows = self.growth.rate > 0
-            L_max = self.growth.maximum if grows else self.length
-            t, _, _ = split_first_root(
-                STRAIGHT, self.t_max, self.law.period / 64.0, self.law.speed_bound(self.periods),
-                0.0, self.growth.rate, L_max, 4.0 * ls, self.tolerance, self.target, law, growth,
-                table, origin, np.eye(4), 0.0, ls,
-            )  # fmt: skip
-        else:
-            dt = self.law.step_time(self.angle_step)
-            t = step_search(dt, self.t_max, self.target, law, growth, table, origin, self.length)
-            if not math.isnan(t):
-                t = self._refine_step(t, dt, law, growth, table, origin)
+        # [0, t_max] in windows of one period: Ctrl-C is answered between them (a compiled
+        # kernel cannot be interrupted), and each root search is bounded (MAX_EVALUATIONS)
+        t, t0 = math.nan, 0.0
+        dt = self.law.step_time(self.angle_step)
+        while math.isnan(t) and t0 < self.t_max:
+            t1 = min(t0 + self.law.period, self.t_max)
+            if self.method == "exact":
+                grows = self.growth.rate > 0
+                L_max = self.growth.maximum if grows else self.length
+                t, _, _ = split_first_root(
+                    STRAIGHT, t1, self.law.period / 64.0, self.law.speed_bound(self.periods),
+                    0.0, self.growth.rate, L_max, 4.0 * ls, self.tolerance, self.target, law,
+                    growth, table, origin, np.eye(4), 0.0, ls, t0,
+                )  # fmt: skip
+            else:
+                t = step_search(
+                    dt, t1, self.target, law, growth, table, origin, self.length,
+                    math.ceil(t0 / dt - 1e-9),
+                )  # fmt: skip
+            t0 = t1
+        if self.method != "exact" and not math.isnan(t):
+            t = self._refine_step(t, dt, law, growth, table, origin)
         if math.isnan(t):
             return None, self.length_at(self.t_max)
         B = self.base(t, origin)

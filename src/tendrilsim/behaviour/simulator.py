@@ -331,7 +331,7 @@ class Simulator:
         table = np.empty((n + 1, len(C.TOUCH_COLUMNS)))
         normal = first.normal.copy()
         touched, t, m = first.section, first.time, 0
-        chunk = max(1000, n // 50)  # return to Python now and then to show progress
+        chunk = max(1000, n // 50) if n <= 100_000 else 1000  # back to Python often (Ctrl-C)
         n_, ls, limit, target, tol, shapes, stepping, dtheta, planar, rate, law = self._coil_args()
         while True:
             status, m, t, touched = C.coil_loop(
@@ -482,7 +482,7 @@ class Simulator:
             return C.GRASPED, table, m, t
 
         if driver is None:
-            chunk = max(1000, n // 50)  # return to Python now and then to show progress
+            chunk = 1000  # back to Python now and then: progress, and Ctrl-C is answered
             for j in range(0, planned, chunk):
                 if bend(j, min(planned, j + chunk)):
                     return C.OBSTRUCTED, table, m, t
@@ -619,10 +619,15 @@ class Simulator:
         phase[t >= t_end] = _STOPPED
         base = np.empty((N, 4, 4))
         tip = np.empty((N, 3))
-        tips_into(
-            t, r.search.pack(), r.growth.pack(), r.search_end, r.base_after_search, r.curvature,
-            r.phi, r.section_length, r.bend_start, r.bend_end, r.fc_vector(), base, tip,
-        )  # fmt: skip
+        # in chunks of about 2e6 section transforms, so that Ctrl-C is answered between them
+        step = max(1, int(2e6 // max(self.n, 1)))
+        law, growth, fc_vec = r.search.pack(), r.growth.pack(), r.fc_vector()
+        for i0 in range(0, N, step):
+            i1 = min(N, i0 + step)
+            tips_into(
+                t[i0:i1], law, growth, r.search_end, r.base_after_search, r.curvature, r.phi,
+                r.section_length, r.bend_start, r.bend_end, fc_vec, base[i0:i1], tip[i0:i1],
+            )  # fmt: skip
         l0 = touches[0].arclength if touches else self.L
         fc_len = np.full(N, l0)
         if r.fc_sections > 0:
@@ -833,5 +838,21 @@ def simulate(scenario: Scenario, progress: Progress | None = None) -> Result:
         From :func:`tendrilsim.load_scenario` or :func:`tendrilsim.scenario.scenario_from_dict`.
     progress : callable, optional
         ``progress(phase, fraction)`` callback.
+
+    Raises
+    ------
+    tendrilsim.errors.WorkLimitError
+        If a root search reached its work limit (``MAX_EVALUATIONS`` evaluations): the message
+        says what to change.
     """
-    return Simulator(scenario, progress).run()
+    from tendrilsim.behaviour._roots import MAX_EVALUATIONS, RootSearchLimit
+    from tendrilsim.errors import WorkLimitError
+
+    try:
+        return Simulator(scenario, progress).run()
+    except RootSearchLimit:
+        raise WorkLimitError(
+            f"{scenario.name}: a contact search needed more than {MAX_EVALUATIONS:,} clearance "
+            "evaluations (a piece moves too fast for coiling.contact_tolerance); raise "
+            "coiling.contact_tolerance, or use fewer sections or fewer shapes"
+        ) from None

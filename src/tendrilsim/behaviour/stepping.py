@@ -30,11 +30,12 @@ def step_search(
     shapes: np.ndarray,
     origin: np.ndarray,
     length: float,
+    m_start: int,
 ) -> float:  # pragma: no cover - compiled
-    """First step time ``m dt <= t_max`` at which the straight tendril is within ``target``."""
+    """First step ``m dt <= t_max`` (``m >= m_start``) where the tendril is within ``target``."""
     R = np.empty((4, 4))
     p1 = np.empty(3)
-    m = 0
+    m = m_start
     while True:
         t = m * dt
         if t > t_max:

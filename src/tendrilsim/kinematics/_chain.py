@@ -9,7 +9,11 @@ from numpy.typing import ArrayLike, NDArray
 
 from tendrilsim._validation import FLOAT64, check_transform
 from tendrilsim.kinematics._constant_curvature import _broadcast
-from tendrilsim.kinematics._kernels import chain_frames_checked, chain_frames_into
+from tendrilsim.kinematics._kernels import (
+    chain_frames_at_into,
+    chain_frames_checked,
+    chain_frames_into,
+)
 
 __all__ = ["chain_frames"]
 
@@ -38,6 +42,7 @@ def chain_frames(
     base: ArrayLike | None = None,
     *,
     out: NDArray[np.float64] | None = None,
+    at: ArrayLike | None = None,
 ) -> NDArray[np.float64]:
     """Frames of a chain of sections, from the base to the tip.
 
@@ -56,10 +61,13 @@ def chain_frames(
         Pose of the chain's base in the world (the stem frame); identity by default.
     out : ndarray, shape (n + 1, 4, 4), optional
         Array to write into (float64, C-contiguous).
+    at : array-like of int, shape (m,), optional
+        Only these frames (indices in ``0..n``, ascending): the result has shape (m, 4, 4) and
+        the memory used is O(m) (drawing a chain of a million sections). ``out`` is ignored.
 
     Returns
     -------
-    frames : ndarray, shape (n + 1, 4, 4)
+    frames : ndarray, shape (n + 1, 4, 4) (or (m, 4, 4) with ``at``)
         ``frames[0]`` is ``base``; ``frames[i + 1]`` the end of section ``i``.
     """
     # fast path: float64 arrays (any strides) are used as they are, and the checks are fused into
@@ -75,6 +83,7 @@ def chain_frames(
         and kk.ndim == ll.ndim == pp.ndim == 1
         and B.ndim == 2
         and (out is None or _good_out(out, kk.shape[0]))
+        and at is None
     ):
         F = _empty((kk.shape[0] + 1, 4, 4)) if out is None else out
         if chain_frames_checked(kk, ll, pp, B, F):
@@ -82,6 +91,13 @@ def chain_frames(
     k, l, p = _chain_inputs(curvature, length, phi)
     B = _IDENTITY if base is None else check_transform(base, "base")
     n = k.shape[0]
+    if at is not None:
+        idx = np.ascontiguousarray(at, dtype=np.int64).reshape(-1)
+        if idx.size and (idx[0] < 0 or idx[-1] > n or np.any(np.diff(idx) < 0)):
+            raise ValueError(f"at must be ascending frame indices in 0..{n}")
+        sel = np.empty((idx.shape[0], 4, 4))
+        chain_frames_at_into(k, l, p, np.ascontiguousarray(B), idx, sel)
+        return sel
     if out is None:
         out = np.empty((n + 1, 4, 4))
     elif not _good_out(out, n):

@@ -28,6 +28,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -168,7 +169,7 @@ def load_robot_result(directory: str | os.PathLike[str]) -> RobotResult:
         if str(data["kind"]) != "robot":
             raise KeyError("kind")
         version = int(data["format_version"])
-    except (OSError, ValueError, KeyError) as exc:
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
         raise InputError(f"{d}: not a tendrilsim robot result folder ({exc})") from None
     if version > ROBOT_FORMAT_VERSION:
         raise InputError(f"{d}: robot result format {version} is newer than this tendrilsim reads")

@@ -238,18 +238,19 @@ def animate_robot(
         return drawn
 
     anim = animation.FuncAnimation(fig, update, frames=frames, blit=False)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(f".{out.stem}.tmp{out.suffix}")
-    if out.suffix.lower() == ".gif":
-        anim.save(tmp, writer=animation.PillowWriter(fps=fps))
-    else:
-        import imageio_ffmpeg
-        import matplotlib as mpl
+    from tendrilsim import _io
 
-        mpl.rcParams["animation.ffmpeg_path"] = imageio_ffmpeg.get_ffmpeg_exe()
-        anim.save(tmp, writer=animation.FFMpegWriter(fps=fps))
-    tmp.replace(out)
-    return out
+    def write(tmp: Path) -> None:  # staged by tendrilsim._io: whole or not at all
+        if out.suffix.lower() == ".gif":
+            anim.save(tmp, writer=animation.PillowWriter(fps=fps))
+        else:
+            import imageio_ffmpeg
+            import matplotlib as mpl
+
+            mpl.rcParams["animation.ffmpeg_path"] = imageio_ffmpeg.get_ffmpeg_exe()
+            anim.save(tmp, writer=animation.FFMpegWriter(fps=fps))
+
+    return _io.write_with(out, write)
 
 
 def robot_viewer_html(r: RobotResult, *, frames: int = 120) -> str:
@@ -358,16 +359,9 @@ def write_robot_viewer(r: RobotResult, path: str | Path, *, frames: int = 120) -
     Each module is drawn as its two links, coloured by its hottest spring at the slider's time;
     supports and spheres as surfaces. Written atomically.
     """
-    out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(f".{out.name}.partial")
-    try:
-        tmp.write_text(robot_viewer_html(r, frames=frames), encoding="utf-8")
-        tmp.replace(out)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-    return out
+    from tendrilsim import _io
+
+    return _io.write_text(Path(path), robot_viewer_html(r, frames=frames))
 
 
 def render_robot(
@@ -375,18 +369,17 @@ def render_robot(
 ) -> list[Path]:
     """Write the history and the final pose (with ``animation`` a GIF, with ``viewer`` the HTML
     viewer) into ``folder``."""
+    from tendrilsim import _io
+
     d = Path(folder)
-    d.mkdir(parents=True, exist_ok=True)
-    written = []
-    for name, fig in (
+    figures = (
         ("robot_history.png", figure_robot_history(r)),
         ("robot_pose.png", figure_robot_pose(r)),
-    ):
-        p = d / name
-        tmp = d / f".{name}.tmp.png"
-        fig.savefig(tmp, dpi=110)
-        tmp.replace(p)
-        written.append(p)
+    )
+    with _io.staged(d, [name for name, _ in figures]) as st:  # together, each one whole
+        for name, fig in figures:
+            fig.savefig(st.file(name), dpi=110, format="png")
+    written = [d / name for name, _ in figures]
     if animation:
         written.append(animate_robot(r, d / "robot.gif"))
     if viewer:
