@@ -46,12 +46,13 @@ def main() -> int:
     t0 = time.perf_counter()
     for case, name in CASES.items():
         result = tendrilsim.simulate(tendrilsim.load_scenario(ROOT / "examples" / name))
-        tmp = out / f".{case}"
-        for p in save_figures(result, tmp, "png", dpi=args.dpi):
-            target = out / f"{case}_{p.name}"
-            p.replace(target)
-            print(f"wrote {target.relative_to(ROOT) if target.is_relative_to(ROOT) else target}")
-        tmp.rmdir()
+        with tempfile.TemporaryDirectory() as folder:  # save_figures owns its folder
+            for p in save_figures(result, Path(folder) / case, "png", dpi=args.dpi):
+                target = out / f"{case}_{p.name}"
+                shutil.copyfile(p, target)
+                print(
+                    f"wrote {target.relative_to(ROOT) if target.is_relative_to(ROOT) else target}"
+                )
     data = tendrilsim.scenario.read_toml(ROOT / "examples" / CASES["case1"])
     for key, value in TIGHT.items():
         table, field = key.split(".")
