@@ -619,8 +619,10 @@ class Simulator:
         phase[t >= t_end] = _STOPPED
         base = np.empty((N, 4, 4))
         tip = np.empty((N, 3))
-        # in chunks of about 2e6 section transforms, so that Ctrl-C is answered between them
-        step = max(1, int(2e6 // max(self.n, 1)))
+        # in chunks, so that Ctrl-C is answered between them: a call costs about one pass over
+        # the sections plus a little per sample (tips_into follows what changed), so at least
+        # 256 samples each (a call of 10^6 sections takes about 0.1 s)
+        step = max(256, int(2e6 // max(self.n, 1)))
         law, growth, fc_vec = r.search.pack(), r.growth.pack(), r.fc_vector()
         for i0 in range(0, N, step):
             i1 = min(N, i0 + step)
