@@ -355,42 +355,16 @@ class Simulator:
         touched, t, m = first.section, first.time, 0
         _, ls, limit, target, tol, shapes, stepping, dtheta, planar, rate, law = self._coil_args()
         controller.reset(n)
-        contact = Contact(
-            first.time, first.section, first.shape, tuple(map(float, first.point)),  # type: ignore[arg-type]
-            tuple(map(float, first.normal)),  # type: ignore[arg-type]
-        )  # fmt: skip
+        contact = _contact_of(first)
         last_bent = first.section
         for _ in range(n + 1):  # every Bend moves on by one section at least
-            commands = list(controller.on_contact(contact))
-            bends = [c for c in commands if isinstance(c, Bend)]
-            stops = [c for c in commands if isinstance(c, Stop)]
-            others = [c for c in commands if not isinstance(c, Bend | Stop)]
-            if others:
-                kinds = sorted({type(c).__name__ for c in others})
-                raise InputError(
-                    f"controller {name!r} returned {', '.join(kinds)}: the tendril simulator "
-                    "carries out Bend and Stop only"
-                )
-            if stops:
-                run.stop_reason = stops[0].reason or f"controller {name!r} stopped"
+            cmd = self._command(controller, name, contact, touched, last_bent)
+            if isinstance(cmd, str):
+                run.stop_reason = cmd
                 return _STOP, table, m, t
-            if not bends:
-                if touched >= n - 1:
-                    return C.GRASPED, table, m, t
-                run.stop_reason = f"controller {name!r} gave no command"
-                return _STOP, table, m, t
-            if len(bends) > 1:
-                raise InputError(
-                    f"controller {name!r} returned {len(bends)} Bend commands for one contact: "
-                    "the tendril bends one section at a time"
-                )
-            u = bends[0].unit
-            if not last_bent < u < n:
-                raise InputError(
-                    f"controller {name!r}: Bend({u}) after a touch on section {touched}: only a "
-                    f"section after every bent or touched one can bend "
-                    f"({last_bent + 1}..{n - 1})"
-                )
+            if cmd < 0:  # no command at the tip
+                return C.GRASPED, table, m, t
+            u = cmd
             F[:3, 3] += F[:3, 2] * (u - touched - 1) * self.ls  # the sections between: straight
             status, m, t, now = C.coil_section(
                 F, normal, u, first.shape, n, ls, limit, target, tol, shapes, stepping, dtheta,
@@ -400,11 +374,7 @@ class Simulator:
             if status != C.TOUCHED:
                 return status, table, m, t
             touched = now
-            row = table[m - 1]
-            contact = Contact(
-                float(row[0]), now, int(row[2]), (float(row[3]), float(row[4]), float(row[5])),
-                (float(row[6]), float(row[7]), float(row[8])),
-            )  # fmt: skip
+            contact = _contact_of_row(table[m - 1])
             self._progress("coiling", 0.25 + 0.5 * (touched + 1) / n)
         raise AssertionError("unreachable: a Bend always moves on")  # pragma: no cover
 
@@ -493,7 +463,7 @@ class Simulator:
         contact = _contact_of(first)
         touched, j = first.section, 0
         for _ in range(n + 1):  # every Bend moves on by one section at least
-            cmd = self._command(controller, name, contact, touched)
+            cmd = self._command(controller, name, contact, touched, touched)
             if isinstance(cmd, str):
                 run.stop_reason = cmd
                 return _STOP, table, m, t
@@ -513,9 +483,14 @@ class Simulator:
         raise AssertionError("unreachable: a Bend always moves on")  # pragma: no cover
 
     def _command(
-        self, controller: ControllerBase, name: str, contact: Contact, touched: int
-    ) -> int | str:
-        """The section the controller bends next (-1: none, at the tip), or why it stops."""
+        self, controller: ControllerBase, name: str, contact: Contact, touched: int,
+        last_bent: int,
+    ) -> int | str:  # fmt: skip
+        """The section the controller bends next (-1: none, at the tip), or why it stops.
+
+        ``touched`` is the section of the contact, ``last_bent`` the last section bent or
+        touched so far: a Bend must come after it.
+        """
         commands = list(controller.on_contact(contact))
         bends = [c for c in commands if isinstance(c, Bend)]
         stops = [c for c in commands if isinstance(c, Stop)]
@@ -536,10 +511,11 @@ class Simulator:
                 "the tendril bends one section at a time"
             )
         u = bends[0].unit
-        if not touched < u < self.n:
+        if not last_bent < u < self.n:
             raise InputError(
                 f"controller {name!r}: Bend({u}) after a touch on section {touched}: only a "
-                f"section after every bent or touched one can bend ({touched + 1}..{self.n - 1})"
+                f"section after every bent or touched one can bend "
+                f"({last_bent + 1}..{self.n - 1})"
             )
         return u
 
