@@ -56,13 +56,11 @@ import numpy as np
 from numba import njit
 
 from tendrilsim.behaviour._dispatch import segment_contact_all
-from tendrilsim.behaviour._pieces import CHORD, REST, bend_pieces
-from tendrilsim.behaviour._roots import first_root, split_first_root
-from tendrilsim.behaviour._roots import xtol_for as _xtol
 from tendrilsim.behaviour.coiling import (
     LAW_GEODESIC,
     LAW_TIGHT,
     _record,
+    first_touch_of_bend,
     locate_touch,
     set_bend,
 )
@@ -445,8 +443,6 @@ def bend_planned(
     p1 = np.empty(3)
     row = np.empty((1, support.shape[0]))
     row[0] = support
-    dummy_law = np.zeros(8)
-    dummy_growth = np.zeros(3)
     t = t0
     m = m0
     for j in range(j0, j1):
@@ -459,32 +455,9 @@ def bend_planned(
         s_b = 0.0
         rest = (n - b - 1) * ls
         if others.shape[0] > 0 and theta > 0.0:
-            if stepping:
-                x, wh = _step_upto(dtheta, theta, target, F, ph, ls, rest, others)
-                if not math.isnan(x):
-                    hit = x
-                    which = wh
-                    s_b = rest
-            else:
-                h = theta / 16.0
-                x = first_root(
-                    CHORD, 0.0, theta, h, ls, _xtol(tol, ls, theta), target, dummy_law,
-                    dummy_growth, others, p0, 0.0, 0.0, F, ph, ls,
-                )  # fmt: skip
-                if not math.isnan(x):
-                    hit = x
-                    which = CHORD
-                if rest > 0.0:
-                    upper = theta if math.isnan(hit) else hit
-                    x, sa, sb = split_first_root(
-                        REST, upper, h, 1.0, ls, 0.0, rest, 4.0 * ls, tol, target, dummy_law,
-                        dummy_growth, others, p0, F, ph, ls, 0.0,
-                    )  # fmt: skip
-                    if not math.isnan(x) and (math.isnan(hit) or x < hit):
-                        hit = x
-                        which = REST
-                        s_a = sa
-                        s_b = sb
+            hit, which, s_a, s_b = first_touch_of_bend(
+                theta, F, ph, ls, rest, others, target, tol, stepping, dtheta, True, True, p0
+            )
         if not math.isnan(hit):
             theta = hit
         t = set_bend(F, b, theta, ph, ls, rate, t, k, phi, bend_start, bend_end, A, F1)
@@ -510,25 +483,3 @@ def bend_planned(
             for c in range(4):
                 F[r, c] = F1[r, c]
     return False, m, t
-
-
-@_jit
-def _step_upto(
-    dtheta: float, upper: float, target: float, Fb: np.ndarray, phi: float, ls: float,
-    rest: float, shapes: np.ndarray,
-) -> tuple[float, int]:  # pragma: no cover - compiled  # fmt: skip
-    """First step angle ``m dtheta <= upper`` at which the bending chord or the rest is within
-    ``target`` of ``shapes``; NaN if none (the paper's stepping method)."""
-    A = np.empty((4, 4))
-    w = np.empty((4, 3))
-    m = 1
-    while True:
-        theta = min(m * dtheta, upper)
-        cc, _, _, cr, _, _ = bend_pieces(
-            theta, Fb, phi, ls, rest, shapes, A, w[0], w[1], w[2], w[3]
-        )
-        if cc <= target or cr <= target:
-            return theta, CHORD if cc <= cr else REST
-        if theta >= upper:
-            return math.nan, 0
-        m += 1

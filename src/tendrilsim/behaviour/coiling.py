@@ -156,6 +156,63 @@ def locate_touch(
 
 
 @_jit
+def first_touch_of_bend(
+    upper: float,
+    F: np.ndarray,
+    ph: float,
+    ls: float,
+    rest: float,
+    shapes: np.ndarray,
+    target: float,
+    tol: float,
+    stepping: bool,
+    dtheta: float,
+    use_chord: bool,
+    use_rest: bool,
+    origin: np.ndarray,
+) -> tuple[float, int, float, float]:  # pragma: no cover - compiled
+    """The first bending angle in ``(0, upper]`` at which the section starting at frame ``F``,
+    bending toward ``ph``, or the straight ``rest`` after it comes within ``target`` of a shape.
+
+    By steps of ``dtheta`` (``stepping``) or by the guaranteed root search; ``use_chord`` /
+    ``use_rest`` leave out a piece that already touches. Returns ``(theta, which, s_a, s_b)``:
+    NaN if nothing touches; ``which`` is ``CHORD`` or ``REST``; for ``REST``, ``[s_a, s_b]`` is
+    the span of the rest (m from its start) that holds the touch.
+    """
+    theta = math.nan
+    which = 0
+    s_a = 0.0
+    s_b = rest
+    if stepping:
+        theta, which = step_bend(
+            dtheta, upper, target, F, ph, ls, rest, shapes, use_chord, use_rest
+        )
+        return theta, which, s_a, s_b
+    dummy_law = np.zeros(8)
+    dummy_growth = np.zeros(3)
+    h = upper / 16.0
+    if use_chord:
+        theta = first_root(
+            CHORD, 0.0, upper, h, ls, xtol_for(tol, ls, upper), target, dummy_law,
+            dummy_growth, shapes, origin, 0.0, 0.0, F, ph, ls,
+        )  # fmt: skip
+        if not math.isnan(theta):
+            which = CHORD
+    if use_rest and rest > 0.0:
+        bound = upper if math.isnan(theta) else theta
+        x, sa, sb = split_first_root(
+            REST, bound, h, 1.0, ls, 0.0, rest, 4.0 * ls, tol, target, dummy_law,
+            dummy_growth, shapes, origin, F, ph, ls, 0.0,
+        )  # fmt: skip
+        if not math.isnan(x) and (math.isnan(theta) or x < theta):
+            theta = x
+            which = REST
+            s_a = sa
+            s_b = sb
+    return theta, which, s_a, s_b
+
+
+@_jit
 def bend_until_touch(
     F: np.ndarray,
     normal: np.ndarray,
@@ -207,8 +264,6 @@ def bend_until_touch(
     nx, ny, nz = normal[0], normal[1], normal[2]
     A = np.empty((4, 4))
     w = np.empty((4, 3))
-    dummy_law = np.zeros(8)
-    dummy_growth = np.zeros(3)
     # bending direction: toward the support, normal to the section's start tangent
     dx = -(F[0, 0] * nx + F[1, 0] * ny + F[2, 0] * nz)
     dy = -(F[0, 1] * nx + F[1, 1] * ny + F[2, 1] * nz)
@@ -222,34 +277,9 @@ def bend_until_touch(
     c0, _, _, r0, _, _ = bend_pieces(0.0, F, ph, ls, rest, shapes, A, w[0], w[1], w[2], w[3])
     use_chord = c0 > target
     use_rest = r0 > target
-    theta = math.nan
-    which = 0
-    s_a = 0.0
-    s_b = rest
-    if stepping:
-        theta, which = step_bend(
-            dtheta, limit, target, F, ph, ls, rest, shapes, use_chord, use_rest
-        )
-    else:
-        h = limit / 16.0
-        if use_chord:
-            theta = first_root(
-                CHORD, 0.0, limit, h, ls, xtol_for(tol, ls, limit), target, dummy_law,
-                dummy_growth, shapes, origin, 0.0, 0.0, F, ph, ls,
-            )  # fmt: skip
-            if not math.isnan(theta):
-                which = CHORD
-        if use_rest and rest > 0.0:
-            upper = limit if math.isnan(theta) else theta
-            x, sa, sb = split_first_root(
-                REST, upper, h, 1.0, ls, 0.0, rest, 4.0 * ls, tol, target, dummy_law,
-                dummy_growth, shapes, origin, F, ph, ls, 0.0,
-            )  # fmt: skip
-            if not math.isnan(x) and (math.isnan(theta) or x < theta):
-                theta = x
-                which = REST
-                s_a = sa
-                s_b = sb
+    theta, which, s_a, s_b = first_touch_of_bend(
+        limit, F, ph, ls, rest, shapes, target, tol, stepping, dtheta, use_chord, use_rest, origin
+    )
     return theta, ph, which, s_a, s_b
 
 

@@ -59,7 +59,8 @@ def step_bend(
     use_chord: bool,
     use_rest: bool,
 ) -> tuple[float, int]:  # pragma: no cover - compiled
-    """Bend by steps of ``dtheta`` up to ``limit`` until a piece comes within ``target``.
+    """Bend by steps of ``dtheta`` up to ``limit`` (the last step ends there) until a piece comes
+    within ``target``.
 
     Returns ``(theta, which)`` with ``which`` 1 for the bending chord, 2 for the rest; ``(nan,
     0)`` if the limit is reached without touching.
@@ -68,9 +69,7 @@ def step_bend(
     w = np.empty((4, 3))
     m = 1
     while True:
-        theta = m * dtheta
-        if theta > limit * (1.0 + 1e-12):
-            return math.nan, 0
+        theta = min(m * dtheta, limit)  # the last step ends at the limit itself
         cc, _, _, cr, _, _ = bend_pieces(
             theta, Fb, phi, ls, rest, shapes, A, w[0], w[1], w[2], w[3]
         )
@@ -80,4 +79,6 @@ def step_bend(
             if hit_c and hit_r:
                 return theta, 1 if cc <= cr else 2
             return theta, 1 if hit_c else 2
+        if theta >= limit:
+            return math.nan, 0
         m += 1
