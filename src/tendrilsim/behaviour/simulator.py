@@ -96,6 +96,9 @@ class _Run:
     base: F64 = field(default_factory=lambda: np.eye(4))  # stem pose after the search
     fc_info: dict[str, Any] | None = None
     pull: Pull = field(default_factory=Pull)
+    law: str = "none"  # the coiling law that ran (set by the COILING state)
+    law_bend: F64 = field(default_factory=lambda: np.zeros(0))  # the law's bending per section
+    self_distance: float = math.inf  # of the coil, m (inf: nothing within reach)
 
 
 class Simulator:
@@ -133,9 +136,6 @@ class Simulator:
         )  # fmt: skip
         self.origin = np.zeros(3)
         self.events: list[Event | Events] = []  # in order; Events: the coiling's contacts
-        self.law_used = "none"  # the coiling law that ran (set by the COILING state)
-        self.law_bend = np.full(self.n, np.nan)  # the law's own bending per section, rad
-        self.self_distance = math.inf  # of the coil, m (inf: nothing within reach)
 
     # ---------------------------------------------------------------------------------------------
     def _closest(self, shape: int, p0: F64, p1: F64) -> ClosestPoints:
@@ -211,8 +211,9 @@ class Simulator:
         first = run.touch
         name = self.sc.coiling.controller
         cls = CONTROLLERS[name]
-        self.law_used = self._law_for(first, run.base)
-        if self.law_used != "touch":
+        run.law = self._law_for(first, run.base)
+        run.law_bend = np.full(self.n, np.nan)
+        if run.law != "touch":
             driver = None if cls is Reflex else (cls(), name)
             status, table, m, t_end = self._coil_by_law(first, run, driver)
         elif cls is Reflex:
@@ -253,8 +254,8 @@ class Simulator:
             return State.DONE
         # the grasp criterion: no self-contact, and at least min_turns about the support's axis
         turns = self._turns(run)
-        self.self_distance = self._coil_self_distance(run)
-        if self.self_distance < 2.0 * self.sc.tendril.radius * (1.0 - 1e-6):
+        run.self_distance = self._coil_self_distance(run)
+        if run.self_distance < 2.0 * self.sc.tendril.radius * (1.0 - 1e-6):
             run.outcome = "self_contact"
             self._event(t_end, "self_contact", run.touches[-1])
             return State.DONE
@@ -394,7 +395,9 @@ class Simulator:
                 return "touch"  # a planar tendril can wind only about an axis normal to its plane
         return law
 
-    def _plan(self, F: F64, contact: F64, shape: int, b0: int) -> tuple[int, int, F64, F64]:
+    def _plan(
+        self, run: _Run, F: F64, contact: F64, shape: int, b0: int
+    ) -> tuple[int, int, F64, F64]:
         """The law's arcs of sections ``b0 ..`` from frame ``F`` (not changed)."""
         n, r = self.n, self.sc.tendril.radius
         co = self.sc.coiling
@@ -407,9 +410,9 @@ class Simulator:
         gap = co.pitch if co.pitch is not None else 2.0 * r
         kp, pp = np.zeros(n - b0), np.zeros(n - b0)
         status, planned, _, _ = CL.plan_coil(
-            C.COILING_LAWS[self.law_used], F.copy(), np.asarray(contact, float), center, axis,
+            C.COILING_LAWS[run.law], F.copy(), np.asarray(contact, float), center, axis,
             radius + r, gap, half, self.ls, n - b0, self.limit, self.law.planar, kp, pp,
-            self.law_bend[b0:],
+            run.law_bend[b0:],
         )  # fmt: skip
         return status, planned, kp, pp
 
@@ -431,7 +434,7 @@ class Simulator:
         others = self.table[others_index]
         row = self.table[first.shape].copy()
         table = np.empty((n - b0 + 2, len(C.TOUCH_COLUMNS)))
-        status, planned, kp, pp = self._plan(F, first.point, first.shape, b0)
+        status, planned, kp, pp = self._plan(run, F, first.point, first.shape, b0)
         stepping = co.method == "stepping"
         m, t = 0, first.time
 
@@ -472,7 +475,7 @@ class Simulator:
             if cmd != b0 + j:  # sections skipped stay straight: plan again from the new one
                 F[:3, 3] += F[:3, 2] * (cmd - (b0 + j)) * ls
                 b0, j = cmd, 0
-                status, planned, kp, pp = self._plan(F, F[:3, 3].copy(), first.shape, b0)
+                status, planned, kp, pp = self._plan(run, F, F[:3, 3].copy(), first.shape, b0)
             if j >= planned:
                 return finish(j)
             if bend(j, j + 1):
@@ -532,7 +535,7 @@ class Simulator:
             return 0.0
         return _wrap_turns(
             self._coil_frames(run), first, run.touches[int(on[-1])], *axis,
-            to_end=self.law_used != "touch",
+            to_end=run.law != "touch",
         )  # fmt: skip
 
     def _coil_self_distance(self, run: _Run) -> float:
@@ -567,7 +570,7 @@ class Simulator:
         self._progress("sampling", 0.75)
         self._sample(result, run.t_search, run.t_end, run.touches)
         self._progress("done", 1.0)
-        result.summary = self._summary(result, run.outcome, run.touches, run.fc_info, run.t_end)
+        result.summary = self._summary(result, run)
         if run.outcome == "stopped":
             result.summary["outcome_meaning"] = f"{OUTCOMES['stopped']}: {run.stop_reason}"
         return result
@@ -624,10 +627,8 @@ class Simulator:
             clr[:] = np.inf
         r.final_clearance = clr
 
-    def _summary(
-        self, r: Result, outcome: str, touches: Touches, fc_info: dict[str, Any] | None,
-        t_end: float,
-    ) -> dict[str, Any]:  # fmt: skip
+    def _summary(self, r: Result, run: _Run) -> dict[str, Any]:
+        outcome, touches, fc_info, t_end = run.outcome, run.touches, run.fc_info, run.t_end
         sc = self.sc
         B, kk, pp, ll = r.state_at(t_end)
         first = touches[0] if len(touches) else None
@@ -656,7 +657,7 @@ class Simulator:
             reach = np.nonzero(in_reach)[0]
             contact_sections = reach[reach >= first.section].tolist()
             laid = touches.section[1:][touches.shape[1:] == first.shape]
-            if self.law_used in ("geodesic", "tight") and laid.size:
+            if run.law in ("geodesic", "tight") and laid.size:
                 # how close the law laid its sections on the support (docs/scenario.md)
                 gaps = clr[laid] - sc.tendril.radius
                 coil_gap = CoilGap(smallest=float(np.min(gaps)), largest=float(np.max(gaps)))
@@ -674,7 +675,7 @@ class Simulator:
             last = touches[int(on_first[-1])]  # the last touch on the coiled support
             shape, kind = self.shapes[first.shape], self.kinds[first.shape]
             radius, axis = kind.wrap_radius(shape), kind.wrap_axis(shape)
-            by_law = self.law_used in ("geodesic", "tight")
+            by_law = run.law in ("geodesic", "tight")
             # a law's coil ends at the end of its last section on the support
             s_last = (last.section + 1) * self.ls if by_law else last.arclength
             if coiled:
@@ -721,11 +722,11 @@ class Simulator:
             coils=coils,
             wrapped_length=wrapped,
             wrapped_circumferences=circumferences,
-            coiling_law=self.law_used,
+            coiling_law=run.law,
             min_turns=sc.coiling.min_turns,
-            bending=_bending(kk, self.ls, self.law_bend, touches),
+            bending=_bending(kk, self.ls, run.law_bend, touches),
             coil_gap=coil_gap,
-            self_distance=None if math.isinf(self.self_distance) else self.self_distance,
+            self_distance=None if math.isinf(run.self_distance) else run.self_distance,
             min_coilable_radius=sc.tendril.min_coilable_radius,
             tendril=TendrilInfo(
                 sections=self.n,
