@@ -6,6 +6,7 @@ import math
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -264,3 +265,93 @@ def test_one_sweep_at_a_time_writes_a_folder(tmp_path: Path) -> None:
     again = SweepStore.open(tmp_path / "out", sw)  # free once the first one is done
     assert again.missing_ranges(len(sw)) == [(0, 168)]
     again.close()
+
+
+def _validated(f: Any) -> tuple[Any, list[str] | None]:
+    try:
+        return f(), None
+    except InputError as exc:
+        return None, exc.problems
+
+
+EDITS: list[list[tuple[tuple[str | int, ...], Any]]] = [
+    [],
+    [(("support", 0, "radius"), "0.5 mm")],
+    [(("support", 0, "radius"), "0.5 mm"), (("support", 0, "center", 0), f"{0.007!r} m")],
+    [(("support", 1, "radius"), "2 mm")],  # the second support alone
+    [(("tendril", "length"), "70 mm")],  # coiling.report_tolerance "5 %" is of its sections
+    [(("tendril", "sections"), 40)],
+    [(("coiling", "report_tolerance"), "10 %")],
+    [(("coiling", "method"), "stepping"), (("circumnutation", "cone_angle"), "20 deg")],
+    [(("free_coiling", "wire_diameter"), "1 mm")],
+    # invalid for the field, for the model, for the consistency rules
+    [(("support", 0, "radius"), "-1 mm")],
+    [(("tendril", "length"), "70 mm"), (("tendril", "max_length"), "60 mm")],
+    [(("tendril", "min_free_length"), "60 mm")],
+    [(("support", 0, "center", 0), "0 mm"), (("support", 0, "center", 1), "0 mm")],
+    [(("support", 1, "center", 0), "10 mm")],  # overlaps support 0
+    [(("circumnutation", "mode"), "spiral")],
+    [(("support", 0, "kind"), "sphere")],
+    [(("output", "coil_samples"), 1)],
+]
+
+
+@pytest.mark.parametrize("edit", EDITS, ids=lambda e: "+".join(".".join(map(str, p)) for p, _ in e))
+def test_scenario_from_edit_is_scenario_from_dict(edit: list[Any]) -> None:
+    """The sweep's workers validate only the tables a row changes: same scenario, same errors."""
+    import copy
+    import tomllib
+
+    from tendrilsim.scenario import scenario_from_dict, scenario_from_edit
+
+    base_data = tomllib.loads(Path(CASE1).read_text())
+    base_data["coiling"]["report_tolerance"] = "5 %"
+    second = {**copy.deepcopy(base_data["support"][0]), "center": ["-10 mm", "10 mm", "0 mm"]}
+    base_data["support"].append(second)
+    base_data["output"] = {}  # as load_sweep prepares a table an axis sets
+    base = scenario_from_dict(base_data)
+    data = base_data
+    for path, value in edit:
+        data = set_path(data, path, value)
+    full, full_err = _validated(lambda: scenario_from_dict(data, "scenario 7"))
+    fast, fast_err = _validated(lambda: scenario_from_edit(data, "scenario 7", base_data, base))
+    assert fast_err == full_err
+    if full is not None:
+        assert fast == full and fast.model_dump() == full.model_dump()
+        assert fast.model_fields_set == full.model_fields_set
+        assert fast.coiling.model_fields_set == full.coiling.model_fields_set
+    elif edit:
+        assert full_err, "an invalid edit must give messages"
+    # the tables the edit left alone are the base scenario's own objects (not validated again)
+    if fast is not None and not edit:
+        assert fast.tendril is base.tendril and fast.support[0] is base.support[0]
+    if fast is not None and edit and edit[0][0][0] == "free_coiling":
+        assert fast.tendril is base.tendril and fast.support[1] is base.support[1]
+
+
+def test_read_together_names_every_scenario_level_validator() -> None:
+    """A new validator of Scenario itself that reads several tables must be named in
+    READ_TOGETHER, or scenario_from_edit would keep a table validated against old values."""
+    from tendrilsim.scenario import READ_TOGETHER, Scenario
+
+    decorators = Scenario.__pydantic_decorators__
+    assert set(decorators.model_validators) == {"_percent_of_section"}
+    assert not decorators.field_validators
+    assert frozenset({"tendril", "coiling"}) in READ_TOGETHER
+
+
+def test_batches_cover_every_scenario_once_and_shrink_at_the_end() -> None:
+    from tendrilsim.sweep._engine import MIN_BATCH, _batches
+
+    todo = [(0, 30), (50, 10_000)]
+    for threads in (None, 1, 2, 8):
+        ranges = _batches(todo, 313, threads)
+        covered = [i for a, b in ranges for i in range(a, b)]
+        assert covered == [*range(30), *range(50, 10_000)]
+        sizes = [b - a for a, b in ranges]
+        assert max(sizes) == 313
+        if threads is None:  # --batch: every task that size (but at the ends of the ranges)
+            assert set(sizes) <= {313, 30, (10_000 - 50) % 313}
+        else:
+            assert sizes[-1] <= MIN_BATCH and sorted(sizes[-8:], reverse=True) == sizes[-8:]
+            assert len(ranges) < len(_batches(todo, 313)) + 16 * threads

@@ -52,6 +52,7 @@ __all__ = [
     "load_scenario",
     "read_toml",
     "scenario_from_dict",
+    "scenario_from_edit",
 ]
 
 
@@ -764,6 +765,84 @@ def scenario_from_dict(
     if problems:
         raise InputError([f"{source}: {p}" for p in problems])
     return sc
+
+
+#: top-level tables that :class:`Scenario`'s own validator reads together (``coiling.
+#: report_tolerance = "5 %"`` is of ``tendril.length / tendril.sections``): when one of them
+#: changes, :func:`scenario_from_edit` validates all of them again
+READ_TOGETHER: tuple[frozenset[str], ...] = (frozenset({"tendril", "coiling"}),)
+
+
+def _reuse(new: Any, old: Any, validated: Any) -> Any:
+    """``validated`` where ``new`` is the very object ``old`` (a table or a list of tables that
+    validated as ``validated``), else ``new`` (to validate)."""
+    if new is old and (
+        isinstance(validated, BaseModel)
+        or (isinstance(validated, list) and all(isinstance(v, BaseModel) for v in validated))
+    ):
+        return validated
+    if isinstance(new, list) and isinstance(old, list) and isinstance(validated, list):
+        if len(new) == len(old) == len(validated):
+            return [_reuse(n, o, v) for n, o, v in zip(new, old, validated, strict=True)]
+    return new
+
+
+def scenario_from_edit(
+    data: dict[str, Any], source: str, base_data: dict[str, Any], base: Scenario | None
+) -> Scenario:
+    """:func:`scenario_from_dict` of ``data``, a copy of ``base_data`` with some values changed.
+
+    The same result, the same errors, for less work when few tables change (a sweep's
+    scenarios): ``base`` is ``scenario_from_dict(base_data)``, and every table (or ``[[support]]``
+    entry) of ``data`` that is still the very object of ``base_data`` is taken validated from
+    it (pydantic takes a model instance as it is); only the others are validated again, with the
+    tables in :data:`READ_TOGETHER`. The consistency rules are all checked again. If anything is
+    wrong, the full :func:`scenario_from_dict` runs, so the messages are its own.
+
+    Parameters
+    ----------
+    data : dict
+        The scenario as written; containers changed from ``base_data`` are new objects (e.g.
+        copies made along the changed path), the rest are ``base_data``'s.
+    source : str
+        Name used in error messages.
+    base_data : dict
+        The scenario ``data`` was made from.
+    base : Scenario or None
+        ``scenario_from_dict(base_data)`` (with ``units_required`` False); None: validate all
+        of ``data``.
+
+    Returns
+    -------
+    Scenario
+        Equal to ``scenario_from_dict(data, source)``.
+
+    Raises
+    ------
+    InputError
+        As :func:`scenario_from_dict`.
+    """
+    if base is None or not isinstance(data, dict):
+        return scenario_from_dict(data, source)
+    changed = {k for k, v in data.items() if v is not base_data.get(k, _MISSING)}
+    for group in READ_TOGETHER:
+        if changed & group:
+            changed |= group
+    fields = Scenario.model_fields
+    mixed = {
+        k: v if k in changed or k not in fields else _reuse(v, base_data[k], getattr(base, k))
+        for k, v in data.items()
+    }
+    try:
+        _refresh_support_kinds()
+        sc = Scenario.model_validate(mixed, context={_STRICT: False})
+        ok = not consistency_problems(sc)
+    except Exception:  # the full validation below says what is wrong
+        ok = False
+    return sc if ok else scenario_from_dict(data, source)
+
+
+_MISSING = object()
 
 
 def _decode(raw: bytes, p: Path) -> str:

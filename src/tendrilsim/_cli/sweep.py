@@ -145,10 +145,12 @@ def run(args: argparse.Namespace) -> int:
         return plot(args)
     from tendrilsim._cli._progress import ProgressBar
     from tendrilsim.sweep import SweepError, load_sweep
-    from tendrilsim.sweep._engine import last_report, require_engine, run_sweep
+    from tendrilsim.sweep._engine import last_report, require_engine, run_sweep, start_fork_server
 
-    require_engine()
     sw = load_sweep(args.sweep)
+    if args.scheduler is None:
+        start_fork_server()  # the local workers' warm-up overlaps the imports of Dask
+    require_engine()
     out = Path(args.output) if args.output else Path("results") / Path(args.sweep).stem
     bar = ProgressBar("sweep", not args.quiet, unit="scenarios")
     t0 = time.perf_counter()

@@ -48,6 +48,8 @@ MAX_BATCH = 2000
 #: fewer scenarios per task would spend more on the task and its chunk file than on the runs
 MIN_BATCH = 20
 INSTALL_HINT = "pip install 'tendrilsim[sweep]'"
+#: what the ``sweep`` extra installs (and the engine imports)
+ENGINE_MODULES = ("distributed", "pandas", "pyarrow")
 
 
 class SweepError(RuntimeError):
@@ -67,7 +69,7 @@ last_report = EngineReport()
 def require_engine() -> None:
     """Raise InputError naming the extra to install if dask, pandas or pyarrow is missing."""
     missing = []
-    for mod in ("distributed", "pandas", "pyarrow"):
+    for mod in ENGINE_MODULES:
         try:
             __import__(mod)
         except ImportError:
@@ -112,7 +114,7 @@ def _start(workers: int | None, scheduler: str | None, client: Any) -> tuple[Any
     import dask
 
     n = workers or default_workers()
-    method = _fork_server()
+    method = start_fork_server()
     local = {"distributed.worker.multiprocessing-method": method, **QUIET_WORKERS}
     with dask.config.set(local):
         cluster = LocalCluster(
@@ -125,25 +127,30 @@ def _start(workers: int | None, scheduler: str | None, client: Any) -> tuple[Any
     return Client(cluster), cluster, n
 
 
-def _fork_server() -> str:
-    """Start local workers from a fork server that has tendrilsim warm (where there is one).
+def start_fork_server() -> str:
+    """Start the fork server local workers fork from, with tendrilsim warm (where there is one).
 
     The fork server imports :mod:`tendrilsim.sweep._preload` once, which runs a small scenario, so
     every worker forked from it starts with numba's kernels and the unit registry loaded: the
     start-up costs one warm-up in all instead of one per worker (half the CPU on two cores).
-    Returns the multiprocessing method to use: ``"forkserver"``, or ``"spawn"`` without it.
+    It is started before anything else (:func:`run_sweep` and ``tendrilsim sweep`` call this
+    first): its imports and warm-up (about 1.5 s on one core) then overlap this process's own
+    (Dask, pandas, the sweep file, the store). Returns the multiprocessing method to use:
+    ``"forkserver"``, or ``"spawn"`` without it. Does nothing if it is running already, or if
+    the engine is not installed (:func:`require_engine` then says so).
     """
+    import importlib.util
     import multiprocessing
-
-    import dask
+    from multiprocessing import forkserver
 
     if "forkserver" not in multiprocessing.get_all_start_methods():  # pragma: no cover
         return "spawn"
-    from distributed.utils import get_mp_context
-
-    with dask.config.set({"distributed.worker.multiprocessing-method": "forkserver"}):
-        ctx = get_mp_context()  # distributed sets its preload list once; ours replaces it
-    ctx.set_forkserver_preload(["distributed", "numpy", "tendrilsim.sweep._preload"])
+    if any(importlib.util.find_spec(m) is None for m in ENGINE_MODULES):
+        return "forkserver"
+    # distributed sets its own preload list when it first starts a worker; the server is running
+    # by then, with this one (without distributed imported here, which takes 0.5 s)
+    forkserver.set_forkserver_preload(["distributed", "numpy", "tendrilsim.sweep._preload"])
+    forkserver.ensure_running()
     return "forkserver"
 
 
@@ -177,11 +184,26 @@ def _warm(client: Any, sweep: Sweep) -> dict[str, Any]:
     return info
 
 
-def _batches(ranges: list[tuple[int, int]], size: int) -> list[tuple[int, int]]:
+def _batches(
+    ranges: list[tuple[int, int]], size: int, threads: int | None = None
+) -> list[tuple[int, int]]:
+    """Split the ranges into tasks of ``size`` scenarios.
+
+    With ``threads``, the last tasks are smaller (guided): none is larger than the scenarios
+    left after it shared by ``2 * threads``, nor smaller than :data:`MIN_BATCH`, so that the
+    workers run out of work at about the same time instead of one waiting for the other's
+    last large task (half a task on average).
+    """
+    left = sum(b - a for a, b in ranges)
     out = []
     for a, b in ranges:
-        for s in range(a, b, size):
-            out.append((s, min(s + size, b)))
+        s = a
+        while s < b:
+            n = size if threads is None else max(MIN_BATCH, min(size, -(-left // (2 * threads))))
+            n = min(n, b - s)
+            out.append((s, s + n))
+            s += n
+            left -= n
     return out
 
 
@@ -236,17 +258,19 @@ def run_sweep(
     KeyboardInterrupt
         On Ctrl-C, after the cluster is closed (chunks already stored are kept).
     """
-    import pyarrow as pa
-
-    require_engine()
-    sw = sweep if isinstance(sweep, Sweep) else load_sweep(sweep)
-    check_size(sw, yes)
     if workers is not None and not (isinstance(workers, int) and 1 <= workers <= 1024):
         raise InputError(f"--workers: must be a whole number in 1..1024, got {workers!r}")
     if batch is not None and not (isinstance(batch, int) and 1 <= batch <= 1_000_000):
         raise InputError(f"--batch: must be a whole number in 1..1000000, got {batch!r}")
     if workers is not None and (scheduler is not None or client is not None):
         raise InputError("--workers is for the local cluster; an existing cluster has its own")
+    sw = sweep if isinstance(sweep, Sweep) else load_sweep(sweep)
+    check_size(sw, yes)
+    if scheduler is None and client is None:
+        start_fork_server()  # the workers' warm-up overlaps the rest of the preparations
+    require_engine()
+    import pyarrow as pa
+
     store = SweepStore.open(out, sw) if out is not None else None
     manifest = store.manifest if store is not None else manifest_for(sw)
     schema = schema_for(manifest)
@@ -271,7 +295,7 @@ def run_sweep(
             t2 = time.perf_counter()
             per = math.ceil(remaining / (threads * TASKS_PER_THREAD))
             size = batch or max(1, min(MAX_BATCH, max(MIN_BATCH, per)))
-            ranges = _batches(todo, size)
+            ranges = _batches(todo, size, None if batch else threads)
             report.update(
                 startup=t1 - t0, warm_up=t2 - t1, workers=len(info), threads=threads,
                 batch=size, tasks=len(ranges),

@@ -1,8 +1,10 @@
 """What a worker does: apply a row's overrides to the raw scenario, validate it, simulate it.
 
-Only public functions are used (:func:`tendrilsim.scenario.scenario_from_dict`,
-:func:`tendrilsim.simulate` and the result's summary), and only plain Python values cross the
-wire, so that any Dask worker with tendrilsim installed can run a batch.
+The base scenario is validated once per worker; a row validates only the tables its overrides
+change (:func:`tendrilsim.scenario.scenario_from_edit`: the same scenario and the same error
+messages as :func:`tendrilsim.scenario.scenario_from_dict`, a quarter of the work for the
+paper's case 1). Then :func:`tendrilsim.simulate` and the result's summary. Only plain Python
+values cross the wire, so that any Dask worker with tendrilsim installed can run a batch.
 """
 
 from __future__ import annotations
@@ -71,13 +73,33 @@ def _failed(message: str) -> dict[str, Any]:
     }
 
 
+#: the last base scenario this process validated: (raw, validated); a sweep's tasks all get the
+#: same raw object (scattered once to each worker)
+_base: tuple[dict[str, Any], Any] | None = None
+
+
+def base_scenario(prepared: dict[str, Any]) -> Any:
+    """``scenario_from_dict(prepared)``, validated once per ``prepared`` object (None if invalid:
+    a sweep's base never is)."""
+    global _base
+    from tendrilsim.errors import InputError
+    from tendrilsim.scenario import scenario_from_dict
+
+    if _base is None or _base[0] is not prepared:
+        try:
+            _base = (prepared, scenario_from_dict(prepared))
+        except InputError:
+            _base = (prepared, None)
+    return _base[1]
+
+
 def run_one(
     prepared: dict[str, Any], index: int, overrides: list[tuple[Any, Any]]
 ) -> dict[str, Any]:
     """Validate and simulate one scenario; an invalid one gives its error message instead."""
     from tendrilsim.behaviour import simulate
     from tendrilsim.errors import InputError
-    from tendrilsim.scenario import scenario_from_dict
+    from tendrilsim.scenario import scenario_from_edit
 
     t0 = time.perf_counter()
     raw = prepared
@@ -88,7 +110,7 @@ def run_one(
         for path, value in overrides:
             raw = set_path(raw, path, value)
         try:
-            sc = scenario_from_dict(raw, f"scenario {index}")
+            sc = scenario_from_edit(raw, f"scenario {index}", prepared, base_scenario(prepared))
         except InputError as exc:
             row = _failed("; ".join(exc.problems))
         else:
