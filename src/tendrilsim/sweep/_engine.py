@@ -24,7 +24,7 @@ from typing import Any
 
 from tendrilsim.errors import InputError
 from tendrilsim.sweep._design import Design
-from tendrilsim.sweep._run import cpu_seconds, run_batch, warm_up
+from tendrilsim.sweep._run import Rows, cpu_seconds, run_batch, warm_up
 from tendrilsim.sweep._spec import Sweep, check_size, load_sweep
 from tendrilsim.sweep._store import SweepStore, manifest_for, read_sweep, schema_for
 
@@ -352,7 +352,11 @@ def _execute(
             return None
         rows = design.rows(a, b)
         fut = cl.submit(
-            run_batch, prepared, [(r.index, r.overrides) for r in rows], __version__, pure=False
+            run_batch,
+            prepared,
+            Rows([(r.index, r.overrides) for r in rows]),
+            __version__,
+            pure=False,
         )
         meta[fut] = (a, b, rows)
         return fut

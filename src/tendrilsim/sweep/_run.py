@@ -11,11 +11,20 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import dataclass
 from typing import Any
 
 from tendrilsim.sweep._spec import FieldPath, set_path
 
-__all__ = ["RESULT_COLUMNS", "RESULT_UNITS", "cpu_seconds", "result_row", "run_batch", "warm_up"]
+__all__ = [
+    "RESULT_COLUMNS",
+    "RESULT_UNITS",
+    "Rows",
+    "cpu_seconds",
+    "result_row",
+    "run_batch",
+    "warm_up",
+]
 
 #: the result columns of the table, after the axes and before ``scenario``
 RESULT_COLUMNS = (
@@ -39,6 +48,18 @@ RESULT_UNITS = {
 }
 
 Batch = list[tuple[int, list[tuple[FieldPath | None, Any]]]]
+
+
+@dataclass(frozen=True, slots=True)
+class Rows:
+    """A task's rows ``[(index, overrides), ...]`` in a box that Dask does not open.
+
+    Dask walks every list and tuple given to a task, looking for futures in them: for a batch
+    of rows that took about 0.1 ms per scenario in the sweep's own process, which shares the
+    cores with the workers.
+    """
+
+    batch: Batch
 
 
 def _num(v: Any) -> float:
@@ -123,9 +144,10 @@ def run_one(
 
 
 def run_batch(
-    prepared: dict[str, Any], batch: Batch, version: str | None = None
+    prepared: dict[str, Any], batch: Batch | Rows, version: str | None = None
 ) -> dict[str, list[Any]]:
-    """Run a batch of rows ``[(index, overrides), ...]``; return the result columns as lists.
+    """Run a batch of rows ``[(index, overrides), ...]`` (or :class:`Rows` of them); return the
+    result columns as lists.
 
     With ``version``, refuse to run under another tendrilsim version (a worker that joined the
     cluster after the start was not checked).
@@ -137,7 +159,7 @@ def run_batch(
             f"this worker runs tendrilsim {tendrilsim.__version__}, the sweep {version}"
         )
     out: dict[str, list[Any]] = {c: [] for c in ("scenario", *RESULT_COLUMNS)}
-    for index, overrides in batch:
+    for index, overrides in batch.batch if isinstance(batch, Rows) else batch:
         row = run_one(prepared, index, overrides)
         out["scenario"].append(index)
         for c in RESULT_COLUMNS:
