@@ -8,7 +8,10 @@ Targets (each a ratio to a baseline process timed in the same run, interleaved):
 1. ``tendrilsim run examples/paper_case1.toml -o DIR`` <= 2x ``python -c "import numpy, numba"``;
 2. ``tendrilsim --help`` <= 1.5x ``python -c pass`` + 30 ms.
 
-A reference row, not a target, shows the floor that numba sets: a process that imports numpy and
+``run`` is timed as a user types it: its default ``--jit auto`` runs a case this small with its
+kernels interpreted (numba is not imported; the results are the same bit for bit,
+tests/test_jit.py). Two reference rows, not targets: the same run with compiled kernels
+(``--jit on``), and the floor that numba sets: a process that imports numpy and
 numba and calls one cached ``@njit`` kernel (numba then builds its compiler context, which
 imports scipy.linalg). Each round runs every command once, in turn, so that a burst of load on
 this noisy 2-core machine hits all of them alike; the statistics are over rounds. Numba's cache
@@ -38,6 +41,9 @@ CASE1 = ROOT / "examples" / "paper_case1.toml"
 #: not a target: what any use of a numba kernel costs a new process (numba's compiler context,
 #: which imports scipy.linalg, and one kernel loaded from the cache)
 FLOOR = "floor: import numpy, numba + 1 cached kernel"
+#: not a target: the same run with its kernels compiled (``--jit on``; the default ``auto``
+#: interprets a run this small, which skips numba's start-up, see tendrilsim._jit)
+RUN_COMPILED = "tendrilsim run case1 -o DIR --jit on"
 
 
 def _env() -> dict[str, str]:
@@ -48,6 +54,8 @@ def _env() -> dict[str, str]:
     # as after any install: Python may cache tendrilsim's bytecode (numpy's and numba's is cached
     # by pip), so that the processes compare like with like
     env.pop("PYTHONDONTWRITEBYTECODE", None)
+    for key in [k for k in env if k.startswith("TENDRILSIM_")]:
+        del env[key]  # the default --jit auto decides, as for a user
     return env
 
 
@@ -84,8 +92,11 @@ def main(argv: list[str] | None = None) -> int:
             ],
             "tendrilsim --help": [*cli, "--help"],
             "tendrilsim run case1 -o DIR": run,
+            RUN_COMPILED: [*run, "--jit", "on"],
         }
-        _time(run, env)  # warm numba's cache (and the OS's file cache)
+        _time([*run, "--jit", "on"], env)  # warm numba's cache (and the OS's file cache)
+        shutil.rmtree(out, ignore_errors=True)
+        _time(run, env)
         samples: dict[str, list[float]] = {k: [] for k in commands}
         for _ in range(rounds):
             for name, cmd in commands.items():
@@ -114,9 +125,11 @@ def main(argv: list[str] | None = None) -> int:
         ),
     ]
     floor = med[FLOOR] / med['python -c "import numpy, numba"']
+    r_compiled = med[RUN_COMPILED] / med['python -c "import numpy, numba"']
     print(
         f"(the floor is {floor:.2f}x import numpy, numba; run case 1 is"
-        f" {med['tendrilsim run case1 -o DIR'] / med[FLOOR]:.2f}x the floor)"
+        f" {med['tendrilsim run case1 -o DIR'] / med[FLOOR]:.2f}x the floor; compiled, it is"
+        f" {r_compiled:.2f}x import numpy, numba)"
     )
     print()
     for target, measured, ok in verdicts:

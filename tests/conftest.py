@@ -9,6 +9,12 @@ import pytest
 
 os.environ.setdefault("MPLBACKEND", "Agg")
 
+# this process compiles its kernels (in-process CLI calls never switch it to interpreted ones;
+# tests/test_jit.py checks the interpreted mode in subprocesses)
+from tendrilsim import _jit
+
+_jit.choose(interpret=False)
+
 
 @pytest.fixture
 def rng() -> np.random.Generator:

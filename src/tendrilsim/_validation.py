@@ -10,8 +10,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from numpy.typing import ArrayLike, NDArray
+
+from tendrilsim._jit import njit
 
 __all__ = ["check_finite", "check_nonnegative", "check_points", "check_transform"]
 

@@ -79,6 +79,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     words = sys.argv[1:] if argv is None else list(argv)
     parser = build_parser(_command(words))
     args = parser.parse_args(words)
+    args.argv_words = words  # what a command that restarts itself runs again
     if args.command is None:
         parser.print_help()
         return 0

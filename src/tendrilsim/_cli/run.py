@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 
@@ -33,6 +34,118 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--render", action="store_true", help="also draw the figures into OUTDIR/figures"
     )
+    p.add_argument(
+        "--jit",
+        choices=["auto", "on", "off"],
+        default="auto",
+        help="compile the kernels with numba (on), run them as Python (off), or choose by the "
+        "run's size (auto, the default: small runs are interpreted, which skips numba's "
+        "start-up; the results are the same)",
+    )
+
+
+#: auto: a run of at most this many sections x supports is interpreted (case 1: 100, in 40 ms)
+INTERPRET_MAX_WORK = 1000
+#: auto: an interpreted run that lasts longer than this starts again with compiled kernels (s).
+#: It is about numba's start-up, which interpretation saves (0.5-0.7 s on the reference machine):
+#: then no run takes more than about twice its best time (the ski-rental rule).
+#: ``TENDRILSIM_INTERPRET_BUDGET`` (seconds) overrides it, for tests and tuning.
+INTERPRET_BUDGET = 0.6
+
+
+class _Promote(BaseException):
+    """The interpreted run outlasted :data:`INTERPRET_BUDGET`; start again compiled."""
+
+
+def _estimated_work(data: dict[str, Any]) -> float:
+    """Sections x supports of the parsed (not yet validated) scenario; inf if not readable."""
+    tendril = data.get("tendril")
+    sections = tendril.get("sections") if isinstance(tendril, dict) else None
+    supports = data.get("support", [])
+    if not isinstance(sections, int) or not isinstance(supports, list):
+        return float("inf")
+    return sections * max(1, len(supports))
+
+
+def _choose_jit(args: argparse.Namespace, data: dict[str, Any]) -> bool:
+    """Set this process's kernel mode (see :mod:`tendrilsim._jit`); True if it may promote.
+
+    ``auto`` interprets a small run only where it can be promoted to compiled kernels if it
+    turns out slow (a POSIX interval timer in the main thread) and when ``TENDRILSIM_JIT`` does
+    not decide.
+    """
+    import signal
+    import threading
+
+    from tendrilsim import _jit
+
+    if args.jit != "auto":
+        _jit.choose(interpret=args.jit == "off")
+        return False
+    if (
+        os.environ.get(_jit.ENV)
+        or not hasattr(signal, "setitimer")
+        or threading.current_thread() is not threading.main_thread()
+        or _estimated_work(data) > INTERPRET_MAX_WORK
+    ):
+        return False  # the environment (or numba's default, compiled) decides
+    return _jit.choose(interpret=True)
+
+
+def _budget() -> float:
+    """:data:`INTERPRET_BUDGET`, or ``TENDRILSIM_INTERPRET_BUDGET`` if that is a number > 0."""
+    try:
+        budget = float(os.environ.get("TENDRILSIM_INTERPRET_BUDGET", INTERPRET_BUDGET))
+    except ValueError:
+        return INTERPRET_BUDGET
+    return budget if budget > 0 else INTERPRET_BUDGET
+
+
+def _under_budget(simulate: Callable[..., Any], words: list[str]) -> Callable[..., Any]:
+    """``simulate`` that restarts this command with compiled kernels if it is slow or fails.
+
+    An interpreted run that outlasts :data:`INTERPRET_BUDGET`, or that raises anything but a
+    user error or Ctrl-C (interpreted Python and compiled numba differ in rare corners, such as
+    a division by zero), is abandoned: nothing has been written yet, and the process replaces
+    itself with the same command, ``TENDRILSIM_JIT=on``.
+    """
+    import signal
+
+    from tendrilsim.errors import InputError
+
+    def alarm(signum: int, frame: Any) -> None:
+        if armed[0]:
+            raise _Promote
+
+    armed = [True]
+
+    def simulate_or_restart(scenario: Any, progress: Any = None) -> Any:
+        import numpy as np
+
+        previous = signal.signal(signal.SIGALRM, alarm)
+        try:
+            signal.setitimer(signal.ITIMER_REAL, _budget())
+            with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # as compiled
+                result = simulate(scenario, progress=progress)
+            armed[0] = False
+            return result
+        except (InputError, KeyboardInterrupt):
+            raise
+        except (_Promote, Exception):
+            pass
+        finally:
+            armed[0] = False
+            signal.setitimer(signal.ITIMER_REAL, 0)
+            signal.signal(signal.SIGALRM, previous)
+        from tendrilsim import _jit
+
+        sys.stdout.flush()
+        sys.stderr.flush()
+        env = dict(os.environ, **{_jit.ENV: "on"})
+        os.execve(sys.executable, [sys.executable, "-m", "tendrilsim", *words], env)
+        raise AssertionError("unreachable")  # pragma: no cover
+
+    return simulate_or_restart
 
 
 def _ranges(values: list[int]) -> str:
@@ -106,9 +219,11 @@ def format_summary(summary: dict[str, Any]) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Run the scenario (a robot one if it has a ``[robot]`` section); return the exit code."""
-    from tendrilsim.robot import is_robot_scenario
+    # the file is read once; the robot package (and its SMA presets) is imported for robots only
+    from tendrilsim.scenario import read_toml, scenario_from_dict
 
-    if is_robot_scenario(args.scenario):
+    data = read_toml(args.scenario)
+    if "robot" in data:
         from tendrilsim.robot import simulate_robot
         from tendrilsim.robot._cli import format_robot_summary, load_checked
 
@@ -122,15 +237,18 @@ def run(args: argparse.Namespace) -> int:
         robot = load_checked(args.scenario)
         return _simulate_and_save(args, robot, simulate_robot, format_robot_summary, render_robot)
 
+    promotable = _choose_jit(args, data)
     from tendrilsim.behaviour import simulate
-    from tendrilsim.scenario import load_scenario
+
+    if promotable:
+        simulate = _under_budget(simulate, list(args.argv_words))
 
     def render(result: Any, folder: Any) -> None:
         from tendrilsim._cli.render import render_result
 
         render_result(result, folder, "png")
 
-    sc = load_scenario(args.scenario)
+    sc = scenario_from_dict(data, str(args.scenario), units_required=True)
     if args.method:
         sc = sc.model_copy(
             update={"coiling": sc.coiling.model_copy(update={"method": args.method})}

@@ -19,8 +19,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, objmode
 
+from tendrilsim._jit import njit, objmode
 from tendrilsim.kinematics._kernels import chain_frames_into
 from tendrilsim.shapes import cylinder, plane, python_contact, python_min, sphere
 

@@ -17,8 +17,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from tendrilsim._jit import njit
 from tendrilsim.behaviour._dispatch import segment_min_all
 from tendrilsim.kinematics._kernels import section_into
 from tendrilsim.trajectory.circumnutation import base_rotation_into, length_at

@@ -18,8 +18,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from tendrilsim._jit import njit
 from tendrilsim.behaviour._pieces import piece_value
 
 __all__ = [

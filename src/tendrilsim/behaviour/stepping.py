@@ -11,8 +11,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from tendrilsim._jit import njit
 from tendrilsim.behaviour._pieces import bend_pieces, straight_clearance
 
 __all__ = ["step_bend", "step_search"]

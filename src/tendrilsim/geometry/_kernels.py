@@ -56,7 +56,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from tendrilsim._jit import njit
 
 __all__ = [
     "cylinder_clearance_batch",

@@ -11,8 +11,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from numpy.typing import ArrayLike
+
+from tendrilsim._jit import njit
 
 __all__ = ["chain_self_distance", "segment_segment_distance"]
 

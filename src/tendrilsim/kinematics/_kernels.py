@@ -11,8 +11,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from tendrilsim._jit import njit
 from tendrilsim._validation import TRANSFORM_TOL, is_rigid_transform
 
 

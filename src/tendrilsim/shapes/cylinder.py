@@ -10,9 +10,9 @@ import math
 from typing import Any
 
 import numpy as np
-from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
+from tendrilsim._jit import njit
 from tendrilsim._validation import check_finite, check_nonnegative
 from tendrilsim.geometry import Cylinder
 from tendrilsim.geometry._kernels import segment_cylinder_contact, segment_cylinder_min

@@ -10,9 +10,9 @@ import math
 from typing import Any
 
 import numpy as np
-from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
+from tendrilsim._jit import njit
 from tendrilsim._validation import check_finite
 from tendrilsim.geometry import Plane
 from tendrilsim.geometry._kernels import segment_plane_contact, segment_plane_min

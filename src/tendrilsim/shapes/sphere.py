@@ -9,9 +9,9 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
+from tendrilsim._jit import njit
 from tendrilsim._validation import check_finite, check_nonnegative
 from tendrilsim.geometry import Sphere
 from tendrilsim.geometry._kernels import segment_sphere_contact, segment_sphere_min

@@ -17,8 +17,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from tendrilsim._jit import njit
 from tendrilsim.kinematics._kernels import chain_between
 from tendrilsim.trajectory.circumnutation import base_rotation_into, length_at
 

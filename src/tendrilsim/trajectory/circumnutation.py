@@ -30,9 +30,9 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
-from numba import njit, objmode
 from numpy.typing import NDArray
 
+from tendrilsim._jit import njit, objmode
 from tendrilsim._registry import Registry
 from tendrilsim.kinematics._kernels import section_into
 
