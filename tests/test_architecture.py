@@ -167,7 +167,8 @@ def test_lower_modules_do_not_load_the_simulator(module: str) -> None:
 
 FLOORS: list[tuple[int, tuple[str, ...]]] = [
     (0, ("tendrilsim.errors", "tendrilsim.units", "tendrilsim._registry",
-         "tendrilsim._validation", "tendrilsim._json", "tendrilsim._io", "tendrilsim.limits")),
+         "tendrilsim._validation", "tendrilsim._json", "tendrilsim._io", "tendrilsim.limits",
+         "tendrilsim._jit", "tendrilsim._toml")),
     (1, ("tendrilsim.kinematics", "tendrilsim.geometry", "tendrilsim.mechanics",
          "tendrilsim.errata")),
     (2, ("tendrilsim.shapes", "tendrilsim.trajectory")),

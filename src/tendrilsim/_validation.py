@@ -51,7 +51,7 @@ def check_finite(value: ArrayLike, name: str) -> NDArray[np.float64]:
         a = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError) as exc:
         raise ValueError(f"{name} must be numeric, got {value!r}") from exc
-    if not np.all(np.isfinite(a)):
+    if not np.isfinite(a).all():  # (the method: half the cost of np.all for small arrays)
         raise ValueError(f"{name} must be finite (no NaN or inf), got {_describe(a)}")
     return a
 
@@ -60,7 +60,7 @@ def check_nonnegative(value: ArrayLike, name: str, *, strict: bool = False) -> N
     """Like :func:`check_finite`, and also require ``value >= 0`` (``> 0`` if ``strict``)."""
     a = check_finite(value, name)
     bad = a <= 0 if strict else a < 0
-    if np.any(bad):
+    if bad.any():
         rule = "> 0" if strict else ">= 0"
         raise ValueError(f"{name} must be {rule}, got {_describe(a)}")
     return a

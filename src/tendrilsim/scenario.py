@@ -12,7 +12,6 @@ naming the field path, the value and what is allowed.
 from __future__ import annotations
 
 import math
-import tomllib
 from pathlib import Path
 from typing import Annotated, Any, Literal, Union
 
@@ -27,6 +26,7 @@ from pydantic import (
     model_validator,
 )
 
+from tendrilsim import _toml
 from tendrilsim.errors import InputError
 from tendrilsim.limits import (
     MAX_FILE_BYTES,
@@ -90,13 +90,33 @@ def _convert(
     rng: tuple[float, float, bool, bool] | None,
 ) -> float:
     """A quantity as written -> SI float, with the range check; ValueError in the user's terms."""
-    shown = quoted(v)
     if isinstance(v, bool) or not isinstance(v, (str, int, float)):
         raise ValueError(
-            f"{shown} is not a {dimension.replace('_', ' ')}; write a quantity with its unit, "
-            f'e.g. "5 {_example_unit(dimension)}"'
+            f"{quoted(v)} is not a {dimension.replace('_', ' ')}; write a quantity with its "
+            f'unit, e.g. "5 {_example_unit(dimension)}"'
         )
     strict = bool(info.context and info.context.get(_STRICT))
+    if not isinstance(v, str):
+        return _convert_new(v, dimension, strict, rng)
+    key = (v, dimension, rng, strict)
+    out = _CONVERTED.get(key)
+    if out is None:
+        out = _convert_new(v, dimension, strict, rng)
+        if len(_CONVERTED) >= 4096:
+            _CONVERTED.clear()
+        _CONVERTED[key] = out
+    return out
+
+
+#: accepted quantities written as text -> SI: each distinct one is parsed and checked once
+_CONVERTED: dict[tuple[Any, ...], float] = {}
+
+
+def _convert_new(
+    v: str | int | float, dimension: str, strict: bool, rng: tuple[float, float, bool, bool] | None
+) -> float:
+    """:func:`_convert` of a value not converted before (ValueError in the user's terms)."""
+    shown = quoted(v)
     unit = _example_unit(dimension)
     if strict and unit and _is_bare_number(v) and float(v) != 0.0:
         number = v if not isinstance(v, str) else v.strip()
@@ -790,7 +810,7 @@ def _decode(raw: bytes, p: Path) -> str:
     return text.removeprefix("\ufeff")  # a UTF-8 byte-order mark (some editors write one)
 
 
-def _toml_problem(exc: tomllib.TOMLDecodeError, text: str, p: Path) -> str:
+def _toml_problem(exc: _toml.TOMLDecodeError, text: str, p: Path) -> str:
     """A TOML syntax error with the line, and the key for duplicate keys and tables."""
     import re
 
@@ -872,6 +892,6 @@ def read_toml(path: str | Path) -> dict[str, Any]:
         raise InputError(f"{p}: cannot read the scenario file ({exc.strerror})") from None
     text = _decode(raw, p)
     try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
+        return _toml.loads(text)
+    except _toml.TOMLDecodeError as exc:
         raise InputError(_toml_problem(exc, text, p)) from None

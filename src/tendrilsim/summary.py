@@ -13,6 +13,7 @@ Examples
 
 from __future__ import annotations
 
+import functools
 from typing import Any, ClassVar
 
 from pydantic import BaseModel, ConfigDict, Field, model_serializer
@@ -198,7 +199,7 @@ class Summary(_Part):
     def to_dict(self) -> dict[str, Any]:
         """The plain data of ``summary.json``, with its ``units`` table."""
         d = self.model_dump()
-        d["units"] = units_table()
+        d["units"] = dict(_units_of(Summary))
         return d
 
 
@@ -228,6 +229,12 @@ def units_table(model: type[BaseModel] = Summary) -> dict[str, str]:
 
     walk(model)
     return out
+
+
+@functools.cache
+def _units_of(model: type[BaseModel]) -> dict[str, str]:
+    """:func:`units_table` of a model class, made once (a class's fields do not change)."""
+    return units_table(model)
 
 
 def _parts(annotation: Any) -> list[type[BaseModel]]:

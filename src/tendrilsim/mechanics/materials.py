@@ -27,13 +27,13 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import tomllib
 from dataclasses import dataclass, field
 from functools import cache
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from tendrilsim import _toml
 from tendrilsim.errors import InputError
 from tendrilsim.units import to_si
 
@@ -255,8 +255,8 @@ def load_material(path: str | Path) -> SMAMaterial:
     except OSError as exc:
         raise InputError(f"material file {str(p)!r}: cannot read it ({exc.strerror})") from exc
     try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
+        data = _toml.loads(text)
+    except _toml.TOMLDecodeError as exc:
         raise InputError(f"material file {str(p)!r}: not valid TOML ({exc})") from exc
     return _from_mapping(data, f"material file {str(p)!r}")
 
@@ -273,7 +273,7 @@ def _preset(key: str) -> SMAMaterial:
         .joinpath("data", "materials", MATERIALS[key])
         .read_text(encoding="utf-8")
     )
-    return _from_mapping(tomllib.loads(text), f"material preset {key!r}")
+    return _from_mapping(_toml.loads(text), f"material preset {key!r}")
 
 
 def get_material(name_or_path: str | Path) -> SMAMaterial:

@@ -29,13 +29,13 @@ import hashlib
 import itertools
 import json
 import math
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
 
+from tendrilsim import _toml
 from tendrilsim.errors import InputError
 from tendrilsim.sweep._expr import Expression
 from tendrilsim.units import DIMENSIONS, dimension_of, to_si
@@ -197,8 +197,8 @@ class Sweep:
 def is_sweep_file(path: str | Path) -> bool:
     """True if ``path`` is a TOML file with ``[[axis]]`` tables (a sweep, not a scenario)."""
     try:
-        data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
+        data = _toml.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, _toml.TOMLDecodeError):
         return False
     return "axis" in data
 
@@ -627,8 +627,8 @@ def _read_toml(path: Path, where: str, what: str) -> tuple[str, dict[str, Any]]:
     except OSError as exc:
         raise InputError(f"{where}: cannot read {what} ({exc.strerror})") from None
     try:
-        return text, tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
+        return text, _toml.loads(text)
+    except _toml.TOMLDecodeError as exc:
         raise InputError(f"{where}: not valid TOML: {exc}") from None
 
 
