@@ -589,7 +589,7 @@ class Simulator:
         # every event but the many coil contacts (the coil samples cover those)
         ev = r.events
         times.append(np.concatenate([ev.time[ev.kind != "coil_contact"], [t_end]]))
-        t = np.unique(np.concatenate(times))
+        t = _unique(np.concatenate(times))
         N = t.shape[0]
         phase = np.full(N, _SEARCH, dtype=np.int64)
         phase[t >= t_search] = _COILING if np.any(bent) else _STOPPED
@@ -774,11 +774,19 @@ def _contact_of_row(row: F64) -> Contact:
     )  # fmt: skip
 
 
+def _unique(a: NDArray[Any]) -> NDArray[Any]:
+    """``np.unique(a)`` of a 1-D array, in one pass when ``a`` is already sorted (the touches'
+    sections, the sample times: np.unique would sort or hash 10^6 of them again)."""
+    if a.shape[0] < 2 or not (a[1:] >= a[:-1]).all():
+        return np.unique(a)
+    return a[np.concatenate(([True], a[1:] != a[:-1]))]
+
+
 def _bending(k: F64, ls: float, law_bend: F64, touches: Touches) -> Bending | None:
     """Bending angle per coiled section (rad): what the sections took and the law's own curve."""
     if len(touches) < 2:
         return None
-    idx = np.unique(touches.section[1:][touches.shape[1:] == touches.shape[0]])
+    idx = _unique(touches.section[1:][touches.shape[1:] == touches.shape[0]])
     if idx.size == 0:
         return None
     theta = np.asarray(k)[idx] * ls
@@ -799,13 +807,27 @@ def _wrap_turns(
     P = np.concatenate(
         [first.point[None], frames[first.section + 1 : last.section + 1, :3, 3], end[None]]
     ) - np.asarray(center)
-    e1 = np.cross(a, [1.0, 0.0, 0.0])
+    a0, a1, a2 = (float(v) for v in a)
+    e1 = np.array([0.0 * a1 - 0.0 * a2, a2 * 1.0 - a0 * 0.0, a0 * 0.0 - a1 * 1.0])  # a x x
     if np.linalg.norm(e1) < 1e-6:
-        e1 = np.cross(a, [0.0, 1.0, 0.0])
+        e1 = np.array([a1 * 0.0 - a2 * 1.0, a2 * 0.0 - a0 * 0.0, a0 * 1.0 - a1 * 0.0])  # a x y
     e1 /= np.linalg.norm(e1)
-    e2 = np.cross(a, e1)
-    ang = np.unwrap(np.arctan2(P @ e2, P @ e1))
-    return float(abs(ang[-1] - ang[0]) / (2.0 * math.pi))
+    b0, b1, b2 = (float(v) for v in e1)
+    e2 = np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])  # a x e1
+    return abs(_unwrapped_span(np.arctan2(P @ e2, P @ e1))) / (2.0 * math.pi)
+
+
+def _unwrapped_span(p: F64) -> float:
+    """``np.unwrap(p)[-1] - p[0]`` of a 1-D ``p`` (rad), by unwrap's own operations (the same
+    bits) without its general-axis overhead; the cross products above are ``np.cross``'s."""
+    lo, period = -math.pi, 2.0 * math.pi
+    dd = p[1:] - p[:-1]
+    ddmod = np.mod(dd - lo, period) + lo
+    np.copyto(ddmod, -lo, where=(ddmod == lo) & (dd > 0))
+    correct = ddmod - dd
+    np.copyto(correct, 0.0, where=np.abs(dd) < -lo)
+    last = p[-1] + correct.cumsum()[-1] if dd.shape[0] else p[-1]
+    return float(last - p[0])
 
 
 def simulate(scenario: Scenario, progress: Progress | None = None) -> Result:
