@@ -9,11 +9,12 @@ import pytest
 
 os.environ.setdefault("MPLBACKEND", "Agg")
 
-# this process compiles its kernels (in-process CLI calls never switch it to interpreted ones;
-# tests/test_jit.py checks the interpreted mode in subprocesses)
+# the mode of this process's kernels is fixed now: compiled, unless TENDRILSIM_JIT=off runs the
+# suite interpreted (in-process CLI calls never switch it; tests/test_jit.py checks the
+# interpreted mode in subprocesses)
 from tendrilsim import _jit
 
-_jit.choose(interpret=False)
+_jit.interpreting()
 
 
 @pytest.fixture
