@@ -9,6 +9,13 @@ import pytest
 
 os.environ.setdefault("MPLBACKEND", "Agg")
 
+# the mode of this process's kernels is fixed now: compiled, unless TENDRILSIM_JIT=off runs the
+# suite interpreted (in-process CLI calls never switch it; tests/test_jit.py checks the
+# interpreted mode in subprocesses)
+from tendrilsim import _jit
+
+_jit.interpreting()
+
 
 @pytest.fixture
 def rng() -> np.random.Generator:
