@@ -2,14 +2,15 @@
 
 By default a local cluster of processes (one single-threaded worker per core) is started and
 closed again; with ``scheduler="tcp://host:port"`` (or ``client=``) the same sweep runs on an
-existing Dask cluster. Work goes out as batches: a task is a contiguous range of scenario
-indices, sized so that there are about 16 tasks per worker thread (and at least 20
-    scenarios per task) (the per-task overhead of
-Dask, a few milliseconds, is then small against the task) and a bounded number of tasks is in
-flight at any time (memory stays flat for any sweep size). Each worker is warmed up once (tendrilsim
-imported, numba's kernels loaded) before the first task. Results come back to this process,
-which writes each batch as one Parquet chunk (:mod:`tendrilsim.sweep._store`); workers need no
-shared file system.
+existing Dask cluster. The local workers fork from a fork server that is started first and
+warms tendrilsim up while this process imports Dask and opens the store. Work goes out as
+batches: a task is a contiguous range of scenario indices, sized so that there are about 16
+tasks per worker thread (and at least 20 scenarios per task; the per-task overhead of Dask, a
+few milliseconds, is then small against the task), the last ones smaller so that the workers
+finish together, and a bounded number of tasks is in flight at any time (memory stays flat for
+any sweep size). Each worker is warmed up once (tendrilsim imported, numba's kernels loaded)
+before the first task. Results come back to this process, which writes each batch as one
+Parquet chunk (:mod:`tendrilsim.sweep._store`); workers need no shared file system.
 """
 
 from __future__ import annotations
