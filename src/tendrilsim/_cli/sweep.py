@@ -50,7 +50,9 @@ def register(sub: Any) -> None:
         "--scheduler", metavar="ADDRESS", help="existing Dask scheduler, tcp://host:port"
     )
     p.add_argument(
-        "--batch", type=int, help="scenarios per task (default: about 16 tasks per worker, >= 20)"
+        "--batch",
+        type=int,
+        help="scenarios per task (default: about 8 tasks per worker, then smaller; >= 20)",
     )
     p.add_argument("--yes", action="store_true", help="run even more than 1,000,000 scenarios")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")

@@ -4,7 +4,7 @@ By default a local cluster of processes (one single-threaded worker per core) is
 closed again; with ``scheduler="tcp://host:port"`` (or ``client=``) the same sweep runs on an
 existing Dask cluster. The local workers fork from a fork server that is started first and
 warms tendrilsim up while this process imports Dask and opens the store. Work goes out as
-batches: a task is a contiguous range of scenario indices, sized so that there are about 16
+batches: a task is a contiguous range of scenario indices, sized so that there are about 8
 tasks per worker thread (and at least 20 scenarios per task; the per-task overhead of Dask, a
 few milliseconds, is then small against the task), the last ones smaller so that the workers
 finish together, and a bounded number of tasks is in flight at any time (memory stays flat for
@@ -43,8 +43,9 @@ QUIET_WORKERS: dict[str, Any] = {
     "distributed.worker.memory.monitor-interval": "1s",
 }
 
-#: tasks per worker thread (smaller batches balance better; larger ones cost less overhead)
-TASKS_PER_THREAD = 16
+#: tasks per worker thread before the smaller last ones (:func:`_batches`): each task costs
+#: about 6 ms in the worker's event loop and 7 ms in this process's (measured on 2 cores)
+TASKS_PER_THREAD = 8
 MAX_BATCH = 2000
 #: fewer scenarios per task would spend more on the task and its chunk file than on the runs
 MIN_BATCH = 20
@@ -236,8 +237,8 @@ def run_sweep(
     client : distributed.Client, optional
         An existing client to use (it is not closed).
     batch : int, optional
-        Scenarios per task (default: about 16 tasks per worker thread (and at least 20
-    scenarios per task), at most 2000).
+        Scenarios per task (default: about 8 tasks per worker thread, then smaller ones at the
+        end; at least 20 and at most 2000 scenarios per task).
     yes : bool
         Allow more than a million scenarios.
     progress : callable, optional
