@@ -146,7 +146,9 @@ def test_auto_interprets_a_small_run_and_compiles_a_large_one(tmp_path: Path) ->
     assert forced.stdout.strip().endswith("numba imported: True")
     env = _cli(["run", str(CASE1), "-o", str(tmp_path / "d"), "--quiet"], {"TENDRILSIM_JIT": "on"})
     assert env.stdout.strip().endswith("numba imported: True")
-    for folder in "bcd":
+    drawn = _cli(["run", str(CASE1), "-o", str(tmp_path / "e"), "--quiet", "--render"], {})
+    assert drawn.stdout.strip().endswith("numba imported: True")  # figures: compiled
+    for folder in "bcde":
         assert (tmp_path / folder / "result.npz").exists()
     a = np.load(tmp_path / "a" / "result.npz")
     c = np.load(tmp_path / "c" / "result.npz")

@@ -39,8 +39,8 @@ def register(sub: Any) -> None:
         choices=["auto", "on", "off"],
         default="auto",
         help="compile the kernels with numba (on), run them as Python (off), or choose by the "
-        "run's size (auto, the default: small runs are interpreted, which skips numba's "
-        "start-up; the results are the same)",
+        "run's size (auto, the default: small runs without --render are interpreted, which "
+        "skips numba's start-up; the results are the same)",
     )
 
 
@@ -70,9 +70,9 @@ def _estimated_work(data: dict[str, Any]) -> float:
 def _choose_jit(args: argparse.Namespace, data: dict[str, Any]) -> bool:
     """Set this process's kernel mode (see :mod:`tendrilsim._jit`); True if it may promote.
 
-    ``auto`` interprets a small run only where it can be promoted to compiled kernels if it
-    turns out slow (a POSIX interval timer in the main thread) and when ``TENDRILSIM_JIT`` does
-    not decide.
+    ``auto`` interprets a small run without ``--render`` only where it can be promoted to
+    compiled kernels if it turns out slow (a POSIX interval timer in the main thread) and when
+    ``TENDRILSIM_JIT`` does not decide.
     """
     import signal
     import threading
@@ -87,6 +87,7 @@ def _choose_jit(args: argparse.Namespace, data: dict[str, Any]) -> bool:
         or not hasattr(signal, "setitimer")
         or threading.current_thread() is not threading.main_thread()
         or _estimated_work(data) > INTERPRET_MAX_WORK
+        or args.render  # drawing calls the kernels for every figure: case 1 draws 1 s slower
     ):
         return False  # the environment (or numba's default, compiled) decides
     return _jit.choose(interpret=True)
