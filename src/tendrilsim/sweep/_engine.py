@@ -136,7 +136,7 @@ def start_fork_server() -> str:
     every worker forked from it starts with numba's kernels and the unit registry loaded: the
     start-up costs one warm-up in all instead of one per worker (half the CPU on two cores).
     It is started before anything else (:func:`run_sweep` and ``tendrilsim sweep`` call this
-    first): its imports and warm-up (about 1.5 s on one core) then overlap this process's own
+    first): its imports and warm-up (about 1.4 s on one core) then overlap this process's own
     (Dask, pandas, the sweep file, the store). Returns the multiprocessing method to use:
     ``"forkserver"``, or ``"spawn"`` without it. Does nothing if it is running already, or if
     the engine is not installed (:func:`require_engine` then says so).

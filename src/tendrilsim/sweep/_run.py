@@ -2,9 +2,10 @@
 
 The base scenario is validated once per worker; a row validates only the tables its overrides
 change (:func:`tendrilsim.scenario.scenario_from_edit`: the same scenario and the same error
-messages as :func:`tendrilsim.scenario.scenario_from_dict`, a quarter of the work for the
-paper's case 1). Then :func:`tendrilsim.simulate` and the result's summary. Only plain Python
-values cross the wire, so that any Dask worker with tendrilsim installed can run a batch.
+messages as :func:`tendrilsim.scenario.scenario_from_dict`, for about two thirds of the work
+with the paper's case 1). Then :func:`tendrilsim.simulate` and the result's summary. Only
+plain Python values cross the wire, so that any Dask worker with tendrilsim installed can run
+a batch.
 """
 
 from __future__ import annotations
@@ -55,8 +56,8 @@ class Rows:
     """A task's rows ``[(index, overrides), ...]`` in a box that Dask does not open.
 
     Dask walks every list and tuple given to a task, looking for futures in them: for a batch
-    of rows that took about 0.1 ms per scenario in the sweep's own process, which shares the
-    cores with the workers.
+    of rows, about 0.1 ms per scenario under a profiler, in the sweep's own process, which
+    shares the cores with the workers.
     """
 
     batch: Batch
