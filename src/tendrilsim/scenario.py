@@ -637,10 +637,21 @@ def _format_errors(err: ValidationError, source: str, data: Any = None) -> list[
 
 def _start_direction(cn: Circumnutation) -> list[float]:
     """Unit direction of the straight tendril at t = 0 (the search law's base pose)."""
+    hit = _START_DIRECTIONS.get(id(cn))
+    if hit is not None and hit[0] is cn:  # the same model object (a sweep's rows share it)
+        return hit[1]
     from tendrilsim.trajectory import SEARCH_MODES
 
     law = SEARCH_MODES[cn.mode].from_scenario(cn)
-    return [float(v) for v in law.rotation(0.0)[:3, 2]]
+    direction = [float(v) for v in law.rotation(0.0)[:3, 2]]
+    if len(_START_DIRECTIONS) >= 64:
+        _START_DIRECTIONS.clear()
+    _START_DIRECTIONS[id(cn)] = (cn, direction)  # holding cn keeps its id from being reused
+    return list(direction)
+
+
+#: :func:`_start_direction` of the last circumnutation models (they are frozen), by identity
+_START_DIRECTIONS: dict[int, tuple[Circumnutation, list[float]]] = {}
 
 
 def _segment_distance(p0: Any, p1: Any, q0: Any, q1: Any) -> float:
@@ -693,8 +704,8 @@ def consistency_problems(sc: Scenario) -> list[str]:
             f"tendril.radius ({show(td.radius, 'length')}) must be smaller than half of "
             f"tendril.length ({show(td.length, 'length')})"
         )
-    origin = np.zeros(3)
-    tip = td.length * np.asarray(_start_direction(cn))
+    origin = np.zeros((1, 3))  # (1, 3): the shapes' fast path for arrays of points
+    tip = td.length * np.asarray([_start_direction(cn)])
     shapes: list[Any] = []
     for i, spec in enumerate(sc.support):
         shape = SHAPES[spec.kind].from_spec(spec)

@@ -80,6 +80,17 @@ class Obstacle(Protocol):
 
 
 def _vector3(value: ArrayLike, name: str) -> FloatArray:
+    if isinstance(value, (list, tuple)) and len(value) == 3:
+        x, y, z = value
+        if (
+            type(x) is float
+            and type(y) is float
+            and type(z) is float
+            and math.isfinite(x)
+            and math.isfinite(y)
+            and math.isfinite(z)
+        ):
+            return np.array((x, y, z), dtype=np.float64)  # (the checks below, for less)
     a = check_finite(value, name)
     if a.shape != (3,):
         raise ValueError(f"{name} must have shape (3,), got shape {a.shape}")
@@ -88,13 +99,15 @@ def _vector3(value: ArrayLike, name: str) -> FloatArray:
 
 def _unit3(value: ArrayLike, name: str) -> FloatArray:
     a = _vector3(value, name)
-    n = float(np.linalg.norm(a))
+    n = math.sqrt(a.dot(a))  # what np.linalg.norm computes for a vector, to the bit
     if n == 0.0 or not math.isfinite(n):
         raise ValueError(f"{name} must be a non-zero vector, got {a}")
     return a / n
 
 
 def _positive_scalar(value: ArrayLike, name: str) -> float:
+    if type(value) is float and 0.0 < value < math.inf:
+        return value  # (the checks below, for less)
     a = check_nonnegative(value, name, strict=True)
     if a.ndim != 0:
         raise ValueError(f"{name} must be a scalar, got shape {a.shape}")
