@@ -471,3 +471,150 @@ def test_the_chain_does_not_pass_through_itself() -> None:
     assert i >= 0, "the wrap should come round to meet itself"
     assert d >= width - 1e-9
     assert r.summary["wrap_angle"] > math.pi
+
+
+# -------------------------------------------------------------------------------------------------
+# units: a robot scenario file follows the tendril file's rule (a bare number is refused)
+
+
+def _set(data: dict[str, Any], path: tuple[Any, ...], value: Any) -> None:
+    node: Any = data
+    for key in path[:-1]:
+        node = node[key]
+    node[path[-1]] = value
+
+
+_SI = "(a bare number is not accepted: it would be read in SI units)"
+_RAD = "(a bare number is not accepted: it would be read as radians)"
+_KELVIN = "(a bare number is not accepted: it would be read as kelvin)"
+
+
+@pytest.mark.parametrize(
+    ("path", "value", "words"),
+    [
+        # [robot]
+        (("robot", "max_support_diameter"), 0.5,
+         ["robot.max_support_diameter: 0.5 has no unit", _SI, 'write e.g. "0.5 mm"',
+          "allowed (0, inf) mm"]),
+        (("robot", "grasp_wrap"), 3.14,
+         ["robot.grasp_wrap: 3.14 has no unit", _RAD, 'write e.g. "3.14 deg"',
+          "allowed (0, 720] deg"]),
+        (("robot", "tail"), 20,
+         ["robot.tail: 20 has no unit", _SI, 'write e.g. "20 s"', "allowed [0, 10000] s"]),
+        (("robot", "control_period"), "50",
+         ['robot.control_period: "50" has no unit', _SI, 'write e.g. "50 ms"',
+          "allowed (0, 1000] ms"]),
+        (("robot", "ambient"), 25,
+         ["robot.ambient: 25 has no unit", _KELVIN, 'write e.g. "25 degC"',
+          "allowed (-60, 200) degC"]),
+        (("robot", "ambient"), 0, ["robot.ambient: 0 has no unit", _KELVIN, '"0 degC"']),
+        # a module
+        (("robot", "module", "hinge"), 0.03,
+         ["robot.module.hinge: 0.03 has no unit", _SI, 'write e.g. "0.03 mm"',
+          "allowed [0, inf) mm"]),
+        (("robot", "module", "limit_angle"), 17,
+         ["robot.module.limit_angle: 17 has no unit", _RAD, 'write e.g. "17 deg"',
+          "allowed (0, 90] deg"]),
+        (("robot", "module", "mass"), 0.08,
+         ["robot.module.mass: 0.08 has no unit", 'write e.g. "0.08 kg"']),
+        (("robot", "module", "actuator", "austenite_finish"), 55,
+         ["robot.module.actuator.austenite_finish: 55 has no unit", _KELVIN,
+          'write e.g. "55 degC"']),
+        (("robot", "module", "actuator", "current"), 2,
+         ["robot.module.actuator.current: 2 has no unit", 'write e.g. "2 A"', "allowed (0, 50] A"]),
+        (("robot", "module", "sensors", "threshold"), 0.001,
+         ["robot.module.sensors.threshold: 0.001 has no unit", 'write e.g. "0.001 mm"']),
+        # a controller parameter
+        (("robot", "controller", "on_time"), 10,
+         ["robot.controller.on_time: 10 has no unit", _SI, 'write e.g. "10 s"']),
+        (("robot", "controller"), {"name": "angle", "current": "2 A", "target_angle": 0.2},
+         ["robot.controller.target_angle: 0.2 has no unit", _RAD, 'write e.g. "0.2 deg"']),
+        # the shared tables, as the tendril's
+        (("circumnutation", "period"), 60,
+         ["circumnutation.period: 60 has no unit", _SI, 'write e.g. "60 s"',
+          "allowed [0.001, 1e+07] s"]),
+        (("circumnutation", "cone_angle"), 0.35,
+         ["circumnutation.cone_angle: 0.35 has no unit", _RAD, 'write e.g. "0.35 deg"']),
+        (("support", 0, "radius"), 0.4,
+         ["support[0].radius: 0.4 has no unit", _SI, 'write e.g. "0.4 mm"']),
+    ],
+)  # fmt: skip
+def test_a_bare_number_in_a_robot_file_is_refused_with_the_fix(
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+    path: tuple[Any, ...],
+    value: Any,
+    words: list[str],
+) -> None:
+    import tomllib
+
+    data = tomllib.loads((EXAMPLES / "robot_pole.toml").read_text())
+    _set(data, path, value)
+    bad = tmp_path / "bad.toml"
+    bad.write_text(_toml(data))
+    for argv in (["validate", str(bad)], ["run", str(bad), "-o", str(tmp_path / "out")]):
+        assert main(argv) == 2, argv
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1, err
+        assert err[0].startswith(f"tendrilsim {argv[0]}: error: {bad}: ")
+        for w in words:
+            assert w in err[0], (w, err[0])
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.toml"]  # nothing written
+    # the same dictionary from Python: SI numbers accepted unless units are required
+    with pytest.raises(InputError, match="has no unit"):
+        robot_scenario_from_dict(data, units_required=True)
+
+
+def test_every_bare_number_of_a_robot_file_is_reported_at_once(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import tomllib
+
+    data = tomllib.loads((EXAMPLES / "robot_pole.toml").read_text())
+    data["robot"]["tail"] = 20
+    data["robot"]["module"]["limit_angle"] = 17
+    data["robot"]["controller"]["on_time"] = 10
+    data["circumnutation"]["period"] = 60
+    bad = tmp_path / "bad.toml"
+    bad.write_text(_toml(data))
+    assert main(["validate", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("has no unit") == 4, err
+    for field in ("robot.tail", "robot.module.limit_angle", "robot.controller.on_time",
+                  "circumnutation.period"):  # fmt: skip
+        assert f"{field}: " in err, (field, err)
+
+
+def test_a_bare_zero_needs_no_unit(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    import tomllib
+
+    data = tomllib.loads((EXAMPLES / "robot_pole.toml").read_text())
+    data["robot"]["tail"] = 0
+    data["robot"]["min_free_length"] = 0
+    data["robot"]["module"]["hinge"] = 0
+    data["robot"]["module"]["sensors"]["threshold"] = 0
+    data["circumnutation"]["start_azimuth"] = 0
+    path = tmp_path / "zeros.toml"
+    path.write_text(_toml(data))
+    assert main(["validate", str(path)]) == 0, capsys.readouterr().err
+    sc = load_robot_scenario(path)
+    assert sc.robot.tail == sc.robot.min_free_length == sc.robot.modules[0].hinge == 0.0
+
+
+def test_robot_scenario_from_dict_takes_si_numbers_by_default() -> None:
+    import tomllib
+
+    data = tomllib.loads((EXAMPLES / "robot_pole.toml").read_text())
+    rob, mod = data["robot"], data["robot"]["module"]
+    rob.update(control_period=0.1, grasp_wrap=math.pi, tail=20, ambient=298.15)
+    rob["controller"].update(on_time=10, current=2)
+    mod.update(length=0.078, hinge=0.03, width=0.024, mass=0.08, limit_angle=math.radians(17))
+    mod["actuator"]["current"] = 2
+    mod["sensors"]["threshold"] = 0.001
+    data["circumnutation"].update(cone_angle=math.radians(20), period=60)
+    data["support"][0].update(center=[470 * 1e-3, 0, 200 * 1e-3], radius=0.4)  # "470 mm"'s bits
+    from_numbers = robot_scenario_from_dict(data)
+    assert from_numbers == load_robot_scenario(EXAMPLES / "robot_pole.toml")
+    with pytest.raises(InputError) as exc:
+        robot_scenario_from_dict(data, units_required=True)
+    assert len(exc.value.problems) >= 15 and all("has no unit" in p for p in exc.value.problems)

@@ -83,6 +83,33 @@ def _example_unit(dimension: str) -> str:
     }.get(dimension, "")
 
 
+def _lacks_unit(v: Any, dimension: str) -> bool:
+    """Whether ``v`` is a bare number that a file must not give for ``dimension``.
+
+    Zero is the same in every unit of a dimension and may stay bare, except a temperature
+    (0 K is not 0 degC).
+    """
+    return _is_bare_number(v) and (float(v) != 0.0 or dimension == "temperature")
+
+
+def _no_unit_message(v: Any, dimension: str, unit: str, allowed: str = "") -> str:
+    """Why a bare number is refused and how to write it (``unit``: the one to suggest).
+
+    The one wording of the rule, for tendril and robot scenario files: the value as written,
+    what it would have been read as, the fix, and (``allowed``) the field's range.
+    """
+    number = v if not isinstance(v, str) else v.strip()
+    if dimension == "angle":
+        read_as = "as radians"
+    elif dimension == "temperature":
+        read_as = "as kelvin"
+    else:
+        read_as = "in SI units"
+    hint = f" (a bare number is not accepted: it would be read {read_as})"
+    tail = f"; allowed {allowed}" if allowed else ""
+    return f'{quoted(v)} has no unit{hint}; write e.g. "{number} {unit}"{tail}'
+
+
 def _convert(
     v: Any,
     dimension: str,
@@ -118,19 +145,11 @@ def _convert_new(
     """:func:`_convert` of a value not converted before (ValueError in the user's terms)."""
     shown = quoted(v)
     unit = _example_unit(dimension)
-    if strict and unit and _is_bare_number(v) and float(v) != 0.0:
-        number = v if not isinstance(v, str) else v.strip()
-        hint = ""
-        if dimension == "angle":
-            hint = " (a bare number is not accepted: it would be read as radians)"
-        elif dimension in ("length", "time", "velocity", "pressure", "angular_velocity"):
-            hint = " (a bare number is not accepted: it would be read in SI units)"
+    if strict and unit and _lacks_unit(v, dimension):
         allowed = ""
         if rng is not None:
-            allowed = "; allowed " + describe_range(
-                rng[0], rng[1], dimension, low_open=rng[2], high_open=rng[3]
-            )
-        raise ValueError(f'{shown} has no unit{hint}; write e.g. "{number} {unit}"{allowed}')
+            allowed = describe_range(rng[0], rng[1], dimension, low_open=rng[2], high_open=rng[3])
+        raise ValueError(_no_unit_message(v, dimension, unit, allowed))
     try:
         out = to_si(v, dimension, "")
     except InputError as exc:

@@ -22,7 +22,17 @@ from pydantic import BaseModel, ConfigDict, ValidationError
 from tendrilsim.behaviour.control import CONTROLLERS
 from tendrilsim.errors import InputError
 from tendrilsim.mechanics.sma import DEVICES, SMADevice, SMAWire, get_device
-from tendrilsim.scenario import Circumnutation, Output, ShapeSpec, _format_errors, read_toml
+from tendrilsim.scenario import (
+    _STRICT,
+    Circumnutation,
+    Output,
+    ShapeSpec,
+    _example_unit,
+    _format_errors,
+    _lacks_unit,
+    _no_unit_message,
+    read_toml,
+)
 from tendrilsim.units import format_si, to_si
 
 __all__ = [
@@ -159,6 +169,7 @@ class _Reader:
     """Reads quantities from a table, collecting every problem."""
 
     source: str
+    units_required: bool = False
     problems: list[str] = field(default_factory=list)
 
     def fail(self, path: str, msg: str) -> None:
@@ -189,35 +200,40 @@ class _Reader:
         raw = table[key]
         if none_ok and isinstance(raw, str) and raw.strip().lower() in ("none", "off"):
             return None
-        try:
-            v = to_si(raw, dimension, "")
-        except InputError as exc:
-            self.fail(where, str(exc))
-            return math.nan
-        si_unit = {"temperature": "K", "length": "m", "angle": "rad", "time": "s"}.get(
-            dimension, ""
-        )
+        si_unit = {
+            "temperature": "K",
+            "length": "m",
+            "angle": "rad",
+            "time": "s",
+            "angular_velocity": "rad/s",
+        }.get(dimension, "")
 
         def s(x: float) -> str:
             if not si_unit:
                 return format_si(x, _SI_UNITS.get(dimension, ""), digits=6)
             return format_si(x, si_unit, scale=show, digits=6)
 
-        bounds = []
-        ok = True
-        if gt is not None:
-            bounds.append(f"> {s(gt)}")
-            ok &= v > gt
-        if ge is not None:
-            bounds.append(f">= {s(ge)}")
-            ok &= v >= ge
-        if lt is not None:
-            bounds.append(f"< {s(lt)}")
-            ok &= v < lt
-        if le is not None:
-            bounds.append(f"<= {s(le)}")
-            ok &= v <= le
+        unit = _unit_of_fix(dimension, show)
+        if self.units_required and unit and _lacks_unit(raw, dimension):
+            self.fail(where, _no_unit_message(raw, dimension, unit, _interval(s, gt, ge, lt, le)))
+            return math.nan
+        try:
+            v = to_si(raw, dimension, "")
+        except InputError as exc:
+            self.fail(where, str(exc))
+            return math.nan
+        ok = (
+            (gt is None or v > gt)
+            and (ge is None or v >= ge)
+            and (lt is None or v < lt)
+            and (le is None or v <= le)
+        )
         if not ok:
+            bounds = [
+                f"{op} {s(b)}"
+                for op, b in ((">", gt), (">=", ge), ("<", lt), ("<=", le))
+                if b is not None
+            ]
             self.fail(where, f"must be {' and '.join(bounds)}, got {raw!r}")
             return math.nan
         return v
@@ -247,7 +263,54 @@ class _Reader:
                 )
 
 
-_SI_UNITS = {"current": "A", "mass": "kg", "angular_velocity": "rad/s", "dimensionless": ""}
+_SI_UNITS = {
+    "current": "A",
+    "mass": "kg",
+    "angular_velocity": "rad/s",
+    "heat_transfer_coefficient": "W/(m^2*K)",
+    "dimensionless": "",
+}
+
+#: the robot's dimensions beyond the tendril's that a file must give with a unit, and the unit a
+#: fix suggests where the field's display unit is not a plain one
+#: the unit a controller parameter's fix suggests, by dimension
+_DISPLAY = {"time": "s", "angle": "deg", "current": "A", "length": "mm", "temperature": "degC"}
+
+_OWN_UNITS = {
+    "temperature": "degC",
+    "mass": "kg",
+    "current": "A",
+    "heat_transfer_coefficient": "W/(m^2*K)",
+}
+
+
+def _unit_of_fix(dimension: str, show: str) -> str:
+    """The unit a bare number of ``dimension`` is shown with in the fix ("" : no unit needed).
+
+    The tendril's rule (:func:`tendrilsim.scenario._example_unit`) for its dimensions, and for
+    the robot's own (temperature, mass, current, heat transfer): every dimensional quantity.
+    The field's display unit ``show`` is suggested (``"50 ms"`` for ``control_period``).
+    """
+    if not (_example_unit(dimension) or dimension in _OWN_UNITS):
+        return ""
+    return show or _OWN_UNITS.get(dimension, "") or _example_unit(dimension)
+
+
+def _interval(
+    s: Any, gt: float | None, ge: float | None, lt: float | None, le: float | None
+) -> str:
+    """``'(0, 10000] mm'``: the bounds in the field's display unit (``s`` formats one value)."""
+    lo = gt if gt is not None else ge
+    hi = lt if lt is not None else le
+    if lo is None and hi is None:
+        return ""
+    low, _, unit = s(lo if lo is not None else hi).partition(" ")
+    low = "-inf" if lo is None else low
+    high = "inf" if hi is None else s(hi).partition(" ")[0]
+    opening = "(" if gt is not None or lo is None else "["
+    closing = ")" if lt is not None or hi is None else "]"
+    return f"{opening}{low}, {high}{closing} {unit}".rstrip()
+
 
 _MODULE_KEYS = {"length", "hinge", "width", "mass", "dof", "limit_angle", "lever_arm"}
 _ACTUATOR_KEYS = {
@@ -314,7 +377,6 @@ def _actuator(r: _Reader, raw: dict[str, Any], path: str) -> ActuatorSpec | None
         length = math.nan
     if explicit:
         # close-wound when active, as the preset: n_c = active / d coils of mean diameter OD - d
-        od = to_si(raw["outer_diameter"], "length", "")
         length = active / d * math.pi * (od - d)
     if temps:
         try:
@@ -409,6 +471,10 @@ def _controller(
             )
             continue
         if k in units:
+            unit = _unit_of_fix(units[k], _DISPLAY.get(units[k], ""))
+            if r.units_required and unit and _lacks_unit(v, units[k]):
+                r.fail(f"robot.controller.{k}", _no_unit_message(v, units[k], unit))
+                continue
             try:
                 params[k] = to_si(v, units[k], "")
             except InputError as exc:
@@ -424,15 +490,32 @@ def _controller(
     return str(name), params
 
 
-def robot_scenario_from_dict(data: dict[str, Any], source: str = "scenario") -> RobotScenario:
+def robot_scenario_from_dict(
+    data: dict[str, Any], source: str = "scenario", *, units_required: bool = False
+) -> RobotScenario:
     """Validate a robot scenario given as a dictionary (the parsed TOML).
+
+    Parameters
+    ----------
+    data : dict
+        The scenario's tables and fields, quantities as strings with units, or (unless
+        ``units_required``) numbers taken as SI.
+    source : str
+        Name used in error messages (the file path).
+    units_required : bool
+        Refuse bare numbers for dimensional quantities, as :func:`load_robot_scenario` does
+        (what a scenario file must follow; zero may stay bare, except a temperature).
+
+    Returns
+    -------
+    RobotScenario
 
     Raises
     ------
     InputError
         One message per problem, each naming the field, the value and what is allowed.
     """
-    r = _Reader(source)
+    r = _Reader(source, units_required)
     r.unknown(data, {"name", "robot", "circumnutation", "support", "output"}, "")
     rob = r.table(data, "robot", "")
     r.unknown(rob, _ROBOT_KEYS, "robot")
@@ -494,7 +577,8 @@ def robot_scenario_from_dict(data: dict[str, Any], source: str = "scenario") -> 
     shared = None
     try:
         shared = _Shared.model_validate(
-            {k: data[k] for k in ("circumnutation", "support", "output") if k in data}
+            {k: data[k] for k in ("circumnutation", "support", "output") if k in data},
+            context={_STRICT: units_required},
         )
     except ValidationError as err:
         r.problems += _format_errors(err, source)
@@ -524,5 +608,9 @@ def is_robot_scenario(path: str | Path) -> bool:
 
 
 def load_robot_scenario(path: str | Path) -> RobotScenario:
-    """Read and validate a robot scenario TOML file (all problems at once, :class:`InputError`)."""
-    return robot_scenario_from_dict(read_toml(path), str(path))
+    """Read and validate a robot scenario TOML file (all problems at once, :class:`InputError`).
+
+    Dimensional fields require units (``"78 mm"``, ``"25 degC"``; a bare number is refused
+    with the fix), as in a tendril scenario file.
+    """
+    return robot_scenario_from_dict(read_toml(path), str(path), units_required=True)
