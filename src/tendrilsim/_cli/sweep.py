@@ -50,7 +50,9 @@ def register(sub: Any) -> None:
         "--scheduler", metavar="ADDRESS", help="existing Dask scheduler, tcp://host:port"
     )
     p.add_argument(
-        "--batch", type=int, help="scenarios per task (default: about 16 tasks per worker, >= 20)"
+        "--batch",
+        type=int,
+        help="scenarios per task (default: about 8 tasks per worker, then smaller; >= 20)",
     )
     p.add_argument("--yes", action="store_true", help="run even more than 1,000,000 scenarios")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
@@ -145,10 +147,12 @@ def run(args: argparse.Namespace) -> int:
         return plot(args)
     from tendrilsim._cli._progress import ProgressBar
     from tendrilsim.sweep import SweepError, load_sweep
-    from tendrilsim.sweep._engine import last_report, require_engine, run_sweep
+    from tendrilsim.sweep._engine import last_report, require_engine, run_sweep, start_fork_server
 
-    require_engine()
     sw = load_sweep(args.sweep)
+    if args.scheduler is None:
+        start_fork_server()  # the local workers' warm-up overlaps the imports of Dask
+    require_engine()
     out = Path(args.output) if args.output else Path("results") / Path(args.sweep).stem
     bar = ProgressBar("sweep", not args.quiet, unit="scenarios")
     t0 = time.perf_counter()

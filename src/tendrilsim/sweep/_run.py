@@ -1,19 +1,31 @@
 """What a worker does: apply a row's overrides to the raw scenario, validate it, simulate it.
 
-Only public functions are used (:func:`tendrilsim.scenario.scenario_from_dict`,
-:func:`tendrilsim.simulate` and the result's summary), and only plain Python values cross the
-wire, so that any Dask worker with tendrilsim installed can run a batch.
+The base scenario is validated once per worker; a row validates only the tables its overrides
+change (:func:`tendrilsim.scenario.scenario_from_edit`: the same scenario and the same error
+messages as :func:`tendrilsim.scenario.scenario_from_dict`, for about two thirds of the work
+with the paper's case 1). Then :func:`tendrilsim.simulate` and the result's summary. Only
+plain Python values cross the wire, so that any Dask worker with tendrilsim installed can run
+a batch.
 """
 
 from __future__ import annotations
 
 import math
 import time
+from dataclasses import dataclass
 from typing import Any
 
 from tendrilsim.sweep._spec import FieldPath, set_path
 
-__all__ = ["RESULT_COLUMNS", "RESULT_UNITS", "cpu_seconds", "result_row", "run_batch", "warm_up"]
+__all__ = [
+    "RESULT_COLUMNS",
+    "RESULT_UNITS",
+    "Rows",
+    "cpu_seconds",
+    "result_row",
+    "run_batch",
+    "warm_up",
+]
 
 #: the result columns of the table, after the axes and before ``scenario``
 RESULT_COLUMNS = (
@@ -37,6 +49,18 @@ RESULT_UNITS = {
 }
 
 Batch = list[tuple[int, list[tuple[FieldPath | None, Any]]]]
+
+
+@dataclass(frozen=True, slots=True)
+class Rows:
+    """A task's rows ``[(index, overrides), ...]`` in a box that Dask does not open.
+
+    Dask walks every list and tuple given to a task, looking for futures in them: for a batch
+    of rows, about 0.1 ms per scenario under a profiler, in the sweep's own process, which
+    shares the cores with the workers.
+    """
+
+    batch: Batch
 
 
 def _num(v: Any) -> float:
@@ -71,13 +95,33 @@ def _failed(message: str) -> dict[str, Any]:
     }
 
 
+#: the last base scenario this process validated: (raw, validated); a sweep's tasks all get the
+#: same raw object (scattered once to each worker)
+_base: tuple[dict[str, Any], Any] | None = None
+
+
+def base_scenario(prepared: dict[str, Any]) -> Any:
+    """``scenario_from_dict(prepared)``, validated once per ``prepared`` object (None if invalid:
+    a sweep's base never is)."""
+    global _base
+    from tendrilsim.errors import InputError
+    from tendrilsim.scenario import scenario_from_dict
+
+    if _base is None or _base[0] is not prepared:
+        try:
+            _base = (prepared, scenario_from_dict(prepared))
+        except InputError:
+            _base = (prepared, None)
+    return _base[1]
+
+
 def run_one(
     prepared: dict[str, Any], index: int, overrides: list[tuple[Any, Any]]
 ) -> dict[str, Any]:
     """Validate and simulate one scenario; an invalid one gives its error message instead."""
     from tendrilsim.behaviour import simulate
     from tendrilsim.errors import InputError
-    from tendrilsim.scenario import scenario_from_dict
+    from tendrilsim.scenario import scenario_from_edit
 
     t0 = time.perf_counter()
     raw = prepared
@@ -88,7 +132,7 @@ def run_one(
         for path, value in overrides:
             raw = set_path(raw, path, value)
         try:
-            sc = scenario_from_dict(raw, f"scenario {index}")
+            sc = scenario_from_edit(raw, f"scenario {index}", prepared, base_scenario(prepared))
         except InputError as exc:
             row = _failed("; ".join(exc.problems))
         else:
@@ -101,9 +145,10 @@ def run_one(
 
 
 def run_batch(
-    prepared: dict[str, Any], batch: Batch, version: str | None = None
+    prepared: dict[str, Any], batch: Batch | Rows, version: str | None = None
 ) -> dict[str, list[Any]]:
-    """Run a batch of rows ``[(index, overrides), ...]``; return the result columns as lists.
+    """Run a batch of rows ``[(index, overrides), ...]`` (or :class:`Rows` of them); return the
+    result columns as lists.
 
     With ``version``, refuse to run under another tendrilsim version (a worker that joined the
     cluster after the start was not checked).
@@ -115,7 +160,7 @@ def run_batch(
             f"this worker runs tendrilsim {tendrilsim.__version__}, the sweep {version}"
         )
     out: dict[str, list[Any]] = {c: [] for c in ("scenario", *RESULT_COLUMNS)}
-    for index, overrides in batch:
+    for index, overrides in batch.batch if isinstance(batch, Rows) else batch:
         row = run_one(prepared, index, overrides)
         out["scenario"].append(index)
         for c in RESULT_COLUMNS:
