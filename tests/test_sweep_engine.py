@@ -24,7 +24,6 @@ psutil = pytest.importorskip("psutil")
 
 import tendrilsim  # noqa: E402
 from tendrilsim.scenario import scenario_from_dict  # noqa: E402
-from tendrilsim.sweep import _engine  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE1 = ROOT / "examples" / "paper_case1.toml"
@@ -76,34 +75,8 @@ def same(a: Any, b: Any) -> bool:
 def small_sweep(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Any]:
     tmp = tmp_path_factory.mktemp("small")
     (tmp / "small.toml").write_text(SMALL, encoding="utf-8")
-    with pytest.MonkeyPatch.context() as mp:  # every row on the cluster's worker
-        mp.setattr(_engine, "_warm_here", lambda: False)
-        df = tendrilsim.sweep(tmp / "small.toml", tmp / "out", workers=1, batch=3)
-    assert _engine.last_report["tasks"] == 4
+    df = tendrilsim.sweep(tmp / "small.toml", tmp / "out", workers=1, batch=3)
     return tmp, df
-
-
-def test_rows_run_here_while_the_cluster_starts_equal_the_workers(
-    small_sweep: tuple[Path, Any], tmp_path: Path
-) -> None:
-    # this process has run simulations (expected(), the fixtures): its kernels are loaded, so
-    # it runs the first rows itself until the local cluster is up, and stores them as a chunk
-    tendrilsim.simulate(scenario_from_dict(tomllib.loads(CASE1.read_text())))
-    assert _engine._warm_here()
-    radii = 'linspace = ["0.3 mm", "3 mm", 10]'
-    big = SMALL.replace('values = ["0.3 mm", "1 mm", "2.5 mm"]', radii)
-    (tmp_path / "big.toml").write_text(big, encoding="utf-8")
-    both = tendrilsim.sweep(tmp_path / "big.toml", tmp_path / "here", workers=1)
-    local = _engine.last_report["local"]
-    assert 0 < local <= 40, local  # a start-up lasts longer than a few runs
-    with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(_engine, "_warm_here", lambda: False)
-        workers = tendrilsim.sweep(tmp_path / "big.toml", tmp_path / "there", workers=1)
-    assert _engine.last_report["local"] == 0
-    cols = [c for c in both.columns if c != "run_time"]
-    pd.testing.assert_frame_equal(both[cols], workers[cols])
-    chunks = sorted(p.name for p in (tmp_path / "here").glob("*.parquet"))
-    assert chunks[0] == f"part-{0:012d}-{local:012d}.parquet"  # the rows run here: one chunk
 
 
 def test_small_sweep_rows_equal_single_simulate_calls(small_sweep: tuple[Path, Any]) -> None:

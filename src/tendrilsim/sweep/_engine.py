@@ -11,13 +11,6 @@ finish together, and a bounded number of tasks is in flight at any time (memory 
 any sweep size). Each worker is warmed up once (tendrilsim imported, numba's kernels loaded)
 before the first task. Results come back to this process, which writes each batch as one
 Parquet chunk (:mod:`tendrilsim.sweep._store`); workers need no shared file system.
-
-While a local cluster starts (about 1.4 s: the fork server imports Dask and tendrilsim and
-loads numba's kernels), a process that has already run simulations (its kernels are loaded,
-as in a notebook or a script that ran ``simulate``) runs the first scenarios itself, in small
-batches, with the workers' code (:func:`~tendrilsim.sweep._run.run_batch`); they are stored as
-one chunk when the cluster is up. A new process (``tendrilsim sweep``) would have to load the
-kernels first, and waits instead.
 """
 
 from __future__ import annotations
@@ -57,9 +50,6 @@ MAX_BATCH = 2000
 #: fewer scenarios per task would spend more on the task and its chunk file than on the runs
 MIN_BATCH = 20
 INSTALL_HINT = "pip install 'tendrilsim[sweep]'"
-#: scenarios per batch that this process runs while the local cluster starts (about 30 ms for
-#: case 1: the cluster does not wait for it)
-LOCAL_BATCH = 20
 #: what the ``sweep`` extra installs (and the engine imports)
 ENGINE_MODULES = ("distributed", "pandas", "pyarrow")
 
@@ -70,9 +60,8 @@ class SweepError(RuntimeError):
 
 class EngineReport(dict[str, Any]):
     """Timings of the last :func:`run_sweep` (s): ``startup``, ``warm_up``, ``run``, ``tasks``,
-    ``batch``, ``workers``, ``done_before`` (kept from an earlier run), ``local`` (scenarios
-    this process ran while the cluster started); ``cpu_workers`` and ``cpu_client``, the CPU
-    time the run phase took in the workers and in this process."""
+    ``batch``, ``workers``, ``done_before`` (kept from an earlier run); ``cpu_workers`` and
+    ``cpu_client``, the CPU time the run phase took in the workers and in this process."""
 
 
 #: filled by every :func:`run_sweep` (the benchmark reads it)
@@ -301,14 +290,7 @@ def run_sweep(
             last_report.update(report)
             return read_sweep(store.root) if store is not None else None
         t0 = time.perf_counter()
-        report["local"] = 0
-        if scheduler is None and client is None and _warm_here():
-            cl, cluster, threads, todo, done = _start_running(
-                workers, sw, todo, schema, store, tables, done, progress, report
-            )
-            remaining = sum(b - a for a, b in todo)
-        else:
-            cl, cluster, threads = _start(workers, scheduler, client)
+        cl, cluster, threads = _start(workers, scheduler, client)
         try:
             t1 = time.perf_counter()
             info = _warm(cl, sw)
@@ -322,8 +304,7 @@ def run_sweep(
                 worker_warm_up=[i["seconds"] for i in info.values()],
             )  # fmt: skip
             c0 = cpu_seconds()
-            if ranges:
-                _execute(cl, sw, ranges, threads, schema, store, tables, done, progress)
+            _execute(cl, sw, ranges, threads, schema, store, tables, done, progress)
             report["run"] = time.perf_counter() - t2
             report["cpu_client"] = cpu_seconds() - c0
             try:
@@ -343,94 +324,6 @@ def run_sweep(
     return table.to_pandas().sort_values("scenario", kind="stable").reset_index(drop=True)
 
 
-def _warm_here() -> bool:
-    """Whether this process has run simulations with compiled kernels (they are loaded)."""
-    import sys
-
-    dispatch = sys.modules.get("tendrilsim.behaviour._dispatch")
-    kernel = getattr(dispatch, "frames_and_clearance", None)
-    return bool(getattr(kernel, "signatures", None))
-
-
-def _start_running(
-    workers: int | None,
-    sw: Sweep,
-    todo: list[tuple[int, int]],
-    schema: Any,
-    store: SweepStore | None,
-    tables: list[Any],
-    done: int,
-    progress: Callable[[int, int], None] | None,
-    report: EngineReport,
-) -> tuple[Any, Any, int, list[tuple[int, int]], int]:
-    """:func:`_start` a local cluster in a thread, and run the first scenarios here meanwhile.
-
-    Returns the client, the cluster, its threads, what is left to do and how much is done.
-    The rows run here are stored as one chunk (or kept in ``tables``) before the cluster's.
-    """
-    from concurrent.futures import ThreadPoolExecutor
-
-    design = Design(sw)
-    first = todo[0][0] if todo else 0
-    end = first  # this process runs first .. end - 1 (within todo's first range)
-    results: dict[str, list[Any]] = {}
-    with ThreadPoolExecutor(1, thread_name_prefix="tendrilsim-cluster") as pool:
-        starting = pool.submit(_start, workers, None, None)
-        try:
-            while todo and not starting.done() and end < todo[0][1]:
-                b = min(todo[0][1], end + LOCAL_BATCH)
-                rows = design.rows(end, b)
-                res = run_batch(sw.prepared, Rows([(r.index, r.overrides) for r in rows]))
-                for k, v in res.items():
-                    results.setdefault(k, []).extend(v)
-                end = b
-            started = starting.result()
-        except BaseException:
-            try:  # Ctrl-C here: the cluster that is starting is closed before we leave
-                c, cluster, _ = starting.result()
-                _close(c, cluster, own_client=True)
-            except Exception:  # pragma: no cover - it failed to start: nothing to close
-                pass
-            raise
-    report["local"] = end - first
-    if end > first:
-        _store_batch(sw, first, end, design.rows(first, end), results, schema, store, tables)
-        done += end - first
-        if progress is not None:
-            progress(done, sw.count)
-        stop = todo[0][1]
-        todo = ([(end, stop)] if end < stop else []) + todo[1:]
-    return (*started, todo, done)
-
-
-def _store_batch(
-    sw: Sweep,
-    a: int,
-    b: int,
-    rows: list[Any],
-    res: dict[str, list[Any]],
-    schema: Any,
-    store: SweepStore | None,
-    tables: list[Any],
-) -> None:
-    """Store the results ``res`` of scenarios ``a .. b - 1`` (their design ``rows``) as a chunk."""
-    import pyarrow as pa
-
-    if res["scenario"] != list(range(a, b)):  # pragma: no cover - a broken worker
-        raise SweepError(f"scenarios {a}..{b - 1}: the worker returned other rows")
-    cols: dict[str, list[Any]] = {a_.column: [] for a_ in sw.axes}
-    for r in rows:
-        for k, v in r.columns.items():
-            cols[k].append(v)
-    # a missing value is a Parquet null (NaN in pandas), so that SQL readers skip it
-    cols.update({k: [None if v != v else v for v in col] for k, col in res.items()})
-    table = pa.Table.from_pydict(cols, schema=schema)
-    if store is not None:
-        store.write_chunk(a, b, table)
-    else:
-        tables.append(table)
-
-
 def _execute(
     cl: Any,
     sw: Sweep,
@@ -443,6 +336,7 @@ def _execute(
     progress: Callable[[int, int], None] | None,
 ) -> None:
     """Submit the ranges (a bounded window in flight) and store each result as it arrives."""
+    import pyarrow as pa
     from distributed import as_completed
 
     from tendrilsim import __version__
@@ -481,7 +375,19 @@ def _execute(
                     f"scenarios {a}..{b - 1} failed on the cluster ({type(exc).__name__}: "
                     f"{exc}); the chunks already stored are kept, run again to continue"
                 ) from exc
-            _store_batch(sw, a, b, rows, res, schema, store, tables)
+            if res["scenario"] != list(range(a, b)):  # pragma: no cover - a broken worker
+                raise SweepError(f"scenarios {a}..{b - 1}: the worker returned other rows")
+            cols: dict[str, list[Any]] = {a_.column: [] for a_ in sw.axes}
+            for r in rows:
+                for k, v in r.columns.items():
+                    cols[k].append(v)
+            # a missing value is a Parquet null (NaN in pandas), so that SQL readers skip it
+            cols.update({k: [None if v != v else v for v in col] for k, col in res.items()})
+            table = pa.Table.from_pydict(cols, schema=schema)
+            if store is not None:
+                store.write_chunk(a, b, table)
+            else:
+                tables.append(table)
             done += b - a
             if progress is not None:
                 progress(done, sw.count)
