@@ -254,7 +254,9 @@ def run(args: argparse.Namespace) -> int:
         sc = sc.model_copy(
             update={"coiling": sc.coiling.model_copy(update={"method": args.method})}
         )
-    return _simulate_and_save(args, sc, simulate, format_summary, render)
+    # an interpreted attempt that is abandoned draws no progress bar (the compiled run does)
+    bar_after = INTERPRET_BUDGET + 0.5 if promotable else 0.5
+    return _simulate_and_save(args, sc, simulate, format_summary, render, bar_after)
 
 
 def _simulate_and_save(
@@ -263,6 +265,7 @@ def _simulate_and_save(
     simulate: Callable[..., Any],
     describe: Callable[[dict[str, Any]], str],
     render: Callable[[Any, Any], None],
+    bar_after: float = 0.5,
 ) -> int:
     """Run with a progress bar, save atomically, render, print the summary."""
     import json
@@ -287,12 +290,12 @@ def _simulate_and_save(
     t0 = time.perf_counter()
 
     def progress(phase: str, fraction: float) -> None:
-        if show and time.perf_counter() - t0 > 0.5:
+        if show and time.perf_counter() - t0 > bar_after:
             bar = "#" * int(30 * fraction)
             print(f"\r{phase:>12} [{bar:<30}] {100 * fraction:5.1f} %", end="", file=sys.stderr)
 
     result = simulate(scenario, progress=progress)
-    if show and time.perf_counter() - t0 > 0.5:
+    if show and time.perf_counter() - t0 > bar_after:
         print(file=sys.stderr)
     result.save(out)
     stale = [n for n in ("figures", "viewer.html") if (out / n).exists()]
