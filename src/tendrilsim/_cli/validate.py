@@ -35,24 +35,28 @@ def run(args: argparse.Namespace) -> int:
     """Validate each file; return the exit code."""
     import json
 
+    from tendrilsim import _jit
     from tendrilsim.errors import InputError
     from tendrilsim.limits import check_budget
-    from tendrilsim.robot import is_robot_scenario
-    from tendrilsim.robot._cli import load_checked
-    from tendrilsim.scenario import load_scenario
-    from tendrilsim.sweep import is_sweep_file
+    from tendrilsim.scenario import read_toml, scenario_from_dict
 
+    # the checks call a few kernels: as Python they cost less than numba's start-up (0.6 s),
+    # with the same results (tendrilsim._jit)
+    _jit.choose(interpret=True)
     bad = 0
     for path in args.scenario:
         try:
-            if is_sweep_file(path):
+            data = read_toml(path)  # each file is read once; robots and sweeps import their own
+            if "axis" in data:
                 _validate_sweep(path, args.quiet)
                 continue
             sc: Any
-            if is_robot_scenario(path):
+            if "robot" in data:
+                from tendrilsim.robot._cli import load_checked
+
                 sc = load_checked(path)
             else:
-                sc = load_scenario(path)
+                sc = scenario_from_dict(data, str(path), units_required=True)
                 check_budget(sc, source=path)
         except InputError as exc:
             bad += 1

@@ -17,6 +17,7 @@ Each preset records what the paper states and what we had to assume (see
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -188,8 +189,34 @@ def _devices() -> dict[str, SMADevice]:
     }
 
 
-#: preset name -> device
-DEVICES: dict[str, SMADevice] = _devices()
+class _Presets(Mapping[str, SMADevice]):
+    """The presets by name, made on first use (they read the NiTi material file through pint,
+    whose registry takes a quarter of a second to build: importing the robot package should not
+    pay for that)."""
+
+    def __init__(self) -> None:
+        self._made: dict[str, SMADevice] | None = None
+
+    def _all(self) -> dict[str, SMADevice]:
+        if self._made is None:
+            self._made = _devices()
+        return self._made
+
+    def __getitem__(self, name: str) -> SMADevice:
+        return self._all()[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._all())
+
+    def __len__(self) -> int:
+        return len(self._all())
+
+    def __repr__(self) -> str:
+        return f"DEVICES({sorted(self._all())})"
+
+
+#: preset name -> device (a read-only mapping, made on first use)
+DEVICES: Mapping[str, SMADevice] = _Presets()
 
 
 def get_device(name: str) -> SMADevice:

@@ -41,8 +41,6 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.integrate import solve_ivp
-from scipy.optimize import brentq
 
 from tendrilsim.errors import InputError
 from tendrilsim.mechanics.sma._convection import STEFAN_BOLTZMANN, natural_convection_coefficient
@@ -385,6 +383,7 @@ def _event(level: float, direction: int, terminal: bool) -> Any:
 
 def _equilibrium_below(model: _Model, i: float, br: _Branch, T0: float, T1: float) -> float | None:
     """First temperature in (T0, T1] where heating stops (net power <= 0) on branch ``br``."""
+    from scipy.optimize import brentq  # (lazily: importing scipy.optimize or .integrate costs 0.2-0.4 s)
 
     def p(T: float) -> float:
         return model.joule(i, br.xi(T)) - model.loss(T)
@@ -450,6 +449,8 @@ def simulate_sma(
     InputError
         For non-physical inputs (negative current or h, start at or above Af...).
     """
+    from scipy.integrate import solve_ivp  # (lazily: importing scipy.optimize or .integrate costs 0.2-0.4 s)
+
     steps = _as_steps(profile)
     if points_per_step < 2:
         raise InputError(f"points_per_step: must be >= 2, got {points_per_step!r}")
@@ -663,6 +664,8 @@ def current_for_time(wire: SMAWire, time: float, **kwargs: Any) -> float:
 
     Keyword arguments go to :func:`simulate_sma`.
     """
+    from scipy.optimize import brentq  # (lazily: importing scipy.optimize or .integrate costs 0.2-0.4 s)
+
     target = float(time)
     if not (math.isfinite(target) and target > 0):
         raise InputError(f"time: must be a finite value > 0 s, got {time!r}")
