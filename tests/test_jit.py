@@ -172,3 +172,34 @@ def test_a_slow_interpreted_run_restarts_compiled(tmp_path: Path) -> None:
     for key in a.files:
         assert np.array_equal(a[key], b[key], equal_nan=a[key].dtype.kind == "f"), key
     assert ref.returncode == 0
+
+
+def test_without_an_interpreter_to_restart_the_run_finishes_as_python(tmp_path: Path) -> None:
+    # exec fails (as in an embedded Python): the abandoned run is run again interpreted, to the end
+    code = (
+        "import os, sys\n"
+        "def no_exec(*a):\n"
+        "    raise OSError('no interpreter')\n"
+        "os.execve = no_exec\n"
+        "from tendrilsim.cli import main\n"
+        "rc = main(sys.argv[1:])\n"
+        "print('numba imported:', 'numba' in sys.modules); sys.exit(rc)\n"
+    )
+    env = {k: v for k, v in os.environ.items() if not k.startswith("TENDRILSIM_")}
+    env["TENDRILSIM_INTERPRET_BUDGET"] = "1e-6"
+    done = subprocess.run(
+        [sys.executable, "-c", code, "run", str(CASE1), "-o", str(tmp_path / "x"), "--quiet"],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=600,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip().endswith("numba imported: False")
+    ref = _cli(["run", str(CASE1), "-o", str(tmp_path / "r"), "--jit", "on", "--quiet"], {})
+    assert ref.returncode == 0
+    a = np.load(tmp_path / "x" / "result.npz")
+    b = np.load(tmp_path / "r" / "result.npz")
+    for key in a.files:
+        assert np.array_equal(a[key], b[key], equal_nan=a[key].dtype.kind == "f"), key

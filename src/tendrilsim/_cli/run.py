@@ -143,7 +143,11 @@ def _under_budget(simulate: Callable[..., Any], words: list[str]) -> Callable[..
         sys.stdout.flush()
         sys.stderr.flush()
         env = dict(os.environ, **{_jit.ENV: "on"})
-        os.execve(sys.executable, [sys.executable, "-m", "tendrilsim", *words], env)
+        try:
+            os.execve(sys.executable, [sys.executable, "-m", "tendrilsim", *words], env)
+        except OSError:  # no interpreter to start again (embedded Python...): finish as Python
+            with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+                return simulate(scenario, progress=progress)
         raise AssertionError("unreachable")  # pragma: no cover
 
     return simulate_or_restart

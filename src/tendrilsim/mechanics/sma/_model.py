@@ -383,7 +383,7 @@ def _event(level: float, direction: int, terminal: bool) -> Any:
 
 def _equilibrium_below(model: _Model, i: float, br: _Branch, T0: float, T1: float) -> float | None:
     """First temperature in (T0, T1] where heating stops (net power <= 0) on branch ``br``."""
-    from scipy.optimize import brentq  # (lazily: importing scipy.optimize or .integrate costs 0.2-0.4 s)
+    from scipy.optimize import brentq  # imported here: 0.2-0.4 s
 
     def p(T: float) -> float:
         return model.joule(i, br.xi(T)) - model.loss(T)
@@ -449,7 +449,7 @@ def simulate_sma(
     InputError
         For non-physical inputs (negative current or h, start at or above Af...).
     """
-    from scipy.integrate import solve_ivp  # (lazily: importing scipy.optimize or .integrate costs 0.2-0.4 s)
+    from scipy.integrate import solve_ivp  # imported here: 0.2-0.4 s
 
     steps = _as_steps(profile)
     if points_per_step < 2:
@@ -664,7 +664,7 @@ def current_for_time(wire: SMAWire, time: float, **kwargs: Any) -> float:
 
     Keyword arguments go to :func:`simulate_sma`.
     """
-    from scipy.optimize import brentq  # (lazily: importing scipy.optimize or .integrate costs 0.2-0.4 s)
+    from scipy.optimize import brentq  # imported here: 0.2-0.4 s
 
     target = float(time)
     if not (math.isfinite(target) and target > 0):
