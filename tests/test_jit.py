@@ -60,16 +60,21 @@ print("interpreted" if _jit.interpreting() else "compiled", "numba" in sys.modul
 """
 
 
-def _simulate_all(mode: str, out: Path) -> str:
-    env = dict(os.environ, TENDRILSIM_JIT=mode)
-    done = subprocess.run(
-        [sys.executable, "-c", SCRIPT, str(CASE1), json.dumps(VARIANTS), str(out)],
+def _python(code: str, args: list[str], env: dict[str, str]) -> subprocess.CompletedProcess[str]:
+    """``python -c code args...`` in a fresh process."""
+    return subprocess.run(
+        [sys.executable, "-c", code, *args],
         env=env,
         capture_output=True,
         text=True,
         timeout=600,
         check=False,
     )
+
+
+def _simulate_all(mode: str, out: Path) -> str:
+    env = dict(os.environ, TENDRILSIM_JIT=mode)
+    done = _python(SCRIPT, [str(CASE1), json.dumps(VARIANTS), str(out)], env)
     assert done.returncode == 0, done.stderr
     return done.stdout.strip()
 
@@ -118,14 +123,7 @@ def _cli(args: list[str], env_extra: dict[str, str]) -> subprocess.CompletedProc
     )
     env = {k: v for k, v in os.environ.items() if not k.startswith("TENDRILSIM_")}
     env.update(env_extra)
-    return subprocess.run(
-        [sys.executable, "-c", code, *args],
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=600,
-        check=False,
-    )
+    return _python(code, args, env)
 
 
 def _scenario(tmp_path: Path, sections: int) -> Path:
@@ -187,14 +185,7 @@ def test_without_an_interpreter_to_restart_the_run_finishes_as_python(tmp_path: 
     )
     env = {k: v for k, v in os.environ.items() if not k.startswith("TENDRILSIM_")}
     env["TENDRILSIM_INTERPRET_BUDGET"] = "1e-6"
-    done = subprocess.run(
-        [sys.executable, "-c", code, "run", str(CASE1), "-o", str(tmp_path / "x"), "--quiet"],
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=600,
-        check=False,
-    )
+    done = _python(code, ["run", str(CASE1), "-o", str(tmp_path / "x"), "--quiet"], env)
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip().endswith("numba imported: False")
     ref = _cli(["run", str(CASE1), "-o", str(tmp_path / "r"), "--jit", "on", "--quiet"], {})
