@@ -36,7 +36,9 @@ ENV = "TENDRILSIM_JIT"
 _interpreting: bool | None = None  # None: not decided yet (no kernel defined)
 
 
-def _decide() -> bool:
+def interpreting() -> bool:
+    """Whether this process's kernels run as Python (decides the mode from :data:`ENV` if it is
+    not decided yet)."""
     global _interpreting
     if _interpreting is None:
         _interpreting = os.environ.get(ENV, "on").strip().lower() in ("off", "0", "false", "no")
@@ -63,11 +65,6 @@ def choose(interpret: bool) -> bool:
     return _interpreting
 
 
-def interpreting() -> bool:
-    """Whether this process's kernels run as Python (decides the mode if not decided yet)."""
-    return _decide()
-
-
 def _unchanged(*args: Any, **options: Any) -> Any:
     """``njit`` of the interpreted mode: the function itself (``@njit`` and ``@njit(...)``)."""
     if len(args) == 1 and callable(args[0]) and not options:
@@ -90,7 +87,7 @@ def __getattr__(name: str) -> Any:
     # itself inside a kernel).
     if name not in ("njit", "objmode"):
         raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    if _decide():
+    if interpreting():
         return _unchanged if name == "njit" else _no_objmode
     import numba
 

@@ -11,6 +11,7 @@ naming the field path, the value and what is allowed.
 
 from __future__ import annotations
 
+import functools
 import math
 from pathlib import Path
 from typing import Annotated, Any, Literal, Union
@@ -124,26 +125,15 @@ def _convert(
             f'unit, e.g. "5 {_example_unit(dimension)}"'
         )
     strict = bool(info.context and info.context.get(_STRICT))
-    if not isinstance(v, str):
-        return _convert_new(v, dimension, strict, rng)
-    key = (v, dimension, rng, strict)
-    out = _CONVERTED.get(key)
-    if out is None:
-        out = _convert_new(v, dimension, strict, rng)
-        if len(_CONVERTED) >= 4096:
-            _CONVERTED.clear()
-        _CONVERTED[key] = out
-    return out
+    if isinstance(v, str):  # each distinct text is parsed and checked once
+        return _convert_text(v, dimension, strict, rng)
+    return _convert_value(v, dimension, strict, rng)
 
 
-#: accepted quantities written as text -> SI: each distinct one is parsed and checked once
-_CONVERTED: dict[tuple[Any, ...], float] = {}
-
-
-def _convert_new(
+def _convert_value(
     v: str | int | float, dimension: str, strict: bool, rng: tuple[float, float, bool, bool] | None
 ) -> float:
-    """:func:`_convert` of a value not converted before (ValueError in the user's terms)."""
+    """:func:`_convert` of a string or a number (ValueError in the user's terms)."""
     shown = quoted(v)
     unit = _example_unit(dimension)
     if strict and unit and _lacks_unit(v, dimension):
@@ -166,6 +156,10 @@ def _convert_new(
             )
         )
     return out
+
+
+#: accepted quantities written as text -> SI (errors are not cached: they are raised again)
+_convert_text = functools.lru_cache(maxsize=4096)(_convert_value)
 
 
 def _quantity(
@@ -654,23 +648,14 @@ def _format_errors(err: ValidationError, source: str, data: Any = None) -> list[
     return problems
 
 
-def _start_direction(cn: Circumnutation) -> list[float]:
+@functools.lru_cache(maxsize=64)  # the models are frozen: a sweep's rows share theirs
+def _start_direction(cn: Circumnutation) -> tuple[float, float, float]:
     """Unit direction of the straight tendril at t = 0 (the search law's base pose)."""
-    hit = _START_DIRECTIONS.get(id(cn))
-    if hit is not None and hit[0] is cn:  # the same model object (a sweep's rows share it)
-        return hit[1]
     from tendrilsim.trajectory import SEARCH_MODES
 
     law = SEARCH_MODES[cn.mode].from_scenario(cn)
-    direction = [float(v) for v in law.rotation(0.0)[:3, 2]]
-    if len(_START_DIRECTIONS) >= 64:
-        _START_DIRECTIONS.clear()
-    _START_DIRECTIONS[id(cn)] = (cn, direction)  # holding cn keeps its id from being reused
-    return list(direction)
-
-
-#: :func:`_start_direction` of the last circumnutation models (they are frozen), by identity
-_START_DIRECTIONS: dict[int, tuple[Circumnutation, list[float]]] = {}
+    x, y, z = (float(v) for v in law.rotation(0.0)[:3, 2])
+    return x, y, z
 
 
 def _segment_distance(p0: Any, p1: Any, q0: Any, q1: Any) -> float:

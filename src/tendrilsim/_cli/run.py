@@ -120,14 +120,17 @@ def _under_budget(simulate: Callable[..., Any], words: list[str]) -> Callable[..
 
     armed = [True]
 
-    def simulate_or_restart(scenario: Any, progress: Any = None) -> Any:
+    def interpreted(scenario: Any, progress: Any) -> Any:
         import numpy as np
 
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # as compiled
+            return simulate(scenario, progress=progress)
+
+    def simulate_or_restart(scenario: Any, progress: Any = None) -> Any:
         previous = signal.signal(signal.SIGALRM, alarm)
         try:
             signal.setitimer(signal.ITIMER_REAL, _budget())
-            with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # as compiled
-                result = simulate(scenario, progress=progress)
+            result = interpreted(scenario, progress)
             armed[0] = False
             return result
         except (InputError, KeyboardInterrupt):
@@ -146,8 +149,7 @@ def _under_budget(simulate: Callable[..., Any], words: list[str]) -> Callable[..
         try:
             os.execve(sys.executable, [sys.executable, "-m", "tendrilsim", *words], env)
         except OSError:  # no interpreter to start again (embedded Python...): finish as Python
-            with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-                return simulate(scenario, progress=progress)
+            return interpreted(scenario, progress)
         raise AssertionError("unreachable")  # pragma: no cover
 
     return simulate_or_restart
