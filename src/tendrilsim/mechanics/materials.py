@@ -1,4 +1,5 @@
-"""Shape-memory-alloy materials: the paper's Table 3 NiTi as a preset; user materials from files.
+"""Shape-memory-alloy materials: the paper's Table 3 NiTi and trained Flexinol wire as presets;
+user materials from files.
 
 A material file is TOML with quantities that carry units (converted by
 :func:`tendrilsim.units.to_si`, the one place units are parsed)::
@@ -19,8 +20,10 @@ A material file is TOML with quantities that carry units (converted by
     [sources]                              # optional, free text per property
     density = "datasheet X"
 
-The shipped preset is ``src/tendrilsim/data/materials/nitinol_table3.toml``; its comments name the
-source of every value.
+The shipped presets are ``src/tendrilsim/data/materials/nitinol_table3.toml`` (the default: the
+paper's Table 3 with Brinson's 1993 annealed-NiTi detwinning constants) and ``flexinol.toml``
+(Dynalloy's trained Flexinol LT actuator wire: detwinning derived from the vendor's 70 MPa / 4 %
+rule, docs/design.md); their comments name the source of every value.
 """
 
 from __future__ import annotations
@@ -43,6 +46,7 @@ __all__ = [
     "SMAMaterial",
     "get_material",
     "load_material",
+    "flexinol",
     "nitinol_table3",
 ]
 
@@ -76,7 +80,10 @@ _PROPERTIES: dict[str, tuple[str, bool]] = {
 }
 
 #: preset name -> data file under ``tendrilsim/data/materials``
-MATERIALS: dict[str, str] = {"nitinol_table3": "nitinol_table3.toml"}
+MATERIALS: dict[str, str] = {
+    "nitinol_table3": "nitinol_table3.toml",
+    "flexinol": "flexinol.toml",
+}
 
 
 @dataclass(frozen=True)
@@ -407,6 +414,12 @@ def load_material(path: str | Path) -> SMAMaterial:
 def nitinol_table3() -> SMAMaterial:
     """The paper's Table 3 NiTi, completed with the typical values named in its data file."""
     return get_material("nitinol_table3")
+
+
+def flexinol() -> SMAMaterial:
+    """Dynalloy's trained Flexinol LT (70 degC) actuator wire: vendor data, detwinning derived
+    from the vendor's 70 MPa / about 4 % rule (sources in its data file and docs/design.md)."""
+    return get_material("flexinol")
 
 
 @cache
