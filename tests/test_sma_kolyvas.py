@@ -20,7 +20,7 @@ import math
 
 import pytest
 
-from tendrilsim.mechanics.materials import nitinol_table3
+from tendrilsim.mechanics.materials import flexinol, nitinol_table3
 from tendrilsim.mechanics.sma import SMASpring
 
 GF = 9.80665e-3  # N per gram-force
@@ -117,3 +117,104 @@ def test_transformation_temperatures_and_stress_rate_against_table3() -> None:
     rate = K_STRESS_RATE * GF * math.sqrt(3) * 8 * D_COIL / (math.pi * D_WIRE**3)
     assert rate / 1e6 == pytest.approx(11.92, abs=0.01)
     assert mat.stress_rate_martensite < rate < mat.stress_rate_austenite
+
+
+@pytest.fixture(scope="module")
+def flexinol_spring() -> SMASpring:
+    return SMASpring.from_geometry(D_WIRE, D_COIL, COILS, FREE_LENGTH, flexinol())
+
+
+def test_the_flexinol_preset_against_the_trained_springs(flexinol_spring: SMASpring) -> None:
+    """The ``flexinol`` preset (detwinning 28.7 -> 70 MPa up to 4 %, derived from Dynalloy's wire
+    rules; moduli as Table 3) in the same spring. Rates unchanged (725.9 / 270.3 N/m: the vendor
+    publishes no moduli). Detwinning starts at 28.7 MPa / sqrt(3) in shear: 25.51 gf (Kolyvas 110
+    gf, -77 %) and ends at 62.23 gf (460 gf) after sqrt(3) 4 % = 40.64 mm of deflection (24 mm).
+    At the rig's 12.78 mm the cold spring pulls 0.352 N (Kolyvas 2.397 N, -85 %; Table 3 0.955
+    N). Their 2.397 N is a Wahl shear stress of 193.8 MPa (C = 6.765, K_W = 1.2210): 2.8x the
+    vendor's 70 MPa cooling-deformation rule (0.866 N for this spring) and above even its 172 MPa
+    heating-pull rule (2.127 N). No constants derived from the vendor's rules reach it."""
+    s = flexinol_spring
+    fps = math.pi * D_WIRE**3 / (8 * D_COIL)
+    assert float(s.stiffness(0.0)) == pytest.approx(725.93, abs=0.01)
+    assert float(s.stiffness(1.0)) == pytest.approx(270.29, abs=0.01)
+    f_start = float(s.detwin_start) * fps
+    assert f_start == pytest.approx(28.7e6 / math.sqrt(3) * fps, rel=1e-12)
+    assert f_start / GF == pytest.approx(25.51, abs=0.01)
+    assert float(s.detwin_finish) * fps / GF == pytest.approx(62.23, abs=0.01)
+    plateau = float(s.strain_limit / s.strain_per_length)
+    assert plateau * 1e3 == pytest.approx(math.sqrt(3) * 0.04 * math.pi * COILS * D_COIL**2
+                                          / D_WIRE * 1e3)  # fmt: skip
+    assert plateau * 1e3 == pytest.approx(40.64, abs=0.01)
+    ours = float(s.force(FREE_LENGTH + K_DEFLECTION * 1e-3, 1.0, 0.0))
+    assert ours == pytest.approx(0.3519, abs=1e-4)
+    assert ours / 2.397 - 1 == pytest.approx(-0.853, abs=0.001)
+    assert float(s.index) == pytest.approx(6.7647, abs=1e-4)
+    assert float(s.shear_stress(2.397)) / 1e6 == pytest.approx(193.8, abs=0.1)
+    assert float(s.force_at_shear_stress(70e6)) == pytest.approx(0.866, abs=0.001)
+    assert float(s.force_at_shear_stress(172e6)) == pytest.approx(2.127, abs=0.001)
+
+
+# the rig's plane: anchors on the vertices of an equilateral triangle of side 36 mm, the node at
+# its centroid, 2 mm of fittings between anchor and spring (Kolyvas's initializationFile.m)
+_R = 36e-3 / math.sqrt(3)
+_ANCHORS = [(_R * math.cos(a), _R * math.sin(a)) for a in (math.pi / 2, 7 * math.pi / 6,
+                                                            11 * math.pi / 6)]  # fmt: skip
+
+
+def _node_with_one_spring_hot(s: SMASpring) -> tuple[float, list[float], list[float]]:
+    """All three springs cold at the symmetric point (each 12.78 mm past free length, loaded
+    from zero), then spring 0 fully hot (xi = 0, its memory recovered) and the two others cold,
+    loaded further from the memory they hold. By symmetry the node moves toward anchor 0 along
+    the y axis: the balance there solved by brentq; the 2-D net force at that node is then
+    checked to vanish. Returns (node displacement, lengths, forces), m and N."""
+    import numpy as np
+    from scipy.optimize import brentq
+
+    q = np.array(_ANCHORS)
+    fit = 2e-3
+    m0 = float(s.update_memory(_R - fit, 1.0, 1.0, 0.0))
+    xi, mem = (0.0, 1.0, 1.0), (0.0, m0, m0)
+
+    def forces(p: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        v = q - p
+        dist = np.linalg.norm(v, axis=1)
+        f = np.array([float(s.force(dist[j] - fit, xi[j], mem[j])) for j in range(3)])
+        return (f[:, None] * v / dist[:, None]).sum(axis=0), dist - fit, f
+
+    y = brentq(lambda y: float(forces(np.array([0.0, y]))[0][1]), 0.0, _R - fit - 1e-4,
+               xtol=1e-15)  # fmt: skip
+    net, lengths, f = forces(np.array([0.0, y]))
+    assert np.abs(net).max() < 1e-9 * f.max()
+    return y, list(lengths), list(f)
+
+
+def test_three_springs_at_120_deg_one_hot_two_cold() -> None:
+    """The planar device, one spring hot and two cold (quasi-static, the model's force law).
+    Table 3 NiTi: the node moves 10.66 mm toward the hot spring's anchor; the hot spring is then
+    2.12 mm past its free length and pulls 1.542 N (Wahl shear 124.7 MPa, inside the 172 MPa
+    rule); each cold one 19.70 mm and 1.015 N, at 40.53 deg to the axis there (60 deg at the
+    centroid; balance: 1.542 = 2 x 1.015 x cos 40.53 deg). flexinol: 11.89 mm, hot 0.899 mm past
+    free length and 0.652 N (52.8 MPa), cold 20.64 mm and 0.419 N at 38.94 deg. Nothing
+    published to compare with was reachable: Kolyvas's repository holds no measured node
+    positions; its controller's targets lie lj/10 = 3.6 mm from the centroid
+    (``referencePoints``, between the anchors, reached by partial heating), so either preset
+    moves the node farther than that with one spring fully hot. Not a validation."""
+
+    for mat, disp, (l_hot, l_cold), (f_hot, f_cold), tau_hot in (
+        (nitinol_table3(), 10.660, (8.125, 25.698), (1.5424, 1.0147), 124.7),
+        (flexinol(), 11.886, (6.899, 26.641), (0.6523, 0.4193), 52.8),
+    ):
+        s = SMASpring.from_geometry(D_WIRE, D_COIL, COILS, FREE_LENGTH, mat)
+        y, lengths, f = _node_with_one_spring_hot(s)
+        assert y * 1e3 == pytest.approx(disp, abs=1e-3)
+        assert lengths[0] * 1e3 == pytest.approx(l_hot, abs=1e-3)
+        assert lengths[1] == pytest.approx(lengths[2], rel=1e-12)  # symmetric
+        assert lengths[1] * 1e3 == pytest.approx(l_cold, abs=1e-3)
+        assert f[0] == pytest.approx(f_hot, abs=1e-4)
+        assert f[1] == pytest.approx(f_cold, abs=1e-4)
+        assert float(s.shear_stress(f[0])) / 1e6 == pytest.approx(tau_hot, abs=0.1)
+        # the balance along the axis by hand: F_hot = 2 F_cold cos(angle of a cold spring)
+        ax, ay = _ANCHORS[1]
+        cos_b = (y - ay) / math.hypot(ax, y - ay)
+        assert f[0] == pytest.approx(2 * f[1] * cos_b, rel=1e-9)
+        assert y > 36e-3 / 10  # beyond the controller's 3.6 mm targets

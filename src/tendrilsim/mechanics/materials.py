@@ -44,9 +44,9 @@ from tendrilsim.units import to_si
 __all__ = [
     "MATERIALS",
     "SMAMaterial",
+    "flexinol",
     "get_material",
     "load_material",
-    "flexinol",
     "nitinol_table3",
 ]
 
