@@ -3,24 +3,28 @@
 1. Flexinol wires: the heating pull force at 172 MPa and the cooling time in still air, stress-free
    and under the vendor's 70 MPa and 172 MPa, with the vendor's definition (the last 0.5 % of the
    stroke left out), against Dynalloy's wire table (0.004, 0.006, 0.010 and 0.020 inch, "LT" 70 degC
-   alloy, each driven with the table's current for a 1 s contraction).
+   alloy, each driven with the table's current for a 1 s contraction); for both material
+   presets, ``nitinol_table3`` (the default) and ``flexinol`` (trained wire), with the stroke of
+   each wire under dead loads at the 70 and 172 MPa rules.
 2. The paper's section-module spring against its antagonist: rates, operating points, stroke,
    hinge angle at the 12 mm lever of issue 18, Wahl-corrected stresses, the vendor's spring rules,
    and the work per cycle.
 
-Run: ``python examples/sma_load.py`` (about 10 s).
+Run: ``python examples/sma_load.py`` (about 20 s).
 """
 
 from __future__ import annotations
 
 import math
 
-from tendrilsim.mechanics.materials import nitinol_table3
+from tendrilsim.mechanics.materials import SMAMaterial, flexinol, nitinol_table3
 from tendrilsim.mechanics.sma import (
     LinearLoad,
     SMASpring,
     SMAWire,
+    SMAWireActuator,
     actuator_design,
+    current_for_time,
     get_device,
     simulate_sma,
 )
@@ -37,14 +41,18 @@ FLEXINOL = [
 ]
 
 
-def wires() -> None:
-    mat = nitinol_table3()
-    print("Flexinol wire (100 mm), Table 3 NiTi (As/Af 68/80, Ms/Mf 52/42 degC), still air:")
+def wires(mat: SMAMaterial) -> None:
+    c = [t - 273.15 for t in (mat.austenite_start, mat.austenite_finish)]
+    m = [t - 273.15 for t in (mat.martensite_start, mat.martensite_finish)]
+    print(
+        f"Flexinol wire (100 mm), {mat.name} (As/Af {c[0]:g}/{c[1]:g}, Ms/Mf {m[0]:g}/{m[1]:g} "
+        "degC), still air:"
+    )
     print("  (* table value not confirmed from a stored source; see docs/paper-comparison.md)")
     print(
         f"  {'d [mm]':>7} {'pull@172 [N]':>12} {'table [N]':>9} {'finish [s]':>10} "
-        f"{'progress':>8} {'cool 0 MPa':>10} {'70 MPa':>7} {'172 MPa':>8} "
-        f"{'(0.5 % left out)':>16} {'table':>6}"
+        f"{'progress':>8} {'@172 MPa':>8} {'I for 1 s':>9} {'cool 0 MPa':>10} {'70 MPa':>7} "
+        f"{'172 MPa':>8} {'(0.5 % left out)':>16} {'table':>6}"
     )
     for d_in, grams, mA, t_table in FLEXINOL:
         d = d_in * 25.4e-3
@@ -52,15 +60,52 @@ def wires() -> None:
         w = SMAWire(d, 0.1, mat)
         profile = f"{mA / 1000:g} A for 1 s"
         runs = {s: simulate_sma(w, profile, stress=s * 1e6) for s in (0, 70, 172)}
-        vendor = runs[172].cooling_time_to(0.995)
         star = "" if d_in == 0.004 else "*"  # only the 0.004 inch row is confirmed
+
+        def cool(stress: int) -> str:
+            # a run that never began to transform has no cooling time to report
+            return f"{runs[stress].cooling_time:.3g}" if runs[stress].max_progress > 0 else "n/a"
+
+        hot = runs[172]
+        vendor = f"{hot.cooling_time_to(0.995):.3g}" if hot.max_progress > 0.005 else "n/a"
         print(
             f"  {d * 1e3:7.3f} {172e6 * area:12.3f} {grams * 9.80665e-3:8.3f}{star or ' '} "
             f"{runs[0].time_to_finish:10.3g} {runs[0].max_progress:8.0%} "
-            f"{runs[0].cooling_time:10.3g} "
-            f"{runs[70].cooling_time:7.3g} {runs[172].cooling_time:8.3g} {vendor:16.3g} "
+            f"{hot.max_progress:8.0%} {current_for_time(w, 1.0):9.3g} "
+            f"{cool(0):>10} {cool(70):>7} {cool(172):>8} {vendor:>16} {t_table:6.3g}{star}"
+        )
+    strokes = []
+    for stress in (70e6, 172e6):
+        w = SMAWireActuator.from_geometry(0.508e-3, 0.1, mat)
+        load = LinearLoad.dead(stress * math.pi * 0.508e-3**2 / 4)
+        strokes.append(f"{actuator_design(w, load).stroke / 0.1:.3%} at {stress / 1e6:g} MPa")
+    print(f"  dead-load stroke (any diameter): {', '.join(strokes)} (vendor: 3-5 %)\n")
+
+
+def wires_one_second(mat: SMAMaterial) -> None:
+    """Each wire driven with the current that finishes its transformation in 1 s under the
+    load (the model's own "current for a 1 s contraction"), then cooled under the same load."""
+    print(f"  {mat.name}: each wire driven with the model's current for a 1 s contraction")
+    print(
+        f"  {'d [mm]':>7} {'table I [A]':>11} {'I 0 MPa':>8} {'70 MPa':>7} {'172 MPa':>8} "
+        f"{'cool 0 MPa':>10} {'70 MPa':>7} {'172 MPa':>8} {'70, 0.5 % left out':>18} "
+        f"{'table':>6}"
+    )
+    for d_in, _grams, mA, t_table in FLEXINOL:
+        d = d_in * 25.4e-3
+        w = SMAWire(d, 0.1, mat)
+        star = "" if d_in == 0.004 else "*"
+        amps, runs = {}, {}
+        for stress in (0, 70, 172):
+            amps[stress] = current_for_time(w, 1.0, stress=stress * 1e6)
+            runs[stress] = simulate_sma(w, amps[stress], stress=stress * 1e6)
+        print(
+            f"  {d * 1e3:7.3f} {mA / 1000:10.3g}{star or ' '} {amps[0]:8.3g} {amps[70]:7.3g} "
+            f"{amps[172]:8.3g} {runs[0].cooling_time:10.3g} {runs[70].cooling_time:7.3g} "
+            f"{runs[172].cooling_time:8.3g} {runs[70].cooling_time_to(0.995):18.3g} "
             f"{t_table:6.3g}{star}"
         )
+    print()
 
 
 def antagonist() -> None:
@@ -88,5 +133,7 @@ def antagonist() -> None:
 
 
 if __name__ == "__main__":
-    wires()
+    wires(nitinol_table3())
+    wires(flexinol())
+    wires_one_second(flexinol())
     antagonist()

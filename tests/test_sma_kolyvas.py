@@ -16,6 +16,7 @@ and state each gap as a number, so that a change of the model that moves a gap f
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import pytest
@@ -132,8 +133,17 @@ def test_the_flexinol_preset_against_the_trained_springs(flexinol_spring: SMASpr
     At the rig's 12.78 mm the cold spring pulls 0.352 N (Kolyvas 2.397 N, -85 %; Table 3 0.955
     N). Their 2.397 N is a Wahl shear stress of 193.8 MPa (C = 6.765, K_W = 1.2210): 2.8x the
     vendor's 70 MPa cooling-deformation rule (0.866 N for this spring) and above even its 172 MPa
-    heating-pull rule (2.127 N). No constants derived from the vendor's rules reach it."""
+    heating-pull rule (2.127 N). No constants derived from the vendor's rules reach it: read as
+    shear stresses (the spring pages quote the same 172 / 70 MPa), the plateau gives 0.596 N.
+    Electrics with Dynalloy's 100 / 80 uohm cm: 0.424 / 0.340 ohm (their 0.35 ohm: +21 % / -3 %);
+    heat capacity with 0.2 cal/(g K): 0.0956 J/K (theirs 1.21x)."""
     s = flexinol_spring
+    w = s.wire
+    area = math.pi * D_WIRE**2 / 4
+    assert w.resistance(0.0) == pytest.approx(100e-8 * w.length / area, rel=1e-12)
+    assert w.resistance(0.0) == pytest.approx(0.4245, abs=1e-4)
+    assert w.resistance(1.0) == pytest.approx(0.3396, abs=1e-4)
+    assert K_HEAT_CAPACITY / w.heat_capacity == pytest.approx(1.21, abs=0.01)
     fps = math.pi * D_WIRE**3 / (8 * D_COIL)
     assert float(s.stiffness(0.0)) == pytest.approx(725.93, abs=0.01)
     assert float(s.stiffness(1.0)) == pytest.approx(270.29, abs=0.01)
@@ -152,6 +162,20 @@ def test_the_flexinol_preset_against_the_trained_springs(flexinol_spring: SMASpr
     assert float(s.shear_stress(2.397)) / 1e6 == pytest.approx(193.8, abs=0.1)
     assert float(s.force_at_shear_stress(70e6)) == pytest.approx(0.866, abs=0.001)
     assert float(s.force_at_shear_stress(172e6)) == pytest.approx(2.127, abs=0.001)
+    # the vendor's spring rules read as shear stresses (28.7 / 70 MPa in shear, not / sqrt(3)):
+    # still 0.596 N at the rig's deflection, -75 %
+    r3 = math.sqrt(3)
+    mat = flexinol()
+    shear_read = dataclasses.replace(
+        mat,
+        detwinning_start_stress=mat.detwinning_start_stress * r3,
+        detwinning_finish_stress=mat.detwinning_finish_stress * r3,
+    )
+    s2 = SMASpring.from_geometry(D_WIRE, D_COIL, COILS, FREE_LENGTH, shear_read)
+    assert float(s2.detwin_start) == pytest.approx(28.7e6, rel=1e-12)
+    f2 = float(s2.force(FREE_LENGTH + K_DEFLECTION * 1e-3, 1.0, 0.0))
+    assert f2 == pytest.approx(0.5957, abs=1e-4)
+    assert f2 / 2.397 - 1 == pytest.approx(-0.751, abs=0.001)
 
 
 # the rig's plane: anchors on the vertices of an equilateral triangle of side 36 mm, the node at
