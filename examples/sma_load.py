@@ -62,17 +62,17 @@ def wires(mat: SMAMaterial) -> None:
         runs = {s: simulate_sma(w, profile, stress=s * 1e6) for s in (0, 70, 172)}
         star = "" if d_in == 0.004 else "*"  # only the 0.004 inch row is confirmed
 
-        def cool(stress: int) -> str:
-            # a run that never began to transform has no cooling time to report
-            return f"{runs[stress].cooling_time:.3g}" if runs[stress].max_progress > 0 else "n/a"
-
+        # a run that never began to transform has no cooling time to report
+        cool = {
+            k: f"{r.cooling_time:.3g}" if r.max_progress > 0 else "n/a" for k, r in runs.items()
+        }
         hot = runs[172]
         vendor = f"{hot.cooling_time_to(0.995):.3g}" if hot.max_progress > 0.005 else "n/a"
         print(
             f"  {d * 1e3:7.3f} {172e6 * area:12.3f} {grams * 9.80665e-3:8.3f}{star or ' '} "
             f"{runs[0].time_to_finish:10.3g} {runs[0].max_progress:8.0%} "
             f"{hot.max_progress:8.0%} {current_for_time(w, 1.0):9.3g} "
-            f"{cool(0):>10} {cool(70):>7} {cool(172):>8} {vendor:>16} {t_table:6.3g}{star}"
+            f"{cool[0]:>10} {cool[70]:>7} {cool[172]:>8} {vendor:>16} {t_table:6.3g}{star}"
         )
     strokes = []
     for stress in (70e6, 172e6):

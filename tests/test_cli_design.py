@@ -277,6 +277,7 @@ def test_sma_forces_of_a_flexinol_wire(capsys):
     assert f["loaded_cooling_time"] == pytest.approx(ref.cooling_time, rel=0.01)
     assert f["work_per_cycle"] == pytest.approx(f["load_force"] * f["stroke"], rel=1e-12)
     assert any("does not detwin" in n for n in f["notes"])  # 70 MPa < Brinson's 100 MPa
+    assert any("--material flexinol" in n for n in f["notes"])  # the trained-wire preset
 
 
 def test_sma_forces_of_the_paper_spring_against_its_antagonist(tmp_path, capsys):

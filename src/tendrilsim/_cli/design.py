@@ -962,6 +962,13 @@ def _sma_forces(
             "the cold load does not detwin the martensite (stress below the detwinning start): "
             "the stroke is only the elastic difference of the two phases"
         )
+        s_s, s_d = mat.detwinning_start_stress, mat.deformation_stress
+        if s_s is not None and s_d is not None and s_s > s_d:
+            notes.append(
+                f"this material detwins from {s_s / 1e6:.4g} MPa, above its {s_d / 1e6:.4g} MPa "
+                "cooling deformation rule; trained actuator wire detwins lower: --material "
+                "flexinol (docs/design.md, Materials)"
+            )
     if float(run.martensite_fraction.min()) >= 1.0:
         As = mat.at_stress(float(run.stress.max())).austenite_start
         notes.append(

@@ -418,7 +418,16 @@ def nitinol_table3() -> SMAMaterial:
 
 def flexinol() -> SMAMaterial:
     """Dynalloy's trained Flexinol LT (70 degC) actuator wire: vendor data, detwinning derived
-    from the vendor's 70 MPa / about 4 % rule (sources in its data file and docs/design.md)."""
+    from the vendor's 70 MPa / about 4 % rule (sources in its data file and docs/design.md).
+
+    Examples
+    --------
+    >>> m = flexinol()
+    >>> m.detwinning_start_stress / 1e6, m.detwinning_finish_stress / 1e6   # MPa
+    (28.7, 70.0)
+    >>> m.max_transformation_strain, round(m.austenite_start - 273.15, 2)   # 4 %, the 70 degC LT
+    (0.04, 70.0)
+    """
     return get_material("flexinol")
 
 
