@@ -220,9 +220,9 @@ def test_three_springs_at_120_deg_one_hot_two_cold() -> None:
     centroid; balance: 1.542 = 2 x 1.015 x cos 40.53 deg). flexinol: 11.89 mm, hot 0.899 mm past
     free length and 0.652 N (52.8 MPa), cold 20.64 mm and 0.419 N at 38.94 deg. Nothing
     published to compare with was reachable: Kolyvas's repository holds no measured node
-    positions; its controller's targets lie lj/10 = 3.6 mm from the centroid
-    (``referencePoints``, between the anchors, reached by partial heating), so either preset
-    moves the node farther than that with one spring fully hot. Not a validation."""
+    positions; its simulation's controller steers the node to ``referencePoints`` lj/10 =
+    3.6 mm from the centroid, each opposite one anchor; with one spring fully hot either preset
+    moves the node about 3x that far (toward an anchor). Not a validation."""
 
     for mat, disp, (l_hot, l_cold), (f_hot, f_cold), tau_hot in (
         (nitinol_table3(), 10.660, (8.125, 25.698), (1.5424, 1.0147), 124.7),
