@@ -110,6 +110,33 @@ def recompute(sc: RobotScenario, r: RobotResult) -> dict[str, np.ndarray]:
     return out
 
 
+def contact_torques(sc: RobotScenario, r: RobotResult) -> np.ndarray:
+    """``a . sum_e (M_e - p x F_e)`` about every hinge from the recorded contact forces on the
+    elements it turns (upper element of its module and all beyond), (N, n, H), N m."""
+    mods = sc.robot.modules
+    n, H = len(mods), r.angle.shape[2]
+    F = np.asarray(r.contact_element_force)
+    M = np.asarray(r.contact_element_moment)
+    out = np.zeros((r.time.shape[0], n, H))
+    for k in range(r.time.shape[0]):
+        fr = r.frames_at(int(k))
+        for j, m in enumerate(mods):
+            pre = fr[2 * j] @ np.array(
+                [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, m.hinge], [0, 0, 0, 1.0]]
+            )
+            p = pre[:3, 3]
+            Fd = F[k, 2 * j + 1 :].sum(axis=0)
+            Md = M[k, 2 * j + 1 :].sum(axis=0)
+            for h in range(H):
+                if h == 0:
+                    axis = pre[:3, 1]
+                else:
+                    ta = float(r.angle[k, j, 0])
+                    axis = -(math.cos(ta) * pre[:3, 0] - math.sin(ta) * pre[:3, 2])
+                out[k, j, h] = float(axis @ (Md - _cross(p, Fd)))
+    return out
+
+
 def check_balance(sc: RobotScenario, r: RobotResult, tol: float = 1e-8) -> float:
     """Assert the balance and the reactions' admissibility; return the largest |residual|, N m."""
     rc = recompute(sc, r)
@@ -122,6 +149,11 @@ def check_balance(sc: RobotScenario, r: RobotResult, tol: float = 1e-8) -> float
     )[rows]  # fmt: skip
     worst = float(np.max(np.abs(res)))
     assert worst < tol, worst
+    # the contact torques are those of one set of contact forces: recomputed about every hinge
+    # from the recorded force and moment on each element (every element the hinge turns)
+    ct = contact_torques(sc, r)
+    np.testing.assert_allclose(rec["contact"][rows], ct[rows], rtol=0, atol=1e-9)
+    assert np.all(r.contact_force[rows] >= 0.0)
     # the recorded terms are the recomputed ones
     for k in ("spring", "gravity", "payload", "damping"):
         np.testing.assert_allclose(rec[k][rows], rc[k][rows], rtol=0, atol=1e-10)

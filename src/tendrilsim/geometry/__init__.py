@@ -34,7 +34,12 @@ from tendrilsim.geometry._kernels import (
     sphere_contact_batch,
     sphere_sdf_batch,
 )
-from tendrilsim.geometry._self import chain_self_distance, segment_segment_distance
+from tendrilsim.geometry._self import (
+    chain_close_pairs,
+    chain_self_distance,
+    segment_pairs_closest,
+    segment_segment_distance,
+)
 from tendrilsim.geometry._shapes import ClosestPoints, Cylinder, Obstacle, Plane, Sphere
 
 __all__ = [
@@ -43,6 +48,7 @@ __all__ = [
     "Obstacle",
     "Plane",
     "Sphere",
+    "chain_close_pairs",
     "chain_self_distance",
     "cylinder_clearance_batch",
     "cylinder_contact_batch",
@@ -59,6 +65,7 @@ __all__ = [
     "segment_cylinder_clearance",
     "segment_cylinder_contact",
     "segment_cylinder_min",
+    "segment_pairs_closest",
     "segment_plane_clearance",
     "segment_plane_contact",
     "segment_plane_min",

@@ -3,7 +3,10 @@ ContactForce`): the histories a robot result records and the summary's numbers a
 
 Per module and sample: the sum of the normal forces on its two links (N), the magnitude of the
 summed friction force (N), the total contact force vector (N), the normal-force-weighted mean
-contact point (m; NaN where nothing touches) and whether any of its contacts slides.
+contact point (m; NaN where nothing touches) and whether any of its contacts slides. Per element
+(basal, upper) and sample: the total contact force and its moment about the world origin, from
+which the contacts' torque about any hinge follows exactly (``a . sum_e (M_e - p x F_e)`` over
+the elements the hinge turns).
 """
 
 from __future__ import annotations
@@ -22,11 +25,15 @@ CONTACT_ARRAYS = {
     "contact_vector": "N (total contact force on the module, world frame)",
     "contact_point": "m (normal-force-weighted mean contact point; NaN: no contact)",
     "contact_slipping": "bool (a contact of the module slides)",
+    "contact_element_force": "N (total contact force on each element, basal 2 j, upper 2 j + 1, "
+    "world frame)",
+    "contact_element_moment": "N m (moment of those forces about the world origin, world frame)",
 }
 
 
 def module_contacts(contacts: Sequence[Any], n: int) -> dict[str, NDArray[Any]]:
-    """One sample of the contact arrays from a list of contacts: shapes (n,) and (n, 3).
+    """One sample of the contact arrays from a list of contacts: shapes (n,), (n, 3) and, per
+    element, (2 n, 3).
 
     ``contact_force`` is the sum of the normal forces on each module (the result's array of
     that name), the others those of :data:`CONTACT_ARRAYS`."""
@@ -35,15 +42,23 @@ def module_contacts(contacts: Sequence[Any], n: int) -> dict[str, NDArray[Any]]:
     fric = np.zeros((n, 3))
     moment = np.zeros((n, 3))
     slip = np.zeros(n, dtype=bool)
-    for c in contacts:
-        j = int(c.module)
-        fn = float(c.normal_force)
-        f_t = np.asarray(c.friction, dtype=float)
-        normal[j] += fn
-        fric[j] += f_t
-        force[j] += fn * np.asarray(c.normal, dtype=float) + f_t
-        moment[j] += fn * np.asarray(c.point, dtype=float)
-        slip[j] |= bool(c.slipping)
+    e_force = np.zeros((2 * n, 3))
+    e_moment = np.zeros((2 * n, 3))
+    if contacts:
+        j = np.array([int(c.module) for c in contacts], dtype=np.int64)
+        e = 2 * j + np.array([c.element == "upper" for c in contacts], dtype=np.int64)
+        fn = np.array([float(c.normal_force) for c in contacts])
+        f_t = np.array([np.asarray(c.friction, dtype=float) for c in contacts]).reshape(-1, 3)
+        nv = np.array([np.asarray(c.normal, dtype=float) for c in contacts]).reshape(-1, 3)
+        pt = np.array([np.asarray(c.point, dtype=float) for c in contacts]).reshape(-1, 3)
+        fv = fn[:, None] * nv + f_t
+        np.add.at(normal, j, fn)
+        np.add.at(fric, j, f_t)
+        np.add.at(force, j, fv)
+        np.add.at(moment, j, fn[:, None] * pt)
+        np.logical_or.at(slip, j, np.array([bool(c.slipping) for c in contacts]))
+        np.add.at(e_force, e, fv)
+        np.add.at(e_moment, e, np.cross(pt, fv))
     point = np.full((n, 3), np.nan)
     on = normal > 0
     point[on] = moment[on] / normal[on, None]
@@ -53,6 +68,8 @@ def module_contacts(contacts: Sequence[Any], n: int) -> dict[str, NDArray[Any]]:
         "contact_vector": force,
         "contact_point": point,
         "contact_slipping": slip,
+        "contact_element_force": e_force,
+        "contact_element_moment": e_moment,
     }
 
 

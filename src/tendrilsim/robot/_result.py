@@ -17,8 +17,7 @@ name                        shape           meaning
 ``touching``                (N, n)          whether the module's switch is pressed
 ``memory``                  (N, n, H, 2)    each spring's transformation strain (the force
                                             element's phase history; 0: never detwinned)
-``contact_force``           (N, n)          normal force of the contacts on each module, N (the
-                                            statics: of the contact that blocks a hinge)
+``contact_force``           (N, n)          normal force of the contacts on each module, N
 ``torque_<term>``           (N, n, H)       every torque about every hinge, N m, for each term
                                             of ``TORQUE_TERMS`` (spring, gravity, payload,
                                             table, friction, damping, contact, stop); their sum
@@ -33,6 +32,11 @@ name                        shape           meaning
                                             friction, world frame), N
 ``contact_point``           (N, n, 3)       its mean point (normal-force weighted), m; NaN: none
 ``contact_slipping``        (N, n)          whether a contact of the module slides
+``contact_element_force``   (N, 2 n, 3)     total contact force on each element (basal 2 j,
+                                            upper 2 j + 1; world frame), N
+``contact_element_moment``  (N, 2 n, 3)     its moment about the world origin, N m: the
+                                            contacts' torque about hinge j (axis a, point p) is
+                                            ``a . sum_e (M_e - p x F_e)`` over e >= 2 j + 1
 ==========================  ==============  =================================================
 
 ``summary.json``: the outcome, the per-module table and the totals (see ``docs/robot.md``).
@@ -108,6 +112,8 @@ UNITS = {
     "contact_vector": "N",
     "contact_point": "m",
     "contact_slipping": "bool",
+    "contact_element_force": "N",
+    "contact_element_moment": "N*m",
 }
 
 
@@ -144,6 +150,8 @@ class RobotResult:
     contact_vector: NDArray[np.float64] | None = None
     contact_point: NDArray[np.float64] | None = None
     contact_slipping: NDArray[np.bool_] | None = None
+    contact_element_force: NDArray[np.float64] | None = None
+    contact_element_moment: NDArray[np.float64] | None = None
 
     @property
     def outcome(self) -> str:
@@ -358,6 +366,8 @@ def build_result(
         contact_vector=np.asarray(rec.contacts["contact_vector"]),
         contact_point=np.asarray(rec.contacts["contact_point"]),
         contact_slipping=np.asarray(rec.contacts["contact_slipping"], dtype=bool),
+        contact_element_force=np.asarray(rec.contacts["contact_element_force"]),
+        contact_element_moment=np.asarray(rec.contacts["contact_element_moment"]),
     )  # fmt: skip
     for j in range(n):  # heating still on at the end
         for h in range(sim.H):

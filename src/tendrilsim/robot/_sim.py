@@ -190,21 +190,23 @@ class RobotSimulator:
                 m = self.mods[j]
                 gap = float(cp.clearance[q]) - m.radius - m.sensors.threshold
                 if gap <= _TOUCH_TOL and gap < best[j]:
-                    d = -cp.normal[q]  # from the module toward the shape
-                    F = frames[2 * j]  # the switches sit on the basal element
-                    dx, dy = float(d @ F[:3, 0]), float(d @ F[:3, 1])
-                    if self.H == 1:
-                        side = (1 if dx > 0 else -1) if abs(dx) >= abs(dy) else 0
-                    else:
-                        side = (
-                            (1 if dx > 0 else -1) if abs(dx) >= abs(dy) else (2 if dy > 0 else -2)
-                        )
+                    side = self.side_of(frames, j, -cp.normal[q])
                     if side == 0:
                         continue  # a contact on the front or back face: no lateral switch there
                     best[j] = gap
                     pressed[j] = True
                     info[j] = (side, si, cp.on_segment[q].copy(), cp.normal[q].copy())
         return pressed, info
+
+    def side_of(self, frames: NDArray[np.float64], j: int, d: NDArray[np.float64]) -> int:
+        """The lateral side of module ``j`` that faces the direction ``d`` (from the module toward
+        what it touches): +1, -1 (+2, -2 in 3d) along its basal element's x (y) axis, where its
+        switches sit; 0 on the front or back face of a planar module."""
+        F = frames[2 * j]
+        dx, dy = float(d @ F[:3, 0]), float(d @ F[:3, 1])
+        if self.H == 1:
+            return (1 if dx > 0 else -1) if abs(dx) >= abs(dy) else 0
+        return (1 if dx > 0 else -1) if abs(dx) >= abs(dy) else (2 if dy > 0 else -2)
 
     # ---------------------------------------------------------------------------------------------
     def _self_gap(self, frames: NDArray[np.float64]) -> float:

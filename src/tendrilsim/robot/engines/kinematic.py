@@ -28,6 +28,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from tendrilsim._registry import Registry
+from tendrilsim.robot.engines._contact_set import (
+    ContactSet,
+    _cross,
+    contacts_at,
+    find_contacts,
+    gap_jacobian,
+)
 from tendrilsim.robot.engines._protocol import (
     ENGINES,
     TORQUE_TERMS,
@@ -52,13 +59,36 @@ BALANCE_TOL = 1e-10
 MAX_SWEEPS = 60
 #: clearance counted as "not passing into a shape", m (the simulator's own)
 _TOUCH_TOL = 1e-9
+#: contacts at most this far apart enter the contact solve, m
+CONTACT_WITHIN = 1e-7
+#: an active contact's gap counts as closed below this, m
+CONTACT_GAP_TOL = 1e-12
+#: an inactive contact that overlaps by more than this is added, m
+CONTACT_PEN_TOL = 1e-8
+#: a contact force below minus this pulls and is released, N
+CONTACT_FORCE_TOL = 1e-9
+#: Newton steps and active-set changes of the contact solve, at most
+CONTACT_ITERATIONS = 150
+#: the contacts' geometric stiffness is reused while no hinge has turned more than this, rad
+STIFFNESS_REUSE = 1e-3
+#: step halvings of the contact solve's line search
+CONTACT_HALVINGS = 12
+#: largest turn of a hinge in one Newton step of the contact solve, rad
+CONTACT_MAX_STEP = 0.3
 
 
-def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
-    """``a x b`` over the last axis (of length 3), broadcast; faster than ``np.cross``."""
-    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
-    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
-    return np.stack((a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0), axis=-1)
+def _independent(rows: FloatArray, row: FloatArray) -> bool:
+    """Whether ``row`` is outside the span of ``rows`` (k, m), to 1e-3 of its norm: a contact
+    whose gap the others already fix (two links meeting a shape at the node they share) adds no
+    equation."""
+    norm = float(np.sqrt(row @ row))
+    if norm <= 1e-14:
+        return False
+    if rows.shape[0] == 0:
+        return True
+    q, _ = np.linalg.qr(rows.T)
+    res = row - q @ (q.T @ row)
+    return float(np.sqrt(res @ res)) > 1e-3 * norm
 
 
 def _rodrigues_terms(a: FloatArray, v: FloatArray, g: FloatArray) -> tuple[float, float]:
@@ -203,6 +233,21 @@ class StaticsHinge:
         self.rate = np.array([m.actuator.rate for m in mods])
         self.block_dir = np.zeros((n, H))
         self.sweeps = 0
+        #: the contact forces of the last period (:meth:`_consistent`)
+        self.contacts: list[ContactForce] = []
+        #: whether the last contact solve converged
+        self.contact_converged = True
+        #: whether it needed the energy minimisation
+        self.minimised = False
+        #: the last period's contact forces by key (the next solve starts from them), N
+        self.last_forces: dict[tuple[int, int, int], float] = {}
+        self._solved: tuple[Any, ...] | None = None
+        #: per-contact geometric stiffness, reused while the pose, the set and the moving
+        #: hinges stay (:meth:`_contact_stiffness`)
+        self._stiff: tuple[Any, ...] | None = None
+        #: links at least this far apart along the chain may touch (the simulator's self gap)
+        width = 2.0 * float(sim.chain.radii.max())
+        self.self_separation = 2.0 * float(sim.chain.lengths.max()) + width
 
     # ------------------------------------------------------------------------------------------
     def _axes(self, frames: FloatArray, theta: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -485,6 +530,13 @@ class StaticsHinge:
                     th -= self.rate[j] * dt
                 th = min(max(th, -self.stop[j, h]), self.stop[j, h])
                 self._move(eng, int(j), h, th)
+        if self.last_forces:
+            # the chain lay on contacts at the end of the last period: solve the balance with
+            # them from there (the sweeps do not see the contacts' forces on the hinges before
+            # the ones they block, so they would move those hinges off the balance first)
+            warm = self._warm(eng, springs, theta_p, dt, k_rate)
+            if warm is not None:
+                return warm
         terms: dict[str, FloatArray] = {}
         moving = np.zeros((sim.n, sim.H), dtype=bool)
         for sweep in range(MAX_SWEEPS):
@@ -508,7 +560,669 @@ class StaticsHinge:
                 )
                 eng.blocked[j, h] = False
                 self._move(eng, int(j), int(h), target)
+        self.contacts = []
+        if np.any(eng.blocked):
+            terms = self._consistent(eng, springs, theta_p, dt, k_rate, terms)
         return terms
+
+    # ------------------------------------------------------------------------------------------
+    def _consistent(
+        self,
+        eng: KinematicEngine,
+        springs: SpringSet,
+        theta_p: FloatArray,
+        dt: float,
+        k_rate: FloatArray,
+        terms: dict[str, FloatArray],
+    ) -> dict[str, FloatArray]:
+        """Hinge angles and contact forces in balance together.
+
+        The sweeps leave every hinge that a shape (or the chain) blocks at the contact, with the
+        reaction that closes its own balance. A contact's force also turns every hinge before the
+        one it blocks, so those reactions are not one system of forces. From the sweeps' pose
+        this solves the hinges that move (sliding, or held by a contact) and the normal forces
+        ``lambda >= 0`` of the contacts that touch, together (:meth:`_kkt`)::
+
+            D(theta) + f + G(theta)^T lambda = 0     on the moving hinges
+            gap_i(theta) = 0                         on the active contacts
+
+        (``D`` the spring, gravity, payload and damping torques, ``f`` the friction against the
+        motion, ``G`` :func:`~tendrilsim.robot.engines._contact_set.gap_jacobian`), with the
+        complementarity conditions. Where that finds no balance near the sweeps' pose (a chain
+        that slides off a shape it cannot stand on), the step's incremental energy is minimised
+        instead (:meth:`_minimise`: the springs', gravity's, the damping's and the friction's,
+        with every contact and stop as a constraint), and the balance is then solved from the
+        minimum. ``torque_contact`` is ``G^T lambda``, the contacts' torques on every hinge, and
+        ``self.contacts`` the forces.
+        """
+        sim = self.sim
+        n, H = sim.n, sim.H
+        ideal = np.broadcast_to(self.ideal[:, None], (n, H)).copy()
+        theta = eng.theta
+        theta_start = theta.copy()
+        at_stop = (np.abs(theta) >= self.stop - 1e-12) & ~ideal
+        free = (eng.blocked | (theta != theta_p)) & ~at_stop & ~ideal
+        sgn = np.where(theta != theta_p, np.sign(theta - theta_p), 0.0)
+        active: list[tuple[int, int, int]] = []
+        lam: dict[tuple[int, int, int], float] = {}
+        converged = self._kkt(
+            eng, springs, theta_p, dt, k_rate, free, at_stop, ideal, sgn, active, lam,
+            CONTACT_ITERATIONS,
+        )  # fmt: skip
+        self.minimised = False
+        if not converged:
+            theta[:] = theta_start
+            sim.chain.frames_from(eng.frames, 0, theta)
+            self._minimise(eng, springs, theta_p, dt, ideal)
+            self.minimised = True
+            at_stop = (np.abs(theta) >= self.stop - 1e-9) & ~ideal
+            theta[at_stop] = np.copysign(self.stop, theta)[at_stop]
+            still = (np.abs(theta - theta_p) <= 1e-11) & ~at_stop & ~ideal
+            theta[still] = theta_p[still]
+            sim.chain.frames_from(eng.frames, 0, theta)
+            free = ~at_stop & ~ideal & ~still
+            sgn = np.where(theta != theta_p, np.sign(theta - theta_p), 0.0)
+            active.clear()
+            lam.clear()
+            converged = self._kkt(
+                eng, springs, theta_p, dt, k_rate, free, at_stop, ideal, sgn, active, lam,
+                CONTACT_ITERATIONS,
+            )  # fmt: skip
+        self.contact_converged = converged
+        return self._finish(
+            eng, springs, theta_p, dt, free, at_stop, ideal, sgn, active, lam, theta_start,
+            eng.blocked,
+        )  # fmt: skip
+
+    def _finish(
+        self,
+        eng: KinematicEngine,
+        springs: SpringSet,
+        theta_p: FloatArray,
+        dt: float,
+        free: NDArray[np.bool_],
+        at_stop: NDArray[np.bool_],
+        ideal: NDArray[np.bool_],
+        sgn: FloatArray,
+        active: list[tuple[int, int, int]],
+        lam: dict[tuple[int, int, int], float],
+        theta_start: FloatArray,
+        blocked: NDArray[np.bool_] | None,
+    ) -> dict[str, FloatArray]:
+        """Every torque term at the solved pose, the reactions assigned from the hinges'
+        statuses, the engine's flags for the next period, and the contact forces."""
+        sim = self.sim
+        n, H = sim.n, sim.H
+        nh = n * H
+        theta = eng.theta
+        radius = sim.chain.segment_radius
+        # the terms at the final pose, every reaction assigned
+        if self._solved is not None:
+            cs, ax, G, where = self._solved
+        else:
+            cs = find_contacts(eng.frames, radius, sim.shapes, self.self_separation, 1e-3)
+            ax, _ = self._axes(eng.frames, theta)
+            G = gap_jacobian(cs, ax, _).reshape(len(cs), nh)
+            where = {k: i for i, k in enumerate(cs.keys)}
+        self._solved = None
+        active = [k for k in active if k in where]
+        A = np.array([where[k] for k in active], dtype=np.int64)
+        lv = np.array([max(lam[k], 0.0) for k in active])
+        Ct = (G[A].T @ lv).reshape(n, H) if A.size else np.zeros((n, H))
+        grav, pay, band_t, _, _ = self.loads(eng.frames, theta)
+        spring = springs.torque(theta)
+        damping = -self.damp * (theta - theta_p) / dt
+        D = spring + grav + pay + damping
+        band = self.tau_c + band_t
+        moved = theta != theta_p
+        fric_total = np.where(free, -sgn * band, 0.0)
+        hold = -(D + Ct)
+        stuck = ~free & ~at_stop & ~ideal
+        fric_total[stuck] = np.clip(hold, -band, band)[stuck]
+        f_stop = np.where(moved, -np.sign(theta - theta_p) * band, np.clip(hold, -band, band))
+        fric_total[at_stop] = f_stop[at_stop]
+        stop = np.where(at_stop, hold - fric_total, 0.0)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            share = np.where(band > 0.0, self.tau_c / np.where(band > 0.0, band, 1.0), 1.0)
+        friction = fric_total * share
+        out = {
+            "spring": spring,
+            "gravity": grav,
+            "payload": pay,
+            "table": fric_total - friction,
+            "friction": friction,
+            "damping": damping,
+            "contact": Ct,
+            "stop": stop,
+        }
+        if np.any(ideal):
+            rest = np.sum([v for k, v in out.items() if k != "spring"], axis=0)
+            sp = spring.copy()
+            sp[ideal] = -rest[ideal]
+            out["spring"] = sp
+        # flags for the next period, and the forces
+        eng.at_stop = np.abs(theta) >= self.stop - 1e-12
+        if np.any(theta != theta_start):
+            eng.moved = True
+        held = np.zeros(nh, dtype=bool)
+        pos = lv > 0.0
+        if np.any(pos):
+            held = np.any(np.abs(G[A][pos]) > 1e-14, axis=0)
+        held_m = held.reshape(n, H) & ~eng.at_stop
+        eng.blocked = held_m if blocked is None else blocked & held_m
+        self.contacts = self._forces(eng.frames, cs, A, lv)
+        self.last_forces = {k: float(f) for k, f in zip(active, lv, strict=True) if f > 0.0}
+        return out
+
+    def _warm(
+        self,
+        eng: KinematicEngine,
+        springs: SpringSet,
+        theta_p: FloatArray,
+        dt: float,
+        k_rate: FloatArray,
+    ) -> dict[str, FloatArray] | None:
+        """The balance from the last period's pose, contacts and forces (:meth:`_kkt`); None
+        (the pose restored) where it finds none."""
+        sim = self.sim
+        n, H = sim.n, sim.H
+        ideal = np.broadcast_to(self.ideal[:, None], (n, H)).copy()
+        theta = eng.theta
+        theta_start = theta.copy()
+        frames_start = eng.frames.copy()
+        at_stop = (np.abs(theta) >= self.stop - 1e-12) & ~ideal
+        band = self.tau_c + self.loads(eng.frames, theta)[2]
+        # a hinge without friction cannot stick; one with friction starts stuck (the solve
+        # releases it where its band cannot hold it)
+        free = ~at_stop & ~ideal & (band <= 0.0)
+        sgn = np.zeros((n, H))
+        active = list(self.last_forces)
+        lam = dict(self.last_forces)
+        ok = self._kkt(
+            eng, springs, theta_p, dt, k_rate, free, at_stop, ideal, sgn, active, lam,
+            CONTACT_ITERATIONS, warm=True,
+        )  # fmt: skip
+        if not ok:
+            theta[:] = theta_start
+            eng.frames[:] = frames_start
+            return None
+        self.contact_converged = True
+        self.minimised = False
+        return self._finish(
+            eng, springs, theta_p, dt, free, at_stop, ideal, sgn, active, lam, theta_start, None
+        )
+
+    def _kkt(
+        self,
+        eng: KinematicEngine,
+        springs: SpringSet,
+        theta_p: FloatArray,
+        dt: float,
+        k_rate: FloatArray,
+        free: NDArray[np.bool_],
+        at_stop: NDArray[np.bool_],
+        ideal: NDArray[np.bool_],
+        sgn: FloatArray,
+        active: list[tuple[int, int, int]],
+        lam: dict[tuple[int, int, int], float],
+        budget: int,
+        warm: bool = False,
+    ) -> bool:
+        """The active-set Newton method of :meth:`_consistent` from the engine's pose; the
+        statuses (``free``, ``at_stop``, ``sgn``), ``active`` and ``lam`` are changed in place.
+        True if the balance and every complementarity condition hold."""
+        sim = self.sim
+        n, H = sim.n, sim.H
+        nh = n * H
+        radius = sim.chain.segment_radius
+        theta = eng.theta
+        self._solved = None
+        first_round = not warm  # warm: the set given (the last period's) is the start
+        stuck_gap = False
+
+        def evaluate(full: bool = True) -> tuple[Any, ...]:
+            """Everything at the current angles: every contact within reach (``full``), or only
+            those of the set (the Newton steps; the balance is checked against all)."""
+            ax, hp = self._axes(eng.frames, theta)
+            if full or not active:
+                cs = find_contacts(eng.frames, radius, sim.shapes, self.self_separation, 1e-3)
+                G = gap_jacobian(cs, ax, hp).reshape(len(cs), nh)
+            else:
+                sup, seg, oth = (np.array(v, dtype=np.int64) for v in zip(*active, strict=True))
+                c1 = contacts_at(eng.frames[None, :, :3, 3], radius, sim.shapes, sup, seg, oth)
+                cs = ContactSet(
+                    sup, seg, oth, c1.point[0], c1.other_point[0], c1.normal[0], c1.gap[0]
+                )
+                G = gap_jacobian(cs, ax, hp).reshape(len(cs), nh)
+            where = {k: i for i, k in enumerate(cs.keys)}
+            grav, pay, band_t, first, _ = self.loads(eng.frames, theta)
+            D = springs.torque(theta) + grav + pay - self.damp * (theta - theta_p) / dt
+            band = self.tau_c + band_t
+            return cs, ax, G, where, first, D, band
+
+        def residuals(
+            G: FloatArray, where: dict[Any, int], D: FloatArray, band: FloatArray, cs: ContactSet
+        ) -> tuple[FloatArray, FloatArray, FloatArray, NDArray[np.int64], NDArray[np.int64]]:
+            A = np.array([where[k] for k in active], dtype=np.int64)
+            lv = np.array([lam[k] for k in active])
+            f = np.where(free, -sgn * band, 0.0)
+            Ct = (G[A].T @ lv).reshape(n, H) if A.size else np.zeros((n, H))
+            Fi = np.nonzero(free.ravel())[0]
+            return (D + f + Ct).ravel()[Fi], cs.gap[A], Ct, A, Fi
+
+        cached: tuple[Any, ...] | None = None  # the accepted trial's evaluation
+        is_full = True
+        for _it in range(budget):
+            if cached is not None:
+                cs, ax, G, where, first, D, band = cached
+            else:
+                is_full = first_round or not active
+                cs, ax, G, where, first, D, band = evaluate(is_full)
+            cached = None
+            Fi = np.nonzero(free.ravel())[0]
+            if first_round:
+                first_round = False
+                rows: list[FloatArray] = []
+                for i in np.argsort(cs.gap):
+                    k = cs.keys[int(i)]
+                    if cs.gap[i] <= CONTACT_WITHIN and _independent(
+                        np.array(rows).reshape(len(rows), Fi.size), G[int(i), Fi]
+                    ):
+                        active.append(k)
+                        lam[k] = self.last_forces.get(k, 0.0)  # warm: the last period's force
+                        rows.append(G[int(i), Fi])
+            # a contact that no moving hinge can open or close carries nothing of theirs: the
+            # stops and the sticking hinges before it hold it (it leaves the set)
+            keep = [k for k in active if k in where and np.any(np.abs(G[where[k], Fi]) > 1e-14)]
+            active[:] = keep
+            for k in list(lam):
+                if k not in keep:
+                    del lam[k]
+            RF, gA, Ct, A, Fi = residuals(G, where, D, band, cs)
+            closed = 10.0 * CONTACT_PEN_TOL if stuck_gap else CONTACT_GAP_TOL
+            stuck_gap = False
+            if (RF.size == 0 or np.max(np.abs(RF)) <= 0.1 * BALANCE_TOL) and (
+                gA.size == 0 or np.max(np.abs(gA)) <= closed
+            ):
+                if not is_full:
+                    # balanced on the set's contacts: the conditions are checked on all of them
+                    cs, ax, G, where, first, D, band = evaluate(True)
+                    is_full = True
+                    RF, gA, Ct, A, Fi = residuals(G, where, D, band, cs)
+                change = self._complementarity(
+                    cs, G, A, active, lam, theta, theta_p, free, at_stop, ideal, sgn, D, Ct, band
+                )
+                if change is None:
+                    self._solved = (cs, ax, G, where)  # the pose's contacts, for _finish
+                    return True
+                if change:
+                    sim.chain.frames_from(eng.frames, 0, theta)
+                continue
+            idx = [(int(k) // H, int(k) % H) for k in Fi]
+            K = self._jacobian(idx, first, ax, k_rate, dt)
+            if A.size:
+                lv = np.array([lam[k] for k in active])
+                K = K + self._contact_stiffness(idx, eng.frames, theta, cs, A, lv)
+            GA = G[A][:, Fi]
+            nf = Fi.size
+            M = np.zeros((nf + A.size, nf + A.size))
+            M[:nf, :nf] = K
+            M[:nf, nf:] = GA.T
+            M[nf:, :nf] = GA
+            sol = np.linalg.lstsq(M, -np.concatenate([RF, gA]), rcond=None)[0]
+            step = np.clip(sol[:nf], -CONTACT_MAX_STEP, CONTACT_MAX_STEP)
+            dlam = sol[nf:]
+            # the merit: both residuals as angles (the torque over the stiffest hinge's rate,
+            # the gap over its largest rate)
+            kd = max(float(np.max(np.abs(np.diag(K)))) if nf else 0.0, 1e-300)
+            gn = np.maximum(np.linalg.norm(GA, axis=1), 1e-300) if A.size else np.ones(0)
+
+            def merit(RF: FloatArray, gA: FloatArray, gn: FloatArray = gn, kd: float = kd) -> float:
+                return float(np.sum((RF / kd) ** 2) + np.sum((gA / gn) ** 2))
+
+            m0 = merit(RF, gA)
+            th0 = theta.copy()
+            lam0 = dict(lam)
+            flat = theta.reshape(-1)
+            stop_flat = self.stop.reshape(-1)
+            base_gap = {k: float(cs.gap[i]) for k, i in where.items()}
+            accepted = False
+            alpha = 1.0
+            for _ls in range(CONTACT_HALVINGS):
+                flat[:] = th0.reshape(-1)
+                flat[Fi] = np.clip(flat[Fi] + alpha * step, -stop_flat[Fi], stop_flat[Fi])
+                for q, k in enumerate(active):
+                    lam[k] = lam0[k] + alpha * float(dlam[q])
+                sim.chain.frames_from(eng.frames, 0, theta)
+                cs2, _a, G2, where2, _f, D2, band2 = evaluate(False)
+                # a contact outside the set that the step pushes into: the step stops short
+                act = set(active)
+                into = any(
+                    k not in act and cs2.gap[i] < -CONTACT_PEN_TOL
+                    and cs2.gap[i] < base_gap.get(k, np.inf) - CONTACT_PEN_TOL
+                    and np.any(np.abs(G2[i, Fi]) > 1e-14)
+                    for i, k in enumerate(cs2.keys)
+                )  # fmt: skip
+                if not into and all(k in where2 for k in active):
+                    RF2, gA2, *_ = residuals(G2, where2, D2, band2, cs2)
+                    # a hinge the step takes to its stop, pushed into it: the stop carries it
+                    th = flat[Fi]
+                    carried = (np.abs(th) >= stop_flat[Fi]) & (RF2 * np.sign(th) > 0.0)
+                    RF2 = np.where(carried, 0.0, RF2)
+                    if merit(RF2, gA2) <= (1.0 - 1e-4 * alpha) * m0:
+                        accepted = True
+                        cached = (cs2, _a, G2, where2, _f, D2, band2)
+                        is_full = not active
+                        break
+                alpha *= 0.5
+            if not accepted:
+                flat[:] = th0.reshape(-1)
+                lam.clear()
+                lam.update(lam0)
+                sim.chain.frames_from(eng.frames, 0, theta)
+                lv0 = np.array([lam0[k] for k in active])
+                if lv0.size and float(np.min(lv0)) < -CONTACT_FORCE_TOL:
+                    # no step helps: the contact that pulls leaves the set
+                    k = active[int(np.argmin(lv0))]
+                    active.remove(k)
+                    del lam[k]
+                    continue
+                if gA.size and float(np.max(gA)) > CONTACT_PEN_TOL:
+                    # no step helps: the open contact that the others keep open leaves the set
+                    k = active[int(np.argmax(gA))]
+                    active.remove(k)
+                    del lam[k]
+                    continue
+                if gA.size and float(np.max(np.abs(gA))) <= 10.0 * CONTACT_PEN_TOL:
+                    # the contacts' rows depend on each other: closed within the tolerance
+                    stuck_gap = True
+                    continue
+                return False  # no balance near here
+            # a hinge that the step took to its stop stays there
+            at = (np.abs(flat[Fi]) >= stop_flat[Fi]) & (np.abs(th0.reshape(-1)[Fi]) < stop_flat[Fi])
+            for k in Fi[at]:
+                free.reshape(-1)[k] = False
+                at_stop.reshape(-1)[k] = True
+        return False
+
+    def _minimise(
+        self,
+        eng: KinematicEngine,
+        springs: SpringSet,
+        theta_p: FloatArray,
+        dt: float,
+        ideal: NDArray[np.bool_],
+    ) -> None:
+        """Move the hinges to the minimum of the period's incremental energy (SLSQP).
+
+        ``Pi(theta) = U_springs + U_gravity + c |theta - theta_p|^2 / (2 dt) + sum band |theta -
+        theta_p|`` (the springs' energy at their thermal state, integrated along each hinge from
+        ``theta_p`` by Gauss-Legendre; the friction as a convex dissipation, through a slack
+        ``s >= |theta - theta_p|``), with every contact's gap (each link against each shape,
+        the pairs of links within reach) ``>= 0`` and the stops as bounds. Its gradient is minus
+        the torques the engine already computes, the constraints' the gap Jacobian.
+        """
+        from scipy.optimize import minimize
+
+        sim = self.sim
+        n, H = sim.n, sim.H
+        nh = n * H
+        theta = eng.theta
+        V = np.nonzero(~ideal.ravel())[0]
+        nv = V.size
+        if nv == 0:
+            return
+        radius = sim.chain.segment_radius
+        _, _, band_t, _, _ = self.loads(eng.frames, theta)
+        band = (self.tau_c + band_t).ravel()[V]
+        tp = theta_p.ravel()[V]
+        gl_x, gl_w = np.polynomial.legendre.leggauss(8)
+        g = self.g
+        reach = 4.0 * float(radius.max()) + 0.05  # the pairs of links within 5 cm and 2 widths
+        cs0 = find_contacts(eng.frames, radius, sim.shapes, self.self_separation, reach)
+        keys = cs0.keys
+        work = theta.copy()
+
+        def pose(x: FloatArray) -> FloatArray:
+            work.reshape(-1)[V] = x[:nv]
+            return sim.chain.frames(eng.base, work)
+
+        def energy(x: FloatArray) -> float:
+            fr = pose(x)
+            th = work
+            r = self._mass_points(fr)
+            U = -float(self.mass @ (r @ g)) - self.payload * float(fr[-1, :3, 3] @ g)
+            d = th - theta_p
+            # springs: - int tau_spring d theta along each hinge from theta_p (8-point Gauss)
+            acc = np.zeros_like(th)
+            for xi, wi in zip(gl_x, gl_w, strict=True):
+                acc += wi * springs.torque(theta_p + 0.5 * (xi + 1.0) * d)
+            U -= float(np.sum(0.5 * d * acc))
+            U += float(np.sum(0.5 * self.damp * d * d / dt))
+            U += float(band @ x[nv:])
+            return U
+
+        def grad(x: FloatArray) -> FloatArray:
+            fr = pose(x)
+            grav, pay, _, _, _ = self.loads(fr, work)
+            tau = springs.torque(work) + grav + pay - self.damp * (work - theta_p) / dt
+            return np.concatenate([-tau.ravel()[V], band])
+
+        k_sup = cs0.support.copy()
+        k_seg = cs0.segment.copy()
+        k_oth = cs0.other.copy()
+
+        def gaps(x: FloatArray) -> tuple[FloatArray, FloatArray]:
+            fr = pose(x)
+            cs = contacts_at(fr[None, :, :3, 3], radius, sim.shapes, k_sup, k_seg, k_oth)
+            ax, hp = self._axes(fr, work)
+            G = gap_jacobian(cs, ax[None], hp[None])[0].reshape(len(keys), nh)
+            jac = np.zeros((len(keys), 2 * nv))
+            jac[:, :nv] = G[:, V]
+            return cs.gap[0], jac
+
+        cache: dict[str, Any] = {}
+
+        def cons_f(x: FloatArray) -> FloatArray:
+            key = x.tobytes()
+            if cache.get("key") != key:
+                cache["key"], (cache["val"], cache["jac"]) = key, gaps(x)
+            return np.asarray(cache["val"])
+
+        def cons_j(x: FloatArray) -> FloatArray:
+            cons_f(x)
+            return np.asarray(cache["jac"])
+
+        eye = np.eye(nv)
+        fric_A = np.block([[-eye, eye], [eye, eye]])  # s - (th - tp) >= 0, s + (th - tp) >= 0
+        constraints = [
+            {"type": "ineq", "fun": lambda x: fric_A @ x - np.concatenate([-tp, tp]),
+             "jac": lambda x: fric_A},
+        ]  # fmt: skip
+        if keys:
+            constraints.append({"type": "ineq", "fun": cons_f, "jac": cons_j})
+        stop = self.stop.ravel()[V]
+        x0 = np.concatenate([theta.ravel()[V], np.abs(theta.ravel()[V] - tp)])
+        bounds = [(-float(b), float(b)) for b in stop] + [(0.0, None)] * nv
+        res = minimize(
+            energy, x0, jac=grad, method="SLSQP", bounds=bounds, constraints=constraints,
+            options={"maxiter": 400, "ftol": 1e-14},
+        )  # fmt: skip
+        theta.reshape(-1)[V] = np.clip(res.x[:nv], -stop, stop)
+        sim.chain.frames_from(eng.frames, 0, theta)
+
+    def _contact_stiffness(
+        self,
+        idx: list[tuple[int, int]],
+        frames: FloatArray,
+        theta: FloatArray,
+        cs: ContactSet,
+        A: NDArray[np.int64],
+        lv: FloatArray,
+    ) -> FloatArray:
+        """``d (G^T lambda)_q / d theta_u`` among the hinges ``idx`` at fixed forces, (m, m),
+        N m/rad: the geometric stiffness of the contact torques. Where a link rolls on a curved
+        shape its contact point and normal turn with it, so each hinge is turned by a small
+        angle (Rodrigues, about its axis through its point: the links, the hinge axes and points
+        it carries), the contacts' closest points are found again in every turned pose at once
+        (:func:`~tendrilsim.robot.engines._contact_set.contacts_at`), and the torques differenced.
+        """
+        sim = self.sim
+        key = (tuple(idx), tuple(cs.keys[int(i)] for i in A))
+        if self._stiff is not None and self._stiff[0] == key:
+            th_c, K_i = self._stiff[1], self._stiff[2]
+            if float(np.max(np.abs(theta - th_c))) <= STIFFNESS_REUSE:
+                return np.asarray(np.einsum("c,cqu->qu", lv, K_i))
+        eps = 1e-7
+        ax, hp = self._axes(frames, theta)
+        n, H = sim.n, sim.H
+        pts = frames[:, :3, 3]
+        I = np.array([j for j, _ in idx], dtype=np.int64)
+        Hh = np.array([h for _, h in idx], dtype=np.int64)
+        m = len(idx)
+        sub0 = ContactSet(
+            cs.support[A], cs.segment[A], cs.other[A], cs.point[A], cs.other_point[A],
+            cs.normal[A], cs.gap[A],
+        )  # fmt: skip
+        G0 = gap_jacobian(sub0, ax, hp)  # (c, n, H)
+        c_e, s_e = math.cos(eps), math.sin(eps)
+        a_u = ax[I, Hh]  # (m, 3)
+        p_u = hp[I]
+
+        def turn(v: FloatArray) -> FloatArray:
+            """``v`` (m, k, 3) about each ``a_u`` by ``eps`` (Rodrigues)."""
+            a = a_u[:, None, :]
+            return (
+                v * c_e + _cross(np.broadcast_to(a, v.shape), v) * s_e
+                + a * np.sum(v * a, axis=2, keepdims=True) * (1.0 - c_e)
+            )  # fmt: skip
+
+        # every node after hinge u's point turns about it
+        node_on = np.arange(pts.shape[0])[None, :] >= 2 * I[:, None] + 2  # (m, 2n+1)
+        rel = pts[None, :, :] - p_u[:, None, :]
+        nodes = np.where(node_on[..., None], p_u[:, None, :] + turn(rel), pts[None, :, :])
+        cs2 = contacts_at(
+            nodes, sim.chain.segment_radius, sim.shapes, sub0.support, sub0.segment, sub0.other
+        )
+        # the hinge axes and points it carries
+        jj = np.repeat(np.arange(n), H)
+        hh = np.tile(np.arange(H), n)
+        moved = (jj[None, :] > I[:, None]) | (
+            (jj[None, :] == I[:, None]) & (hh[None, :] > Hh[:, None])
+        )
+        ax_all = np.broadcast_to(ax.reshape(1, n * H, 3), (m, n * H, 3))
+        ax2 = np.where(moved[..., None], turn(ax_all), ax_all).reshape(m, n, H, 3)
+        later = np.arange(n)[None, :] > I[:, None]
+        hp_rel = hp[None, :, :] - p_u[:, None, :]
+        hp2 = np.where(later[..., None], p_u[:, None, :] + turn(hp_rel), hp[None, :, :])
+        dG = (gap_jacobian(cs2, ax2, hp2) - G0[None])[:, :, I, Hh] / eps  # (u, c, q)
+        K_i = np.transpose(dG, (1, 2, 0))  # (c, q, u): per unit force of each contact
+        self._stiff = (key, theta.copy(), K_i)
+        return np.asarray(np.einsum("c,cqu->qu", lv, K_i))
+
+    def _complementarity(
+        self,
+        cs: ContactSet,
+        G: FloatArray,
+        A: NDArray[np.int64],
+        active: list[tuple[int, int, int]],
+        lam: dict[tuple[int, int, int], float],
+        theta: FloatArray,
+        theta_p: FloatArray,
+        free: NDArray[np.bool_],
+        at_stop: NDArray[np.bool_],
+        ideal: NDArray[np.bool_],
+        sgn: FloatArray,
+        D: FloatArray,
+        Ct: FloatArray,
+        band: FloatArray,
+    ) -> bool | None:
+        """The first violated condition of a balanced pose, changed in place (the active set,
+        the hinges' status); True if the pose changed too, False if not, None if none is."""
+        H = self.sim.H
+        Fi = np.nonzero(free.ravel())[0]
+        # a contact that overlaps: add the deepest
+        inactive = np.setdiff1d(np.arange(len(cs)), A)
+        if inactive.size:
+            moves = np.any(np.abs(G[np.ix_(inactive, Fi)]) > 1e-14, axis=1) if Fi.size else False
+            deep = inactive[(cs.gap[inactive] < -CONTACT_PEN_TOL) & moves]
+            for i in deep[np.argsort(cs.gap[deep])]:
+                if _independent(G[A][:, Fi], G[int(i), Fi]):
+                    k = cs.keys[int(i)]
+                    active.append(k)
+                    lam[k] = 0.0
+                    return False
+        # a contact that pulls: release the most negative
+        if active:
+            lv = np.array([lam[k] for k in active])
+            q = int(np.argmin(lv))
+            if lv[q] < -CONTACT_FORCE_TOL:
+                del lam[active[q]]
+                active.pop(q)
+                return False
+        # a moving hinge past its stop: it stays at the stop
+        over = free & (np.abs(theta) > self.stop + 1e-12)
+        if np.any(over):
+            j, h = (int(v[0]) for v in np.nonzero(over))
+            theta[j, h] = math.copysign(float(self.stop[j, h]), float(theta[j, h]))
+            free[j, h] = False
+            at_stop[j, h] = True
+            return True
+        # a sliding hinge that turned back past where it started: it sticks there
+        back = free & (sgn != 0.0) & ((theta - theta_p) * sgn < 0.0)
+        if np.any(back):
+            j, h = (int(v[0]) for v in np.nonzero(back))
+            theta[j, h] = theta_p[j, h]
+            free[j, h] = False
+            return True
+        # a held hinge that now slides: its friction acts against the motion
+        start = free & (sgn == 0.0) & (theta != theta_p) & (band > 0.0)
+        if np.any(start):
+            j, h = (int(v[0]) for v in np.nonzero(start))
+            sgn[j, h] = math.copysign(1.0, float(theta[j, h] - theta_p[j, h]))
+            return False
+        # a hinge that sticks or sits at its stop: can its friction (and the stop) hold it?
+        hold = -(D + Ct)
+        stuck = ~free & ~at_stop & ~ideal
+        slip = stuck & (np.abs(hold) > band + BALANCE_TOL)
+        moved = theta != theta_p
+        f_stop = np.where(moved, -np.sign(theta - theta_p) * band, np.clip(hold, -band, band))
+        pull = at_stop & ((hold - f_stop) * np.sign(theta) > BALANCE_TOL)
+        loose = slip | pull
+        if np.any(loose):
+            worst = int(np.argmax(np.where(loose, np.abs(hold) - band, -np.inf).ravel()))
+            j, h = worst // H, worst % H
+            free[j, h] = True
+            at_stop[j, h] = False
+            sgn[j, h] = math.copysign(1.0, -float(hold[j, h]))
+            return False
+        return None
+
+    def _forces(
+        self, frames: FloatArray, cs: ContactSet, A: NDArray[np.int64], lv: FloatArray
+    ) -> list[ContactForce]:
+        """The contact forces of the active contacts (a self contact gives one on each link)."""
+        out: list[ContactForce] = []
+        r = self.sim.chain.segment_radius
+        for i, f in zip(A, lv, strict=True):
+            if f <= 0.0:
+                continue
+            nrm = cs.normal[i]
+            q = int(cs.segment[i])
+            pairs = [(q, cs.point[i] - r[q] * nrm, nrm)]
+            o = int(cs.other[i])
+            if o >= 0:
+                pairs.append((o, cs.other_point[i] + r[o] * nrm, -nrm))
+            for seg, pt, nv in pairs:
+                j = seg // 2
+                out.append(
+                    ContactForce(
+                        module=j, element="upper" if seg % 2 else "basal",
+                        side=self.sim.side_of(frames, j, -nv), support=int(cs.support[i]),
+                        point=pt.copy(), normal=nv.copy(), normal_force=float(f),
+                    )
+                )  # fmt: skip
+        return out
 
     def _newton(
         self,
@@ -540,25 +1254,7 @@ class StaticsHinge:
             d = float(eng.theta[j, h] - theta_p[j, h])
             sgn[q] = math.copysign(1.0, d) if d != 0.0 else math.copysign(1.0, float(D[j, h]))
             r[q] = float(D[j, h]) - sgn[q] * float(band[j, h])
-        g = self.g
-        I = np.array([j for j, _ in idx])
-        Hh = np.array([h for _, h in idx])
-        a = ax[I, Hh]  # (m, 3)
-        W = first[I]  # distal first moments about each hinge point
-        ga, gW, aW = a @ g, W @ g, np.einsum("qk,qk->q", a, W)
-        aa = a @ a.T
-        # (b x W) x g = W (g . b) - b (g . W): turning the masses distal of hinge u about a_u
-        J_dist = (a @ W.T) * ga[None, :] - aa * gW[None, :]
-        # hinge u before hinge q turns q's axis as well as its masses
-        Y = _cross(a, _cross(W, g[None, :]))  # a_q x (W_q x g)
-        J_prox = (Y @ a.T) + aW[:, None] * ga[None, :] - aa * gW[:, None]
-        same = I[None, :] == I[:, None]
-        distal = (I[None, :] > I[:, None]) | (same & (Hh[None, :] >= Hh[:, None]))
-        J = np.where(distal, J_dist, J_prox)
-        arm = self.arm[I, Hh]
-        J[np.arange(m), np.arange(m)] += (
-            -arm * arm * (k_rate[I, Hh, 0] + k_rate[I, Hh, 1]) - self.damp[I, Hh] / dt
-        )
+        J = self._jacobian(idx, first, ax, k_rate, dt)
         try:
             step = -np.linalg.solve(J, r)
         except np.linalg.LinAlgError:
@@ -575,6 +1271,39 @@ class StaticsHinge:
             targets.append(min(max(x, -stop), stop))
         self._move_many(eng, idx, targets)
         return True
+
+    def _jacobian(
+        self,
+        idx: list[tuple[int, int]],
+        first: FloatArray,
+        ax: FloatArray,
+        k_rate: FloatArray,
+        dt: float,
+    ) -> FloatArray:
+        """``d D_q / d theta_u`` among the hinges ``idx`` (m, m), N m/rad: the springs' rates and
+        the damping on the diagonal, and the gravity torque's derivatives (turning the masses
+        distal of hinge ``u`` about ``a_u`` and, for ``u`` before ``q``, hinge ``q``'s axis)."""
+        g = self.g
+        m = len(idx)
+        I = np.array([j for j, _ in idx], dtype=np.int64)
+        Hh = np.array([h for _, h in idx], dtype=np.int64)
+        a = ax[I, Hh]  # (m, 3)
+        W = first[I]  # distal first moments about each hinge point
+        ga, gW, aW = a @ g, W @ g, np.einsum("qk,qk->q", a, W)
+        aa = a @ a.T
+        # (b x W) x g = W (g . b) - b (g . W): turning the masses distal of hinge u about a_u
+        J_dist = (a @ W.T) * ga[None, :] - aa * gW[None, :]
+        # hinge u before hinge q turns q's axis as well as its masses
+        Y = _cross(a, _cross(W, g[None, :]))  # a_q x (W_q x g)
+        J_prox = (Y @ a.T) + aW[:, None] * ga[None, :] - aa * gW[:, None]
+        same = I[None, :] == I[:, None]
+        distal = (I[None, :] > I[:, None]) | (same & (Hh[None, :] >= Hh[:, None]))
+        J = np.where(distal, J_dist, J_prox)
+        arm = self.arm[I, Hh]
+        J[np.arange(m), np.arange(m)] += (
+            -arm * arm * (k_rate[I, Hh, 0] + k_rate[I, Hh, 1]) - self.damp[I, Hh] / dt
+        )
+        return np.asarray(J)
 
     def _move_many(
         self, eng: KinematicEngine, idx: list[tuple[int, int]], targets: list[float]
@@ -668,8 +1397,13 @@ class KinematicEngine:
         sim = self.sim
         pressed, info = sim._sense(self.frames)
         side = np.zeros(sim.n, dtype=np.int64)
-        contacts: list[ContactForce] = []
-        force = self.contact_forces(torques.get("contact"))
+        # the contact forces (statics), then each pressed switch's contact (it carries nothing
+        # of its own: its module's force is in the first list), last, so that the loop reads
+        # the switch's contact for each module
+        contacts: list[ContactForce] = list(getattr(self.hinge, "contacts", []))
+        force = np.zeros(sim.n)
+        for c in contacts:
+            force[c.module] += c.normal_force
         for j in range(sim.n):
             inf = info[j]
             if inf is None:
@@ -679,7 +1413,7 @@ class KinematicEngine:
             contacts.append(
                 ContactForce(
                     module=j, element="basal", side=sd, support=si, point=p, normal=nrm,
-                    normal_force=float(force[j]),
+                    normal_force=0.0,
                 )
             )  # fmt: skip
         return EngineState(
@@ -692,43 +1426,9 @@ class KinematicEngine:
             blocked=self.blocked.copy(),
             at_stop=self.at_stop.copy(),
             moved=self.moved,
-            info={"contact_force": force, "sweeps": getattr(self.hinge, "sweeps", 0)},
+            info={
+                "contact_force": force,
+                "sweeps": getattr(self.hinge, "sweeps", 0),
+                "contact_converged": getattr(self.hinge, "contact_converged", True),
+            },
         )
-
-    def contact_forces(self, contact: FloatArray | None) -> FloatArray:
-        """Normal force of the contact that blocks each hinge, on the module it touches, N (n,).
-
-        A hinge's contact torque ``tau`` is carried by the distal point nearest a shape; the force
-        is ``|tau|`` over that point's moment arm about the hinge axis (along the contact normal).
-        """
-        sim = self.sim
-        out = np.zeros(sim.n)
-        if contact is None or not sim.shapes:
-            return out
-        nz = list(zip(*np.nonzero(contact), strict=True))
-        if not nz:
-            return out
-        segs = np.arange(2 * sim.n, dtype=np.int64)
-        cps = sim.chain.closest(self.frames, sim.shapes, segs)
-        gaps = np.stack([cp.clearance for cp in cps]) - sim.chain.segment_radius[None, :]
-        which = np.argmin(gaps, axis=0)  # the nearest shape of each segment
-        best = gaps[which, segs]
-        # the nearest segment from each index on (a suffix argmin)
-        order = np.empty(2 * sim.n, dtype=np.int64)
-        cur = 2 * sim.n - 1
-        for q in range(2 * sim.n - 1, -1, -1):
-            if best[q] < best[cur]:
-                cur = q
-            order[q] = cur
-        J = np.array([int(j) for j, _ in nz])
-        Hh = np.array([int(h) for _, h in nz])
-        Q = order[2 * J + 1]
-        pts = np.stack([cps[int(w)].on_segment[q] for w, q in zip(which[Q], Q, strict=True)])
-        nrm = np.stack([cps[int(w)].normal[q] for w, q in zip(which[Q], Q, strict=True)])
-        pre = self.frames[2 * J] @ sim.chain._basal[J]
-        ax = np.where((Hh == 0)[:, None], pre[:, :3, 1], -pre[:, :3, 0])
-        lever = np.abs(np.einsum("qk,qk->q", ax, _cross(pts - pre[:, :3, 3], nrm)))
-        tau = np.abs(contact[J, Hh])
-        ok = lever > 1e-12
-        np.add.at(out, Q[ok] // 2, tau[ok] / lever[ok])
-        return out
