@@ -317,6 +317,8 @@ def _shortfall(sim: RobotSimulator, st: _State, k: int, h: int) -> tuple[str, st
     if hinge is None or not hasattr(hinge, "demand"):
         return None
     m = sim.mods[k]
+    if m.actuator.model == "ideal":
+        return None  # an ideal actuator delivers whatever its motion needs
     target = s * m.limit_angle if need is None else need
     demand, available, parts = hinge.demand(st, k, h, s, target)
     if s * available >= s * demand:

@@ -71,6 +71,8 @@ CONTACT_FORCE_TOL = 1e-9
 CONTACT_ITERATIONS = 150
 #: the contacts' geometric stiffness is reused while no hinge has turned more than this, rad
 STIFFNESS_REUSE = 1e-3
+#: a hinge turned by less than this in a period has not moved (for the run's end), rad
+MOVED_TOL = 1e-9
 #: step halvings of the contact solve's line search
 CONTACT_HALVINGS = 12
 #: largest turn of a hinge in one Newton step of the contact solve, rad
@@ -702,14 +704,19 @@ class StaticsHinge:
             out["spring"] = sp
         # flags for the next period, and the forces
         eng.at_stop = np.abs(theta) >= self.stop - 1e-12
-        if np.any(theta != theta_start):
-            eng.moved = True
+        if float(np.max(np.abs(theta - theta_start))) > MOVED_TOL:
+            eng.moved = True  # (the solve's own corrections below this are not a motion)
         held = np.zeros(nh, dtype=bool)
         pos = lv > 0.0
         if np.any(pos):
             held = np.any(np.abs(G[A][pos]) > 1e-14, axis=0)
-        held_m = held.reshape(n, H) & ~eng.at_stop
-        eng.blocked = held_m if blocked is None else blocked & held_m
+        # held: a contact's force loads it, or (ideal, sticking) it does not move and carries
+        # what a shape puts on it itself (the sweeps found it blocked)
+        held_f = held.reshape(n, H)
+        if blocked is None:  # from the last period's pose: what the forces load, and what
+            eng.blocked = (held_f | (eng.blocked & ~free)) & ~eng.at_stop  # still holds
+        else:
+            eng.blocked = blocked & (held_f | ~free) & ~eng.at_stop
         self.contacts = self._forces(eng.frames, cs, A, lv)
         self.last_forces = {k: float(f) for k, f in zip(active, lv, strict=True) if f > 0.0}
         return out
