@@ -534,3 +534,64 @@ def test_the_torques_are_saved_and_loaded_with_their_units(tmp_path: Path) -> No
     np.testing.assert_array_equal(back.memory, r.memory)
     # the balance from the loaded record
     assert check_balance(sc, back) < 1e-8
+
+
+# -------------------------------------------------------------------------------------------------
+# one consistent set of contact forces: a contact loads every hinge before it
+
+
+def _pressing(engine: str) -> dict[str, Any]:
+    """Two paper modules in microgravity; module 1 touches a 20 mm pole along its side, heats
+    and presses its upper element on the pole; module 0's pair stays cold."""
+    return {
+        "robot": {"modules": 2, "control_period": "50 ms", "engine": engine, "duration": "40 s",
+                  "controller": {"name": "timer", "on_time": "30 s", "current": "2 A"},
+                  "module": {"hinge_damping": "0.02 N*m*s/rad", "sensors": {"span": "body"}}},
+        "world": {"gravity": "0 m/s^2"},
+        "circumnutation": {"mode": "2d", "cone_angle": "20 deg", "period": "60 s"},
+        "support": [{"kind": "cylinder", "center": ["60 mm", "0 mm", "105 mm"],
+                     "axis": [0, 1, 0], "radius": "20 mm"}],
+    }  # fmt: skip
+
+
+def test_a_contact_force_loads_every_hinge_before_the_one_it_blocks() -> None:
+    """Module 1's hot spring presses its upper element on the pole; the pole's push turns
+    module 0's hinge, whose cold pair resists as a linear spring: by hand, ``theta_0 =
+    tau_contact,0 / (-2 a^2 k_M)`` with ``k_M = G_M d^4 / (8 D^3 n)`` (the issue's 74 N/m). The
+    first statics hinge's per-hinge reactions left module 0 at 0 deg and held module 1 where it
+    first touched (1.3e-5 deg, 1.2 N): the two hinges together turn along the pole (hinge 1 to
+    15.1 deg, hinge 0 back by 2.1 deg), as MuJoCo does (next test)."""
+    sc = robot_scenario_from_dict(_pressing("kinematic"))
+    r = simulate_robot(sc)
+    check_balance(sc, r)
+    m = sc.robot.modules[0]
+    a = m.actuator
+    nc = a.active_length / a.wire.diameter
+    D = a.wire.length / (math.pi * nc)
+    G_M = a.wire.material.shear_modulus_martensite
+    k_M = G_M * a.wire.diameter**4 / (8 * D**3 * nc)
+    assert k_M == pytest.approx(74.2, rel=2e-3)  # the issue's hand value
+    assert np.all(r.martensite[-1, 0] == 1.0)  # module 0 cold
+    tau0 = float(r.torques["contact"][-1, 0, 0])
+    assert abs(tau0) > 5e-4  # the pole's push reaches module 0's hinge
+    theta0 = float(r.angle[-1, 0, 0])
+    assert theta0 == pytest.approx(tau0 / (2 * m.lever_arm**2 * k_M), rel=1e-6)
+    assert r.contact_force[-1, 1] > 0 and r.contact_force[-1, 0] == 0
+
+
+def test_the_contact_forces_agree_with_mujoco_on_the_same_scene() -> None:
+    """The same scene in MuJoCo (damped hinges, settled): its soft contact and the statics'
+    rigid one give the same pose and the same push on module 0's hinge within a few percent
+    (measured: angles 1.2 % and 0.9 %, hinge 0's contact torque 1.2 %, normal force 6 %)."""
+    pytest.importorskip("mujoco")
+    out = {}
+    for engine in ("kinematic", "mujoco"):
+        r = simulate_robot(robot_scenario_from_dict(_pressing(engine)))
+        out[engine] = r
+    s, mj = out["kinematic"], out["mujoco"]
+    assert s.outcome == mj.outcome
+    np.testing.assert_allclose(mj.angle[-1, :, 0], s.angle[-1, :, 0], rtol=0.02)
+    assert float(mj.torques["contact"][-1, 0, 0]) == pytest.approx(
+        float(s.torques["contact"][-1, 0, 0]), rel=0.03
+    )
+    assert float(mj.contact_force[-1, 1]) == pytest.approx(float(s.contact_force[-1, 1]), rel=0.1)
