@@ -107,19 +107,21 @@ def law_numbers(row: Row) -> dict[str, Any]:
     return out
 
 
-def rod_case(row: Row, laws: dict[str, Any], n: int, dt: float) -> RodCase:
+def rod_case(
+    row: Row, laws: dict[str, Any], n: int, dt: float, hold: str = "reflex"
+) -> RodCase:
     a = row.R + R_TENDRIL
     return RodCase(
         R=row.R, r=R_TENDRIL, s_c=laws["s_c"], alpha0=laws["alpha0"], kappa0=row.a_kappa / a,
         frame=row.frame, mu=row.mu, n_elements=n, dt=dt, reflex_time=0.5, ramp_time=0.05,
-        max_time=2.0,
+        max_time=2.0, hold=hold,
     )  # fmt: skip
 
 
-def one(args: tuple[Row, int, float]) -> dict[str, Any]:
-    row, n, dt = args
+def one(args: tuple[Row, int, float, str]) -> dict[str, Any]:
+    row, n, dt, hold = args
     laws = law_numbers(row)
-    case = rod_case(row, laws, n, dt)
+    case = rod_case(row, laws, n, dt, hold)
     res = run_rod(case)
     dt = dt if dt > 0 else stable_dt(case)
     return {"row": row.__dict__, "n": n, "dt": dt, "laws": laws, "rod": res.row()}
@@ -160,7 +162,8 @@ def print_table(results: list[dict[str, Any]]) -> None:
         print(
             f"| {i} | {row['label']} | {math.degrees(laws['alpha0']):.1f} deg "
             f"| {rod['turns']:.3f} | {grip} "
-            f"({rod['contact_fraction'] * 100:.0f} % in contact) "
+            f"({rod['contact_fraction'] * 100:.0f} % in contact, penetration "
+            f"{rod['penetration'] / R_TENDRIL * 100:.1f} % r) "
             f"| {'yes' if rod['settled'] else 'NO'} "
             f"| {el_text} | {_fmt(laws['geodesic']['coils'])} | {_fmt(laws['tight']['coils'])} "
             f"| {gap} | {_fmt(math.degrees(rod['heading']), 1)} deg | {ae:.1f} deg "
@@ -179,6 +182,10 @@ def main() -> None:
         "--study", default="100:1,50:0.5,50:1,25:0.5,25:1",
         help="--convergence runs: elements:dt factor on stable_dt, comma separated",
     )  # fmt: skip
+    p.add_argument(
+        "--hold", default="reflex", choices=("reflex", "node", "never"),
+        help="sensed frame: when the rest curvature's direction is held in the material",
+    )  # fmt: skip
     p.add_argument("-o", type=Path, default=None, help="write the rows as JSON")
     p.add_argument("--show", type=Path, nargs="+", default=None, help="print saved JSON rows")
     o = p.parse_args()
@@ -196,9 +203,9 @@ def main() -> None:
             return stable_dt(rod_case(rows[0], {"s_c": 25e-3, "alpha0": 0.6}, n, 0.0))
 
         study = [tuple(map(float, x.split(":"))) for x in o.study.split(",")]
-        jobs = [(rows[0], int(n), auto(int(n)) * f) for n, f in study]
+        jobs = [(rows[0], int(n), auto(int(n)) * f, o.hold) for n, f in study]
     else:
-        jobs = [(row, o.n, o.dt) for row in rows]
+        jobs = [(row, o.n, o.dt, o.hold) for row in rows]
     results = []
     with ProcessPoolExecutor(o.j) as pool:
         for r in pool.map(one, jobs):
@@ -212,7 +219,8 @@ def main() -> None:
                 f"{r['row']['label']:40s} n {r['n']:4d} dt {r['dt'] * 1e6:.2f} us  turns "
                 f"{rod['turns']:.4f}  heading {math.degrees(rod['heading']):.2f} deg  "
                 f"wrapped {rod['wrapped_length'] * 1e3:.2f} mm  contact "
-                f"{rod['contact_fraction'] * 100:.0f} %  self-distance "
+                f"{rod['contact_fraction'] * 100:.0f} %  penetration "
+                f"{rod['penetration'] / R_TENDRIL * 100:.1f} % r  self-distance "
                 f"{rod['self_distance'] * 1e3:.3f} mm  settled {rod['settled']} at "
                 f"{rod['sim_time']:.2f} s  {rod['wall_time']:.0f} s"
             )

@@ -61,7 +61,7 @@ import numpy as np
 
 from tendrilsim.geometry import chain_self_distance
 
-__all__ = ["RodCase", "RodResult", "measure", "mode_frequencies", "run_rod", "stable_dt"]
+__all__ = ["RodCase", "RodResult", "element_gaps", "measure", "mode_frequencies", "run_rod", "stable_dt"]
 
 E_DEFAULT = 10e6  # Pa
 NU_DEFAULT = 1.0 / 3.0
@@ -91,7 +91,9 @@ class RodCase:
     reflex_time: float = 0.2  # s: the reflex sweeps from the contact to the tip
     ramp_time: float = 0.02  # s: each node's rest curvature ramps in over this
     sense_time: float = 0.01  # s: the sensed direction follows the stimulus with this lag
-    sense_gap: float = 1.0  # of r: a node this near the support's surface senses it
+    sense_gap: float = 4.0  # of r: a node whose elements come this near the support's surface
+    # senses it (at 1 r, nodes that bounced off the stiff contact held their curvature in the
+    # material and the rod rolled off the support)
     reflex: str = "schedule"  # "schedule": one node every reflex_time / nodes; "touch": a node
     # switches on once it touches (tendrilsim's reflex; it stalls where the rod floats off)
     damping: float = 0.0  # 1/s (times the element mass): 0 = chosen from the lowest mode
@@ -102,6 +104,13 @@ class RodCase:
     max_time: float = 3.0  # s
     contact_tol: float = 0.05  # of r: a node within this of the offset surface is in contact
     self_contact: bool = True
+    penetration_target: float = 0.03  # of r: the penalty is sized for the tip's boundary layer
+    # to sink this deep (_contact_stiffness)
+    hold: str = "reflex"  # when the sensed direction is held in the material (lignified):
+    # "reflex": every node, hold_lag after the reflex's last ramp ended; "node": each node,
+    # hold_lag after its own ramp ended; "never": it follows the stimulus to the end (a follower
+    # load: the pressing rows crawl and do not come to rest)
+    hold_lag: float = 0.05  # s
 
 
 @dataclass
@@ -152,14 +161,35 @@ def _inertia_scale(case: RodCase) -> float:
 
 def _contact_stiffness(case: RodCase) -> tuple[float, float]:
     """The rod-cylinder (and self-contact) penalty ``k`` (N/m per element) and its damping ``nu``
-    (N s/m): the bending load of the wrap, ``EI max(kappa0, 1/a) / a`` per unit length, at a
-    penetration of 1 % of ``r``; ``nu`` half the critical damping of one element on ``k``."""
+    (N s/m).
+
+    PyElastica's penalty acts per element, ``k gamma`` for a penetration ``gamma``; ``k = k' dx``
+    with ``k'`` a penalty per unit length (N/m^2), the same physical contact at every resolution.
+    ``k'`` is the larger of:
+
+    - the wrap's distributed load, ``EI max(kappa0, 1/a) / a``, at 1 % of ``r``;
+    - the free tip's boundary layer where the rest curvature is tighter than the support
+      (``kappa0 > 1/a``): the tip must carry zero moment, so the rod's moment
+      ``M = EI (kappa0 - 1/a)`` on the support is taken off it over a short length by a force
+      pair that sinks the tip into the penalty. A semi-infinite beam on a Winkler foundation
+      ``k'`` with an end moment ``M`` sinks ``2 M beta^2 / k'`` at the end,
+      ``beta = (k' / (4 EI))^(1/4)`` (Hetenyi, *Beams on elastic foundation*, 1946), i.e.
+      ``delta = (kappa0 - 1/a) sqrt(EI / k')``; ``k'`` is set for ``delta`` =
+      ``penetration_target r``. (The earlier sizing, the first item alone, gave 0.65 mm on
+      rows 2 and 4 by this formula, where the rod sank 0.45-0.67 mm.)
+
+    ``nu`` is half the critical damping of one element on ``k``.
+    """
     a = case.R + case.r
     dx = case.L / case.n_elements
     m_elem = case.rho * math.pi * case.r**2 * dx
     EI = case.E * math.pi * case.r**4 / 4.0
     f_wrap = EI * max(case.kappa0, 1.0 / a) / a
-    k_contact = max(f_wrap * dx / (0.01 * case.r), 1e-9)
+    k_line = f_wrap / (0.01 * case.r)
+    excess = case.kappa0 - 1.0 / a
+    if excess > 0.0:
+        k_line = max(k_line, EI * (excess / (case.penetration_target * case.r)) ** 2)
+    k_contact = max(k_line * dx, 1e-9)
     return k_contact, math.sqrt(k_contact * m_elem)
 
 
@@ -306,6 +336,7 @@ class _Reflex:
         count = n - 1 - self.j0
         self.step = case.reflex_time / max(count, 1)
         self.t_on = np.full(n - 1, np.inf)
+        self.t_hold = np.full(n - 1, np.inf)  # sensed: held in the material from then on
         self.front = self.j0 - 1  # the last node switched on
         self.fixed = np.full((3, n - 1), np.nan)  # the direction held in the material
         self.sensed = np.full((3, n - 1), np.nan)  # sensed frame: the lagged direction, in space
@@ -335,11 +366,17 @@ class _Reflex:
                     self.t_front = time
         if self.front < self.j0:
             return
+        # lignified: the sensed direction is held in the material from t_hold on
+        if case.hold == "node":
+            self.t_hold = self.t_on + case.ramp_time + case.hold_lag
+        elif case.hold == "reflex":
+            self.t_hold[:] = self.t_on[-1] + case.ramp_time + case.hold_lag
         lag = min(1.0, (time - self.last) / case.sense_time) if case.sense_time > 0 else 1.0
         self.last = time
         _reflex_kernel()(
             rod.position_collection, rod.tangents, rod.director_collection, rod.rest_kappa,
-            self.t_on, self.fixed, self.sensed, float(time), case.ramp_time, case.kappa0,
+            self.t_on, self.t_hold, self.fixed, self.sensed, float(time), case.ramp_time,
+            case.kappa0,
             case.frame == "material", lag, case.R + case.r, case.sense_gap * case.r,
         )  # fmt: skip
 
@@ -356,7 +393,8 @@ def _reflex_kernel() -> Any:
 
     @numba.njit(cache=True)  # type: ignore[misc]
     def kernel(
-        x, tan, Q, rest, t_on, fixed, sensed, time, ramp, kappa0, material, lag, a, sense_gap
+        x, tan, Q, rest, t_on, t_hold, fixed, sensed, time, ramp, kappa0, material, lag, a,
+        sense_gap,
     ):  # type: ignore[no-untyped-def]
         m = rest.shape[1]
         for j in range(m):
@@ -370,10 +408,18 @@ def _reflex_kernel() -> Any:
             n0 = -x[0, j + 1]
             n1 = -x[1, j + 1]
             nn = math.sqrt(n0 * n0 + n1 * n1)
+            # the node senses through its two elements, which touch at their middles (the
+            # nodes stand out by the chord's sagitta): the nearer middle's distance to the axis
+            gap = nn
+            for e in (j, j + 1):
+                g0 = 0.5 * (x[0, e] + x[0, e + 1])
+                g1 = 0.5 * (x[1, e] + x[1, e + 1])
+                gap = min(gap, math.sqrt(g0 * g0 + g1 * g1))
             # material: the direction is fixed at the switch-on; sensed: it follows the
             # stimulus while the node senses the support (within sense_gap of its surface) and
-            # holds in the material where it does not (a free part feels no stimulus)
-            hold = material or nn - a > sense_gap
+            # holds in the material where it does not (a free part feels no stimulus), and
+            # everywhere once lignified (t_hold)
+            hold = material or gap - a > sense_gap or time >= t_hold[j]
             if hold and not np.isnan(fixed[0, j]):
                 for i in range(3):
                     rest[i, j] = kappa0 * f * fixed[i, j]
@@ -479,9 +525,18 @@ def run_rod(case: RodCase, verbose: bool = False) -> RodResult:
         ke, el = _energies(rod, case)
         if verbose:
             ke_rel = ke / energy_scale(case)
-            print(f"  t = {t:.3f} s  change {change * 1e6:.3f} um  KE {ke_rel:.2e}")
+            m = measure(pos, case)
+            print(
+                f"  t = {t:.3f} s  change {change * 1e6:.3f} um  KE {ke_rel:.2e}  turns "
+                f"{m['turns']:.4f}  contact {m['contact_fraction'] * 100:.0f} %  penetration "
+                f"{m['penetration'] * 1e6:.1f} um  front {reflex.front}",
+                flush=True,
+            )
         quiet = reflex.done or t - reflex.t_front > 2.0 * reflex.step + case.ramp_time
         t_min = reflex.t_front + case.ramp_time + case.check_window
+        if case.frame == "sensed" and np.isfinite(reflex.t_hold).all():
+            # the lignified problem is conservative: it must rest over a window after the hold
+            t_min = max(t_min, float(reflex.t_hold.max()) + case.check_window)
         if (
             quiet
             and t > t_min
@@ -518,25 +573,39 @@ def _twist_angle(rod: Any, case: RodCase, reflex: _Reflex) -> float:
     n /= np.linalg.norm(n, axis=0)
     b = np.cross(t, n, axis=0)
     kb = k_space - (k_space * t).sum(0) * t  # the bending part
-    rho = np.hypot(x[0], x[1])
-    a = case.R + case.r
-    on = reflex.gc & (rho - a < case.contact_tol * case.r)
+    gap = element_gaps(rod.position_collection, case.R + case.r) < case.contact_tol * case.r
+    on = reflex.gc & gap[:-1] & gap[1:]
     if not on.any():
         return math.nan
     cosang = (kb * b).sum(0)[on] / np.maximum(np.linalg.norm(kb, axis=0)[on], 1e-300)
     return float(np.max(np.arccos(np.clip(cosang, -1.0, 1.0))))
 
 
+def element_gaps(pos: np.ndarray, a: float) -> np.ndarray:
+    """The least distance of each element (the segment between two nodes) from the support's
+    axis (z through the origin), less the offset radius ``a``: shape (n,), m; negative inside.
+
+    PyElastica's rod-cylinder contact acts on the element's segment, not its nodes: on a wrap the
+    segments touch at their middles and the nodes stand out by the chord's sagitta
+    ``dx^2 / (8 a)`` (0.15 mm, 0.6 r, at 2 mm elements on a = 3.25 mm), so contact is measured
+    on the segments.
+    """
+    h0 = pos[:2, :-1]
+    he = pos[:2, 1:] - h0
+    u = np.clip(-(h0 * he).sum(0) / np.maximum((he * he).sum(0), 1e-300), 0.0, 1.0)
+    return np.hypot(*(h0 + u * he)) - a
+
+
 def measure(pos: np.ndarray, case: RodCase) -> dict[str, Any]:
     """The summary's quantities on a rod's node positions ``pos`` (3, n + 1), m.
 
     Turns: the azimuth about the support's axis (z through the origin) from arc length ``s_c``
-    to the tip, over 2 pi. Wrapped: the nodes of the GC part within ``contact_tol r`` of the
-    offset surface; the wrapped length is the length of the elements with both nodes in
-    contact. Grip: at least half of the GC part's nodes in contact (else lift-off; :func:`run_rod`
-    also asks that the reflex reached the tip). Heading: the median angle of the
-    tangent from the axis over the wrapped nodes of the GC part's last half (the settled coil,
-    past the transition from the arrival heading).
+    to the tip, over 2 pi. Wrapped: the elements of the GC part within ``contact_tol r`` of the
+    offset surface (:func:`element_gaps`); the wrapped length is their length. Grip: at least
+    half of the GC part's elements in contact (else lift-off; :func:`run_rod` also asks that the
+    reflex reached the tip). Heading: the median angle of the tangent from the axis over the
+    wrapped elements of the GC part's last half (the settled coil, past the transition from the
+    arrival heading). Penetration: the deepest element inside the offset surface.
     """
     n = case.n_elements
     dx = case.L / n
@@ -545,20 +614,20 @@ def measure(pos: np.ndarray, case: RodCase) -> dict[str, Any]:
     psi = np.unwrap(np.arctan2(pos[1], pos[0]))
     psi_c = np.interp(case.s_c, s, psi)
     turns = abs(psi[-1] - psi_c) / (2.0 * math.pi)
-    rho = np.hypot(pos[0], pos[1])
-    gc = s >= case.s_c
-    touching = gc & (rho - a < case.contact_tol * case.r)
+    s_mid = 0.5 * (s[1:] + s[:-1])
+    gc = s_mid >= case.s_c
+    gap = element_gaps(pos, a)
+    touching = gc & (gap < case.contact_tol * case.r)
     frac = float(touching[gc].mean())
     tan = np.diff(pos, axis=1)
     tan /= np.linalg.norm(tan, axis=0)
     mid = 0.5 * (pos[:, 1:] + pos[:, :-1])
     e_psi = np.vstack([-mid[1], mid[0], np.zeros(n)]) / np.hypot(mid[0], mid[1])
     heading = np.arctan2(np.abs((tan * e_psi).sum(0)), np.abs(tan[2]))
-    s_mid = 0.5 * (s[1:] + s[:-1])
-    late = (s_mid > 0.5 * (case.s_c + case.L)) & touching[1:] & touching[:-1]
+    late = (s_mid > 0.5 * (case.s_c + case.L)) & touching
     head = float(np.median(heading[late])) if late.any() else math.nan
     # self-distance: chords more than half a turn (pi a of arc) apart, in the GC part
-    P = pos.T[gc.nonzero()[0][0] :]
+    P = pos.T[(s >= case.s_c).nonzero()[0][0] :]
     if len(P) > 2:
         reach = float(np.linalg.norm(np.diff(P, axis=0), axis=1).sum())
         self_d = chain_self_distance(P, math.pi * a, reach)[0]
@@ -567,11 +636,11 @@ def measure(pos: np.ndarray, case: RodCase) -> dict[str, Any]:
     return {
         "turns": turns,
         "heading": head,
-        "wrapped_length": float((touching[1:] & touching[:-1]).sum()) * dx,
+        "wrapped_length": float(touching.sum()) * dx,
         "contact_fraction": frac,
         "self_distance": self_d,
         "grip": frac >= 0.5,
-        "penetration": float(max(0.0, np.max(a - rho[gc]))),
+        "penetration": float(max(0.0, -np.min(gap[gc]))),
     }
 
 
