@@ -61,7 +61,8 @@ import numpy as np
 
 from tendrilsim.geometry import chain_self_distance
 
-__all__ = ["RodCase", "RodResult", "element_gaps", "measure", "mode_frequencies", "run_rod", "stable_dt"]
+__all__ = ["RodCase", "RodResult", "element_gaps", "element_length", "gc_elements", "measure",
+           "node_arclength", "mode_frequencies", "run_rod", "stable_dt"]
 
 E_DEFAULT = 10e6  # Pa
 NU_DEFAULT = 1.0 / 3.0
@@ -72,7 +73,9 @@ RHO_DEFAULT = 1000.0  # kg/m^3
 class RodCase:
     """One rod run (SI units).
 
-    ``n_elements`` elements over the whole length ``L``; ``dt`` the time step (s).
+    ``n_elements`` elements over the whole length ``L`` (the resolution ``dx = L / n``; with
+    ``stem = "held"`` the GC part alone is the rod, in ``round((L - s_c) / dx)`` elements of
+    :func:`element_length`); ``dt`` the time step (s).
     """
 
     L: float = 50e-3
@@ -111,6 +114,10 @@ class RodCase:
     # hold_lag after its own ramp ended; "never": it follows the stimulus to the end (a follower
     # load: the pressing rows crawl and do not come to rest)
     hold_lag: float = 0.05  # s
+    stem: str = "held"  # "held": the stem part (arc length < s_c) is held at the touch, as
+    # tendrilsim's kinematic chain holds it, and only the GC part is a rod, clamped at the
+    # contact point; "elastic": the whole rod, clamped at the stem (the curl levers the
+    # compliant stem part off the support: the rod flails and, at 50 elements, is flung off)
 
 
 @dataclass
@@ -133,6 +140,7 @@ class RodResult:
     penetration: float  # m, deepest node inside the offset surface
     twist_angle: float  # rad: largest angle of the curvature vector off the helix's binormal
     reflex_reached: float  # m: arc length of the last node the reflex switched on
+    reflex_done: bool  # the reflex reached the last node
     positions: np.ndarray = field(repr=False)
 
     def row(self) -> dict[str, Any]:
@@ -152,11 +160,34 @@ def _lazy_elastica() -> Any:
     return ea
 
 
+def gc_elements(case: RodCase) -> int:
+    """The number of elements of the modelled rod: ``n_elements`` (``stem = "elastic"``) or the
+    GC part's share of them, ``round((L - s_c) n / L)`` (``stem = "held"``)."""
+    if case.stem == "elastic":
+        return case.n_elements
+    return max(2, round((case.L - case.s_c) * case.n_elements / case.L))
+
+
+def element_length(case: RodCase) -> float:
+    """The modelled rod's element length (m): ``L / n``, or ``(L - s_c) / gc_elements``."""
+    if case.stem == "elastic":
+        return case.L / case.n_elements
+    return (case.L - case.s_c) / gc_elements(case)
+
+
+def node_arclength(case: RodCase) -> np.ndarray:
+    """The arc length of the modelled rod's nodes along the tendril (from the stem), m."""
+    m = gc_elements(case)
+    if case.stem == "elastic":
+        return np.arange(m + 1) * case.L / m
+    return case.s_c + np.arange(m + 1) * element_length(case)
+
+
 def _inertia_scale(case: RodCase) -> float:
     """The factor on the rotary inertia (dynamic relaxation): ``max(1, 4 (dx / r)^2)``, so that the
     shear-rotation mode, ``omega = 2 sqrt(alpha_c G / rho) / r`` (independent of ``dx``, 5.6e5 rad/s
     here), is no faster than the stretch wave ``2 c / dx``. A static shape does not depend on it."""
-    return max(1.0, 4.0 * (case.L / case.n_elements / case.r) ** 2)
+    return max(1.0, 4.0 * (element_length(case) / case.r) ** 2)
 
 
 def _contact_stiffness(case: RodCase) -> tuple[float, float]:
@@ -181,7 +212,7 @@ def _contact_stiffness(case: RodCase) -> tuple[float, float]:
     ``nu`` is half the critical damping of one element on ``k``.
     """
     a = case.R + case.r
-    dx = case.L / case.n_elements
+    dx = element_length(case)
     m_elem = case.rho * math.pi * case.r**2 * dx
     EI = case.E * math.pi * case.r**4 / 4.0
     f_wrap = EI * max(case.kappa0, 1.0 / a) / a
@@ -211,7 +242,7 @@ def mode_frequencies(case: RodCase) -> dict[str, float]:
     with ``dx``; the flexural one would scale with ``dx^2`` but is slower down to
     ``dx = r`` (their ratio is ``r / dx``); below that ``stable_dt`` takes the flexural one.
     """
-    dx = case.L / case.n_elements
+    dx = element_length(case)
     c = math.sqrt(case.E / case.rho)
     G = case.E / (2.0 * (1.0 + case.nu))
     cs = math.sqrt(27.0 / 28.0 * G / case.rho)
@@ -253,13 +284,14 @@ def _build(case: RodCase) -> tuple[Any, Any, Any, Any]:
     ta = math.sin(case.alpha0)
     t0 = np.array([0.0, ta, math.cos(case.alpha0)])
     contact = np.array([a, 0.0, 0.0])
-    start = contact - case.s_c * t0
+    held = case.stem != "elastic"
+    start = contact if held else contact - case.s_c * t0
     rod = ea.CosseratRod.straight_rod(
-        case.n_elements,
+        gc_elements(case),
         start,
         t0,
         np.array([1.0, 0.0, 0.0]),
-        case.L,
+        case.L - case.s_c if held else case.L,
         case.r,
         case.rho,
         youngs_modulus=case.E,
@@ -281,7 +313,7 @@ def _build(case: RodCase) -> tuple[Any, Any, Any, Any]:
                              constrained_director_idx=(0,))  # fmt: skip
     sim.constrain(cyl).using(ea.FixedConstraint, constrained_position_idx=(0,),
                              constrained_director_idx=(0,))  # fmt: skip
-    dx = case.L / case.n_elements
+    dx = element_length(case)
     m_elem = case.rho * math.pi * case.r**2 * dx
     dt = case.dt if case.dt > 0 else stable_dt(case)
     k_contact, nu_contact = _contact_stiffness(case)
@@ -327,10 +359,11 @@ class _Reflex:
 
     def __init__(self, case: RodCase) -> None:
         self.case = case
-        n = case.n_elements
-        dx = case.L / n
-        # voronoi node j lies between elements j and j+1, at arc length (j + 1) dx
-        s = (np.arange(n - 1) + 1.0) * dx
+        n = gc_elements(case)
+        dx = element_length(case)
+        # voronoi node j lies between elements j and j+1, at node j + 1
+        s = node_arclength(case)[1:-1]
+        self.s = s
         self.gc = s >= case.s_c - 0.5 * dx
         self.j0 = int(np.argmax(self.gc))
         count = n - 1 - self.j0
@@ -359,8 +392,9 @@ class _Reflex:
             k = self.front + 1
             ready = self.front < self.j0 or time >= self.t_on[self.front] + self.step
             if ready:
-                p = rod.position_collection[:, k + 1]
-                if math.hypot(p[0], p[1]) - (case.R + case.r) <= case.sense_gap * case.r:
+                # the node touches through its two elements (element_gaps)
+                gap = element_gaps(rod.position_collection[:, k : k + 3], case.R + case.r)
+                if float(gap.min()) <= case.sense_gap * case.r:
                     self.t_on[k] = time
                     self.front = k
                     self.t_front = time
@@ -554,7 +588,8 @@ def run_rod(case: RodCase, verbose: bool = False) -> RodResult:
         self_distance=res["self_distance"], grip=res["grip"], settled=settled, sim_time=t,
         wall_time=_time.perf_counter() - wall0, kinetic_energy=ke, elastic_energy=el,
         shape_change=change, penetration=res["penetration"], twist_angle=tw,
-        reflex_reached=(reflex.front + 1) * case.L / case.n_elements,
+        reflex_reached=float(reflex.s[reflex.front]) if reflex.front >= 0 else 0.0,
+        reflex_done=reflex.done,
         positions=rod.position_collection.copy(),
     )  # fmt: skip
 
@@ -607,10 +642,12 @@ def measure(pos: np.ndarray, case: RodCase) -> dict[str, Any]:
     wrapped elements of the GC part's last half (the settled coil, past the transition from the
     arrival heading). Penetration: the deepest element inside the offset surface.
     """
-    n = case.n_elements
-    dx = case.L / n
+    n = pos.shape[1] - 1
     a = case.R + case.r
-    s = np.arange(n + 1) * dx
+    s = node_arclength(case)
+    if len(s) != n + 1:  # positions of the whole tendril (n + 1 nodes over L)
+        s = np.linspace(0.0, case.L, n + 1)
+    dx = float(s[1] - s[0])
     psi = np.unwrap(np.arctan2(pos[1], pos[0]))
     psi_c = np.interp(case.s_c, s, psi)
     turns = abs(psi[-1] - psi_c) / (2.0 * math.pi)
