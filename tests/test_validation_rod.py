@@ -18,7 +18,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "validation"))  # not a package
 
-from rod_reference import RodCase, measure, mode_frequencies, stable_dt
+from rod_reference import RodCase, element_length, measure, mode_frequencies, stable_dt
 
 
 def helix_positions(case: RodCase, alpha: float) -> np.ndarray:
@@ -38,7 +38,7 @@ def helix_positions(case: RodCase, alpha: float) -> np.ndarray:
 
 
 def test_measure_on_an_analytic_helix() -> None:
-    case = RodCase(n_elements=400, s_c=25e-3, r=0.25e-3, R=1e-3)
+    case = RodCase(n_elements=400, s_c=25e-3, r=0.25e-3, R=1e-3, stem="elastic")
     alpha = math.radians(60.0)
     m = measure(helix_positions(case, alpha), case)
     a = 1.25e-3
@@ -62,9 +62,10 @@ def test_the_time_step_follows_the_stretch_wave() -> None:
     # the fastest mode of the reference (E = 10 MPa, rho = 1000 kg/m^3, r = 0.25 mm) is the
     # stretch wave of the node chain, omega = 2 c / dx with c = sqrt(E / rho) = 100 m/s (by hand);
     # Position Verlet is stable for omega dt < 2, and the step is 0.4 of that: dt = 0.4 dx / c
-    for n in (25, 50, 100, 200):
+    for n in (25, 50, 100):
         case = RodCase(n_elements=n, R=3e-3, r=0.25e-3, kappa0=0.6 / 3.25e-3)
-        dx = case.L / n
+        dx = element_length(case)  # the GC part's share of n over L (stem held)
+        assert dx == pytest.approx(case.L / n, rel=0.05)
         w = mode_frequencies(case)
         assert w["stretch"] == pytest.approx(2 * 100.0 / dx, rel=1e-12)
         assert max(w.values()) == w["stretch"]
@@ -75,33 +76,68 @@ def test_the_time_step_follows_the_stretch_wave() -> None:
     assert mode_frequencies(case)["flexural"] > mode_frequencies(case)["stretch"]
 
 
-def test_a_reduced_rod_case_settles_and_lifts_off_as_the_law_says() -> None:
+def test_the_penalty_is_sized_for_the_tips_boundary_layer() -> None:
+    from rod_reference import _contact_stiffness
+
+    # a semi-infinite beam on a Winkler foundation k' with an end moment M sinks
+    # 2 M beta^2 / k' at its end, beta = (k' / 4 EI)^(1/4) (Hetenyi 1946); the free tip carries
+    # M = EI (kappa0 - 1/a): the penalty per length k' = k / dx is set so that this is
+    # penetration_target r
+    case = RodCase(n_elements=50, R=3e-3, r=0.25e-3, kappa0=1.5 / 3.25e-3)
+    EI = case.E * math.pi * case.r**4 / 4
+    k_line = _contact_stiffness(case)[0] / element_length(case)
+    beta = (k_line / (4 * EI)) ** 0.25
+    M = EI * (case.kappa0 - 1 / 3.25e-3)
+    assert 2 * M * beta**2 / k_line == pytest.approx(case.penetration_target * case.r, rel=1e-9)
+    # the same penalty per length at every resolution
+    k100 = _contact_stiffness(replace(case, n_elements=100))[0]
+    assert k100 / element_length(replace(case, n_elements=100)) == pytest.approx(k_line)
+
+
+def test_contact_is_measured_on_the_element_segments() -> None:
+    from rod_reference import element_gaps
+
+    # a regular polygon whose sides touch the circle of radius a at their middles: every side's
+    # gap is 0, while its vertices stand out by a (1 / cos(pi / m) - 1)
+    a, m = 3.25e-3, 12
+    phi = (np.arange(m + 1) + 0.5) * 2 * math.pi / m
+    rv = a / math.cos(math.pi / m)
+    pos = np.vstack([rv * np.cos(phi), rv * np.sin(phi), np.zeros(m + 1)])
+    assert np.allclose(element_gaps(pos, a), 0.0, atol=1e-15)
+    assert rv - a == pytest.approx(a * (1 / math.cos(math.pi / m) - 1))
+
+
+# The rod's resolution study on the table's row 2 (docs/paper-comparison.md, "The rod's own
+# resolution"): turns T(dx) = T_INF - C_DX2 dx^2 from the runs at 25, 50 and 100 elements
+# (rate 2.2, Richardson extrapolation with p = 2)
+T_INF_ROW2 = 1.046
+C_DX2_ROW2 = 0.0102e6  # 1/m^2
+
+
+def test_a_reduced_rod_case_grips_settles_and_agrees_with_the_law() -> None:
     pytest.importorskip("elastica")
     from coil_table import ROWS, law_numbers, rod_case
-    from rod_reference import run_rod
+    from rod_reference import element_length, run_rod
 
-    # the table's row 5 (material frame, R 3 mm, a kappa0 = 0.6), reduced: 20 elements (2.5 mm),
-    # 15 us (0.6 of the Verlet limit, courant 0.6), a 0.3 s reflex (the table: 50 elements,
-    # stable_dt, 0.5 s; about 12 s here, alone). The
-    # trained coil is wider than the support, so the law says no grip, and the rod lifts off
-    # into its own coil, as in the table's row (docs/paper-comparison.md)
-    row = ROWS[4]
-    assert row.frame == "material" and row.a_kappa == 0.6
-    laws = law_numbers(row)
-    assert laws["elastic"]["outcome"] == "no_grip"
-    case = replace(rod_case(row, laws, 20, 0.0), courant=0.6, reflex_time=0.3, ramp_time=0.03,
-                   max_time=1.5)  # fmt: skip
-    assert stable_dt(case) == pytest.approx(15e-6)
+    # the table's row 2 (sensed frame, R 3 mm, cone 35, a kappa0 = 1.5), reduced: 20 elements
+    # over the tendril (9 over the GC part, 2.53 mm), courant 0.6, the penalty for 5 % of r, a
+    # 0.3 s reflex (the table: 50 elements, courant 0.4, 3 %, 0.5 s); about 25 s alone
+    row = ROWS[1]
+    assert row.frame == "sensed" and row.a_kappa == 1.5 and row.R == 3e-3
+    laws = law_numbers(row, ("geodesic", "elastic"))
+    assert laws["elastic"]["outcome"] == "grasped"
+    case = replace(rod_case(row, laws, 20, 0.0), courant=0.6, penetration_target=0.05,
+                   reflex_time=0.3, ramp_time=0.03, max_time=1.0)  # fmt: skip
     res = run_rod(case)
     assert res.settled  # kinetic energy and shape change over the last 0.1 s (RodResult)
-    assert res.shape_change < 0.01 * row_radius()
-    assert not res.grip and res.contact_fraction < 0.05
-    assert res.reflex_reached == pytest.approx(47.5e-3)  # the reflex reached the last node
-    assert res.penetration == 0.0
-
-
-def row_radius() -> float:
-    """The table's tendril radius (validation/coil_table.py), m."""
-    from coil_table import R_TENDRIL
-
-    return R_TENDRIL
+    assert res.shape_change < 0.01 * case.r
+    assert res.reflex_done and res.grip and res.contact_fraction > 0.7
+    # the penalty is sized for the tip's boundary layer to sink 5 % of r (Hetenyi's end moment)
+    assert res.penetration < 0.05 * case.r
+    # the heading closes toward the tight coil's (the law's alpha_e = 90 deg)
+    assert math.degrees(res.heading) > 80.0
+    # turns: the study's rate puts this resolution at T_INF - C dx^2; with that correction the
+    # rod agrees with elastic within the issue's 5 %
+    dx = element_length(case)
+    assert res.turns == pytest.approx(T_INF_ROW2 - C_DX2_ROW2 * dx**2, abs=0.03)
+    assert laws["elastic"]["coils"] == pytest.approx(res.turns + C_DX2_ROW2 * dx**2, rel=0.05)

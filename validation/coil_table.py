@@ -85,12 +85,15 @@ def scenario(row: Row, law: str) -> dict[str, Any]:
     return d
 
 
-def law_numbers(row: Row) -> dict[str, Any]:
+def law_numbers(row: Row, laws: tuple[str, ...] = ("geodesic", "tight", "elastic")) -> dict[str, Any]:
+    """The laws' outcome and coils on the row, and tendrilsim's first contact (arc length
+    ``s_c``) and arrival heading ``alpha0`` (from the ``geodesic`` run, which must be in
+    ``laws``)."""
     import tendrilsim
     from tendrilsim.scenario import scenario_from_dict
 
     out: dict[str, Any] = {}
-    for law in ("geodesic", "tight", "elastic"):
+    for law in laws:
         res = tendrilsim.simulate(scenario_from_dict(scenario(row, law)))
         s = res.summary
         out[law] = {"outcome": s["outcome"], "coils": s["coils"]}
@@ -145,7 +148,6 @@ def print_table(results: list[dict[str, Any]]) -> None:
 
     for i, r in enumerate(results, 1):
         row, laws, rod = r["row"], r["laws"], r["rod"]
-        row_L = rod["case"]["L"] - rod["case"]["L"] / rod["case"]["n_elements"]
         a = row["R"] + R_TENDRIL
         el = laws["elastic"]
         el_text = f"{el['coils']:.3f}" if el["coils"] is not None else el["outcome"]
@@ -157,7 +159,7 @@ def print_table(results: list[dict[str, Any]]) -> None:
         ae = math.degrees(elastic_heading(a, row["a_kappa"] / a, row["frame"], 0.75))
         reach = rod["reflex_reached"] * 1e3
         grip = "grip" if rod["grip"] else "lift-off"
-        if rod["reflex_reached"] < row_L - 1e-9:
+        if not rod["reflex_done"]:
             grip = f"reflex stalled at {reach:.0f} mm"
         print(
             f"| {i} | {row['label']} | {math.degrees(laws['alpha0']):.1f} deg "

@@ -1,40 +1,48 @@
 """A Cosserat-rod reference for the ``elastic`` coiling law (issue 20), on PyElastica.
 
-A rod of the tendril's length ``L`` and radius ``r`` is clamped at the stem and arrives, straight,
-at a cylindrical support of radius ``R``: it is tangent to the offset cylinder (radius
-``a = R + r``) at arc length ``s_c`` with the heading ``alpha0`` from the support's axis. Then the
-reflex switches the rod's rest curvature ``kappa0`` on, node after node, from the contact point
-toward the tip, each ramped in over ``ramp_time``: one node every ``reflex_time / nodes``
-(``reflex = "schedule"``), or, as tendrilsim's reflex bends a section once the one before
-touches, a node once it touches the support (``reflex = "touch"``). The direction of the rest
-curvature:
+A tendril of length ``L`` and radius ``r`` arrives, straight, at a cylindrical support of radius
+``R``: it is tangent to the offset cylinder (radius ``a = R + r``) at arc length ``s_c`` with the
+heading ``alpha0`` from the support's axis. With ``stem = "held"`` (the default) the stem part
+(``s < s_c``) is held where it touched, as tendrilsim's kinematic chain holds it, and the GC part
+alone is the rod, clamped at the contact point along the arrival direction; with
+``stem = "elastic"`` the whole rod is clamped at the stem (the curl then levers the compliant stem
+part off the support). Then the reflex switches the rod's rest curvature ``kappa0`` on, node
+after node, from the contact point toward the tip, each ramped in over ``ramp_time``: one node
+every ``reflex_time / nodes`` (``reflex = "schedule"``), or, as tendrilsim's reflex bends a
+section once the one before touches, a node once it touches the support (``reflex = "touch"``).
+The direction of the rest curvature:
 
 ``"sensed"``
-    at every step, toward the support's axis (the component of the direction to the axis normal
-    to the rod's tangent), in the element's material frame: the curvature follows the stimulus,
-    with a lag ``sense_time``, where the node senses the support (within ``sense_gap`` r of its
-    surface); a node that has lifted off holds its last direction in the material. (Following the
-    axis from afar is a follower load: it pumps energy into the free part, which flutters and
-    diverges, whatever the damping -- a tendril senses by touch.)
+    during the reflex, at every step, toward the support's axis (the component of the direction
+    to the axis normal to the rod's tangent), in the element's material frame: the curvature
+    follows the stimulus, with a lag ``sense_time``, where the node senses the support (its
+    elements within ``sense_gap`` r of its surface); a node that has lifted off holds its last
+    direction in the material. (Following the axis from afar is a follower load: it pumps energy
+    into the free part, which flutters and diverges -- a tendril senses by touch.) Once the
+    reflex is over (``hold``), the direction is held in the material: the coiled part lignifies
+    (a plant) or its set is fixed (an SMA element), so the final problem is conservative and
+    comes to rest; ``hold = "never"`` keeps following (a follower load to the end).
 ``"material"``
     toward the axis at the moment the node switches on, then fixed in the material frame (an SMA
     wire trained into a coil).
 
-Gravity is off. PyElastica's rod-cylinder contact is a penalty spring with damping; its friction is
-the smaller of a viscous slip force and ``mu`` times the normal force (regularised Coulomb, zero at
+Gravity is off. PyElastica's rod-cylinder contact is a penalty spring with damping, acting on each
+element's segment (:func:`element_gaps`); its stiffness is sized for the free tip's boundary
+layer (:func:`_contact_stiffness`, penetration ``penetration_target r``). Its friction is the
+smaller of a viscous slip force and ``mu`` times the normal force (regularised Coulomb, zero at
 zero slip velocity, so it slows slip but cannot hold a static shape away from the frictionless
 equilibrium). The rod's own turns touch through PyElastica's self-contact. A uniform linear damper
-(``AnalyticalLinearDamper``, twice the free GC part's lowest bending frequency) and PyElastica's
-``LaplaceDissipationFilter`` (order 5: it damps the short waves, which the uniform damper leaves
-nearly undamped on a fine rod) take the rod to a static shape; both act on the velocities only,
-so neither changes a static shape. The time step (:func:`stable_dt`) is 0.4 of Position Verlet's
-limit ``2 / omega`` on the rod's fastest mode (:func:`mode_frequencies`: the stretch wave,
-``omega = 2 sqrt(E / rho) / dx``), so it scales with the element length; the friction's viscous
-slip coefficient is set from the step so that it is stable too. The run goes on until the shape has
-not changed over the last ``check_window`` seconds (largest node displacement below
-``settle_tol`` of the rod's radius) and the kinetic energy is below 1e-9 of the rest curvature's
-bending energy (:func:`energy_scale`), or until ``max_time``: :attr:`RodResult.settled` says
-which.
+(``AnalyticalLinearDamper``, ``2 damping_ratio`` times the free GC part's lowest bending frequency:
+overdamped, so the reflex's path is quasi-static) and PyElastica's ``LaplaceDissipationFilter``
+(order 5: it damps the short waves, which the uniform damper leaves nearly undamped on a fine rod)
+take the rod to a static shape; both act on the velocities only, so neither changes a static
+shape. The time step (:func:`stable_dt`) is 0.4 of Position Verlet's limit ``2 / omega`` on the
+rod's fastest mode (:func:`mode_frequencies`: the stretch wave ``2 sqrt(E / rho) / dx`` or the
+contact spring); the friction's viscous slip coefficient is set from the step so that it is
+stable too. The run goes on until the shape has not changed over the last ``check_window``
+seconds (largest node displacement below ``settle_tol`` of the rod's radius) and the kinetic
+energy is below 1e-9 of the rest curvature's bending energy (:func:`energy_scale`), or until
+``max_time``: :attr:`RodResult.settled` says which.
 
 Material (documented, not the paper's): ``E = 10 MPa`` (a soft tendril or elastomer), Poisson
 ratio ``nu = 1/3`` (so ``GJ / EI = 1 / (1 + nu) = 0.75``, the law's default twist ratio), density
@@ -43,8 +51,8 @@ ratio ``nu = 1/3`` (so ``GJ / EI = 1 / (1 + nu) = 0.75``, the law's default twis
 
 Measured on the settled rod (:func:`measure`): turns about the support's axis from the contact
 point's material point ``s_c`` to the tip, the heading (pitch angle from the axis) over the wrap,
-the wrapped length (nodes within ``contact_tol`` of the offset surface), the self-distance
-(closest centre lines more than half a turn apart), and grip or lift-off.
+the wrapped length (elements within ``contact_tol`` of the offset surface), the self-distance
+(closest centre lines more than half a turn apart), the penetration, and grip or lift-off.
 
 Run ``python validation/rod_reference.py`` for one case; ``validation/coil_table.py`` prints the
 comparison table of ``docs/paper-comparison.md``.
@@ -99,7 +107,10 @@ class RodCase:
     # material and the rod rolled off the support)
     reflex: str = "schedule"  # "schedule": one node every reflex_time / nodes; "touch": a node
     # switches on once it touches (tendrilsim's reflex; it stalls where the rod floats off)
-    damping: float = 0.0  # 1/s (times the element mass): 0 = chosen from the lowest mode
+    damping: float = 0.0  # 1/s (times the element mass): 0 = 2 damping_ratio omega_1
+    damping_ratio: float = 5.0  # of the free GC part's lowest bending mode omega_1: overdamped,
+    # so the reflex's path is quasi-static (at 1, critical, the gripping rows' transient snapped:
+    # row 2 was flung off the support at 100 elements and landed on other shapes at 25 and 50)
     filter_order: int = 5  # PyElastica's LaplaceDissipationFilter on the velocities (0: none)
     courant: float = 0.4  # the automatic dt: this fraction of Position Verlet's limit 2/omega
     check_window: float = 0.1  # s
@@ -142,10 +153,12 @@ class RodResult:
     reflex_reached: float  # m: arc length of the last node the reflex switched on
     reflex_done: bool  # the reflex reached the last node
     positions: np.ndarray = field(repr=False)
+    velocities: np.ndarray = field(repr=False)  # (3, nodes), m/s, at the end
 
     def row(self) -> dict[str, Any]:
         d = asdict(self)
         d.pop("positions")
+        d.pop("velocities")
         d["case"] = asdict(self.case)
         return d
 
@@ -330,7 +343,7 @@ def _build(case: RodCase) -> tuple[Any, Any, Any, Any]:
     # damping: critical for the lowest bending mode of the free GC part (clamped-free)
     gc = case.L - case.s_c
     omega1 = 3.516 * math.sqrt(case.E * case.r**2 / (4.0 * case.rho)) / gc**2
-    gamma = case.damping if case.damping > 0 else 2.0 * omega1
+    gamma = case.damping if case.damping > 0 else 2.0 * case.damping_ratio * omega1
     sim.dampen(rod).using(ea.AnalyticalLinearDamper, uniform_damping_constant=gamma, time_step=dt)
     # the uniform damper gives a mode of frequency omega the damping ratio gamma / (2 omega):
     # the short modes of a fine rod are barely damped, and the sensed rest curvature (a
@@ -590,7 +603,7 @@ def run_rod(case: RodCase, verbose: bool = False) -> RodResult:
         shape_change=change, penetration=res["penetration"], twist_angle=tw,
         reflex_reached=float(reflex.s[reflex.front]) if reflex.front >= 0 else 0.0,
         reflex_done=reflex.done,
-        positions=rod.position_collection.copy(),
+        positions=rod.position_collection.copy(), velocities=rod.velocity_collection.copy(),
     )  # fmt: skip
 
 
