@@ -109,9 +109,9 @@ def test_contact_is_measured_on_the_element_segments() -> None:
 
 # The rod's resolution study on the table's row 2 (docs/paper-comparison.md, "The rod's own
 # resolution"): turns T(dx) = T_INF - C_DX2 dx^2 from the runs at 25, 50 and 100 elements
-# (rate 2.2, Richardson extrapolation with p = 2)
-T_INF_ROW2 = 1.046
-C_DX2_ROW2 = 0.0102e6  # 1/m^2
+# (observed order 1.97, so C dx^2; dx the GC part's element length)
+T_INF_ROW2 = 1.0466
+C_DX2_ROW2 = 0.0108e6  # 1/m^2
 
 
 def test_a_reduced_rod_case_grips_settles_and_agrees_with_the_law() -> None:

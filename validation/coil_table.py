@@ -85,7 +85,9 @@ def scenario(row: Row, law: str) -> dict[str, Any]:
     return d
 
 
-def law_numbers(row: Row, laws: tuple[str, ...] = ("geodesic", "tight", "elastic")) -> dict[str, Any]:
+def law_numbers(
+    row: Row, laws: tuple[str, ...] = ("geodesic", "tight", "elastic")
+) -> dict[str, Any]:
     """The laws' outcome and coils on the row, and tendrilsim's first contact (arc length
     ``s_c``) and arrival heading ``alpha0`` (from the ``geodesic`` run, which must be in
     ``laws``)."""
@@ -110,9 +112,7 @@ def law_numbers(row: Row, laws: tuple[str, ...] = ("geodesic", "tight", "elastic
     return out
 
 
-def rod_case(
-    row: Row, laws: dict[str, Any], n: int, dt: float, hold: str = "reflex"
-) -> RodCase:
+def rod_case(row: Row, laws: dict[str, Any], n: int, dt: float, hold: str = "reflex") -> RodCase:
     a = row.R + R_TENDRIL
     return RodCase(
         R=row.R, r=R_TENDRIL, s_c=laws["s_c"], alpha0=laws["alpha0"], kappa0=row.a_kappa / a,
@@ -124,9 +124,11 @@ def rod_case(
 def one(args: tuple[Row, int, float, str]) -> dict[str, Any]:
     row, n, dt, hold = args
     laws = law_numbers(row)
+    case = rod_case(row, laws, n, 0.0, hold)
+    # dt > 0: the step (s); dt <= 0: -dt times stable_dt (0: stable_dt itself)
+    dt = dt if dt > 0 else (-dt if dt < 0 else 1.0) * stable_dt(case)
     case = rod_case(row, laws, n, dt, hold)
     res = run_rod(case)
-    dt = dt if dt > 0 else stable_dt(case)
     return {"row": row.__dict__, "n": n, "dt": dt, "laws": laws, "rod": res.row()}
 
 
@@ -181,7 +183,7 @@ def main() -> None:
     p.add_argument("--dt", type=float, default=0.0, help="time step, s (0: stable_dt)")
     p.add_argument("-j", type=int, default=2, help="processes")
     p.add_argument(
-        "--study", default="100:1,50:0.5,50:1,25:0.5,25:1",
+        "--study", default="100:1,50:0.5,50:1,25:1",
         help="--convergence runs: elements:dt factor on stable_dt, comma separated",
     )  # fmt: skip
     p.add_argument(
@@ -199,13 +201,9 @@ def main() -> None:
     if o.rows:
         rows = [ROWS[int(k) - 1] for k in o.rows.split(",")]
     if o.convergence:
-        # elements 25, 50, 100 at the automatic step (stable_dt: a fixed Courant number, dt ~ dx),
-        # and the step halved at 25 and 50; the longest first
-        def auto(n: int) -> float:
-            return stable_dt(rod_case(rows[0], {"s_c": 25e-3, "alpha0": 0.6}, n, 0.0))
-
+        # elements at a factor on the automatic step (stable_dt, on the row's own geometry)
         study = [tuple(map(float, x.split(":"))) for x in o.study.split(",")]
-        jobs = [(rows[0], int(n), auto(int(n)) * f, o.hold) for n, f in study]
+        jobs = [(rows[0], int(n), -f, o.hold) for n, f in study]
     else:
         jobs = [(row, o.n, o.dt, o.hold) for row in rows]
     results = []

@@ -69,8 +69,19 @@ import numpy as np
 
 from tendrilsim.geometry import chain_self_distance
 
-__all__ = ["RodCase", "RodResult", "element_gaps", "element_length", "gc_elements", "measure",
-           "node_arclength", "mode_frequencies", "run_rod", "stable_dt"]
+__all__ = [
+    "RodCase",
+    "RodResult",
+    "element_gaps",
+    "element_length",
+    "gc_elements",
+    "heading_elastica",
+    "measure",
+    "mode_frequencies",
+    "node_arclength",
+    "run_rod",
+    "stable_dt",
+]
 
 E_DEFAULT = 10e6  # Pa
 NU_DEFAULT = 1.0 / 3.0
@@ -220,7 +231,11 @@ def _contact_stiffness(case: RodCase) -> tuple[float, float]:
       ``beta = (k' / (4 EI))^(1/4)`` (Hetenyi, *Beams on elastic foundation*, 1946), i.e.
       ``delta = (kappa0 - 1/a) sqrt(EI / k')``; ``k'`` is set for ``delta`` =
       ``penetration_target r``. (The earlier sizing, the first item alone, gave 0.65 mm on
-      rows 2 and 4 by this formula, where the rod sank 0.45-0.67 mm.)
+      rows 2 and 4 by this formula, where the rod sank 0.45-0.67 mm.) Where the rest curvature
+      is no tighter than the support (``kappa0 <= 1/a``) the tip lifts off and only the
+      heading's transition from the arrival presses, with a moment of at most
+      ``EI (kappa0 - sin^2(alpha0) / a)``, which the same formula is given instead (on the
+      docs' row 10 the first item alone let the transition sink 0.14 mm, 57 % of ``r``).
 
     ``nu`` is half the critical damping of one element on ``k``.
     """
@@ -230,7 +245,13 @@ def _contact_stiffness(case: RodCase) -> tuple[float, float]:
     EI = case.E * math.pi * case.r**4 / 4.0
     f_wrap = EI * max(case.kappa0, 1.0 / a) / a
     k_line = f_wrap / (0.01 * case.r)
-    excess = case.kappa0 - 1.0 / a
+    # the moment the support takes off the rod: at the free tip where the rest curvature is
+    # tighter than the support; where it is not, only the heading's transition from the arrival
+    # (normal curvature sin^2(alpha0) / a) presses, with at most EI (kappa0 - sin^2(alpha0) / a)
+    if case.kappa0 > 1.0 / a:
+        excess = case.kappa0 - 1.0 / a
+    else:
+        excess = case.kappa0 - math.sin(case.alpha0) ** 2 / a
     if excess > 0.0:
         k_line = max(k_line, EI * (excess / (case.penetration_target * case.r)) ** 2)
     k_contact = max(k_line * dx, 1e-9)
@@ -440,7 +461,20 @@ def _reflex_kernel() -> Any:
 
     @numba.njit(cache=True)  # type: ignore[misc]
     def kernel(
-        x, tan, Q, rest, t_on, t_hold, fixed, sensed, time, ramp, kappa0, material, lag, a,
+        x,
+        tan,
+        Q,
+        rest,
+        t_on,
+        t_hold,
+        fixed,
+        sensed,
+        time,
+        ramp,
+        kappa0,
+        material,
+        lag,
+        a,
         sense_gap,
     ):  # type: ignore[no-untyped-def]
         m = rest.shape[1]
@@ -692,6 +726,58 @@ def measure(pos: np.ndarray, case: RodCase) -> dict[str, Any]:
         "grip": frac >= 0.5,
         "penetration": float(max(0.0, -np.min(gap[gc]))),
     }
+
+
+def heading_elastica(
+    a: float, kappa0: float, alpha0: float, length: float, samples: int = 20001
+) -> tuple[float, np.ndarray, np.ndarray]:
+    """The sensed frame's energy minimum on the support with the heading free to vary along the
+    rod: turns, the heading ``alpha(u)`` (rad) and ``u`` (m, from the contact).
+
+    A rod held on the offset cylinder (radius ``a``) at heading ``alpha(u)`` from its axis has the
+    normal curvature ``sin^2(alpha) / a`` and the geodesic curvature ``alpha'``; with the rest
+    curvature ``kappa0`` on the normal (the sensed frame) and the twist free, its bending energy
+    is ``EI/2 int (sin^2(alpha)/a - kappa0)^2 + alpha'^2 du``. Its Euler-Lagrange equation
+    ``alpha'' = (sin^2(alpha)/a - kappa0) sin(2 alpha) / a`` with ``alpha(0) = alpha0`` (the
+    arrival heading at the clamp) and ``alpha'(length) = 0`` (the free tip) is solved by shooting
+    on ``alpha'(0)``. The ``elastic`` law is its uniform minimum ``alpha_e`` with a kinematic
+    transition; this is the transition from the energy. No self-contact (the turns do not touch).
+    """
+    from scipy.integrate import solve_ivp
+
+    def rhs(u: float, y: np.ndarray) -> list[float]:
+        return [y[1], (math.sin(y[0]) ** 2 / a - kappa0) * math.sin(2.0 * y[0]) / a]
+
+    def over(u: float, y: np.ndarray) -> float:  # past the ring: alpha'(0) too large
+        return float(y[0] - 0.5 * math.pi)
+
+    def back(u: float, y: np.ndarray) -> float:  # alpha' = 0 before the tip: too small
+        return float(y[1]) if u > 0.0 else 1.0
+
+    over.terminal = True  # type: ignore[attr-defined]
+    back.terminal = True  # type: ignore[attr-defined]
+    back.direction = -1  # type: ignore[attr-defined]
+    lo, hi = -10.0 / a, 10.0 / a
+    sol = None
+    for _ in range(200):
+        p = 0.5 * (lo + hi)
+        sol = solve_ivp(rhs, (0.0, length), [alpha0, p], events=[over, back], rtol=1e-11,
+                        atol=1e-13, dense_output=True)  # fmt: skip
+        if sol.t_events[0].size:
+            hi = p
+        elif sol.t_events[1].size or sol.y[1, -1] < 0.0:
+            lo = p
+        else:
+            hi = p if sol.y[1, -1] > 0.0 else lo
+        if hi - lo < 1e-13 * max(abs(hi), 1.0 / a):
+            break
+    assert sol is not None
+    u = np.linspace(0.0, length, samples)
+    # a rod many transition lengths long reaches the ring (90 deg) to within the shooting's
+    # precision before its tip: the rest of it is the ring
+    end = float(sol.t[-1])
+    alpha = np.where(u <= end, sol.sol(np.minimum(u, end))[0], 0.5 * math.pi)
+    return float(np.trapezoid(np.sin(alpha), u) / (2.0 * math.pi * a)), alpha, u
 
 
 def main() -> None:  # pragma: no cover - a script
