@@ -61,9 +61,11 @@ def test_measure_on_an_analytic_helix() -> None:
 def test_the_time_step_follows_the_stretch_wave() -> None:
     # the fastest mode of the reference (E = 10 MPa, rho = 1000 kg/m^3, r = 0.25 mm) is the
     # stretch wave of the node chain, omega = 2 c / dx with c = sqrt(E / rho) = 100 m/s (by hand);
-    # Position Verlet is stable for omega dt < 2, and the step is 0.4 of that: dt = 0.4 dx / c
+    # Position Verlet is stable for omega dt < 2, and the step is 0.4 of that: dt = 0.4 dx / c.
+    # (a rest curvature below the arrival's, a kappa0 = 0.25 < sin^2(35 deg), presses nowhere:
+    # the penalty is the wrap load's, a slow spring)
     for n in (25, 50, 100):
-        case = RodCase(n_elements=n, R=3e-3, r=0.25e-3, kappa0=0.6 / 3.25e-3)
+        case = RodCase(n_elements=n, R=3e-3, r=0.25e-3, kappa0=0.25 / 3.25e-3)
         dx = element_length(case)  # the GC part's share of n over L (stem held)
         assert dx == pytest.approx(case.L / n, rel=0.05)
         w = mode_frequencies(case)
@@ -74,6 +76,12 @@ def test_the_time_step_follows_the_stretch_wave() -> None:
     # equal at dx = r, faster below
     case = RodCase(n_elements=400, r=0.25e-3)
     assert mode_frequencies(case)["flexural"] > mode_frequencies(case)["stretch"]
+    # a pressing rod's penalty (row 2: a kappa0 = 1.5) is a spring sqrt(2 k / m) faster than the
+    # stretch wave at 50 elements: it sets the step there
+    case = RodCase(n_elements=50, R=3e-3, r=0.25e-3, kappa0=1.5 / 3.25e-3)
+    w = mode_frequencies(case)
+    assert max(w.values()) == w["contact"] > w["stretch"]
+    assert stable_dt(case) == pytest.approx(0.8 / w["contact"], rel=1e-12)
 
 
 def test_the_penalty_is_sized_for_the_tips_boundary_layer() -> None:
