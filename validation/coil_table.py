@@ -2,7 +2,7 @@
 against the Cosserat-rod reference (``validation/rod_reference.py``), row by row, and the rod's
 own resolution study.
 
-    python validation/coil_table.py                 # the table, n = 50 (about 30-60 min on 2 cores)
+    python validation/coil_table.py                 # the table, n = 50 (about 15 min on 1 core)
     python validation/coil_table.py --convergence   # the rod's elements and time step study
     python validation/coil_table.py --rows 1,2 -j 1 # some rows only
 
@@ -148,8 +148,9 @@ def print_table(results: list[dict[str, Any]]) -> None:
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     from tendrilsim.behaviour._coil_laws import elastic_heading
 
-    for i, r in enumerate(results, 1):
+    for r in results:
         row, laws, rod = r["row"], r["laws"], r["rod"]
+        i = next((k for k, x in enumerate(ROWS, 1) if x.label == row["label"]), "-")
         a = row["R"] + R_TENDRIL
         el = laws["elastic"]
         el_text = f"{el['coils']:.3f}" if el["coils"] is not None else el["outcome"]
