@@ -102,6 +102,30 @@ def test_the_penalty_is_sized_for_the_tips_boundary_layer() -> None:
     assert k100 / element_length(replace(case, n_elements=100)) == pytest.approx(k_line)
 
 
+def test_the_heading_elastica_reduces_to_the_geodesic_and_the_ring() -> None:
+    pytest.importorskip("scipy")
+    from rod_reference import heading_elastica
+
+    a, alpha0, length = 3.25e-3, math.radians(35.0), 22.75e-3
+    # at the grip threshold kappa0 = sin^2(alpha0) / a the arrival heading is already the
+    # minimum: alpha stays alpha0, the geodesic helix, s sin(alpha0) / (2 pi a) turns (DESIGN.md)
+    turns, alpha, _ = heading_elastica(a, math.sin(alpha0) ** 2 / a, alpha0, length)
+    assert np.allclose(alpha, alpha0, atol=1e-9)
+    assert turns == pytest.approx(length * math.sin(alpha0) / (2 * math.pi * a), rel=1e-9)
+    # a kappa0 > 1: the heading rises to the ring (90 deg) over a length a / sqrt(2 (a kappa0 - 1))
+    # (the linearised equation about 90 deg); the turns lie below the ring's s / (2 pi a)
+    turns, alpha, u = heading_elastica(a, 1.5 / a, alpha0, length)
+    assert alpha[-1] == pytest.approx(math.pi / 2, abs=2e-3)
+    assert np.all(np.diff(alpha) >= -1e-12)
+    assert turns < length / (2 * math.pi * a)
+    ell = a / math.sqrt(2 * 0.5)
+    late = u > 3 * ell
+    # beyond a few transition lengths the distance to 90 deg decays as exp(-u / ell)
+    beta = math.pi / 2 - alpha[late & (u < length - 3 * ell)]
+    rate = -np.polyfit(u[late & (u < length - 3 * ell)], np.log(beta), 1)[0]
+    assert rate == pytest.approx(1 / ell, rel=0.02)
+
+
 def test_contact_is_measured_on_the_element_segments() -> None:
     from rod_reference import element_gaps
 
