@@ -2,7 +2,7 @@
 against the Cosserat-rod reference (``validation/rod_reference.py``), row by row, and the rod's
 own resolution study.
 
-    python validation/coil_table.py                 # the table, n = 50 (about 30-60 min on 2 cores)
+    python validation/coil_table.py                 # the table, n = 50 (about 15 min on 1 core)
     python validation/coil_table.py --convergence   # the rod's elements and time step study
     python validation/coil_table.py --rows 1,2 -j 1 # some rows only
 
@@ -85,12 +85,17 @@ def scenario(row: Row, law: str) -> dict[str, Any]:
     return d
 
 
-def law_numbers(row: Row) -> dict[str, Any]:
+def law_numbers(
+    row: Row, laws: tuple[str, ...] = ("geodesic", "tight", "elastic")
+) -> dict[str, Any]:
+    """The laws' outcome and coils on the row, and tendrilsim's first contact (arc length
+    ``s_c``) and arrival heading ``alpha0`` (from the ``geodesic`` run, which must be in
+    ``laws``)."""
     import tendrilsim
     from tendrilsim.scenario import scenario_from_dict
 
     out: dict[str, Any] = {}
-    for law in ("geodesic", "tight", "elastic"):
+    for law in laws:
         res = tendrilsim.simulate(scenario_from_dict(scenario(row, law)))
         s = res.summary
         out[law] = {"outcome": s["outcome"], "coils": s["coils"]}
@@ -107,21 +112,23 @@ def law_numbers(row: Row) -> dict[str, Any]:
     return out
 
 
-def rod_case(row: Row, laws: dict[str, Any], n: int, dt: float) -> RodCase:
+def rod_case(row: Row, laws: dict[str, Any], n: int, dt: float, hold: str = "reflex") -> RodCase:
     a = row.R + R_TENDRIL
     return RodCase(
         R=row.R, r=R_TENDRIL, s_c=laws["s_c"], alpha0=laws["alpha0"], kappa0=row.a_kappa / a,
         frame=row.frame, mu=row.mu, n_elements=n, dt=dt, reflex_time=0.5, ramp_time=0.05,
-        max_time=2.0,
+        max_time=2.0, hold=hold,
     )  # fmt: skip
 
 
-def one(args: tuple[Row, int, float]) -> dict[str, Any]:
-    row, n, dt = args
+def one(args: tuple[Row, int, float, str]) -> dict[str, Any]:
+    row, n, dt, hold = args
     laws = law_numbers(row)
-    case = rod_case(row, laws, n, dt)
+    case = rod_case(row, laws, n, 0.0, hold)
+    # dt > 0: the step (s); dt <= 0: -dt times stable_dt (0: stable_dt itself)
+    dt = dt if dt > 0 else (-dt if dt < 0 else 1.0) * stable_dt(case)
+    case = rod_case(row, laws, n, dt, hold)
     res = run_rod(case)
-    dt = dt if dt > 0 else stable_dt(case)
     return {"row": row.__dict__, "n": n, "dt": dt, "laws": laws, "rod": res.row()}
 
 
@@ -141,9 +148,9 @@ def print_table(results: list[dict[str, Any]]) -> None:
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     from tendrilsim.behaviour._coil_laws import elastic_heading
 
-    for i, r in enumerate(results, 1):
+    for r in results:
         row, laws, rod = r["row"], r["laws"], r["rod"]
-        row_L = rod["case"]["L"] - rod["case"]["L"] / rod["case"]["n_elements"]
+        i = next((k for k, x in enumerate(ROWS, 1) if x.label == row["label"]), "-")
         a = row["R"] + R_TENDRIL
         el = laws["elastic"]
         el_text = f"{el['coils']:.3f}" if el["coils"] is not None else el["outcome"]
@@ -155,12 +162,13 @@ def print_table(results: list[dict[str, Any]]) -> None:
         ae = math.degrees(elastic_heading(a, row["a_kappa"] / a, row["frame"], 0.75))
         reach = rod["reflex_reached"] * 1e3
         grip = "grip" if rod["grip"] else "lift-off"
-        if rod["reflex_reached"] < row_L - 1e-9:
+        if not rod["reflex_done"]:
             grip = f"reflex stalled at {reach:.0f} mm"
         print(
             f"| {i} | {row['label']} | {math.degrees(laws['alpha0']):.1f} deg "
             f"| {rod['turns']:.3f} | {grip} "
-            f"({rod['contact_fraction'] * 100:.0f} % in contact) "
+            f"({rod['contact_fraction'] * 100:.0f} % in contact, penetration "
+            f"{rod['penetration'] / R_TENDRIL * 100:.1f} % r) "
             f"| {'yes' if rod['settled'] else 'NO'} "
             f"| {el_text} | {_fmt(laws['geodesic']['coils'])} | {_fmt(laws['tight']['coils'])} "
             f"| {gap} | {_fmt(math.degrees(rod['heading']), 1)} deg | {ae:.1f} deg "
@@ -176,8 +184,12 @@ def main() -> None:
     p.add_argument("--dt", type=float, default=0.0, help="time step, s (0: stable_dt)")
     p.add_argument("-j", type=int, default=2, help="processes")
     p.add_argument(
-        "--study", default="100:1,50:0.5,50:1,25:0.5,25:1",
+        "--study", default="100:1,50:0.5,50:1,25:1",
         help="--convergence runs: elements:dt factor on stable_dt, comma separated",
+    )  # fmt: skip
+    p.add_argument(
+        "--hold", default="reflex", choices=("reflex", "node", "never"),
+        help="sensed frame: when the rest curvature's direction is held in the material",
     )  # fmt: skip
     p.add_argument("-o", type=Path, default=None, help="write the rows as JSON")
     p.add_argument("--show", type=Path, nargs="+", default=None, help="print saved JSON rows")
@@ -190,15 +202,11 @@ def main() -> None:
     if o.rows:
         rows = [ROWS[int(k) - 1] for k in o.rows.split(",")]
     if o.convergence:
-        # elements 25, 50, 100 at the automatic step (stable_dt: a fixed Courant number, dt ~ dx),
-        # and the step halved at 25 and 50; the longest first
-        def auto(n: int) -> float:
-            return stable_dt(rod_case(rows[0], {"s_c": 25e-3, "alpha0": 0.6}, n, 0.0))
-
+        # elements at a factor on the automatic step (stable_dt, on the row's own geometry)
         study = [tuple(map(float, x.split(":"))) for x in o.study.split(",")]
-        jobs = [(rows[0], int(n), auto(int(n)) * f) for n, f in study]
+        jobs = [(rows[0], int(n), -f, o.hold) for n, f in study]
     else:
-        jobs = [(row, o.n, o.dt) for row in rows]
+        jobs = [(row, o.n, o.dt, o.hold) for row in rows]
     results = []
     with ProcessPoolExecutor(o.j) as pool:
         for r in pool.map(one, jobs):
@@ -212,7 +220,8 @@ def main() -> None:
                 f"{r['row']['label']:40s} n {r['n']:4d} dt {r['dt'] * 1e6:.2f} us  turns "
                 f"{rod['turns']:.4f}  heading {math.degrees(rod['heading']):.2f} deg  "
                 f"wrapped {rod['wrapped_length'] * 1e3:.2f} mm  contact "
-                f"{rod['contact_fraction'] * 100:.0f} %  self-distance "
+                f"{rod['contact_fraction'] * 100:.0f} %  penetration "
+                f"{rod['penetration'] / R_TENDRIL * 100:.1f} % r  self-distance "
                 f"{rod['self_distance'] * 1e3:.3f} mm  settled {rod['settled']} at "
                 f"{rod['sim_time']:.2f} s  {rod['wall_time']:.0f} s"
             )

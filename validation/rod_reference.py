@@ -1,40 +1,48 @@
 """A Cosserat-rod reference for the ``elastic`` coiling law (issue 20), on PyElastica.
 
-A rod of the tendril's length ``L`` and radius ``r`` is clamped at the stem and arrives, straight,
-at a cylindrical support of radius ``R``: it is tangent to the offset cylinder (radius
-``a = R + r``) at arc length ``s_c`` with the heading ``alpha0`` from the support's axis. Then the
-reflex switches the rod's rest curvature ``kappa0`` on, node after node, from the contact point
-toward the tip, each ramped in over ``ramp_time``: one node every ``reflex_time / nodes``
-(``reflex = "schedule"``), or, as tendrilsim's reflex bends a section once the one before
-touches, a node once it touches the support (``reflex = "touch"``). The direction of the rest
-curvature:
+A tendril of length ``L`` and radius ``r`` arrives, straight, at a cylindrical support of radius
+``R``: it is tangent to the offset cylinder (radius ``a = R + r``) at arc length ``s_c`` with the
+heading ``alpha0`` from the support's axis. With ``stem = "held"`` (the default) the stem part
+(``s < s_c``) is held where it touched, as tendrilsim's kinematic chain holds it, and the GC part
+alone is the rod, clamped at the contact point along the arrival direction; with
+``stem = "elastic"`` the whole rod is clamped at the stem (the curl then levers the compliant stem
+part off the support). Then the reflex switches the rod's rest curvature ``kappa0`` on, node
+after node, from the contact point toward the tip, each ramped in over ``ramp_time``: one node
+every ``reflex_time / nodes`` (``reflex = "schedule"``), or, as tendrilsim's reflex bends a
+section once the one before touches, a node once it touches the support (``reflex = "touch"``).
+The direction of the rest curvature:
 
 ``"sensed"``
-    at every step, toward the support's axis (the component of the direction to the axis normal
-    to the rod's tangent), in the element's material frame: the curvature follows the stimulus,
-    with a lag ``sense_time``, where the node senses the support (within ``sense_gap`` r of its
-    surface); a node that has lifted off holds its last direction in the material. (Following the
-    axis from afar is a follower load: it pumps energy into the free part, which flutters and
-    diverges, whatever the damping -- a tendril senses by touch.)
+    during the reflex, at every step, toward the support's axis (the component of the direction
+    to the axis normal to the rod's tangent), in the element's material frame: the curvature
+    follows the stimulus, with a lag ``sense_time``, where the node senses the support (its
+    elements within ``sense_gap`` r of its surface); a node that has lifted off holds its last
+    direction in the material. (Following the axis from afar is a follower load: it pumps energy
+    into the free part, which flutters and diverges -- a tendril senses by touch.) Once the
+    reflex is over (``hold``), the direction is held in the material: the coiled part lignifies
+    (a plant) or its set is fixed (an SMA element), so the final problem is conservative and
+    comes to rest; ``hold = "never"`` keeps following (a follower load to the end).
 ``"material"``
     toward the axis at the moment the node switches on, then fixed in the material frame (an SMA
     wire trained into a coil).
 
-Gravity is off. PyElastica's rod-cylinder contact is a penalty spring with damping; its friction is
-the smaller of a viscous slip force and ``mu`` times the normal force (regularised Coulomb, zero at
+Gravity is off. PyElastica's rod-cylinder contact is a penalty spring with damping, acting on each
+element's segment (:func:`element_gaps`); its stiffness is sized for the free tip's boundary
+layer (:func:`_contact_stiffness`, penetration ``penetration_target r``). Its friction is the
+smaller of a viscous slip force and ``mu`` times the normal force (regularised Coulomb, zero at
 zero slip velocity, so it slows slip but cannot hold a static shape away from the frictionless
 equilibrium). The rod's own turns touch through PyElastica's self-contact. A uniform linear damper
-(``AnalyticalLinearDamper``, twice the free GC part's lowest bending frequency) and PyElastica's
-``LaplaceDissipationFilter`` (order 5: it damps the short waves, which the uniform damper leaves
-nearly undamped on a fine rod) take the rod to a static shape; both act on the velocities only,
-so neither changes a static shape. The time step (:func:`stable_dt`) is 0.4 of Position Verlet's
-limit ``2 / omega`` on the rod's fastest mode (:func:`mode_frequencies`: the stretch wave,
-``omega = 2 sqrt(E / rho) / dx``), so it scales with the element length; the friction's viscous
-slip coefficient is set from the step so that it is stable too. The run goes on until the shape has
-not changed over the last ``check_window`` seconds (largest node displacement below
-``settle_tol`` of the rod's radius) and the kinetic energy is below 1e-9 of the rest curvature's
-bending energy (:func:`energy_scale`), or until ``max_time``: :attr:`RodResult.settled` says
-which.
+(``AnalyticalLinearDamper``, ``2 damping_ratio`` times the free GC part's lowest bending frequency:
+overdamped, so the reflex's path is quasi-static) and PyElastica's ``LaplaceDissipationFilter``
+(order 5: it damps the short waves, which the uniform damper leaves nearly undamped on a fine rod)
+take the rod to a static shape; both act on the velocities only, so neither changes a static
+shape. The time step (:func:`stable_dt`) is 0.4 of Position Verlet's limit ``2 / omega`` on the
+rod's fastest mode (:func:`mode_frequencies`: the stretch wave ``2 sqrt(E / rho) / dx`` or the
+contact spring); the friction's viscous slip coefficient is set from the step so that it is
+stable too. The run goes on until the shape has not changed over the last ``check_window``
+seconds (largest node displacement below ``settle_tol`` of the rod's radius) and the kinetic
+energy is below 1e-9 of the rest curvature's bending energy (:func:`energy_scale`), or until
+``max_time``: :attr:`RodResult.settled` says which.
 
 Material (documented, not the paper's): ``E = 10 MPa`` (a soft tendril or elastomer), Poisson
 ratio ``nu = 1/3`` (so ``GJ / EI = 1 / (1 + nu) = 0.75``, the law's default twist ratio), density
@@ -43,8 +51,8 @@ ratio ``nu = 1/3`` (so ``GJ / EI = 1 / (1 + nu) = 0.75``, the law's default twis
 
 Measured on the settled rod (:func:`measure`): turns about the support's axis from the contact
 point's material point ``s_c`` to the tip, the heading (pitch angle from the axis) over the wrap,
-the wrapped length (nodes within ``contact_tol`` of the offset surface), the self-distance
-(closest centre lines more than half a turn apart), and grip or lift-off.
+the wrapped length (elements within ``contact_tol`` of the offset surface), the self-distance
+(closest centre lines more than half a turn apart), the penetration, and grip or lift-off.
 
 Run ``python validation/rod_reference.py`` for one case; ``validation/coil_table.py`` prints the
 comparison table of ``docs/paper-comparison.md``.
@@ -61,7 +69,19 @@ import numpy as np
 
 from tendrilsim.geometry import chain_self_distance
 
-__all__ = ["RodCase", "RodResult", "measure", "mode_frequencies", "run_rod", "stable_dt"]
+__all__ = [
+    "RodCase",
+    "RodResult",
+    "element_gaps",
+    "element_length",
+    "gc_elements",
+    "heading_elastica",
+    "measure",
+    "mode_frequencies",
+    "node_arclength",
+    "run_rod",
+    "stable_dt",
+]
 
 E_DEFAULT = 10e6  # Pa
 NU_DEFAULT = 1.0 / 3.0
@@ -72,7 +92,9 @@ RHO_DEFAULT = 1000.0  # kg/m^3
 class RodCase:
     """One rod run (SI units).
 
-    ``n_elements`` elements over the whole length ``L``; ``dt`` the time step (s).
+    ``n_elements`` elements over the whole length ``L`` (the resolution ``dx = L / n``; with
+    ``stem = "held"`` the GC part alone is the rod, in ``round((L - s_c) / dx)`` elements of
+    :func:`element_length`); ``dt`` the time step (s).
     """
 
     L: float = 50e-3
@@ -91,10 +113,15 @@ class RodCase:
     reflex_time: float = 0.2  # s: the reflex sweeps from the contact to the tip
     ramp_time: float = 0.02  # s: each node's rest curvature ramps in over this
     sense_time: float = 0.01  # s: the sensed direction follows the stimulus with this lag
-    sense_gap: float = 1.0  # of r: a node this near the support's surface senses it
+    sense_gap: float = 4.0  # of r: a node whose elements come this near the support's surface
+    # senses it (at 1 r, nodes that bounced off the stiff contact held their curvature in the
+    # material and the rod rolled off the support)
     reflex: str = "schedule"  # "schedule": one node every reflex_time / nodes; "touch": a node
     # switches on once it touches (tendrilsim's reflex; it stalls where the rod floats off)
-    damping: float = 0.0  # 1/s (times the element mass): 0 = chosen from the lowest mode
+    damping: float = 0.0  # 1/s (times the element mass): 0 = 2 damping_ratio omega_1
+    damping_ratio: float = 5.0  # of the free GC part's lowest bending mode omega_1: overdamped,
+    # so the reflex's path is quasi-static (at 1, critical, the gripping rows' transient snapped:
+    # row 2 was flung off the support at 100 elements and landed on other shapes at 25 and 50)
     filter_order: int = 5  # PyElastica's LaplaceDissipationFilter on the velocities (0: none)
     courant: float = 0.4  # the automatic dt: this fraction of Position Verlet's limit 2/omega
     check_window: float = 0.1  # s
@@ -102,6 +129,17 @@ class RodCase:
     max_time: float = 3.0  # s
     contact_tol: float = 0.05  # of r: a node within this of the offset surface is in contact
     self_contact: bool = True
+    penetration_target: float = 0.03  # of r: the penalty is sized for the tip's boundary layer
+    # to sink this deep (_contact_stiffness)
+    hold: str = "reflex"  # when the sensed direction is held in the material (lignified):
+    # "reflex": every node, hold_lag after the reflex's last ramp ended; "node": each node,
+    # hold_lag after its own ramp ended; "never": it follows the stimulus to the end (a follower
+    # load: the pressing rows crawl and do not come to rest)
+    hold_lag: float = 0.05  # s
+    stem: str = "held"  # "held": the stem part (arc length < s_c) is held at the touch, as
+    # tendrilsim's kinematic chain holds it, and only the GC part is a rod, clamped at the
+    # contact point; "elastic": the whole rod, clamped at the stem (the curl levers the
+    # compliant stem part off the support: the rod flails and, at 50 elements, is flung off)
 
 
 @dataclass
@@ -124,11 +162,14 @@ class RodResult:
     penetration: float  # m, deepest node inside the offset surface
     twist_angle: float  # rad: largest angle of the curvature vector off the helix's binormal
     reflex_reached: float  # m: arc length of the last node the reflex switched on
+    reflex_done: bool  # the reflex reached the last node
     positions: np.ndarray = field(repr=False)
+    velocities: np.ndarray = field(repr=False)  # (3, nodes), m/s, at the end
 
     def row(self) -> dict[str, Any]:
         d = asdict(self)
         d.pop("positions")
+        d.pop("velocities")
         d["case"] = asdict(self.case)
         return d
 
@@ -143,23 +184,77 @@ def _lazy_elastica() -> Any:
     return ea
 
 
+def gc_elements(case: RodCase) -> int:
+    """The number of elements of the modelled rod: ``n_elements`` (``stem = "elastic"``) or the
+    GC part's share of them, ``round((L - s_c) n / L)`` (``stem = "held"``)."""
+    if case.stem == "elastic":
+        return case.n_elements
+    return max(2, round((case.L - case.s_c) * case.n_elements / case.L))
+
+
+def element_length(case: RodCase) -> float:
+    """The modelled rod's element length (m): ``L / n``, or ``(L - s_c) / gc_elements``."""
+    if case.stem == "elastic":
+        return case.L / case.n_elements
+    return (case.L - case.s_c) / gc_elements(case)
+
+
+def node_arclength(case: RodCase) -> np.ndarray:
+    """The arc length of the modelled rod's nodes along the tendril (from the stem), m."""
+    m = gc_elements(case)
+    if case.stem == "elastic":
+        return np.arange(m + 1) * case.L / m
+    return case.s_c + np.arange(m + 1) * element_length(case)
+
+
 def _inertia_scale(case: RodCase) -> float:
     """The factor on the rotary inertia (dynamic relaxation): ``max(1, 4 (dx / r)^2)``, so that the
     shear-rotation mode, ``omega = 2 sqrt(alpha_c G / rho) / r`` (independent of ``dx``, 5.6e5 rad/s
     here), is no faster than the stretch wave ``2 c / dx``. A static shape does not depend on it."""
-    return max(1.0, 4.0 * (case.L / case.n_elements / case.r) ** 2)
+    return max(1.0, 4.0 * (element_length(case) / case.r) ** 2)
 
 
 def _contact_stiffness(case: RodCase) -> tuple[float, float]:
     """The rod-cylinder (and self-contact) penalty ``k`` (N/m per element) and its damping ``nu``
-    (N s/m): the bending load of the wrap, ``EI max(kappa0, 1/a) / a`` per unit length, at a
-    penetration of 1 % of ``r``; ``nu`` half the critical damping of one element on ``k``."""
+    (N s/m).
+
+    PyElastica's penalty acts per element, ``k gamma`` for a penetration ``gamma``; ``k = k' dx``
+    with ``k'`` a penalty per unit length (N/m^2), the same physical contact at every resolution.
+    ``k'`` is the larger of:
+
+    - the wrap's distributed load, ``EI max(kappa0, 1/a) / a``, at 1 % of ``r``;
+    - the free tip's boundary layer where the rest curvature is tighter than the support
+      (``kappa0 > 1/a``): the tip must carry zero moment, so the rod's moment
+      ``M = EI (kappa0 - 1/a)`` on the support is taken off it over a short length by a force
+      pair that sinks the tip into the penalty. A semi-infinite beam on a Winkler foundation
+      ``k'`` with an end moment ``M`` sinks ``2 M beta^2 / k'`` at the end,
+      ``beta = (k' / (4 EI))^(1/4)`` (Hetenyi, *Beams on elastic foundation*, 1946), i.e.
+      ``delta = (kappa0 - 1/a) sqrt(EI / k')``; ``k'`` is set for ``delta`` =
+      ``penetration_target r``. (The earlier sizing, the first item alone, gave 0.65 mm on
+      rows 2 and 4 by this formula, where the rod sank 0.45-0.67 mm.) Where the rest curvature
+      is no tighter than the support (``kappa0 <= 1/a``) the tip lifts off and only the
+      heading's transition from the arrival presses, with a moment of at most
+      ``EI (kappa0 - sin^2(alpha0) / a)``, which the same formula is given instead (on the
+      docs' row 10 the first item alone let the transition sink 0.14 mm, 57 % of ``r``).
+
+    ``nu`` is half the critical damping of one element on ``k``.
+    """
     a = case.R + case.r
-    dx = case.L / case.n_elements
+    dx = element_length(case)
     m_elem = case.rho * math.pi * case.r**2 * dx
     EI = case.E * math.pi * case.r**4 / 4.0
     f_wrap = EI * max(case.kappa0, 1.0 / a) / a
-    k_contact = max(f_wrap * dx / (0.01 * case.r), 1e-9)
+    k_line = f_wrap / (0.01 * case.r)
+    # the moment the support takes off the rod: at the free tip where the rest curvature is
+    # tighter than the support; where it is not, only the heading's transition from the arrival
+    # (normal curvature sin^2(alpha0) / a) presses, with at most EI (kappa0 - sin^2(alpha0) / a)
+    if case.kappa0 > 1.0 / a:
+        excess = case.kappa0 - 1.0 / a
+    else:
+        excess = case.kappa0 - math.sin(case.alpha0) ** 2 / a
+    if excess > 0.0:
+        k_line = max(k_line, EI * (excess / (case.penetration_target * case.r)) ** 2)
+    k_contact = max(k_line * dx, 1e-9)
     return k_contact, math.sqrt(k_contact * m_elem)
 
 
@@ -181,7 +276,7 @@ def mode_frequencies(case: RodCase) -> dict[str, float]:
     with ``dx``; the flexural one would scale with ``dx^2`` but is slower down to
     ``dx = r`` (their ratio is ``r / dx``); below that ``stable_dt`` takes the flexural one.
     """
-    dx = case.L / case.n_elements
+    dx = element_length(case)
     c = math.sqrt(case.E / case.rho)
     G = case.E / (2.0 * (1.0 + case.nu))
     cs = math.sqrt(27.0 / 28.0 * G / case.rho)
@@ -223,13 +318,14 @@ def _build(case: RodCase) -> tuple[Any, Any, Any, Any]:
     ta = math.sin(case.alpha0)
     t0 = np.array([0.0, ta, math.cos(case.alpha0)])
     contact = np.array([a, 0.0, 0.0])
-    start = contact - case.s_c * t0
+    held = case.stem != "elastic"
+    start = contact if held else contact - case.s_c * t0
     rod = ea.CosseratRod.straight_rod(
-        case.n_elements,
+        gc_elements(case),
         start,
         t0,
         np.array([1.0, 0.0, 0.0]),
-        case.L,
+        case.L - case.s_c if held else case.L,
         case.r,
         case.rho,
         youngs_modulus=case.E,
@@ -251,7 +347,7 @@ def _build(case: RodCase) -> tuple[Any, Any, Any, Any]:
                              constrained_director_idx=(0,))  # fmt: skip
     sim.constrain(cyl).using(ea.FixedConstraint, constrained_position_idx=(0,),
                              constrained_director_idx=(0,))  # fmt: skip
-    dx = case.L / case.n_elements
+    dx = element_length(case)
     m_elem = case.rho * math.pi * case.r**2 * dx
     dt = case.dt if case.dt > 0 else stable_dt(case)
     k_contact, nu_contact = _contact_stiffness(case)
@@ -268,7 +364,7 @@ def _build(case: RodCase) -> tuple[Any, Any, Any, Any]:
     # damping: critical for the lowest bending mode of the free GC part (clamped-free)
     gc = case.L - case.s_c
     omega1 = 3.516 * math.sqrt(case.E * case.r**2 / (4.0 * case.rho)) / gc**2
-    gamma = case.damping if case.damping > 0 else 2.0 * omega1
+    gamma = case.damping if case.damping > 0 else 2.0 * case.damping_ratio * omega1
     sim.dampen(rod).using(ea.AnalyticalLinearDamper, uniform_damping_constant=gamma, time_step=dt)
     # the uniform damper gives a mode of frequency omega the damping ratio gamma / (2 omega):
     # the short modes of a fine rod are barely damped, and the sensed rest curvature (a
@@ -297,15 +393,17 @@ class _Reflex:
 
     def __init__(self, case: RodCase) -> None:
         self.case = case
-        n = case.n_elements
-        dx = case.L / n
-        # voronoi node j lies between elements j and j+1, at arc length (j + 1) dx
-        s = (np.arange(n - 1) + 1.0) * dx
+        n = gc_elements(case)
+        dx = element_length(case)
+        # voronoi node j lies between elements j and j+1, at node j + 1
+        s = node_arclength(case)[1:-1]
+        self.s = s
         self.gc = s >= case.s_c - 0.5 * dx
         self.j0 = int(np.argmax(self.gc))
         count = n - 1 - self.j0
         self.step = case.reflex_time / max(count, 1)
         self.t_on = np.full(n - 1, np.inf)
+        self.t_hold = np.full(n - 1, np.inf)  # sensed: held in the material from then on
         self.front = self.j0 - 1  # the last node switched on
         self.fixed = np.full((3, n - 1), np.nan)  # the direction held in the material
         self.sensed = np.full((3, n - 1), np.nan)  # sensed frame: the lagged direction, in space
@@ -328,18 +426,25 @@ class _Reflex:
             k = self.front + 1
             ready = self.front < self.j0 or time >= self.t_on[self.front] + self.step
             if ready:
-                p = rod.position_collection[:, k + 1]
-                if math.hypot(p[0], p[1]) - (case.R + case.r) <= case.sense_gap * case.r:
+                # the node touches through its two elements (element_gaps)
+                gap = element_gaps(rod.position_collection[:, k : k + 3], case.R + case.r)
+                if float(gap.min()) <= case.sense_gap * case.r:
                     self.t_on[k] = time
                     self.front = k
                     self.t_front = time
         if self.front < self.j0:
             return
+        # lignified: the sensed direction is held in the material from t_hold on
+        if case.hold == "node":
+            self.t_hold = self.t_on + case.ramp_time + case.hold_lag
+        elif case.hold == "reflex":
+            self.t_hold[:] = self.t_on[-1] + case.ramp_time + case.hold_lag
         lag = min(1.0, (time - self.last) / case.sense_time) if case.sense_time > 0 else 1.0
         self.last = time
         _reflex_kernel()(
             rod.position_collection, rod.tangents, rod.director_collection, rod.rest_kappa,
-            self.t_on, self.fixed, self.sensed, float(time), case.ramp_time, case.kappa0,
+            self.t_on, self.t_hold, self.fixed, self.sensed, float(time), case.ramp_time,
+            case.kappa0,
             case.frame == "material", lag, case.R + case.r, case.sense_gap * case.r,
         )  # fmt: skip
 
@@ -356,7 +461,21 @@ def _reflex_kernel() -> Any:
 
     @numba.njit(cache=True)  # type: ignore[misc]
     def kernel(
-        x, tan, Q, rest, t_on, fixed, sensed, time, ramp, kappa0, material, lag, a, sense_gap
+        x,
+        tan,
+        Q,
+        rest,
+        t_on,
+        t_hold,
+        fixed,
+        sensed,
+        time,
+        ramp,
+        kappa0,
+        material,
+        lag,
+        a,
+        sense_gap,
     ):  # type: ignore[no-untyped-def]
         m = rest.shape[1]
         for j in range(m):
@@ -370,10 +489,18 @@ def _reflex_kernel() -> Any:
             n0 = -x[0, j + 1]
             n1 = -x[1, j + 1]
             nn = math.sqrt(n0 * n0 + n1 * n1)
+            # the node senses through its two elements, which touch at their middles (the
+            # nodes stand out by the chord's sagitta): the nearer middle's distance to the axis
+            gap = nn
+            for e in (j, j + 1):
+                g0 = 0.5 * (x[0, e] + x[0, e + 1])
+                g1 = 0.5 * (x[1, e] + x[1, e + 1])
+                gap = min(gap, math.sqrt(g0 * g0 + g1 * g1))
             # material: the direction is fixed at the switch-on; sensed: it follows the
             # stimulus while the node senses the support (within sense_gap of its surface) and
-            # holds in the material where it does not (a free part feels no stimulus)
-            hold = material or nn - a > sense_gap
+            # holds in the material where it does not (a free part feels no stimulus), and
+            # everywhere once lignified (t_hold)
+            hold = material or gap - a > sense_gap or time >= t_hold[j]
             if hold and not np.isnan(fixed[0, j]):
                 for i in range(3):
                     rest[i, j] = kappa0 * f * fixed[i, j]
@@ -479,9 +606,18 @@ def run_rod(case: RodCase, verbose: bool = False) -> RodResult:
         ke, el = _energies(rod, case)
         if verbose:
             ke_rel = ke / energy_scale(case)
-            print(f"  t = {t:.3f} s  change {change * 1e6:.3f} um  KE {ke_rel:.2e}")
+            m = measure(pos, case)
+            print(
+                f"  t = {t:.3f} s  change {change * 1e6:.3f} um  KE {ke_rel:.2e}  turns "
+                f"{m['turns']:.4f}  contact {m['contact_fraction'] * 100:.0f} %  penetration "
+                f"{m['penetration'] * 1e6:.1f} um  front {reflex.front}",
+                flush=True,
+            )
         quiet = reflex.done or t - reflex.t_front > 2.0 * reflex.step + case.ramp_time
         t_min = reflex.t_front + case.ramp_time + case.check_window
+        if case.frame == "sensed" and np.isfinite(reflex.t_hold).all():
+            # the lignified problem is conservative: it must rest over a window after the hold
+            t_min = max(t_min, float(reflex.t_hold.max()) + case.check_window)
         if (
             quiet
             and t > t_min
@@ -499,8 +635,9 @@ def run_rod(case: RodCase, verbose: bool = False) -> RodResult:
         self_distance=res["self_distance"], grip=res["grip"], settled=settled, sim_time=t,
         wall_time=_time.perf_counter() - wall0, kinetic_energy=ke, elastic_energy=el,
         shape_change=change, penetration=res["penetration"], twist_angle=tw,
-        reflex_reached=(reflex.front + 1) * case.L / case.n_elements,
-        positions=rod.position_collection.copy(),
+        reflex_reached=float(reflex.s[reflex.front]) if reflex.front >= 0 else 0.0,
+        reflex_done=reflex.done,
+        positions=rod.position_collection.copy(), velocities=rod.velocity_collection.copy(),
     )  # fmt: skip
 
 
@@ -518,47 +655,63 @@ def _twist_angle(rod: Any, case: RodCase, reflex: _Reflex) -> float:
     n /= np.linalg.norm(n, axis=0)
     b = np.cross(t, n, axis=0)
     kb = k_space - (k_space * t).sum(0) * t  # the bending part
-    rho = np.hypot(x[0], x[1])
-    a = case.R + case.r
-    on = reflex.gc & (rho - a < case.contact_tol * case.r)
+    gap = element_gaps(rod.position_collection, case.R + case.r) < case.contact_tol * case.r
+    on = reflex.gc & gap[:-1] & gap[1:]
     if not on.any():
         return math.nan
     cosang = (kb * b).sum(0)[on] / np.maximum(np.linalg.norm(kb, axis=0)[on], 1e-300)
     return float(np.max(np.arccos(np.clip(cosang, -1.0, 1.0))))
 
 
+def element_gaps(pos: np.ndarray, a: float) -> np.ndarray:
+    """The least distance of each element (the segment between two nodes) from the support's
+    axis (z through the origin), less the offset radius ``a``: shape (n,), m; negative inside.
+
+    PyElastica's rod-cylinder contact acts on the element's segment, not its nodes: on a wrap the
+    segments touch at their middles and the nodes stand out by the chord's sagitta
+    ``dx^2 / (8 a)`` (0.15 mm, 0.6 r, at 2 mm elements on a = 3.25 mm), so contact is measured
+    on the segments.
+    """
+    h0 = pos[:2, :-1]
+    he = pos[:2, 1:] - h0
+    u = np.clip(-(h0 * he).sum(0) / np.maximum((he * he).sum(0), 1e-300), 0.0, 1.0)
+    return np.hypot(*(h0 + u * he)) - a
+
+
 def measure(pos: np.ndarray, case: RodCase) -> dict[str, Any]:
     """The summary's quantities on a rod's node positions ``pos`` (3, n + 1), m.
 
     Turns: the azimuth about the support's axis (z through the origin) from arc length ``s_c``
-    to the tip, over 2 pi. Wrapped: the nodes of the GC part within ``contact_tol r`` of the
-    offset surface; the wrapped length is the length of the elements with both nodes in
-    contact. Grip: at least half of the GC part's nodes in contact (else lift-off; :func:`run_rod`
-    also asks that the reflex reached the tip). Heading: the median angle of the
-    tangent from the axis over the wrapped nodes of the GC part's last half (the settled coil,
-    past the transition from the arrival heading).
+    to the tip, over 2 pi. Wrapped: the elements of the GC part within ``contact_tol r`` of the
+    offset surface (:func:`element_gaps`); the wrapped length is their length. Grip: at least
+    half of the GC part's elements in contact (else lift-off; :func:`run_rod` also asks that the
+    reflex reached the tip). Heading: the median angle of the tangent from the axis over the
+    wrapped elements of the GC part's last half (the settled coil, past the transition from the
+    arrival heading). Penetration: the deepest element inside the offset surface.
     """
-    n = case.n_elements
-    dx = case.L / n
+    n = pos.shape[1] - 1
     a = case.R + case.r
-    s = np.arange(n + 1) * dx
+    s = node_arclength(case)
+    if len(s) != n + 1:  # positions of the whole tendril (n + 1 nodes over L)
+        s = np.linspace(0.0, case.L, n + 1)
+    dx = float(s[1] - s[0])
     psi = np.unwrap(np.arctan2(pos[1], pos[0]))
     psi_c = np.interp(case.s_c, s, psi)
     turns = abs(psi[-1] - psi_c) / (2.0 * math.pi)
-    rho = np.hypot(pos[0], pos[1])
-    gc = s >= case.s_c
-    touching = gc & (rho - a < case.contact_tol * case.r)
+    s_mid = 0.5 * (s[1:] + s[:-1])
+    gc = s_mid >= case.s_c
+    gap = element_gaps(pos, a)
+    touching = gc & (gap < case.contact_tol * case.r)
     frac = float(touching[gc].mean())
     tan = np.diff(pos, axis=1)
     tan /= np.linalg.norm(tan, axis=0)
     mid = 0.5 * (pos[:, 1:] + pos[:, :-1])
     e_psi = np.vstack([-mid[1], mid[0], np.zeros(n)]) / np.hypot(mid[0], mid[1])
     heading = np.arctan2(np.abs((tan * e_psi).sum(0)), np.abs(tan[2]))
-    s_mid = 0.5 * (s[1:] + s[:-1])
-    late = (s_mid > 0.5 * (case.s_c + case.L)) & touching[1:] & touching[:-1]
+    late = (s_mid > 0.5 * (case.s_c + case.L)) & touching
     head = float(np.median(heading[late])) if late.any() else math.nan
     # self-distance: chords more than half a turn (pi a of arc) apart, in the GC part
-    P = pos.T[gc.nonzero()[0][0] :]
+    P = pos.T[(s >= case.s_c).nonzero()[0][0] :]
     if len(P) > 2:
         reach = float(np.linalg.norm(np.diff(P, axis=0), axis=1).sum())
         self_d = chain_self_distance(P, math.pi * a, reach)[0]
@@ -567,12 +720,64 @@ def measure(pos: np.ndarray, case: RodCase) -> dict[str, Any]:
     return {
         "turns": turns,
         "heading": head,
-        "wrapped_length": float((touching[1:] & touching[:-1]).sum()) * dx,
+        "wrapped_length": float(touching.sum()) * dx,
         "contact_fraction": frac,
         "self_distance": self_d,
         "grip": frac >= 0.5,
-        "penetration": float(max(0.0, np.max(a - rho[gc]))),
+        "penetration": float(max(0.0, -np.min(gap[gc]))),
     }
+
+
+def heading_elastica(
+    a: float, kappa0: float, alpha0: float, length: float, samples: int = 20001
+) -> tuple[float, np.ndarray, np.ndarray]:
+    """The sensed frame's energy minimum on the support with the heading free to vary along the
+    rod: turns, the heading ``alpha(u)`` (rad) and ``u`` (m, from the contact).
+
+    A rod held on the offset cylinder (radius ``a``) at heading ``alpha(u)`` from its axis has the
+    normal curvature ``sin^2(alpha) / a`` and the geodesic curvature ``alpha'``; with the rest
+    curvature ``kappa0`` on the normal (the sensed frame) and the twist free, its bending energy
+    is ``EI/2 int (sin^2(alpha)/a - kappa0)^2 + alpha'^2 du``. Its Euler-Lagrange equation
+    ``alpha'' = (sin^2(alpha)/a - kappa0) sin(2 alpha) / a`` with ``alpha(0) = alpha0`` (the
+    arrival heading at the clamp) and ``alpha'(length) = 0`` (the free tip) is solved by shooting
+    on ``alpha'(0)``. The ``elastic`` law is its uniform minimum ``alpha_e`` with a kinematic
+    transition; this is the transition from the energy. No self-contact (the turns do not touch).
+    """
+    from scipy.integrate import solve_ivp
+
+    def rhs(u: float, y: np.ndarray) -> list[float]:
+        return [y[1], (math.sin(y[0]) ** 2 / a - kappa0) * math.sin(2.0 * y[0]) / a]
+
+    def over(u: float, y: np.ndarray) -> float:  # past the ring: alpha'(0) too large
+        return float(y[0] - 0.5 * math.pi)
+
+    def back(u: float, y: np.ndarray) -> float:  # alpha' = 0 before the tip: too small
+        return float(y[1]) if u > 0.0 else 1.0
+
+    over.terminal = True  # type: ignore[attr-defined]
+    back.terminal = True  # type: ignore[attr-defined]
+    back.direction = -1  # type: ignore[attr-defined]
+    lo, hi = -10.0 / a, 10.0 / a
+    sol = None
+    for _ in range(200):
+        p = 0.5 * (lo + hi)
+        sol = solve_ivp(rhs, (0.0, length), [alpha0, p], events=[over, back], rtol=1e-11,
+                        atol=1e-13, dense_output=True)  # fmt: skip
+        if sol.t_events[0].size:
+            hi = p
+        elif sol.t_events[1].size or sol.y[1, -1] < 0.0:
+            lo = p
+        else:
+            hi = p if sol.y[1, -1] > 0.0 else lo
+        if hi - lo < 1e-13 * max(abs(hi), 1.0 / a):
+            break
+    assert sol is not None
+    u = np.linspace(0.0, length, samples)
+    # a rod many transition lengths long reaches the ring (90 deg) to within the shooting's
+    # precision before its tip: the rest of it is the ring
+    end = float(sol.t[-1])
+    alpha = np.where(u <= end, sol.sol(np.minimum(u, end))[0], 0.5 * math.pi)
+    return float(np.trapezoid(np.sin(alpha), u) / (2.0 * math.pi * a)), alpha, u
 
 
 def main() -> None:  # pragma: no cover - a script
