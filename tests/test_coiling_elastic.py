@@ -170,7 +170,7 @@ def test_elastic_is_tight_when_the_rest_curvature_closes_the_coil() -> None:
 
 def test_elastic_is_geodesic_at_the_grip_threshold() -> None:
     # kappa0 -> sin^2(alpha_0) / a from above: the minimum is the arrival heading itself
-    geo = run({}).summary["coils"]
+    geo = run({"coiling.law": "geodesic"}).summary["coils"]
     s = elastic(KAPPA_GRIP * (1 + 1e-9)).summary
     assert s["outcome"] == "grasped"
     assert s["coils"] == pytest.approx(geo, rel=1e-5)

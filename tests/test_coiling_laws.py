@@ -123,7 +123,7 @@ def test_coils_converge_in_n(law: str, support: dict[str, Any]) -> None:
 
 
 def test_case1_geodesic_is_the_helix_of_the_arrival_angle() -> None:
-    res = run({"tendril.sections": 3200})
+    res = run({"tendril.sections": 3200, "coiling.law": "geodesic"})
     s = res.summary
     wrapped = L - s["first_contact"]["arclength"]  # the wrap reaches the tip
     assert s["wrapped_length"] == pytest.approx(wrapped, rel=1e-12)
@@ -303,8 +303,13 @@ def test_a_fraction_of_a_turn_is_a_short_wrap() -> None:
 
 
 def test_a_coil_that_runs_off_a_short_support_stops_at_its_end() -> None:
-    # a 6 mm long support: the coil climbs 8.97 mm per turn, so it leaves it after ~0.4 turns
-    res = run({"coiling.min_turns": 0.0}, length="6 mm", center=["10 mm", "10 mm", "20 mm"])
+    # a 6 mm long support: the geodesic coil climbs 8.97 mm per turn, so it leaves it after ~0.4
+    # turns
+    res = run(
+        {"coiling.min_turns": 0.0, "coiling.law": "geodesic"},
+        length="6 mm",
+        center=["10 mm", "10 mm", "20 mm"],
+    )
     kinds = [e["kind"] for e in res.summary["events"]]
     assert "off_end" in kinds
     assert res.summary["coils"] < 1.0

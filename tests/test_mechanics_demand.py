@@ -37,6 +37,9 @@ def _case1(allowed: str = "4 %", **tendril: object) -> dict:
     d["tendril"].update({"radius": "0.05 mm", "friction": 0.3, **tendril})
     d["tendril"]["material"] = {"young_modulus": "75 GPa", "allowed_strain": allowed}
     d["free_coiling"]["shear_modulus"] = "28 GPa"
+    # the hand calculations below are the geodesic helix's (tight: every turn at about
+    # r / (R + r) = 4.8 %, over the 4 % long-life strain)
+    d.setdefault("coiling", {})["law"] = "geodesic"
     return d
 
 

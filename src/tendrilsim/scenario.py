@@ -421,7 +421,7 @@ class Coiling(_Model):
         "m; a percentage in the file is of the section length; default 5 % of it",
     )
     law: Literal["geodesic", "tight", "elastic", "touch"] = Field(
-        default="geodesic",
+        default="tight",
         description="how each coiling section chooses its arc on a cylinder (docs/scenario.md)",
     )
     rest_curvature: Annotated[float, _quantity("curvature", *_K, low_open=True)] | None = Field(
