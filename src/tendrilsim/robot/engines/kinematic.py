@@ -244,6 +244,8 @@ class StaticsHinge:
         #: the last period's contact forces by key (the next solve starts from them), N
         self.last_forces: dict[tuple[int, int, int], float] = {}
         self._solved: tuple[Any, ...] | None = None
+        #: the last period's inputs and solution, where it ended at rest where it started
+        self._repeat: tuple[Any, ...] | None = None
         #: per-contact geometric stiffness, reused while the pose, the set and the moving
         #: hinges stay (:meth:`_contact_stiffness`)
         self._stiff: tuple[Any, ...] | None = None
@@ -532,12 +534,21 @@ class StaticsHinge:
                     th -= self.rate[j] * dt
                 th = min(max(th, -self.stop[j, h]), self.stop[j, h])
                 self._move(eng, int(j), h, th)
+        key = (springs.martensite.tobytes(), springs.memory.tobytes(), theta_p.tobytes())
+        if self.last_forces and self._repeat is not None and self._repeat[0] == key:
+            # nothing changed since a period that ended at rest where it started: the same
+            # balance (the same torques, contacts and forces, bit for bit)
+            self.contacts = list(self._repeat[2])
+            return {k: v.copy() for k, v in self._repeat[1].items()}
+        self._repeat = None
         if self.last_forces:
             # the chain lay on contacts at the end of the last period: solve the balance with
             # them from there (the sweeps do not see the contacts' forces on the hinges before
             # the ones they block, so they would move those hinges off the balance first)
             warm = self._warm(eng, springs, theta_p, dt, k_rate)
             if warm is not None:
+                if np.array_equal(eng.theta, theta_p):  # at rest: a repeat is the same
+                    self._repeat = (key, {k: v.copy() for k, v in warm.items()}, self.contacts)
                 return warm
         terms: dict[str, FloatArray] = {}
         moving = np.zeros((sim.n, sim.H), dtype=bool)
@@ -660,19 +671,19 @@ class StaticsHinge:
         radius = sim.chain.segment_radius
         # the terms at the final pose, every reaction assigned
         if self._solved is not None:
-            cs, ax, G, where = self._solved
+            cs, ax, G, where, spring, grav, pay, band_t = self._solved
         else:
             cs = find_contacts(eng.frames, radius, sim.shapes, self.self_separation, 1e-3)
             ax, _ = self._axes(eng.frames, theta)
             G = gap_jacobian(cs, ax, _).reshape(len(cs), nh)
             where = {k: i for i, k in enumerate(cs.keys)}
+            grav, pay, band_t, _, _ = self.loads(eng.frames, theta)
+            spring = springs.torque(theta)
         self._solved = None
         active = [k for k in active if k in where]
         A = np.array([where[k] for k in active], dtype=np.int64)
         lv = np.array([max(lam[k], 0.0) for k in active])
         Ct = (G[A].T @ lv).reshape(n, H) if A.size else np.zeros((n, H))
-        grav, pay, band_t, _, _ = self.loads(eng.frames, theta)
-        spring = springs.torque(theta)
         damping = -self.damp * (theta - theta_p) / dt
         D = spring + grav + pay + damping
         band = self.tau_c + band_t
@@ -787,6 +798,8 @@ class StaticsHinge:
         first_round = not warm  # warm: the set given (the last period's) is the start
         stuck_gap = False
 
+        pieces: list[FloatArray] = []  # the last evaluation's spring, gravity, payload, band
+
         def evaluate(full: bool = True) -> tuple[Any, ...]:
             """Everything at the current angles: every contact within reach (``full``), or only
             those of the set (the Newton steps; the balance is checked against all)."""
@@ -803,8 +816,10 @@ class StaticsHinge:
                 G = gap_jacobian(cs, ax, hp).reshape(len(cs), nh)
             where = {k: i for i, k in enumerate(cs.keys)}
             grav, pay, band_t, first, _ = self.loads(eng.frames, theta)
-            D = springs.torque(theta) + grav + pay - self.damp * (theta - theta_p) / dt
+            spring = springs.torque(theta)
+            D = spring + grav + pay - self.damp * (theta - theta_p) / dt
             band = self.tau_c + band_t
+            pieces[:] = [spring, grav, pay, band_t]
             return cs, ax, G, where, first, D, band
 
         def residuals(
@@ -840,11 +855,18 @@ class StaticsHinge:
                         rows.append(G[int(i), Fi])
             # a contact that no moving hinge can open or close carries nothing of theirs: the
             # stops and the sticking hinges before it hold it (it leaves the set)
-            keep = [k for k in active if k in where and np.any(np.abs(G[where[k], Fi]) > 1e-14)]
-            active[:] = keep
-            for k in list(lam):
-                if k not in keep:
-                    del lam[k]
+            there = [k for k in active if k in where]
+            if there:
+                rows_k = G[[where[k] for k in there]][:, Fi]
+                moves = np.any(np.abs(rows_k) > 1e-14, axis=1)
+                keep = [k for k, ok in zip(there, moves, strict=True) if ok]
+            else:
+                keep = []
+            if len(keep) != len(active):
+                active[:] = keep
+                for k in list(lam):
+                    if k not in keep:
+                        del lam[k]
             RF, gA, Ct, A, Fi = residuals(G, where, D, band, cs)
             closed = 10.0 * CONTACT_PEN_TOL if stuck_gap else CONTACT_GAP_TOL
             stuck_gap = False
@@ -860,7 +882,8 @@ class StaticsHinge:
                     cs, G, A, active, lam, theta, theta_p, free, at_stop, ideal, sgn, D, Ct, band
                 )
                 if change is None:
-                    self._solved = (cs, ax, G, where)  # the pose's contacts, for _finish
+                    # the pose's contacts and loads (its last evaluation), for _finish
+                    self._solved = (cs, ax, G, where, *pieces)
                     return True
                 if change:
                     sim.chain.frames_from(eng.frames, 0, theta)
