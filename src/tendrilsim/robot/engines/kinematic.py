@@ -6,9 +6,10 @@ Two hinge models are registered in :data:`HINGES` (``[robot] hinge = ...``):
     Every control period each hinge is put in quasi-static torque balance
     (:class:`StaticsHinge`): both springs' forces times their lever arm, the weight of every
     distal module and of the payload, the hinge's Coulomb friction (a stick band) and viscous
-    damping, the table's friction (a stick band), and the reactions of the stop and of the
-    contacts (supports, obstacles, the chain itself) where they block. All hinges are solved
-    together (the distal weight couples them) from the previous state; every term is returned as
+    damping, the table's friction (a stick band), the stop's reaction, and one set of contact
+    forces (supports, obstacles, the chain itself) whose torques load every hinge before each
+    contact. All hinges are solved together (the distal weight and the contacts couple them) from
+    the previous state; every term is returned as
     a named array (:data:`~tendrilsim.robot.engines.TORQUE_TERMS`), so that their sum, the
     residual, can be checked from the record.
 ``kinematic``
@@ -198,14 +199,18 @@ class StaticsHinge:
     - friction (the hinge's Coulomb torque ``tau_c``) and table (``mu sum_k N_k |a x (r_k - p)|``
       over the distal masses, ``N_k`` their weight on the table): a stick band of half-width
       ``tau_c + tau_table``; a hinge that moves gets the band's bound against its motion;
-    - stop and contact: reactions, whatever holds the hinge at its stop or where a shape (or the
-      chain itself) blocks its distal modules, pushing back only.
+    - stop: the reaction that holds the hinge at its stop, pushing back only;
+    - contact: ``G^T lambda``, the torques of one set of contact normal forces ``lambda >= 0``
+      on every hinge before each contact (:meth:`_consistent`).
 
     The hinges are swept base to tip (Gauss-Seidel) until every one is balanced within
-    :data:`BALANCE_TOL`; each hinge's own equation is solved with the gravity torque in closed
-    form (the distal first moment turned about its axis) and the spring rates as slope. An ideal
-    actuator (``model = "ideal"``) moves as in the kinematic model and delivers whatever torque
-    that needs (its ``spring`` term).
+    :data:`BALANCE_TOL`, each stopped where a shape blocks it; each hinge's own equation is solved
+    with the gravity torque in closed form (the distal first moment turned about its axis) and
+    the spring rates as slope. Where the chain touches, the hinges and the contact forces are then
+    solved together (:meth:`_kkt`, an active-set Newton method; :meth:`_minimise` where no balance
+    is near), and a period that starts on contacts starts from the last one's (:meth:`_warm`). An
+    ideal actuator (``model = "ideal"``) moves as in the kinematic model and delivers whatever
+    torque that needs (its ``spring`` term).
     """
 
     computes_torques = True
