@@ -192,6 +192,7 @@ def test_every_hinge_of_every_robot_example_is_in_balance(path: Path) -> None:
     assert sc.robot.hinge == "statics"  # the default
     r = simulate_robot(sc)
     assert check_balance(sc, r) < 1e-8
+    assert r.summary["engine_info"]["contact_solve_failures"] == 0
 
 
 def _free(**robot: Any) -> dict[str, Any]:

@@ -246,6 +246,10 @@ class StaticsHinge:
         self.contact_converged = True
         #: whether it needed the energy minimisation
         self.minimised = False
+        #: periods whose contact solve needed the energy minimisation, and those whose solve
+        #: did not converge at all (their balance is not closed: reported in the summary)
+        self.minimisations = 0
+        self.failures = 0
         #: the last period's contact forces by key (the next solve starts from them), N
         self.last_forces: dict[tuple[int, int, int], float] = {}
         self._solved: tuple[Any, ...] | None = None
@@ -633,6 +637,7 @@ class StaticsHinge:
             sim.chain.frames_from(eng.frames, 0, theta)
             self._minimise(eng, springs, theta_p, dt, ideal)
             self.minimised = True
+            self.minimisations += 1
             at_stop = (np.abs(theta) >= self.stop - 1e-9) & ~ideal
             theta[at_stop] = np.copysign(self.stop, theta)[at_stop]
             still = (np.abs(theta - theta_p) <= 1e-11) & ~at_stop & ~ideal
@@ -647,6 +652,8 @@ class StaticsHinge:
                 CONTACT_ITERATIONS,
             )  # fmt: skip
         self.contact_converged = converged
+        if not converged:
+            self.failures += 1
         return self._finish(
             eng, springs, theta_p, dt, free, at_stop, ideal, sgn, active, lam, theta_start,
             eng.blocked,
@@ -1410,6 +1417,17 @@ class KinematicEngine:
         self.blocked = np.zeros((n, H), dtype=bool)
         self.at_stop = np.zeros((n, H), dtype=bool)
         self.moved = False
+
+    def summary_info(self) -> dict[str, Any]:
+        """What the summary's ``engine`` reports: the contact solve's periods that needed the
+        energy minimisation and those that did not converge (0 in every example)."""
+        h = self.hinge
+        if not getattr(h, "computes_torques", False):
+            return {}
+        return {
+            "contact_minimisations": int(getattr(h, "minimisations", 0)),
+            "contact_solve_failures": int(getattr(h, "failures", 0)),
+        }
 
     @property
     def computes_torques(self) -> bool:
