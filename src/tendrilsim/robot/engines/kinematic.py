@@ -244,8 +244,6 @@ class StaticsHinge:
         self.contacts: list[ContactForce] = []
         #: whether the last contact solve converged
         self.contact_converged = True
-        #: whether it needed the energy minimisation
-        self.minimised = False
         #: periods whose contact solve needed the energy minimisation, and those whose solve
         #: did not converge at all (their balance is not closed: reported in the summary)
         self.minimisations = 0
@@ -370,26 +368,53 @@ class StaticsHinge:
         fs = free & ~moved
         fric_total[fs & stuck_ok] = -clipD[fs & stuck_ok]
         ok &= ~(fs & ~stuck_ok)
+        terms = self._assemble(spring, grav, pay, damping, fric_total, band, contact, stop)
+        return terms, ok, D
+
+    def _assemble(
+        self,
+        spring: FloatArray,
+        grav: FloatArray,
+        pay: FloatArray,
+        damping: FloatArray,
+        fric_total: FloatArray,
+        band: FloatArray,
+        contact: FloatArray,
+        stop: FloatArray,
+    ) -> dict[str, FloatArray]:
+        """The named torque terms: the friction band's torque split between the hinge's own
+        Coulomb torque and the table's in proportion to their bands, and an ideal actuator's
+        ``spring`` term what closes its balance (it delivers what its motion needs)."""
         with np.errstate(invalid="ignore", divide="ignore"):
             share = np.where(band > 0.0, self.tau_c / np.where(band > 0.0, band, 1.0), 1.0)
         friction = fric_total * share
-        table = fric_total - friction
         terms = {
             "spring": spring,
             "gravity": grav,
             "payload": pay,
-            "table": table,
+            "table": fric_total - friction,
             "friction": friction,
             "damping": damping,
             "contact": contact,
             "stop": stop,
         }
-        if np.any(self.ideal):  # an ideal actuator delivers what its motion needs
+        if np.any(self.ideal):
             rest = np.sum([v for k, v in terms.items() if k != "spring"], axis=0)
             spring = spring.copy()
             spring[self.ideal] = -rest[self.ideal]
             terms["spring"] = spring
-        return terms, ok, D
+        return terms
+
+    @staticmethod
+    def _stop_friction(
+        theta: FloatArray, theta_p: FloatArray, band: FloatArray, hold: FloatArray
+    ) -> FloatArray:
+        """The friction of a hinge at its stop: the band against the motion where it moved in
+        the period, else whatever of ``hold`` (the torque the reactions must supply) the band
+        takes."""
+        return np.where(
+            theta != theta_p, -np.sign(theta - theta_p) * band, np.clip(hold, -band, band)
+        )
 
     # ------------------------------------------------------------------------------------------
     def _solve_one(
@@ -631,12 +656,10 @@ class StaticsHinge:
             eng, springs, theta_p, dt, k_rate, free, at_stop, ideal, sgn, active, lam,
             CONTACT_ITERATIONS,
         )  # fmt: skip
-        self.minimised = False
         if not converged:
             theta[:] = theta_start
             sim.chain.frames_from(eng.frames, 0, theta)
             self._minimise(eng, springs, theta_p, dt, ideal)
-            self.minimised = True
             self.minimisations += 1
             at_stop = (np.abs(theta) >= self.stop - 1e-9) & ~ideal
             theta[at_stop] = np.copysign(self.stop, theta)[at_stop]
@@ -699,32 +722,14 @@ class StaticsHinge:
         damping = -self.damp * (theta - theta_p) / dt
         D = spring + grav + pay + damping
         band = self.tau_c + band_t
-        moved = theta != theta_p
         fric_total = np.where(free, -sgn * band, 0.0)
         hold = -(D + Ct)
         stuck = ~free & ~at_stop & ~ideal
         fric_total[stuck] = np.clip(hold, -band, band)[stuck]
-        f_stop = np.where(moved, -np.sign(theta - theta_p) * band, np.clip(hold, -band, band))
+        f_stop = self._stop_friction(theta, theta_p, band, hold)
         fric_total[at_stop] = f_stop[at_stop]
         stop = np.where(at_stop, hold - fric_total, 0.0)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            share = np.where(band > 0.0, self.tau_c / np.where(band > 0.0, band, 1.0), 1.0)
-        friction = fric_total * share
-        out = {
-            "spring": spring,
-            "gravity": grav,
-            "payload": pay,
-            "table": fric_total - friction,
-            "friction": friction,
-            "damping": damping,
-            "contact": Ct,
-            "stop": stop,
-        }
-        if np.any(ideal):
-            rest = np.sum([v for k, v in out.items() if k != "spring"], axis=0)
-            sp = spring.copy()
-            sp[ideal] = -rest[ideal]
-            out["spring"] = sp
+        out = self._assemble(spring, grav, pay, damping, fric_total, band, Ct, stop)
         # flags for the next period, and the forces
         eng.at_stop = np.abs(theta) >= self.stop - 1e-12
         if float(np.max(np.abs(theta - theta_start))) > MOVED_TOL:
@@ -777,7 +782,6 @@ class StaticsHinge:
             eng.frames[:] = frames_start
             return None
         self.contact_converged = True
-        self.minimised = False
         return self._finish(
             eng, springs, theta_p, dt, free, at_stop, ideal, sgn, active, lam, theta_start, None
         )
@@ -1227,8 +1231,7 @@ class StaticsHinge:
         hold = -(D + Ct)
         stuck = ~free & ~at_stop & ~ideal
         slip = stuck & (np.abs(hold) > band + BALANCE_TOL)
-        moved = theta != theta_p
-        f_stop = np.where(moved, -np.sign(theta - theta_p) * band, np.clip(hold, -band, band))
+        f_stop = self._stop_friction(theta, theta_p, band, hold)
         pull = at_stop & ((hold - f_stop) * np.sign(theta) > BALANCE_TOL)
         loose = slip | pull
         if np.any(loose):
