@@ -278,3 +278,96 @@ def section_transforms_into(
     """Batch of independent section transforms, ``out[i] = A(k[i], l[i], phi[i])``."""
     for i in range(k.shape[0]):
         section_into(k[i], l[i], phi[i], out[i])
+
+
+@njit(cache=True)
+def hinge_chain_into(
+    frames: np.ndarray,
+    start: int,
+    theta: np.ndarray,
+    hinge: np.ndarray,
+    upper: np.ndarray,
+) -> None:  # pragma: no cover - compiled
+    """Frames of a chain of rigid modules with hinges, from module ``start`` on (in place).
+
+    Module ``m`` starts at ``F = frames[2 m]``; its hinge sits ``hinge[m]`` along F's z axis and
+    turns the rest by ``R_m``; the upper element runs ``upper[m]`` along the turned z axis::
+
+        frames[2 m + 1] = F Tz(hinge[m]) R_m,   frames[2 m + 2] = frames[2 m + 1] Tz(upper[m])
+
+    ``R_m = Ry(theta[m, 0])`` (one hinge, bending toward +x) or ``Ry(theta[m, 0]) Rx(-theta[m,
+    1])`` (two), each the rotation of a constant-curvature section of that bending angle in the
+    plane 0 (or pi/2), written as :func:`_fill_section` writes it. Tested against the product
+    of :func:`~tendrilsim.kinematics.section_transforms` (``tests/test_robot_kernels.py``).
+
+    Parameters
+    ----------
+    frames : ndarray, shape (2 n + 1, 4, 4)
+        ``frames[2 start]`` is read; the frames after it are written.
+    start : int
+    theta : ndarray, shape (n, H), rad
+    hinge, upper : ndarray, shape (n,), m
+        Each module's basal and upper element lengths.
+    """
+    n = theta.shape[0]
+    two = theta.shape[1] == 2
+    cq = math.cos(0.5 * math.pi)  # the plane pi/2 as section_transforms evaluates it
+    for m in range(start, n):
+        h = 0.5 * theta[m, 0]
+        sh = math.sin(h)
+        ch = math.cos(h)
+        vm = -2.0 * sh * sh
+        st = 2.0 * sh * ch
+        # R = Ry: rows (vm + 1, 0, st), (0, 1, 0), (-st, 0, vm + 1)
+        r00, r01, r02 = vm + 1.0, 0.0, st
+        r10, r11, r12 = 0.0, 1.0, 0.0
+        r20, r21, r22 = -st, 0.0, vm + 1.0
+        if two:
+            hb = 0.5 * theta[m, 1]
+            sb = math.sin(hb)
+            cb = math.cos(hb)
+            wm = -2.0 * sb * sb
+            sc = 2.0 * sb * cb
+            b00 = cq * cq * wm + 1.0
+            b01 = cq * wm
+            b02 = cq * sc
+            b11 = wm + 1.0
+            b12 = sc
+            b22 = wm + 1.0
+            # R = Ra @ Rb (Rb rows: (b00, b01, b02), (b01, b11, b12), (-b02, -b12, b22))
+            a0, a1, a2 = r00, r01, r02
+            r00 = a0 * b00 + a1 * b01 - a2 * b02
+            r01 = a0 * b01 + a1 * b11 - a2 * b12
+            r02 = a0 * b02 + a1 * b12 + a2 * b22
+            a0, a1, a2 = r10, r11, r12
+            r10 = a0 * b00 + a1 * b01 - a2 * b02
+            r11 = a0 * b01 + a1 * b11 - a2 * b12
+            r12 = a0 * b02 + a1 * b12 + a2 * b22
+            a0, a1, a2 = r20, r21, r22
+            r20 = a0 * b00 + a1 * b01 - a2 * b02
+            r21 = a0 * b01 + a1 * b11 - a2 * b12
+            r22 = a0 * b02 + a1 * b12 + a2 * b22
+        q = 2 * m
+        hm = hinge[m]
+        um = upper[m]
+        for r in range(3):
+            f0 = frames[q, r, 0]
+            f1 = frames[q, r, 1]
+            f2 = frames[q, r, 2]
+            x0 = f0 * r00 + f1 * r10 + f2 * r20
+            x1 = f0 * r01 + f1 * r11 + f2 * r21
+            x2 = f0 * r02 + f1 * r12 + f2 * r22
+            p = f2 * hm + frames[q, r, 3]
+            frames[q + 1, r, 0] = x0
+            frames[q + 1, r, 1] = x1
+            frames[q + 1, r, 2] = x2
+            frames[q + 1, r, 3] = p
+            frames[q + 2, r, 0] = x0
+            frames[q + 2, r, 1] = x1
+            frames[q + 2, r, 2] = x2
+            frames[q + 2, r, 3] = x2 * um + p
+        for k in range(1, 3):
+            frames[q + k, 3, 0] = 0.0
+            frames[q + k, 3, 1] = 0.0
+            frames[q + k, 3, 2] = 0.0
+            frames[q + k, 3, 3] = 1.0

@@ -25,6 +25,7 @@ from numpy.typing import NDArray
 
 from tendrilsim.geometry import ClosestPoints, Obstacle
 from tendrilsim.kinematics import section_transforms
+from tendrilsim.kinematics._kernels import hinge_chain_into
 
 __all__ = ["ModuleChain", "Shape"]
 
@@ -57,9 +58,9 @@ class ModuleChain:
         self.radii = np.asarray(radii, dtype=float)
         # rigid links as straight sections: basal element (to the hinge), upper element
         self._basal = section_transforms(0.0, self.hinge_pos, 0.0)
-        self._upper = section_transforms(0.0, self.lengths - self.hinge_pos, 0.0)
         #: radius of each segment: basal j is segment 2 j, upper j is 2 j + 1
         self.segment_radius = np.repeat(self.radii, 2)
+        self._upper_len = np.ascontiguousarray(self.lengths - self.hinge_pos)
 
     @property
     def total_length(self) -> float:
@@ -93,14 +94,8 @@ class ModuleChain:
 
         The same as :meth:`frames` when only the angles of modules ``j`` and later changed.
         """
-        a = np.asarray(angles, dtype=float).reshape(self.n, self.H)
-        R = self.hinge_rotations(a[j:])
-        F = frames[2 * j]
-        for q, m in enumerate(range(j, self.n)):
-            Hm = F @ self._basal[m] @ R[q]
-            F = Hm @ self._upper[m]
-            frames[2 * m + 1] = Hm
-            frames[2 * m + 2] = F
+        a = np.ascontiguousarray(angles, dtype=np.float64).reshape(self.n, self.H)
+        hinge_chain_into(frames, int(j), a, self.hinge_pos, self._upper_len)
         return frames
 
     @staticmethod
