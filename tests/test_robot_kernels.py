@@ -2,17 +2,34 @@
 
 References: the module chain as the product of constant-curvature sections
 (:func:`tendrilsim.kinematics.section_transforms`, the definition in ``robot/_chain.py``'s
-docstring).
+docstring); the statics hinge's NumPy formulations of the same arithmetic; the gap Jacobian
+against differenced gaps (the principle of virtual work: a gap's rate per radian is the torque of
+its unit normal force); LAPACK's solvers for the Newton step.
 """
 
 from __future__ import annotations
+
+import tomllib
+from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
 from tendrilsim.kinematics import section_transforms
+from tendrilsim.robot import robot_scenario_from_dict
 from tendrilsim.robot._chain import ModuleChain
+from tendrilsim.robot._sim import RobotSimulator
+from tendrilsim.robot.engines._contact_set import (
+    SELF,
+    ContactSet,
+    _gap_jacobian_numpy,
+    compiled,
+    contacts_at,
+    find_contacts,
+    gap_jacobian,
+)
+from tendrilsim.robot.engines.kinematic import StaticsHinge, _kkt_solve
 
 
 def _reference_frames(
@@ -63,3 +80,128 @@ def test_chain_frames_match_the_section_product(H: int) -> None:
     Rs = G[:, :3, :3]
     assert np.max(np.abs(Rs @ Rs.transpose(0, 2, 1) - np.eye(3))) < 1e-14
     assert np.array_equal(G[:, 3], np.tile([0.0, 0.0, 0.0, 1.0], (2 * n + 1, 1)))
+
+
+# ------------------------------------------------------------------------------------------
+# the statics hinge's kernels against its NumPy formulations (the same arithmetic, written with
+# arrays: StaticsHinge._loads_numpy, _axes_numpy, _jacobian(numpy=True), and the contact set's
+# NumPy paths), and the gap Jacobian against a finite difference of the gaps (virtual work)
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+
+def _hinge(example: str, table: bool) -> StaticsHinge:
+    data = tomllib.loads((EXAMPLES / example).read_text(encoding="utf-8"))
+    data["robot"]["payload"] = "7 g"
+    if table:  # gravity along the table's normal, plus a component in its plane
+        data["world"] = {
+            "gravity": ["1 m/s^2", "-9.80665 m/s^2", "0.5 m/s^2"],
+            "table": {"normal": [0, 1, 0], "point": ["0 m", "-12 mm", "0 m"], "friction": 0.3},
+        }
+    sim = RobotSimulator(robot_scenario_from_dict(data, example))
+    return StaticsHinge(sim)
+
+
+def _pose(hinge: StaticsHinge, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    sim = hinge.sim
+    rng = np.random.default_rng(seed)
+    theta = rng.uniform(-0.3, 0.3, (sim.n, sim.H))
+    base = np.eye(4)
+    base[:3, :3] = Rotation.random(random_state=seed).as_matrix()
+    return theta, sim.chain.frames(base, theta)
+
+
+CASES = [("robot_pole.toml", False), ("robot_pole.toml", True), ("robot_3d.toml", True)]
+
+
+@pytest.mark.skipif(not compiled(), reason="compares the compiled kernels with NumPy")
+@pytest.mark.parametrize(("example", "table"), CASES)
+def test_loads_and_jacobian_kernels_match_numpy(example: str, table: bool) -> None:
+    hinge = _hinge(example, table)
+    assert (hinge.mu_press > 0.0) == table
+    for seed in range(3):
+        theta, frames = _pose(hinge, seed)
+        got = hinge.loads(frames, theta)
+        ref = hinge._loads_numpy(frames, theta)
+        for a, b in zip(got, ref, strict=True):
+            assert np.allclose(a, b, rtol=1e-12, atol=1e-15)
+        ax, hp = hinge._axes(frames, theta)
+        ax_r, hp_r = hinge._axes_numpy(frames, theta)
+        assert np.allclose(ax, ax_r, rtol=0, atol=1e-15) and np.allclose(hp, hp_r, atol=1e-15)
+        sim = hinge.sim
+        idx = [(j, h) for j in range(0, sim.n, 2) for h in range(sim.H)]
+        k_rate = np.full((sim.n, sim.H, 2), 150.0)
+        first, axes = got[3], got[4]
+        J = hinge._jacobian(idx, first, axes, k_rate, 0.1)
+        J_ref = hinge._jacobian(idx, first, axes, k_rate, 0.1, numpy=True)
+        assert np.allclose(J, J_ref, rtol=1e-12, atol=1e-15)
+
+
+def _all_keys(n_links: int, n_shapes: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    sup = [s for s in range(n_shapes) for _ in range(n_links)]
+    seg = [q for _ in range(n_shapes) for q in range(n_links)]
+    oth = [-1] * len(seg)
+    for i in range(n_links):
+        for j in range(i + 4, n_links, 3):  # some self pairs
+            sup.append(SELF)
+            seg.append(j)
+            oth.append(i)
+    return (np.array(sup, dtype=np.int64), np.array(seg, dtype=np.int64),
+            np.array(oth, dtype=np.int64))  # fmt: skip
+
+
+@pytest.mark.skipif(not compiled(), reason="compares the compiled kernels with NumPy")
+@pytest.mark.parametrize(("example", "table"), CASES)
+def test_contact_kernels_match_numpy_and_virtual_work(example: str, table: bool) -> None:
+    hinge = _hinge(example, table)
+    sim = hinge.sim
+    r = sim.chain.segment_radius
+    sup, seg, oth = _all_keys(2 * sim.n, len(sim.shapes))
+    for seed in range(3):
+        theta, frames = _pose(hinge, seed)
+        nodes = frames[None, :, :3, 3]
+        got = contacts_at(nodes, r, sim.shapes, sup, seg, oth, hinge.shapes_table)
+        ref = contacts_at(nodes, r, sim.shapes, sup, seg, oth)  # the shapes' closest_points
+        for name in ("point", "other_point", "normal", "gap"):
+            assert np.allclose(getattr(got, name), getattr(ref, name), rtol=0, atol=1e-14), name
+        # every link within 10 m: all of them, in the NumPy path's order
+        fc = find_contacts(frames, r, sim.shapes, None, 10.0, hinge.shapes_table)
+        fr = find_contacts(frames, r, sim.shapes, None, 10.0)
+        assert fc.keys == fr.keys
+        assert np.allclose(fc.gap, fr.gap, rtol=0, atol=1e-14)
+        assert np.allclose(fc.normal, fr.normal, rtol=0, atol=1e-14)
+        # the gap Jacobian: kernel against NumPy, then against differenced gaps
+        cs = ContactSet(sup, seg, oth, got.point[0], got.other_point[0], got.normal[0],
+                        got.gap[0])  # fmt: skip
+        ax, hp = hinge._axes(frames, theta)
+        G = gap_jacobian(cs, ax, hp)
+        assert np.allclose(G, _gap_jacobian_numpy(cs, ax, hp), rtol=0, atol=1e-15)
+        eps = 1e-6
+        for j, h in [(0, 0), (sim.n // 2, sim.H - 1), (sim.n - 2, 0)]:
+            gaps = []
+            for d in (eps, -eps):  # central differences: truncation O(eps^2)
+                th = theta.copy()
+                th[j, h] += d
+                fr2 = sim.chain.frames(frames[0], th)[None, :, :3, 3]
+                gaps.append(
+                    contacts_at(fr2, r, sim.shapes, sup, seg, oth, hinge.shapes_table).gap[0]
+                )
+            fd = (gaps[0] - gaps[1]) / (2.0 * eps)
+            assert np.allclose(G[:, j, h], fd, rtol=1e-6, atol=1e-9), (j, h)
+
+
+def test_kkt_solve_regular_and_rank_deficient() -> None:
+    rng = np.random.default_rng(3)
+    M = rng.normal(size=(6, 6))
+    b = rng.normal(size=6)
+    assert np.allclose(_kkt_solve(M, b), np.linalg.solve(M, b), rtol=1e-12)
+    # two equal contact rows: singular; the least-squares solution of least norm
+    K = np.diag([2.0, 3.0, 4.0])
+    row = np.array([[1.0, 0.5, 0.0]])
+    A = np.vstack([row, row])
+    M2 = np.block([[K, A.T], [A, np.zeros((2, 2))]])
+    b2 = np.array([1.0, -1.0, 0.5, 0.2, 0.2])
+    x = _kkt_solve(M2, b2)
+    assert np.allclose(x, np.linalg.lstsq(M2, b2, rcond=None)[0], rtol=1e-10, atol=1e-12)
+    assert np.allclose(M2 @ x, b2, atol=1e-12)  # consistent: solved exactly
+    assert abs(x[3] - x[4]) < 1e-12  # the least norm splits the force between the two rows

@@ -27,7 +27,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from tendrilsim import _jit
 from tendrilsim.geometry import chain_close_pairs, chain_self_distance, segment_pairs_closest
+from tendrilsim.robot.engines._kernels import (
+    contacts_into,
+    gap_jacobian_into,
+    shape_contacts_within,
+)
 
 __all__ = ["ContactSet", "contacts_at", "find_contacts", "gap_jacobian"]
 
@@ -35,6 +41,12 @@ FloatArray = NDArray[np.float64]
 
 #: ``support`` of a contact of the chain with itself
 SELF = -2
+
+
+def compiled() -> bool:
+    """Whether the kernels of :mod:`tendrilsim.robot.engines._kernels` are compiled (they are
+    then used; interpreted, the NumPy formulations here are faster)."""
+    return not _jit.interpreting()
 
 
 def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
@@ -95,6 +107,7 @@ def find_contacts(
     shapes: Sequence[object],
     self_separation: float | None,
     within: float,
+    table: FloatArray | None = None,
 ) -> ContactSet:
     """Every contact of the chain whose gap is at most ``within``.
 
@@ -111,6 +124,10 @@ def find_contacts(
         contact.
     within : float
         Largest gap returned, m.
+    table : ndarray, optional
+        The shapes' compiled table (:func:`tendrilsim.shapes.shape_table`, in the order of
+        ``shapes``): where given and the kernels are compiled, the shapes are asked in one
+        kernel call (:func:`~tendrilsim.robot.engines._kernels.shape_contacts_within`).
 
     Returns
     -------
@@ -126,6 +143,25 @@ def find_contacts(
     opoint: list[FloatArray] = []
     normal: list[FloatArray] = []
     gap: list[FloatArray] = []
+    if table is not None and compiled() and len(shapes):
+        size = m * table.shape[0]
+        sup_k = np.empty(size, dtype=np.int64)
+        seg_k = np.empty(size, dtype=np.int64)
+        pt_k, op_k, nm_k = np.empty((size, 3)), np.empty((size, 3)), np.empty((size, 3))
+        gap_k = np.empty(size)
+        nodes = np.ascontiguousarray(pts)
+        k = shape_contacts_within(
+            nodes, radius, table, within, sup_k, seg_k, pt_k, op_k, nm_k, gap_k
+        )
+        if k:
+            support.append(sup_k[:k])
+            seg.append(seg_k[:k])
+            other.append(np.full(k, -1, dtype=np.int64))
+            point.append(pt_k[:k])
+            opoint.append(op_k[:k])
+            normal.append(nm_k[:k])
+            gap.append(gap_k[:k])
+        shapes = ()  # asked
     for si, shape in enumerate(shapes):
         cp = shape.closest_points(p0, p1)  # type: ignore[attr-defined]
         g = np.asarray(cp.clearance) - radius
@@ -190,6 +226,30 @@ def gap_jacobian(cs: ContactSet, axes: FloatArray, points: FloatArray) -> FloatA
     -------
     ndarray, shape ([k,] m, n, H)
     """
+    if compiled():
+        lead = cs.normal.shape[:-2]
+        m = cs.normal.shape[-2]
+        out = np.empty((*lead, m, points.shape[-2], axes.shape[-2]))
+        if not lead:
+            gap_jacobian_into(
+                cs.point, cs.other_point, cs.normal, cs.segment, cs.other, axes, points, out
+            )
+            return out
+        ax_k = np.broadcast_to(axes, (*lead, *axes.shape[-3:]))
+        hp_k = np.broadcast_to(points, (*lead, *points.shape[-2:]))
+        for i in range(lead[0]):
+            gap_jacobian_into(
+                cs.point[i], cs.other_point[i], cs.normal[i],
+                np.ascontiguousarray(cs.segment[i]), np.ascontiguousarray(cs.other[i]),
+                np.ascontiguousarray(ax_k[i]), np.ascontiguousarray(hp_k[i]), out[i],
+            )  # fmt: skip
+        return out
+    return _gap_jacobian_numpy(cs, axes, points)
+
+
+def _gap_jacobian_numpy(cs: ContactSet, axes: FloatArray, points: FloatArray) -> FloatArray:
+    """:func:`gap_jacobian` in NumPy (the kernel's reference; used where kernels are
+    interpreted)."""
     n = points.shape[-2]
     first = 2 * np.arange(n) + 1  # hinge j turns segments 2 j + 1 and later
 
@@ -218,6 +278,7 @@ def contacts_at(
     support: NDArray[np.int64],
     segment: NDArray[np.int64],
     other: NDArray[np.int64],
+    table: FloatArray | None = None,
 ) -> ContactSet:
     """The given contacts (by their keys) of several poses of the chain at once.
 
@@ -229,6 +290,9 @@ def contacts_at(
     shapes : sequence of Shape
     support, segment, other : ndarray of int, shape (m,)
         The contacts' keys (:attr:`ContactSet.keys`).
+    table : ndarray, optional
+        The shapes' compiled table: where given and the kernels are compiled, each pose is one
+        kernel call (:func:`~tendrilsim.robot.engines._kernels.contacts_into`).
 
     Returns
     -------
@@ -241,6 +305,38 @@ def contacts_at(
     opoint = np.zeros((k, m, 3))
     normal = np.zeros((k, m, 3))
     gap = np.zeros((k, m))
+    if table is not None and compiled():
+        sup_c = np.ascontiguousarray(support, dtype=np.int64)
+        seg_c = np.ascontiguousarray(segment, dtype=np.int64)
+        oth_c = np.ascontiguousarray(other, dtype=np.int64)
+        for p in range(k):
+            contacts_into(
+                np.ascontiguousarray(nodes[p]), radius, table, sup_c, seg_c, oth_c,
+                point[p], opoint[p], normal[p], gap[p],
+            )  # fmt: skip
+    else:
+        _contacts_numpy(nodes, radius, shapes, support, segment, other, point, opoint, normal, gap)
+    rep = np.broadcast_to
+    return ContactSet(
+        support=rep(support, (k, m)), segment=rep(segment, (k, m)), other=rep(other, (k, m)),
+        point=point, other_point=opoint, normal=normal, gap=gap,
+    )  # fmt: skip
+
+
+def _contacts_numpy(
+    nodes: FloatArray,
+    radius: FloatArray,
+    shapes: Sequence[object],
+    support: NDArray[np.int64],
+    segment: NDArray[np.int64],
+    other: NDArray[np.int64],
+    point: FloatArray,
+    opoint: FloatArray,
+    normal: FloatArray,
+    gap: FloatArray,
+) -> None:
+    """:func:`contacts_at`'s arrays written with the shapes' own ``closest_points`` (NumPy)."""
+    k = nodes.shape[0]
     for si, shape in enumerate(shapes):
         sel = np.nonzero(support == si)[0]
         if sel.size == 0:
@@ -266,8 +362,3 @@ def contacts_at(
         opoint[:, sel] = near_i.reshape(k, sel.size, 3)
         normal[:, sel] = diff / nn[..., None]
         gap[:, sel] = d.reshape(k, sel.size) - (radius[i] + radius[j])[None, :]
-    rep = np.broadcast_to
-    return ContactSet(
-        support=rep(support, (k, m)), segment=rep(segment, (k, m)), other=rep(other, (k, m)),
-        point=point, other_point=opoint, normal=normal, gap=gap,
-    )  # fmt: skip

@@ -32,10 +32,12 @@ from tendrilsim._registry import Registry
 from tendrilsim.robot.engines._contact_set import (
     ContactSet,
     _cross,
+    compiled,
     contacts_at,
     find_contacts,
     gap_jacobian,
 )
+from tendrilsim.robot.engines._kernels import axes_into, gravity_jacobian, loads_into
 from tendrilsim.robot.engines._protocol import (
     ENGINES,
     TORQUE_TERMS,
@@ -43,6 +45,7 @@ from tendrilsim.robot.engines._protocol import (
     EngineState,
     SpringSet,
 )
+from tendrilsim.shapes import shape_table
 
 if TYPE_CHECKING:  # pragma: no cover
     from tendrilsim.robot._sim import RobotSimulator
@@ -78,6 +81,23 @@ MOVED_TOL = 1e-9
 CONTACT_HALVINGS = 12
 #: largest turn of a hinge in one Newton step of the contact solve, rad
 CONTACT_MAX_STEP = 0.3
+
+
+def _kkt_solve(M: FloatArray, rhs: FloatArray) -> FloatArray:
+    """The Newton step of the contact solve: ``M x = rhs`` by LU where ``M`` is regular (its
+    solution checked against the system), else the least-squares solution of least norm (the
+    contacts' rows depend on each other, or a hinge carries nothing)."""
+    try:
+        x = np.linalg.solve(M, rhs)
+    except np.linalg.LinAlgError:
+        pass
+    else:
+        scale = float(np.max(np.abs(rhs))) if rhs.size else 0.0
+        if np.all(np.isfinite(x)) and float(np.max(np.abs(M @ x - rhs), initial=0.0)) <= (
+            1e-9 * scale
+        ):
+            return np.asarray(x)
+    return np.asarray(np.linalg.lstsq(M, rhs, rcond=None)[0])
 
 
 def _independent(rows: FloatArray, row: FloatArray) -> bool:
@@ -256,13 +276,29 @@ class StaticsHinge:
         #: per-contact geometric stiffness, reused while the pose, the set and the moving
         #: hinges stay (:meth:`_contact_stiffness`)
         self._stiff: tuple[Any, ...] | None = None
+        #: the shapes' compiled table, for the kernels (:mod:`._kernels`)
+        self.shapes_table = shape_table(
+            sim.shapes, [s.kind for s in sc.support], [s.role for s in sc.support]
+        )
+        self._hinge = np.ascontiguousarray(sim.chain.hinge_pos, dtype=np.float64)
+        self._compiled = compiled()
         #: links at least this far apart along the chain may touch (the simulator's self gap)
         width = 2.0 * float(sim.chain.radii.max())
         self.self_separation = 2.0 * float(sim.chain.lengths.max()) + width
 
     # ------------------------------------------------------------------------------------------
     def _axes(self, frames: FloatArray, theta: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """Hinge axes (n, H, 3) and points (n, 3) at the frames."""
+        """Hinge axes (n, H, 3) and points (n, 3) at the frames (a compiled kernel, or
+        :meth:`_axes_numpy` where the kernels are interpreted)."""
+        sim = self.sim
+        if not self._compiled:
+            return self._axes_numpy(frames, theta)
+        ax_k, hp_k = np.empty((sim.n, sim.H, 3)), np.empty((sim.n, 3))
+        axes_into(frames, np.ascontiguousarray(theta), self._hinge, ax_k, hp_k)
+        return ax_k, hp_k
+
+    def _axes_numpy(self, frames: FloatArray, theta: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """:meth:`_axes` in NumPy (the kernel's reference)."""
         sim = self.sim
         pre = frames[0:-1:2] @ sim.chain._basal  # each module's hinge before its rotation
         pts = pre[:, :3, 3]
@@ -283,10 +319,30 @@ class StaticsHinge:
         self, frames: FloatArray, theta: FloatArray
     ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
         """Gravity, payload torques and the table band (n, H), N m; the distal first moments
-        (n, 3, kg m) and masses (n,) about each hinge point; axes (n, H, 3)."""
+        (n, 3, kg m) and masses (n,) about each hinge point; axes (n, H, 3).
+
+        One compiled kernel (:func:`~tendrilsim.robot.engines._kernels.loads_into`), or
+        :meth:`_loads_numpy` where the kernels are interpreted."""
+        sim = self.sim
+        n, H = sim.n, sim.H
+        if not self._compiled:
+            return self._loads_numpy(frames, theta)
+        ax_k, hp_k = np.empty((n, H, 3)), np.empty((n, 3))
+        grav_k, pay_k, band_k = np.empty((n, H)), np.empty((n, H)), np.empty((n, H))
+        first_k = np.empty((n, 3))
+        loads_into(
+            frames, np.ascontiguousarray(theta), self._hinge, self.mass, self.payload,
+            self.g, self.mu_press, ax_k, hp_k, grav_k, pay_k, band_k, first_k,
+        )  # fmt: skip
+        return grav_k, pay_k, band_k, first_k, ax_k
+
+    def _loads_numpy(
+        self, frames: FloatArray, theta: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+        """:meth:`loads` in NumPy (the kernel's reference)."""
         sim = self.sim
         n = sim.n
-        ax, hp = self._axes(frames, theta)
+        ax, hp = self._axes_numpy(frames, theta)
         r = self._mass_points(frames)
         m = self.mass
         # distal of hinge j: the upper element of j (index 2j+1) and everything after
@@ -708,7 +764,9 @@ class StaticsHinge:
         if self._solved is not None:
             cs, ax, G, where, spring, grav, pay, band_t = self._solved
         else:
-            cs = find_contacts(eng.frames, radius, sim.shapes, self.self_separation, 1e-3)
+            cs = find_contacts(
+                eng.frames, radius, sim.shapes, self.self_separation, 1e-3, self.shapes_table
+            )
             ax, _ = self._axes(eng.frames, theta)
             G = gap_jacobian(cs, ax, _).reshape(len(cs), nh)
             where = {k: i for i, k in enumerate(cs.keys)}
@@ -821,11 +879,15 @@ class StaticsHinge:
             those of the set (the Newton steps; the balance is checked against all)."""
             ax, hp = self._axes(eng.frames, theta)
             if full or not active:
-                cs = find_contacts(eng.frames, radius, sim.shapes, self.self_separation, 1e-3)
+                cs = find_contacts(
+                    eng.frames, radius, sim.shapes, self.self_separation, 1e-3, self.shapes_table
+                )
                 G = gap_jacobian(cs, ax, hp).reshape(len(cs), nh)
             else:
                 sup, seg, oth = (np.array(v, dtype=np.int64) for v in zip(*active, strict=True))
-                c1 = contacts_at(eng.frames[None, :, :3, 3], radius, sim.shapes, sup, seg, oth)
+                c1 = contacts_at(
+                    eng.frames[None, :, :3, 3], radius, sim.shapes, sup, seg, oth, self.shapes_table
+                )
                 cs = ContactSet(
                     sup, seg, oth, c1.point[0], c1.other_point[0], c1.normal[0], c1.gap[0]
                 )
@@ -915,7 +977,7 @@ class StaticsHinge:
             M[:nf, :nf] = K
             M[:nf, nf:] = GA.T
             M[nf:, :nf] = GA
-            sol = np.linalg.lstsq(M, -np.concatenate([RF, gA]), rcond=None)[0]
+            sol = _kkt_solve(M, -np.concatenate([RF, gA]))
             step = np.clip(sol[:nf], -CONTACT_MAX_STEP, CONTACT_MAX_STEP)
             dlam = sol[nf:]
             # the merit: both residuals as angles (the torque over the stiffest hinge's rate,
@@ -1025,7 +1087,9 @@ class StaticsHinge:
         gl_x, gl_w = np.polynomial.legendre.leggauss(8)
         g = self.g
         reach = 4.0 * float(radius.max()) + 0.05  # the pairs of links within 5 cm and 2 widths
-        cs0 = find_contacts(eng.frames, radius, sim.shapes, self.self_separation, reach)
+        cs0 = find_contacts(
+            eng.frames, radius, sim.shapes, self.self_separation, reach, self.shapes_table
+        )
         keys = cs0.keys
         work = theta.copy()
 
@@ -1060,7 +1124,9 @@ class StaticsHinge:
 
         def gaps(x: FloatArray) -> tuple[FloatArray, FloatArray]:
             fr = pose(x)
-            cs = contacts_at(fr[None, :, :3, 3], radius, sim.shapes, k_sup, k_seg, k_oth)
+            cs = contacts_at(
+                fr[None, :, :3, 3], radius, sim.shapes, k_sup, k_seg, k_oth, self.shapes_table
+            )
             ax, hp = self._axes(fr, work)
             G = gap_jacobian(cs, ax[None], hp[None])[0].reshape(len(keys), nh)
             jac = np.zeros((len(keys), 2 * nv))
@@ -1148,8 +1214,9 @@ class StaticsHinge:
         rel = pts[None, :, :] - p_u[:, None, :]
         nodes = np.where(node_on[..., None], p_u[:, None, :] + turn(rel), pts[None, :, :])
         cs2 = contacts_at(
-            nodes, sim.chain.segment_radius, sim.shapes, sub0.support, sub0.segment, sub0.other
-        )
+            nodes, sim.chain.segment_radius, sim.shapes, sub0.support, sub0.segment, sub0.other,
+            self.shapes_table,
+        )  # fmt: skip
         # the hinge axes and points it carries
         jj = np.repeat(np.arange(n), H)
         hh = np.tile(np.arange(H), n)
@@ -1324,14 +1391,21 @@ class StaticsHinge:
         ax: FloatArray,
         k_rate: FloatArray,
         dt: float,
+        numpy: bool = False,
     ) -> FloatArray:
         """``d D_q / d theta_u`` among the hinges ``idx`` (m, m), N m/rad: the springs' rates and
         the damping on the diagonal, and the gravity torque's derivatives (turning the masses
-        distal of hinge ``u`` about ``a_u`` and, for ``u`` before ``q``, hinge ``q``'s axis)."""
+        distal of hinge ``u`` about ``a_u`` and, for ``u`` before ``q``, hinge ``q``'s axis).
+        A compiled kernel (:func:`~tendrilsim.robot.engines._kernels.gravity_jacobian`) unless
+        the kernels are interpreted or ``numpy`` (its reference)."""
         g = self.g
         m = len(idx)
         I = np.array([j for j, _ in idx], dtype=np.int64)
         Hh = np.array([h for _, h in idx], dtype=np.int64)
+        arm = self.arm[I, Hh]
+        diag = -arm * arm * (k_rate[I, Hh, 0] + k_rate[I, Hh, 1]) - self.damp[I, Hh] / dt
+        if self._compiled and not numpy:
+            return np.asarray(gravity_jacobian(I, Hh, first, ax, g, diag))
         a = ax[I, Hh]  # (m, 3)
         W = first[I]  # distal first moments about each hinge point
         ga, gW, aW = a @ g, W @ g, np.einsum("qk,qk->q", a, W)
@@ -1344,10 +1418,7 @@ class StaticsHinge:
         same = I[None, :] == I[:, None]
         distal = (I[None, :] > I[:, None]) | (same & (Hh[None, :] >= Hh[:, None]))
         J = np.where(distal, J_dist, J_prox)
-        arm = self.arm[I, Hh]
-        J[np.arange(m), np.arange(m)] += (
-            -arm * arm * (k_rate[I, Hh, 0] + k_rate[I, Hh, 1]) - self.damp[I, Hh] / dt
-        )
+        J[np.arange(m), np.arange(m)] += diag
         return np.asarray(J)
 
     def _move_many(
