@@ -208,6 +208,17 @@ class RobotSimulator:
             return (1 if dx > 0 else -1) if abs(dx) >= abs(dy) else 0
         return (1 if dx > 0 else -1) if abs(dx) >= abs(dy) else (2 if dy > 0 else -2)
 
+    def sides_of(
+        self, frames: NDArray[np.float64], j: NDArray[np.int64], d: NDArray[np.float64]
+    ) -> NDArray[np.int64]:
+        """:meth:`side_of` of several modules ``j`` (k,) and directions ``d`` (k, 3) at once."""
+        F = frames[2 * np.asarray(j, dtype=np.int64)]
+        dx = np.einsum("ik,ik->i", d, F[:, :3, 0])
+        dy = np.einsum("ik,ik->i", d, F[:, :3, 1])
+        x_side = np.where(dx > 0, 1, -1)
+        other = np.zeros_like(x_side) if self.H == 1 else np.where(dy > 0, 2, -2)
+        return np.asarray(np.where(np.abs(dx) >= np.abs(dy), x_side, other), dtype=np.int64)
+
     # ---------------------------------------------------------------------------------------------
     def _self_gap(self, frames: NDArray[np.float64]) -> float:
         """Smallest distance between the bodies of links more than two pitches apart, m.

@@ -34,6 +34,7 @@ __all__ = [
     "gap_jacobian_into",
     "gravity_jacobian",
     "loads_into",
+    "set_state_into",
     "shape_contacts_within",
 ]
 
@@ -384,3 +385,42 @@ def gravity_jacobian(
                 J[q, u] = (y0 * b0 + y1 * b1 + y2 * b2) + aW_q * ga_u - aa * gW_q
         J[q, q] += diag[q]
     return J
+
+
+@_jit
+def set_state_into(
+    frames: np.ndarray,
+    theta: np.ndarray,
+    hinge: np.ndarray,
+    mass: np.ndarray,
+    payload: float,
+    g: np.ndarray,
+    mu_press: float,
+    radius: np.ndarray,
+    table: np.ndarray,
+    support: np.ndarray,
+    segment: np.ndarray,
+    other: np.ndarray,
+    ax: np.ndarray,
+    hp: np.ndarray,
+    grav: np.ndarray,
+    pay: np.ndarray,
+    band: np.ndarray,
+    first: np.ndarray,
+    point: np.ndarray,
+    other_point: np.ndarray,
+    normal: np.ndarray,
+    gap: np.ndarray,
+    G: np.ndarray,
+) -> None:  # pragma: no cover - compiled
+    """One evaluation of the contact solve on a set of contacts: :func:`loads_into`, then
+    :func:`contacts_into` of the set at the frames' nodes and :func:`gap_jacobian_into` (the
+    arguments and outputs of those three, in their order)."""
+    loads_into(frames, theta, hinge, mass, payload, g, mu_press, ax, hp, grav, pay, band, first)
+    nodes = np.empty((frames.shape[0], 3))
+    for q in range(frames.shape[0]):
+        nodes[q, 0] = frames[q, 0, 3]
+        nodes[q, 1] = frames[q, 1, 3]
+        nodes[q, 2] = frames[q, 2, 3]
+    contacts_into(nodes, radius, table, support, segment, other, point, other_point, normal, gap)
+    gap_jacobian_into(point, other_point, normal, segment, other, ax, hp, G)

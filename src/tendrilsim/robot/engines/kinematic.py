@@ -37,7 +37,12 @@ from tendrilsim.robot.engines._contact_set import (
     find_contacts,
     gap_jacobian,
 )
-from tendrilsim.robot.engines._kernels import axes_into, gravity_jacobian, loads_into
+from tendrilsim.robot.engines._kernels import (
+    axes_into,
+    gravity_jacobian,
+    loads_into,
+    set_state_into,
+)
 from tendrilsim.robot.engines._protocol import (
     ENGINES,
     TORQUE_TERMS,
@@ -315,6 +320,23 @@ class StaticsHinge:
         p = frames[:, :3, 3]
         return 0.5 * (p[:-1] + p[1:])
 
+    def _loads_all(
+        self, frames: FloatArray, theta: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+        """:meth:`loads` and the hinge points (n, 3), m."""
+        if not self._compiled:
+            grav, pay, band, first, ax = self._loads_numpy(frames, theta)
+            return grav, pay, band, first, ax, self._axes_numpy(frames, theta)[1]
+        n, H = self.sim.n, self.sim.H
+        ax_k, hp_k = np.empty((n, H, 3)), np.empty((n, 3))
+        grav_k, pay_k, band_k = np.empty((n, H)), np.empty((n, H)), np.empty((n, H))
+        first_k = np.empty((n, 3))
+        loads_into(
+            frames, np.ascontiguousarray(theta), self._hinge, self.mass, self.payload,
+            self.g, self.mu_press, ax_k, hp_k, grav_k, pay_k, band_k, first_k,
+        )  # fmt: skip
+        return grav_k, pay_k, band_k, first_k, ax_k, hp_k
+
     def loads(
         self, frames: FloatArray, theta: FloatArray
     ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
@@ -323,18 +345,7 @@ class StaticsHinge:
 
         One compiled kernel (:func:`~tendrilsim.robot.engines._kernels.loads_into`), or
         :meth:`_loads_numpy` where the kernels are interpreted."""
-        sim = self.sim
-        n, H = sim.n, sim.H
-        if not self._compiled:
-            return self._loads_numpy(frames, theta)
-        ax_k, hp_k = np.empty((n, H, 3)), np.empty((n, 3))
-        grav_k, pay_k, band_k = np.empty((n, H)), np.empty((n, H)), np.empty((n, H))
-        first_k = np.empty((n, 3))
-        loads_into(
-            frames, np.ascontiguousarray(theta), self._hinge, self.mass, self.payload,
-            self.g, self.mu_press, ax_k, hp_k, grav_k, pay_k, band_k, first_k,
-        )  # fmt: skip
-        return grav_k, pay_k, band_k, first_k, ax_k
+        return self._loads_all(frames, theta)[:5]
 
     def _loads_numpy(
         self, frames: FloatArray, theta: FloatArray
@@ -874,39 +885,66 @@ class StaticsHinge:
 
         pieces: list[FloatArray] = []  # the last evaluation's spring, gravity, payload, band
 
-        def evaluate(full: bool = True) -> tuple[Any, ...]:
+        sets: dict[tuple[Any, ...], tuple[Any, ...]] = {}  # per set: its keys' arrays, indices
+
+        def evaluate(full: bool = True, at: tuple[Any, ...] | None = None) -> tuple[Any, ...]:
             """Everything at the current angles: every contact within reach (``full``), or only
-            those of the set (the Newton steps; the balance is checked against all)."""
-            ax, hp = self._axes(eng.frames, theta)
+            those of the set (the Newton steps; the balance is checked against all). ``at``: an
+            evaluation at this same pose, whose loads and spring torques are taken (only the
+            contacts are found again)."""
+            if at is not None:
+                ax, hp, first, D, band = at[1], at[7], at[4], at[5], at[6]
             if full or not active:
+                if at is None:
+                    grav, pay, band_t, first, ax, hp = self._loads_all(eng.frames, theta)
                 cs = find_contacts(
                     eng.frames, radius, sim.shapes, self.self_separation, 1e-3, self.shapes_table
                 )
                 G = gap_jacobian(cs, ax, hp).reshape(len(cs), nh)
+                where = {k: i for i, k in enumerate(cs.keys)}
             else:
-                sup, seg, oth = (np.array(v, dtype=np.int64) for v in zip(*active, strict=True))
-                c1 = contacts_at(
-                    eng.frames[None, :, :3, 3], radius, sim.shapes, sup, seg, oth, self.shapes_table
-                )
-                cs = ContactSet(
-                    sup, seg, oth, c1.point[0], c1.other_point[0], c1.normal[0], c1.gap[0]
-                )
-                G = gap_jacobian(cs, ax, hp).reshape(len(cs), nh)
-            where = {k: i for i, k in enumerate(cs.keys)}
-            grav, pay, band_t, first, _ = self.loads(eng.frames, theta)
-            spring = springs.torque(theta)
-            D = spring + grav + pay - self.damp * (theta - theta_p) / dt
-            band = self.tau_c + band_t
-            pieces[:] = [spring, grav, pay, band_t]
-            return cs, ax, G, where, first, D, band
+                key = tuple(active)
+                got = sets.get(key)
+                if got is None:
+                    arrays = tuple(np.array(v, dtype=np.int64) for v in zip(*active, strict=True))
+                    got = sets[key] = (*arrays, {k: i for i, k in enumerate(active)})
+                sup, seg, oth, where = got
+                m = sup.size
+                if self._compiled:
+                    ax, hp = np.empty((n, H, 3)), np.empty((n, 3))
+                    grav, pay, band_t = np.empty((n, H)), np.empty((n, H)), np.empty((n, H))
+                    first = np.empty((n, 3))
+                    pt, op, nm, gp = np.empty((m, 3)), np.empty((m, 3)), np.empty((m, 3)), np.empty(m)
+                    G3 = np.empty((m, n, H))
+                    set_state_into(
+                        eng.frames, theta, self._hinge, self.mass, self.payload, self.g,
+                        self.mu_press, radius, self.shapes_table, sup, seg, oth, ax, hp, grav,
+                        pay, band_t, first, pt, op, nm, gp, G3,
+                    )  # fmt: skip
+                    cs = ContactSet(sup, seg, oth, pt, op, nm, gp)
+                    G = G3.reshape(m, nh)
+                else:
+                    grav, pay, band_t, first, ax, hp = self._loads_all(eng.frames, theta)
+                    c1 = contacts_at(eng.frames[None, :, :3, 3], radius, sim.shapes, sup, seg, oth)
+                    cs = ContactSet(
+                        sup, seg, oth, c1.point[0], c1.other_point[0], c1.normal[0], c1.gap[0]
+                    )
+                    G = gap_jacobian(cs, ax, hp).reshape(m, nh)
+            if at is None:
+                spring = springs.torque(theta)
+                D = spring + grav + pay - self.damp * (theta - theta_p) / dt
+                band = self.tau_c + band_t
+                pieces[:] = [spring, grav, pay, band_t]
+            return cs, ax, G, where, first, D, band, hp
 
         def residuals(
             G: FloatArray, where: dict[Any, int], D: FloatArray, band: FloatArray, cs: ContactSet
         ) -> tuple[FloatArray, FloatArray, FloatArray, NDArray[np.int64], NDArray[np.int64]]:
-            A = np.array([where[k] for k in active], dtype=np.int64)
-            lv = np.array([lam[k] for k in active])
+            na = len(active)
+            A = np.fromiter((where[k] for k in active), np.int64, na)
+            lv = np.fromiter((lam[k] for k in active), np.float64, na)
             f = np.where(free, -sgn * band, 0.0)
-            Ct = (G[A].T @ lv).reshape(n, H) if A.size else np.zeros((n, H))
+            Ct = (G[A].T @ lv).reshape(n, H) if na else np.zeros((n, H))
             Fi = np.nonzero(free.ravel())[0]
             return (D + f + Ct).ravel()[Fi], cs.gap[A], Ct, A, Fi
 
@@ -914,10 +952,10 @@ class StaticsHinge:
         is_full = True
         for _it in range(budget):
             if cached is not None:
-                cs, ax, G, where, first, D, band = cached
+                cs, ax, G, where, first, D, band, hp = cached
             else:
                 is_full = first_round or not active
-                cs, ax, G, where, first, D, band = evaluate(is_full)
+                cs, ax, G, where, first, D, band, hp = evaluate(is_full)
             cached = None
             Fi = np.nonzero(free.ravel())[0]
             if first_round:
@@ -953,7 +991,9 @@ class StaticsHinge:
             ):
                 if not is_full:
                     # balanced on the set's contacts: the conditions are checked on all of them
-                    cs, ax, G, where, first, D, band = evaluate(True)
+                    cs, ax, G, where, first, D, band, hp = evaluate(
+                        True, (cs, ax, G, where, first, D, band, hp)
+                    )
                     is_full = True
                     RF, gA, Ct, A, Fi = residuals(G, where, D, band, cs)
                 change = self._complementarity(
@@ -1002,7 +1042,7 @@ class StaticsHinge:
                 for q, k in enumerate(active):
                     lam[k] = lam0[k] + alpha * float(dlam[q])
                 sim.chain.frames_from(eng.frames, 0, theta)
-                cs2, _a, G2, where2, _f, D2, band2 = evaluate(False)
+                cs2, _a, G2, where2, _f, D2, band2, _h = evaluate(False)
                 # a contact outside the set that the step pushes into: the step stops short
                 act = set(active)
                 into = any(
@@ -1019,7 +1059,7 @@ class StaticsHinge:
                     RF2 = np.where(carried, 0.0, RF2)
                     if merit(RF2, gA2) <= (1.0 - 1e-4 * alpha) * m0:
                         accepted = True
-                        cached = (cs2, _a, G2, where2, _f, D2, band2)
+                        cached = (cs2, _a, G2, where2, _f, D2, band2, _h)
                         is_full = not active
                         break
                 alpha *= 0.5
@@ -1255,7 +1295,9 @@ class StaticsHinge:
         H = self.sim.H
         Fi = np.nonzero(free.ravel())[0]
         # a contact that overlaps: add the deepest
-        inactive = np.setdiff1d(np.arange(len(cs)), A)
+        out_of_set = np.ones(len(cs), dtype=bool)
+        out_of_set[A] = False
+        inactive = np.nonzero(out_of_set)[0]
         if inactive.size:
             moves = np.any(np.abs(G[np.ix_(inactive, Fi)]) > 1e-14, axis=1) if Fi.size else False
             deep = inactive[(cs.gap[inactive] < -CONTACT_PEN_TOL) & moves]
@@ -1314,27 +1356,35 @@ class StaticsHinge:
         self, frames: FloatArray, cs: ContactSet, A: NDArray[np.int64], lv: FloatArray
     ) -> list[ContactForce]:
         """The contact forces of the active contacts (a self contact gives one on each link)."""
-        out: list[ContactForce] = []
         r = self.sim.chain.segment_radius
-        for i, f in zip(A, lv, strict=True):
-            if f <= 0.0:
-                continue
-            nrm = cs.normal[i]
-            q = int(cs.segment[i])
-            pairs = [(q, cs.point[i] - r[q] * nrm, nrm)]
-            o = int(cs.other[i])
-            if o >= 0:
-                pairs.append((o, cs.other_point[i] + r[o] * nrm, -nrm))
-            for seg, pt, nv in pairs:
-                j = seg // 2
-                out.append(
-                    ContactForce(
-                        module=j, element="upper" if seg % 2 else "basal",
-                        side=self.sim.side_of(frames, j, -nv), support=int(cs.support[i]),
-                        point=pt.copy(), normal=nv.copy(), normal_force=float(f),
-                    )
-                )  # fmt: skip
-        return out
+        pos = lv > 0.0
+        if not np.any(pos):
+            return []
+        i = A[pos]
+        f = lv[pos]
+        nrm = cs.normal[i]
+        seg = cs.segment[i]
+        oth = cs.other[i]
+        own = oth >= 0
+        # the link pushed along the normal; a self contact's other link, pushed the other way
+        segs = np.concatenate([seg, oth[own]])
+        pts = np.concatenate([cs.point[i] - r[seg][:, None] * nrm,
+                              cs.other_point[i][own] + r[oth[own]][:, None] * nrm[own]])  # fmt: skip
+        nvs = np.concatenate([nrm, -nrm[own]])
+        force = np.concatenate([f, f[own]])
+        sup = np.concatenate([cs.support[i], cs.support[i][own]])
+        # in the order of the contacts, each self contact's two forces together
+        order = np.argsort(np.concatenate([np.arange(i.size), np.nonzero(own)[0]]), kind="stable")
+        j = segs // 2
+        sides = self.sim.sides_of(frames, j, -nvs)
+        return [
+            ContactForce(
+                module=int(j[k]), element="upper" if segs[k] % 2 else "basal", side=int(sides[k]),
+                support=int(sup[k]), point=pts[k].copy(), normal=nvs[k].copy(),
+                normal_force=float(force[k]),
+            )
+            for k in order.tolist()
+        ]  # fmt: skip
 
     def _newton(
         self,
