@@ -287,3 +287,109 @@ def test_antagonist_and_bias_spring_by_hand() -> None:
         assert float(s.force(des.hot_length, 0.0)) == pytest.approx(float(load(des.hot_length)))
         cold = float(s.force(des.cold_length, 1.0))
         assert cold == pytest.approx(float(load(des.cold_length)))
+
+
+# -------------------------------------------------------------------------------------------------
+# The compiled law (mechanics/sma/_element_kernel.py) against the element's NumPy formulation
+# (SMAElement._stress_numpy and _memory_numpy, the reference): the same operations in the same
+# order, so the same numbers to the last bit.
+
+
+def _random_state(rng: np.random.Generator, shape: tuple[int, ...], L0: float, strain: float):
+    """Lengths around ``L0`` (tension and compression, through detwinning), fractions with the
+    ends 0 and 1 and values outside [0, 1] (clipped), memories of both signs and beyond the cap."""
+    L = L0 * (1.0 + rng.uniform(-3.0, 3.0, shape) * strain)
+    xi = rng.choice([0.0, 1.0, -0.1, 1.2, 0.5], shape) * (rng.random(shape) < 0.3) + rng.uniform(
+        0.0, 1.0, shape
+    ) * (rng.random(shape) >= 0.3)
+    xi_before = np.clip(xi + rng.uniform(-0.3, 0.5, shape), -0.1, 1.1)
+    m = rng.uniform(-1.5, 1.5, shape) * strain * (rng.random(shape) < 0.8)
+    return L, xi, xi_before, m
+
+
+def _random_spring_grid(rng: np.random.Generator, shape: tuple[int, ...]) -> SMASpring:
+    """Springs of random geometry on one material, stacked to ``shape``."""
+    mat = nitinol_table3()
+    springs = []
+    for _ in range(math.prod(shape)):
+        d, D, n, L0 = (rng.uniform(*r) for r in ((0.3e-3, 1e-3), (3e-3, 8e-3), (10, 50),
+                                                 (10e-3, 40e-3)))  # fmt: skip
+        springs.append(SMASpring.from_geometry(d, D, n, L0, mat))
+    flat = stack_springs(springs)
+    from dataclasses import fields, replace
+
+    return replace(
+        flat,
+        **{
+            f.name: getattr(flat, f.name).reshape(shape)
+            for f in fields(flat)
+            if isinstance(getattr(flat, f.name), np.ndarray)
+        },
+    )
+
+
+@pytest.mark.parametrize("kind", ["spring_grid", "spring", "wire"])
+def test_the_compiled_law_gives_the_numpy_formulation_bit_for_bit(kind: str) -> None:
+    from tendrilsim.mechanics.sma import _element
+
+    if _element._kernels() is None:
+        pytest.skip("kernels interpreted: the element takes its NumPy path (no kernel to compare)")
+    rng = np.random.default_rng(18)
+    shape = (22, 2, 2)
+    if kind == "spring_grid":  # the robot's case: every field an (n, H, 2) array
+        el: SMASpring | SMAWireActuator = _random_spring_grid(rng, shape)
+        L0, strain = 30e-3, 0.2
+    elif kind == "spring":  # one spring, arrays of states (the fields broadcast)
+        el = paper_spring()
+        L0, strain = L_A, 0.3
+    else:  # a tension-only wire
+        el = SMAWireActuator.from_geometry(0.5e-3, 0.1, nitinol_table3())
+        L0, strain = 0.1, 0.04
+    for _ in range(20):
+        L, xi, xi0, m = _random_state(rng, shape, L0, strain)
+        s_ref, m_ref = el._stress_numpy(L, xi, m)
+        s, mk = el._stress_and_memory(L, xi, m)
+        assert np.array_equal(s, s_ref) and np.array_equal(mk, m_ref)
+        assert np.array_equal(el.stress(L, xi, m), s_ref)
+        assert np.array_equal(el.force(L, xi, m), s_ref * el.force_per_stress)
+        assert np.array_equal(el.update_memory(L, xi, xi0, m), el._memory_numpy(L, xi, xi0, m))
+        # the states reach every branch of the law: elastic, on the line, capped, reversed
+        assert np.any(mk != np.clip(m, -el.strain_limit, el.strain_limit))
+        assert np.any(s_ref < 0.0) == (kind != "wire")
+    # scalars and broadcasting: a 0-d answer, and a row of lengths against one state
+    one = el._stress_numpy(L0 * 1.01, 1.0, 0.0)[0]
+    assert el.force(L0 * 1.01, 1.0).shape == np.asarray(one).shape
+    if kind != "spring_grid":
+        Ls = L0 * np.linspace(0.9, 1.1, 7)
+        ref = el._stress_numpy(Ls, 0.7, 0.0)[0] * el.force_per_stress
+        assert np.array_equal(el.force(Ls, 0.7, 0.0), ref)
+
+
+def test_the_compiled_pair_torque_gives_the_springset_numpy_path_bit_for_bit() -> None:
+    # SpringSet.torque (robot/engines/_protocol.py) in one kernel, against its NumPy formulation
+    # written out: lengths L_m - sign a theta, the element's NumPy law, then a (F_0 - F_1)
+    from tendrilsim.mechanics.sma import _element
+    from tendrilsim.robot.engines import SpringSet
+
+    if _element._kernels() is None:
+        pytest.skip("kernels interpreted: SpringSet.torque takes its NumPy path")
+    rng = np.random.default_rng(5)
+    n, H = 22, 2
+    el = _random_spring_grid(rng, (n, H, 2))
+    mounted = el.trained_length * rng.uniform(1.0, 1.4, (n, H, 2))
+    arm = rng.uniform(5e-3, 20e-3, (n, H))
+    for _ in range(20):
+        _, xi, _, m = _random_state(rng, (n, H, 2), 30e-3, 0.2)
+        springs = SpringSet(
+            element=el, martensite=xi, memory=m, temperature=np.full((n, H, 2), 300.0),
+            mounted_length=mounted, lever_arm=arm, drive=np.zeros((n, H, 2)),
+        )  # fmt: skip
+        theta = rng.uniform(-0.5, 0.5, (n, H))
+        sign = np.array([1.0, -1.0])
+        L = mounted - sign * arm[..., None] * theta[..., None]
+        F = el._stress_numpy(L, xi, m)[0] * el.force_per_stress
+        ref = arm * (F[..., 0] - F[..., 1])
+        assert np.array_equal(springs.torque(theta), ref)
+        # other shapes (a batch of angles) take the NumPy path, with the same numbers
+        batch = np.stack([theta, -theta])
+        assert np.array_equal(springs.torque(batch)[0], ref)

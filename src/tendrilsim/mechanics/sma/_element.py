@@ -53,11 +53,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields, replace
+from functools import cached_property
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from tendrilsim import _jit
 from tendrilsim.errors import InputError
 from tendrilsim.mechanics.materials import SMAMaterial
 from tendrilsim.mechanics.sma._wire import SMAWire
@@ -73,6 +75,22 @@ __all__ = [
 _SQRT3 = math.sqrt(3.0)
 
 FloatArray = NDArray[np.float64]
+
+_KERNELS: list[Any] = []
+
+
+def _kernels() -> Any:
+    """The compiled law (:mod:`~tendrilsim.mechanics.sma._element_kernel`), or None where the
+    process interprets its kernels (the element's NumPy path is faster there). Imported on first
+    use: the process's JIT mode (:mod:`tendrilsim._jit`) is decided then, not at import."""
+    if not _KERNELS:
+        if _jit.interpreting():
+            _KERNELS.append(None)
+        else:
+            from tendrilsim.mechanics.sma import _element_kernel
+
+            _KERNELS.append(_element_kernel)
+    return _KERNELS[0]
 
 
 def wahl_factor(index: ArrayLike) -> FloatArray:
@@ -191,6 +209,36 @@ class SMAElement:
         return self.length_at_strain(memory)
 
     # ---------------------------------------------------------------------------------------
+    @cached_property
+    def _table(self) -> FloatArray:
+        """The law's constants as one table, shape ``(8,) + S`` (rows
+        :data:`~tendrilsim.mechanics.sma._element_kernel.ROWS`; ``S`` the broadcast shape of
+        the element's fields), for the compiled kernels."""
+        from tendrilsim.mechanics.sma._element_kernel import ROWS
+
+        rows = np.broadcast_arrays(*(np.asarray(getattr(self, r), dtype=np.float64) for r in ROWS))
+        return np.ascontiguousarray(np.stack(rows))
+
+    def _kernel_args(
+        self, *inputs: ArrayLike
+    ) -> tuple[FloatArray, tuple[FloatArray, ...], tuple[int, ...]] | None:
+        """The constants table and the inputs as flat contiguous float arrays of one length, and
+        the broadcast shape; None where the kernels are interpreted (the NumPy path is faster)."""
+        if _kernels() is None:
+            return None
+        C = self._table
+        arrays = [np.asarray(a, dtype=np.float64) for a in inputs]
+        shape = C.shape[1:]
+        if any(a.shape != shape for a in arrays):
+            shape = np.broadcast_shapes(shape, *(a.shape for a in arrays))
+            if C.shape[1:] != shape:
+                pad = (1,) * (len(shape) - C.ndim + 1)
+                C = np.broadcast_to(C.reshape(C.shape[0], *pad, *C.shape[1:]), (C.shape[0], *shape))
+            arrays = [np.broadcast_to(a, shape) for a in arrays]
+        size = math.prod(shape)
+        flat = tuple(np.ascontiguousarray(a).reshape(size) for a in arrays)
+        return np.ascontiguousarray(C).reshape(C.shape[0], size), flat, shape
+
     def _stress_and_memory(
         self, length: ArrayLike, xi: ArrayLike, memory: ArrayLike
     ) -> tuple[FloatArray, FloatArray]:
@@ -198,8 +246,23 @@ class SMAElement:
 
         Monotonic loading from the state ``memory`` within one step: elastic while the stress
         stays below the current flow stress, then along the detwinning line, then elastic again
-        once ``e_t = e_L xi``.
+        once ``e_t = e_L xi``. A compiled kernel element by element
+        (:mod:`~tendrilsim.mechanics.sma._element_kernel`), or, where the kernels are
+        interpreted, :meth:`_stress_numpy` (the same numbers).
         """
+        args = self._kernel_args(length, xi, memory)
+        if args is None:
+            return self._stress_numpy(length, xi, memory)
+        C, (L, x, m0), shape = args
+        s = np.empty(L.shape[0])
+        m = np.empty(L.shape[0])
+        _kernels().stress_kernel(C, L, x, m0, self.tension_only, s, m)
+        return s.reshape(shape), m.reshape(shape)
+
+    def _stress_numpy(
+        self, length: ArrayLike, xi: ArrayLike, memory: ArrayLike
+    ) -> tuple[FloatArray, FloatArray]:
+        """:meth:`_stress_and_memory` as NumPy array operations (the kernels' reference)."""
         e = self.strain(length)
         x = np.clip(np.asarray(xi, dtype=np.float64), 0.0, 1.0)
         m0 = np.asarray(memory, dtype=np.float64)
@@ -251,7 +314,13 @@ class SMAElement:
         ndarray, N
             Broadcast shape of the inputs.
         """
-        return np.asarray(self.stress(length, xi, memory) * self.force_per_stress)
+        args = self._kernel_args(length, xi, memory)
+        if args is None:
+            return np.asarray(self.stress(length, xi, memory) * self.force_per_stress)
+        C, (L, x, m0), shape = args
+        out = np.empty(L.shape[0])
+        _kernels().force_kernel(C, L, x, m0, self.tension_only, out)
+        return out.reshape(shape)
 
     def update_memory(
         self, length: ArrayLike, xi: ArrayLike, xi_before: ArrayLike, memory: ArrayLike
@@ -273,12 +342,60 @@ class SMAElement:
             ``e_t`` at the end of the step: scaled by ``xi / xi_before`` where martensite turned
             into austenite (shape recovery), then grown where the stress detwinned martensite.
         """
+        args = self._kernel_args(length, xi, xi_before, memory)
+        if args is not None:
+            C, (L, x1, x0, m1), shape = args
+            out = np.empty(L.shape[0])
+            _kernels().memory_kernel(C, L, x1, x0, m1, self.tension_only, out)
+            return out.reshape(shape)
+        return self._memory_numpy(length, xi, xi_before, memory)
+
+    def _memory_numpy(
+        self, length: ArrayLike, xi: ArrayLike, xi_before: ArrayLike, memory: ArrayLike
+    ) -> FloatArray:
+        """:meth:`update_memory` as NumPy array operations (the kernel's reference)."""
         x = np.clip(np.asarray(xi, dtype=np.float64), 0.0, 1.0)
         x0 = np.clip(np.asarray(xi_before, dtype=np.float64), 0.0, 1.0)
         m = np.asarray(memory, dtype=np.float64)
         ratio = np.where((x < x0) & (x0 > 0.0), x / np.where(x0 > 0.0, x0, 1.0), 1.0)
         m = m * ratio
-        return self._stress_and_memory(length, x, m)[1]
+        return self._stress_numpy(length, x, m)[1]
+
+    def _pair_torque(
+        self, theta: ArrayLike, mounted_length: Any, lever_arm: Any, xi: Any, memory: Any
+    ) -> FloatArray | None:
+        """Net torque ``a (F_0 - F_1)`` of antagonistic pairs, N m, shape of ``theta``, from one
+        compiled kernel, or None where it does not apply (kernels interpreted, or shapes other
+        than the element's own ``(..., 2)`` with ``theta`` and ``lever_arm`` of shape ``...``).
+
+        Spring ``(..., 0)`` is ``L_m - a theta`` long, ``(..., 1)`` ``L_m + a theta``
+        (:class:`tendrilsim.robot.engines.SpringSet`, whose ``torque`` this is: the same
+        numbers as its NumPy path).
+        """
+        K = _kernels()
+        if K is None:
+            return None
+        C = self._table
+        shape = C.shape[1:]
+        th = np.asarray(theta, dtype=np.float64)
+        if not (
+            shape[-1:] == (2,)
+            and th.shape == shape[:-1]
+            and np.shape(lever_arm) == th.shape
+            and np.shape(mounted_length) == np.shape(xi) == np.shape(memory) == shape
+        ):
+            return None
+        P = th.size
+
+        def flat(a: Any, size: int) -> FloatArray:
+            return np.ascontiguousarray(a, dtype=np.float64).reshape(size)
+
+        out = np.empty(P)
+        K.pair_torque_kernel(
+            C.reshape(C.shape[0], 2 * P), flat(th, P), flat(mounted_length, 2 * P),
+            flat(lever_arm, P), flat(xi, 2 * P), flat(memory, 2 * P), self.tension_only, out,
+        )  # fmt: skip
+        return out.reshape(th.shape)
 
     def equivalent_stress(self, force: ArrayLike) -> FloatArray:
         """Equivalent tensile stress for the Clausius-Clapeyron shift, Pa (>= 0)."""

@@ -96,7 +96,18 @@ class SpringSet:
         return self.element.force(self.lengths(theta), self.martensite, self.memory)
 
     def torque(self, theta: FloatArray) -> FloatArray:
-        """Net spring torque about each hinge, ``a (F_0 - F_1)``: shape (n, H), N m."""
+        """Net spring torque about each hinge, ``a (F_0 - F_1)``: shape (n, H), N m.
+
+        One compiled kernel for the lengths, the force law and the torque
+        (``SMAElement._pair_torque``, the same numbers) where the shapes are the chain's; the
+        NumPy formulation below otherwise (or where the kernels are interpreted).
+        """
+        if self.element is not None:
+            tau = self.element._pair_torque(
+                theta, self.mounted_length, self.lever_arm, self.martensite, self.memory
+            )
+            if tau is not None:
+                return tau
         F = self.forces(theta)
         return np.asarray(self.lever_arm * (F[..., 0] - F[..., 1]))
 
