@@ -17,7 +17,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from tendrilsim.kinematics import section_transforms
-from tendrilsim.robot import robot_scenario_from_dict
+from tendrilsim.robot import load_robot_scenario, robot_scenario_from_dict, simulate_robot
 from tendrilsim.robot._chain import ModuleChain
 from tendrilsim.robot._sim import RobotSimulator
 from tendrilsim.robot.engines._contact_set import (
@@ -205,3 +205,21 @@ def test_kkt_solve_regular_and_rank_deficient() -> None:
     assert np.allclose(x, np.linalg.lstsq(M2, b2, rcond=None)[0], rtol=1e-10, atol=1e-12)
     assert np.allclose(M2 @ x, b2, atol=1e-12)  # consistent: solved exactly
     assert abs(x[3] - x[4]) < 1e-12  # the least norm splits the force between the two rows
+
+
+@pytest.mark.skipif(not compiled(), reason="compares the compiled Newton steps with NumPy's")
+def test_compiled_newton_steps_give_the_python_solve(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The pole example under 1 g (its chain drapes over the pole: 16 contacts solved with 22
+    hinges every period) with the Newton iterations compiled and with them in NumPy (the
+    reference: ``_spring_law`` returning None sends every iteration through the Python solve).
+    The same run, step for step, to the solver's tolerances."""
+    sc = load_robot_scenario(EXAMPLES / "robot_pole.toml")
+    fast = simulate_robot(sc)
+    monkeypatch.setattr(StaticsHinge, "_spring_law", lambda self, springs: None)
+    ref = simulate_robot(sc)
+    assert fast.outcome == ref.outcome == "underpowered"
+    assert fast.time.shape == ref.time.shape
+    assert np.max(np.abs(fast.angle - ref.angle)) < 1e-9  # rad
+    assert fast.contact_force is not None and ref.contact_force is not None
+    assert np.max(np.abs(fast.contact_force - ref.contact_force)) < 1e-8  # N
+    assert fast.summary["engine_info"]["contact_solve_failures"] == 0

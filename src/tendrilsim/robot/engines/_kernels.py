@@ -27,6 +27,8 @@ import numpy as np
 from tendrilsim._jit import njit
 from tendrilsim.behaviour._dispatch import shape_contact
 from tendrilsim.geometry._self import _seg_seg_st
+from tendrilsim.kinematics._kernels import hinge_chain_into
+from tendrilsim.mechanics.sma._element_kernel import pair_torque_kernel
 
 __all__ = [
     "axes_into",
@@ -34,6 +36,7 @@ __all__ = [
     "gap_jacobian_into",
     "gravity_jacobian",
     "loads_into",
+    "newton_on_set",
     "set_state_into",
     "shape_contacts_within",
 ]
@@ -424,3 +427,371 @@ def set_state_into(
         nodes[q, 2] = frames[q, 2, 3]
     contacts_into(nodes, radius, table, support, segment, other, point, other_point, normal, gap)
     gap_jacobian_into(point, other_point, normal, segment, other, ax, hp, G)
+
+
+@_jit
+def _evaluate_set(
+    frames: np.ndarray,
+    theta: np.ndarray,
+    theta_p: np.ndarray,
+    hinge: np.ndarray,
+    mass: np.ndarray,
+    payload: float,
+    g: np.ndarray,
+    mu_press: float,
+    radius: np.ndarray,
+    table: np.ndarray,
+    support: np.ndarray,
+    segment: np.ndarray,
+    other: np.ndarray,
+    lam: np.ndarray,
+    Fi: np.ndarray,
+    sgn: np.ndarray,
+    tau_c: np.ndarray,
+    damp: np.ndarray,
+    dt: float,
+    C: np.ndarray,
+    mounted: np.ndarray,
+    arm: np.ndarray,
+    xi: np.ndarray,
+    m0: np.ndarray,
+    tension_only: bool,
+    w: tuple,
+    RF: np.ndarray,
+) -> None:  # pragma: no cover - compiled
+    """The set's state at ``theta`` (``frames`` already there) into the work arrays ``w`` =
+    (ax, hp, grav, pay, band_t, first, point, other_point, normal, gap, G, spring), and the
+    torque residuals of the free hinges ``RF``: ``D + f + G^T lambda`` with ``D`` the springs',
+    gravity's, the payload's and the damping's torques and ``f = -sgn band`` the friction."""
+    ax, hp, grav, pay, band_t, first, point, other_point, normal, gap, G, spring = w
+    set_state_into(
+        frames, theta, hinge, mass, payload, g, mu_press, radius, table, support, segment, other,
+        ax, hp, grav, pay, band_t, first, point, other_point, normal, gap, G,
+    )  # fmt: skip
+    n = theta.shape[0]
+    H = theta.shape[1]
+    pair_torque_kernel(C, theta.reshape(n * H), mounted, arm, xi, m0, tension_only, spring)
+    m = segment.shape[0]
+    for q in range(Fi.shape[0]):
+        k = Fi[q]
+        j = k // H
+        h = k % H
+        d = spring[k] + grav[j, h] + pay[j, h] - damp[j, h] * (theta[j, h] - theta_p[j, h]) / dt
+        f = -sgn[j, h] * (tau_c[j, h] + band_t[j, h])
+        ct = 0.0
+        for c in range(m):
+            ct += G[c, j, h] * lam[c]
+        RF[q] = d + f + ct
+
+
+@_jit
+def _merit(RF: np.ndarray, gap: np.ndarray, gn: np.ndarray, kd: float) -> float:  # pragma: no cover
+    """Both residuals as angles: the torques over the stiffest hinge's rate, the gaps over
+    their largest rates."""
+    s = 0.0
+    for q in range(RF.shape[0]):
+        s += (RF[q] / kd) ** 2
+    t = 0.0
+    for c in range(gap.shape[0]):
+        t += (gap[c] / gn[c]) ** 2
+    return s + t
+
+
+@_jit
+def _contact_stiffness(
+    frames: np.ndarray,
+    w: tuple,
+    radius: np.ndarray,
+    table: np.ndarray,
+    support: np.ndarray,
+    segment: np.ndarray,
+    other: np.ndarray,
+    Fi: np.ndarray,
+    H: int,
+    Ki: np.ndarray,
+) -> None:  # pragma: no cover - compiled
+    """``Ki[c, q, u]``: the rate of contact c's torque per newton on free hinge q per radian of
+    free hinge u, by turning each hinge u by 1e-7 rad (Rodrigues, about its axis through its
+    point: the nodes after it, the hinge axes and points it carries), finding the contacts'
+    closest points again and differencing the gap Jacobian (as ``StaticsHinge._contact_stiffness``
+    does with arrays)."""
+    ax, hp, _, _, _, _, _, _, _, _, G, _ = w
+    eps = 1e-7
+    ce = math.cos(eps)
+    se = math.sin(eps)
+    nq = frames.shape[0]
+    n = ax.shape[0]
+    m = segment.shape[0]
+    nodes = np.empty((nq, 3))
+    ax2 = np.empty_like(ax)
+    hp2 = np.empty_like(hp)
+    pt = np.empty((m, 3))
+    op = np.empty((m, 3))
+    nm = np.empty((m, 3))
+    gp = np.empty(m)
+    G2 = np.empty_like(G)
+    for u in range(Fi.shape[0]):
+        ju = Fi[u] // H
+        hu = Fi[u] % H
+        a0, a1, a2 = ax[ju, hu, 0], ax[ju, hu, 1], ax[ju, hu, 2]
+        p0, p1, p2 = hp[ju, 0], hp[ju, 1], hp[ju, 2]
+        for i in range(nq):
+            x, y, z = frames[i, 0, 3], frames[i, 1, 3], frames[i, 2, 3]
+            if i >= 2 * ju + 2:
+                vx, vy, vz = x - p0, y - p1, z - p2
+                dot = a0 * vx + a1 * vy + a2 * vz
+                x = p0 + vx * ce + (a1 * vz - a2 * vy) * se + a0 * dot * (1.0 - ce)
+                y = p1 + vy * ce + (a2 * vx - a0 * vz) * se + a1 * dot * (1.0 - ce)
+                z = p2 + vz * ce + (a0 * vy - a1 * vx) * se + a2 * dot * (1.0 - ce)
+            nodes[i, 0], nodes[i, 1], nodes[i, 2] = x, y, z
+        for j in range(n):
+            for h in range(ax.shape[1]):
+                vx, vy, vz = ax[j, h, 0], ax[j, h, 1], ax[j, h, 2]
+                if j > ju or (j == ju and h > hu):
+                    dot = a0 * vx + a1 * vy + a2 * vz
+                    ax2[j, h, 0] = vx * ce + (a1 * vz - a2 * vy) * se + a0 * dot * (1.0 - ce)
+                    ax2[j, h, 1] = vy * ce + (a2 * vx - a0 * vz) * se + a1 * dot * (1.0 - ce)
+                    ax2[j, h, 2] = vz * ce + (a0 * vy - a1 * vx) * se + a2 * dot * (1.0 - ce)
+                else:
+                    ax2[j, h, 0], ax2[j, h, 1], ax2[j, h, 2] = vx, vy, vz
+            x, y, z = hp[j, 0], hp[j, 1], hp[j, 2]
+            if j > ju:
+                vx, vy, vz = x - p0, y - p1, z - p2
+                dot = a0 * vx + a1 * vy + a2 * vz
+                x = p0 + vx * ce + (a1 * vz - a2 * vy) * se + a0 * dot * (1.0 - ce)
+                y = p1 + vy * ce + (a2 * vx - a0 * vz) * se + a1 * dot * (1.0 - ce)
+                z = p2 + vz * ce + (a0 * vy - a1 * vx) * se + a2 * dot * (1.0 - ce)
+            hp2[j, 0], hp2[j, 1], hp2[j, 2] = x, y, z
+        contacts_into(nodes, radius, table, support, segment, other, pt, op, nm, gp)
+        gap_jacobian_into(pt, op, nm, segment, other, ax2, hp2, G2)
+        for c in range(m):
+            for q in range(Fi.shape[0]):
+                jq = Fi[q] // H
+                hq = Fi[q] % H
+                Ki[c, q, u] = (G2[c, jq, hq] - G[c, jq, hq]) / eps
+
+
+@_jit
+def _solve_kkt(M: np.ndarray, rhs: np.ndarray) -> np.ndarray:  # pragma: no cover - compiled
+    """``M x = rhs`` by LU where ``M`` is regular (the solution checked against the system), else
+    the least-squares solution of least norm: ``kinematic._kkt_solve``."""
+    ok = True
+    x = np.empty_like(rhs)
+    try:
+        x = np.linalg.solve(M, rhs)
+    except Exception:  # numba raises a generic error for a singular matrix
+        ok = False
+    if ok:
+        scale = 0.0
+        for i in range(rhs.shape[0]):
+            scale = max(scale, abs(rhs[i]))
+        r = M @ x - rhs
+        worst = 0.0
+        for i in range(r.shape[0]):
+            if not math.isfinite(x[i]):
+                ok = False
+            worst = max(worst, abs(r[i]))
+        if ok and worst <= 1e-9 * scale:
+            return x
+    # numpy's rcond=None: singular values below eps max(M, N) of the largest count as zero
+    return np.linalg.lstsq(M, rhs, rcond=2.220446049250313e-16 * M.shape[0])[0]
+
+
+#: what :func:`newton_on_set` returns
+NEWTON_CONVERGED, NEWTON_NO_STEP, NEWTON_AT_STOP, NEWTON_LOOSE_ROW, NEWTON_BUDGET = 0, 1, 2, 3, 4
+
+
+@_jit
+def newton_on_set(
+    frames: np.ndarray,
+    theta: np.ndarray,
+    theta_p: np.ndarray,
+    hinge: np.ndarray,
+    upper: np.ndarray,
+    mass: np.ndarray,
+    payload: float,
+    g: np.ndarray,
+    mu_press: float,
+    radius: np.ndarray,
+    table: np.ndarray,
+    support: np.ndarray,
+    segment: np.ndarray,
+    other: np.ndarray,
+    lam: np.ndarray,
+    Fi: np.ndarray,
+    sgn: np.ndarray,
+    tau_c: np.ndarray,
+    damp: np.ndarray,
+    dt: float,
+    stop: np.ndarray,
+    diag: np.ndarray,
+    C: np.ndarray,
+    mounted: np.ndarray,
+    arm: np.ndarray,
+    xi: np.ndarray,
+    m0: np.ndarray,
+    tension_only: bool,
+    Ki: np.ndarray,
+    th_c: np.ndarray,
+    stiff_valid: np.ndarray,
+    closed: float,
+    balance_tol: float,
+    max_step: float,
+    halvings: int,
+    reuse: float,
+    budget: int,
+    used: np.ndarray,
+) -> int:  # pragma: no cover - compiled
+    """The Newton iterations of the contact solve (``StaticsHinge._kkt``) on a fixed set of
+    contacts and fixed hinge statuses, with its line search, in one call.
+
+    From the pose ``theta`` (``frames`` at it) and the forces ``lam`` of the set's contacts
+    (keys ``support, segment, other``), each iteration evaluates the free hinges' torque
+    residuals and the set's gaps; it returns :data:`NEWTON_CONVERGED` where both are within the
+    tolerances (``0.1 balance_tol``, N m; ``closed``, m). Else it solves the KKT system of the
+    Newton step (the gravity Jacobian plus ``diag``, the springs' rates and the damping, plus the
+    contacts' geometric stiffness ``lam . Ki``, recomputed into ``Ki`` where ``stiff_valid[0]``
+    is 0 or the pose moved more than ``reuse`` rad from ``th_c``), clips it to ``max_step`` rad,
+    and halves it up to ``halvings`` times until the merit falls. It stops, leaving the state to
+    the Python solve, where no step helps (:data:`NEWTON_NO_STEP`: the pose and the forces as the
+    iteration found them), where a step takes a free hinge to its stop (:data:`NEWTON_AT_STOP`:
+    the step taken), where a contact's row has no free hinge in it (:data:`NEWTON_LOOSE_ROW`),
+    or after ``budget`` iterations (:data:`NEWTON_BUDGET`); ``used[0]`` is the iterations it
+    made. The springs' torques come from the element's law
+    (:func:`tendrilsim.mechanics.sma._element_kernel.pair_torque_kernel`; ``C``, ``mounted``,
+    ``xi``, ``m0`` per spring, ``arm`` per hinge).
+    """
+    n = theta.shape[0]
+    H = theta.shape[1]
+    m = segment.shape[0]
+    nf = Fi.shape[0]
+    I = np.empty(nf, dtype=np.int64)
+    Hh = np.empty(nf, dtype=np.int64)
+    for q in range(nf):
+        I[q] = Fi[q] // H
+        Hh[q] = Fi[q] % H
+
+    def work() -> tuple:
+        return (
+            np.empty((n, H, 3)), np.empty((n, 3)), np.empty((n, H)), np.empty((n, H)),
+            np.empty((n, H)), np.empty((n, 3)), np.empty((m, 3)), np.empty((m, 3)),
+            np.empty((m, 3)), np.empty(m), np.empty((m, n, H)), np.empty(n * H),
+        )  # fmt: skip
+
+    w = work()
+    w2 = work()
+    RF = np.empty(nf)
+    RF2 = np.empty(nf)
+    _evaluate_set(
+        frames, theta, theta_p, hinge, mass, payload, g, mu_press, radius, table, support,
+        segment, other, lam, Fi, sgn, tau_c, damp, dt, C, mounted, arm, xi, m0, tension_only,
+        w, RF,
+    )  # fmt: skip
+    th0 = np.empty_like(theta)
+    lam0 = np.empty_like(lam)
+    size = nf + m
+    for it in range(budget):
+        used[0] = it
+        G = w[10]
+        gap = w[9]
+        # a contact that no free hinge can open or close: the Python solve takes it out
+        for c in range(m):
+            moves = False
+            for q in range(nf):
+                if abs(G[c, I[q], Hh[q]]) > 1e-14:
+                    moves = True
+                    break
+            if not moves:
+                return NEWTON_LOOSE_ROW
+        worst_t = 0.0
+        for q in range(nf):
+            worst_t = max(worst_t, abs(RF[q]))
+        worst_g = 0.0
+        for c in range(m):
+            worst_g = max(worst_g, abs(gap[c]))
+        if worst_t <= 0.1 * balance_tol and worst_g <= closed:
+            return NEWTON_CONVERGED
+        # the Newton step
+        first = w[5]
+        ax = w[0]
+        K = gravity_jacobian(I, Hh, first, ax, g, diag)
+        if m:
+            stale = stiff_valid[0] == 0
+            if not stale:
+                for j in range(n):
+                    for h in range(H):
+                        if abs(theta[j, h] - th_c[j, h]) > reuse:
+                            stale = True
+            if stale:
+                _contact_stiffness(frames, w, radius, table, support, segment, other, Fi, H, Ki)
+                th_c[:, :] = theta
+                stiff_valid[0] = 1
+            for q in range(nf):
+                for u in range(nf):
+                    s = 0.0
+                    for c in range(m):
+                        s += lam[c] * Ki[c, q, u]
+                    K[q, u] += s
+        M = np.zeros((size, size))
+        rhs = np.empty(size)
+        for q in range(nf):
+            for u in range(nf):
+                M[q, u] = K[q, u]
+            rhs[q] = -RF[q]
+        gn = np.empty(m)
+        for c in range(m):
+            nrm = 0.0
+            for q in range(nf):
+                v = G[c, I[q], Hh[q]]
+                M[q, nf + c] = v
+                M[nf + c, q] = v
+                nrm += v * v
+            gn[c] = max(math.sqrt(nrm), 1e-300)
+            rhs[nf + c] = -gap[c]
+        sol = _solve_kkt(M, rhs)
+        kd = 0.0
+        for q in range(nf):
+            kd = max(kd, abs(K[q, q]))
+        kd = max(kd, 1e-300)
+        mer0 = _merit(RF, gap, gn, kd)
+        th0[:, :] = theta
+        lam0[:] = lam
+        accepted = False
+        alpha = 1.0
+        for _ls in range(halvings):
+            theta[:, :] = th0
+            for q in range(nf):
+                s = min(max(sol[q], -max_step), max_step)
+                lim = stop[I[q], Hh[q]]
+                theta[I[q], Hh[q]] = min(max(th0[I[q], Hh[q]] + alpha * s, -lim), lim)
+            for c in range(m):
+                lam[c] = lam0[c] + alpha * sol[nf + c]
+            hinge_chain_into(frames, 0, theta, hinge, upper)
+            _evaluate_set(
+                frames, theta, theta_p, hinge, mass, payload, g, mu_press, radius, table,
+                support, segment, other, lam, Fi, sgn, tau_c, damp, dt, C, mounted, arm, xi, m0,
+                tension_only, w2, RF2,
+            )  # fmt: skip
+            # a hinge the step takes to its stop, pushed into it: the stop carries it
+            for q in range(nf):
+                t = theta[I[q], Hh[q]]
+                if abs(t) >= stop[I[q], Hh[q]] and RF2[q] * (1.0 if t > 0 else -1.0) > 0.0:
+                    RF2[q] = 0.0
+            if _merit(RF2, w2[9], gn, kd) <= (1.0 - 1e-4 * alpha) * mer0:
+                accepted = True
+                break
+            alpha *= 0.5
+        if not accepted:
+            theta[:, :] = th0
+            lam[:] = lam0
+            hinge_chain_into(frames, 0, theta, hinge, upper)
+            return NEWTON_NO_STEP
+        w, w2 = w2, w
+        RF, RF2 = RF2, RF
+        for q in range(nf):
+            lim = stop[I[q], Hh[q]]
+            if abs(theta[I[q], Hh[q]]) >= lim and abs(th0[I[q], Hh[q]]) < lim:
+                used[0] = it + 1
+                return NEWTON_AT_STOP
+    used[0] = budget
+    return NEWTON_BUDGET

@@ -38,9 +38,12 @@ from tendrilsim.robot.engines._contact_set import (
     gap_jacobian,
 )
 from tendrilsim.robot.engines._kernels import (
+    NEWTON_AT_STOP,
+    NEWTON_BUDGET,
     axes_into,
     gravity_jacobian,
     loads_into,
+    newton_on_set,
     set_state_into,
 )
 from tendrilsim.robot.engines._protocol import (
@@ -914,7 +917,8 @@ class StaticsHinge:
                     ax, hp = np.empty((n, H, 3)), np.empty((n, 3))
                     grav, pay, band_t = np.empty((n, H)), np.empty((n, H)), np.empty((n, H))
                     first = np.empty((n, 3))
-                    pt, op, nm, gp = np.empty((m, 3)), np.empty((m, 3)), np.empty((m, 3)), np.empty(m)
+                    pt, op, nm = np.empty((m, 3)), np.empty((m, 3)), np.empty((m, 3))
+                    gp = np.empty(m)
                     G3 = np.empty((m, n, H))
                     set_state_into(
                         eng.frames, theta, self._hinge, self.mass, self.payload, self.g,
@@ -950,11 +954,28 @@ class StaticsHinge:
 
         cached: tuple[Any, ...] | None = None  # the accepted trial's evaluation
         is_full = True
-        for _it in range(budget):
+        law = self._spring_law(springs)
+        it = 0
+        while it < budget:
+            it += 1
             if cached is not None:
                 cs, ax, G, where, first, D, band, hp = cached
             else:
                 is_full = first_round or not active
+                if law is not None and not is_full and not stuck_gap:
+                    # the Newton steps on this set and these statuses in one compiled call;
+                    # whatever it stops at (balanced, no step, a stop, a loose row), the
+                    # iteration below sees at the pose it leaves
+                    code, used = self._newton_on_set(
+                        eng, law, theta_p, dt, k_rate, free, sgn, active, lam, budget - it
+                    )
+                    it += used
+                    if code == NEWTON_AT_STOP:
+                        at = free & (np.abs(theta) >= self.stop)
+                        free[at] = False
+                        at_stop[at] = True
+                    if code == NEWTON_BUDGET:
+                        return False
                 cs, ax, G, where, first, D, band, hp = evaluate(is_full)
             cached = None
             Fi = np.nonzero(free.ravel())[0]
@@ -1092,6 +1113,76 @@ class StaticsHinge:
                 free.reshape(-1)[k] = False
                 at_stop.reshape(-1)[k] = True
         return False
+
+    def _spring_law(self, springs: SpringSet) -> tuple[Any, ...] | None:
+        """The springs' force law as the compiled Newton iterations take it (constants table,
+        mounted lengths, martensite fractions, memories per spring; lever arms per hinge;
+        tension only), or None where they do not apply (kernels interpreted, ideal actuators)."""
+        el = springs.element
+        if not self._compiled or el is None or np.any(self.ideal):
+            return None
+        P = self.sim.n * self.sim.H
+        C = el._table
+        if C.shape[1:] != springs.martensite.shape or springs.lever_arm.size != P:
+            return None
+
+        def flat(a: Any, size: int) -> FloatArray:
+            return np.ascontiguousarray(a, dtype=np.float64).reshape(size)
+
+        return (
+            np.ascontiguousarray(C).reshape(C.shape[0], 2 * P),
+            flat(springs.mounted_length, 2 * P), flat(springs.lever_arm, P),
+            flat(springs.martensite, 2 * P), flat(springs.memory, 2 * P), bool(el.tension_only),
+        )  # fmt: skip
+
+    def _newton_on_set(
+        self,
+        eng: KinematicEngine,
+        law: tuple[Any, ...],
+        theta_p: FloatArray,
+        dt: float,
+        k_rate: FloatArray,
+        free: NDArray[np.bool_],
+        sgn: FloatArray,
+        active: list[tuple[int, int, int]],
+        lam: dict[tuple[int, int, int], float],
+        budget: int,
+    ) -> tuple[int, int]:
+        """:func:`~tendrilsim.robot.engines._kernels.newton_on_set` from the engine's pose on the
+        set ``active`` (its forces ``lam`` updated in place) with the hinges ``free``; the
+        contacts' geometric stiffness shared with :meth:`_contact_stiffness`'s cache. Returns
+        the kernel's code and the Newton steps it made."""
+        sim = self.sim
+        H = sim.H
+        Fi = np.nonzero(free.ravel())[0]
+        sup, seg, oth = (np.array(v, dtype=np.int64) for v in zip(*active, strict=True))
+        lv = np.array([lam[k] for k in active])
+        I, Hh = Fi // H, Fi % H
+        arm = self.arm[I, Hh]
+        diag = -arm * arm * (k_rate[I, Hh, 0] + k_rate[I, Hh, 1]) - self.damp[I, Hh] / dt
+        key = (tuple((int(j), int(h)) for j, h in zip(I, Hh, strict=True)), tuple(active))
+        valid = np.zeros(1, dtype=np.int64)
+        if self._stiff is not None and self._stiff[0] == key:
+            th_c = self._stiff[1].copy()
+            Ki = np.ascontiguousarray(self._stiff[2])
+            valid[0] = 1
+        else:
+            th_c = np.zeros_like(eng.theta)
+            Ki = np.empty((len(active), Fi.size, Fi.size))
+        used = np.zeros(1, dtype=np.int64)
+        C, mounted, arm_p, xi, m0, tension_only = law
+        code = newton_on_set(
+            eng.frames, eng.theta, theta_p, self._hinge, sim.chain._upper_len, self.mass,
+            self.payload, self.g, self.mu_press, sim.chain.segment_radius, self.shapes_table,
+            sup, seg, oth, lv, Fi, sgn, self.tau_c, self.damp, dt, self.stop, diag, C, mounted,
+            arm_p, xi, m0, tension_only, Ki, th_c, valid, CONTACT_GAP_TOL, BALANCE_TOL,
+            CONTACT_MAX_STEP, CONTACT_HALVINGS, STIFFNESS_REUSE, budget, used,
+        )  # fmt: skip
+        for k, f in zip(active, lv.tolist(), strict=True):
+            lam[k] = f
+        if valid[0]:
+            self._stiff = (key, th_c, Ki)
+        return int(code), int(used[0])
 
     def _minimise(
         self,
@@ -1368,8 +1459,12 @@ class StaticsHinge:
         own = oth >= 0
         # the link pushed along the normal; a self contact's other link, pushed the other way
         segs = np.concatenate([seg, oth[own]])
-        pts = np.concatenate([cs.point[i] - r[seg][:, None] * nrm,
-                              cs.other_point[i][own] + r[oth[own]][:, None] * nrm[own]])  # fmt: skip
+        pts = np.concatenate(
+            [
+                cs.point[i] - r[seg][:, None] * nrm,
+                cs.other_point[i][own] + r[oth[own]][:, None] * nrm[own],
+            ]
+        )
         nvs = np.concatenate([nrm, -nrm[own]])
         force = np.concatenate([f, f[own]])
         sup = np.concatenate([cs.support[i], cs.support[i][own]])
