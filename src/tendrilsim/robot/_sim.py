@@ -213,8 +213,8 @@ class RobotSimulator:
     ) -> NDArray[np.int64]:
         """:meth:`side_of` of several modules ``j`` (k,) and directions ``d`` (k, 3) at once."""
         F = frames[2 * np.asarray(j, dtype=np.int64)]
-        dx = np.einsum("ik,ik->i", d, F[:, :3, 0])
-        dy = np.einsum("ik,ik->i", d, F[:, :3, 1])
+        dx = (d * F[:, :3, 0]).sum(axis=1)
+        dy = (d * F[:, :3, 1]).sum(axis=1)
         x_side = np.where(dx > 0, 1, -1)
         other = np.zeros_like(x_side) if self.H == 1 else np.where(dy > 0, 2, -2)
         return np.asarray(np.where(np.abs(dx) >= np.abs(dy), x_side, other), dtype=np.int64)

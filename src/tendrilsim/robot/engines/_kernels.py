@@ -641,7 +641,7 @@ def newton_on_set(
     reuse: float,
     budget: int,
     used: np.ndarray,
-) -> int:  # pragma: no cover - compiled
+) -> tuple:  # pragma: no cover - compiled
     """The Newton iterations of the contact solve (``StaticsHinge._kkt``) on a fixed set of
     contacts and fixed hinge statuses, with its line search, in one call.
 
@@ -657,7 +657,8 @@ def newton_on_set(
     iteration found them), where a step takes a free hinge to its stop (:data:`NEWTON_AT_STOP`:
     the step taken), where a contact's row has no free hinge in it (:data:`NEWTON_LOOSE_ROW`),
     or after ``budget`` iterations (:data:`NEWTON_BUDGET`); ``used[0]`` is the iterations it
-    made. The springs' torques come from the element's law
+    made. Returns the code and the evaluation at the pose it leaves (the work arrays of
+    :func:`_evaluate_set`). The springs' torques come from the element's law
     (:func:`tendrilsim.mechanics.sma._element_kernel.pair_torque_kernel`; ``C``, ``mounted``,
     ``xi``, ``m0`` per spring, ``arm`` per hinge).
     """
@@ -702,7 +703,7 @@ def newton_on_set(
                     moves = True
                     break
             if not moves:
-                return NEWTON_LOOSE_ROW
+                return NEWTON_LOOSE_ROW, w
         worst_t = 0.0
         for q in range(nf):
             worst_t = max(worst_t, abs(RF[q]))
@@ -710,7 +711,7 @@ def newton_on_set(
         for c in range(m):
             worst_g = max(worst_g, abs(gap[c]))
         if worst_t <= 0.1 * balance_tol and worst_g <= closed:
-            return NEWTON_CONVERGED
+            return NEWTON_CONVERGED, w
         # the Newton step
         first = w[5]
         ax = w[0]
@@ -785,13 +786,13 @@ def newton_on_set(
             theta[:, :] = th0
             lam[:] = lam0
             hinge_chain_into(frames, 0, theta, hinge, upper)
-            return NEWTON_NO_STEP
+            return NEWTON_NO_STEP, w
         w, w2 = w2, w
         RF, RF2 = RF2, RF
         for q in range(nf):
             lim = stop[I[q], Hh[q]]
             if abs(theta[I[q], Hh[q]]) >= lim and abs(th0[I[q], Hh[q]]) < lim:
                 used[0] = it + 1
-                return NEWTON_AT_STOP
+                return NEWTON_AT_STOP, w
     used[0] = budget
-    return NEWTON_BUDGET
+    return NEWTON_BUDGET, w

@@ -147,6 +147,36 @@ class ContactForce:
     friction: FloatArray = field(default_factory=lambda: np.zeros(3))
     slipping: bool = False
 
+    @classmethod
+    def many(
+        cls,
+        module: NDArray[np.int64],
+        upper: NDArray[np.bool_],
+        side: NDArray[np.int64],
+        support: NDArray[np.int64],
+        point: FloatArray,
+        normal: FloatArray,
+        normal_force: FloatArray,
+    ) -> list[ContactForce]:
+        """Frictionless contacts from arrays, shapes (k,) and (k, 3) (``upper``: on the upper
+        element): the instances the constructor makes, with the fields set at once (an engine
+        reports dozens per control period; a frozen dataclass's ``__init__`` sets them one by
+        one through ``object.__setattr__``)."""
+        out: list[ContactForce] = []
+        new = object.__new__
+        for j, up, sd, sp, pt, nv, f in zip(
+            module.tolist(), upper.tolist(), side.tolist(), support.tolist(), point, normal,
+            normal_force.tolist(), strict=True,
+        ):  # fmt: skip
+            c = new(cls)
+            c.__dict__.update(
+                module=j, element="upper" if up else "basal", side=sd, support=sp,
+                point=pt.copy(), normal=nv.copy(), normal_force=f, friction=np.zeros(3),
+                slipping=False,
+            )  # fmt: skip
+            out.append(c)
+        return out
+
 
 @dataclass
 class EngineState:

@@ -284,6 +284,8 @@ class StaticsHinge:
         #: per-contact geometric stiffness, reused while the pose, the set and the moving
         #: hinges stay (:meth:`_contact_stiffness`)
         self._stiff: tuple[Any, ...] | None = None
+        #: the keys of recent contact sets as arrays (support, segment, other)
+        self._set_arrays: dict[tuple[Any, ...], tuple[NDArray[np.int64], ...]] = {}
         #: the shapes' compiled table, for the kernels (:mod:`._kernels`)
         self.shapes_table = shape_table(
             sim.shapes, [s.kind for s in sc.support], [s.role for s in sc.support]
@@ -455,8 +457,8 @@ class StaticsHinge:
         """The named torque terms: the friction band's torque split between the hinge's own
         Coulomb torque and the table's in proportion to their bands, and an ideal actuator's
         ``spring`` term what closes its balance (it delivers what its motion needs)."""
-        with np.errstate(invalid="ignore", divide="ignore"):
-            share = np.where(band > 0.0, self.tau_c / np.where(band > 0.0, band, 1.0), 1.0)
+        pos = band > 0.0
+        share = np.where(pos, self.tau_c / np.where(pos, band, 1.0), 1.0)
         friction = fric_total * share
         terms = {
             "spring": spring,
@@ -483,7 +485,9 @@ class StaticsHinge:
         the period, else whatever of ``hold`` (the torque the reactions must supply) the band
         takes."""
         return np.where(
-            theta != theta_p, -np.sign(theta - theta_p) * band, np.clip(hold, -band, band)
+            theta != theta_p,
+            -np.sign(theta - theta_p) * band,
+            np.minimum(np.maximum(hold, -band), band),  # np.clip's values, at less cost
         )
 
     # ------------------------------------------------------------------------------------------
@@ -797,7 +801,7 @@ class StaticsHinge:
         fric_total = np.where(free, -sgn * band, 0.0)
         hold = -(D + Ct)
         stuck = ~free & ~at_stop & ~ideal
-        fric_total[stuck] = np.clip(hold, -band, band)[stuck]
+        fric_total[stuck] = np.minimum(np.maximum(hold, -band), band)[stuck]
         f_stop = self._stop_friction(theta, theta_p, band, hold)
         fric_total[at_stop] = f_stop[at_stop]
         stop = np.where(at_stop, hold - fric_total, 0.0)
@@ -890,6 +894,15 @@ class StaticsHinge:
 
         sets: dict[tuple[Any, ...], tuple[Any, ...]] = {}  # per set: its keys' arrays, indices
 
+        def sets_of() -> tuple[Any, ...]:
+            """The set's keys as arrays (support, segment, other) and their indices."""
+            key = tuple(active)
+            got = sets.get(key)
+            if got is None:
+                arrays = tuple(np.array(v, dtype=np.int64) for v in zip(*active, strict=True))
+                got = sets[key] = (*arrays, {k: i for i, k in enumerate(active)})
+            return got
+
         def evaluate(full: bool = True, at: tuple[Any, ...] | None = None) -> tuple[Any, ...]:
             """Everything at the current angles: every contact within reach (``full``), or only
             those of the set (the Newton steps; the balance is checked against all). ``at``: an
@@ -906,12 +919,7 @@ class StaticsHinge:
                 G = gap_jacobian(cs, ax, hp).reshape(len(cs), nh)
                 where = {k: i for i, k in enumerate(cs.keys)}
             else:
-                key = tuple(active)
-                got = sets.get(key)
-                if got is None:
-                    arrays = tuple(np.array(v, dtype=np.int64) for v in zip(*active, strict=True))
-                    got = sets[key] = (*arrays, {k: i for i, k in enumerate(active)})
-                sup, seg, oth, where = got
+                sup, seg, oth, where = sets_of()
                 m = sup.size
                 if self._compiled:
                     ax, hp = np.empty((n, H, 3)), np.empty((n, 3))
@@ -952,21 +960,29 @@ class StaticsHinge:
             Fi = np.nonzero(free.ravel())[0]
             return (D + f + Ct).ravel()[Fi], cs.gap[A], Ct, A, Fi
 
+        def from_kernel(w: tuple[FloatArray, ...]) -> tuple[Any, ...]:
+            """:func:`evaluate` on the set from the compiled iterations' own evaluation."""
+            ax, hp, grav, pay, band_t, first, pt, op, nm, gp, G3, spring_flat = w
+            sup, seg, oth, where = sets_of()
+            spring = spring_flat.reshape(n, H)
+            D = spring + grav + pay - self.damp * (theta - theta_p) / dt
+            pieces[:] = [spring, grav, pay, band_t]
+            cs = ContactSet(sup, seg, oth, pt, op, nm, gp)
+            return cs, ax, G3.reshape(len(cs), nh), where, first, D, self.tau_c + band_t, hp
+
         cached: tuple[Any, ...] | None = None  # the accepted trial's evaluation
         is_full = True
         law = self._spring_law(springs)
         it = 0
         while it < budget:
             it += 1
-            if cached is not None:
-                cs, ax, G, where, first, D, band, hp = cached
-            else:
+            if cached is None:
                 is_full = first_round or not active
                 if law is not None and not is_full and not stuck_gap:
                     # the Newton steps on this set and these statuses in one compiled call;
                     # whatever it stops at (balanced, no step, a stop, a loose row), the
                     # iteration below sees at the pose it leaves
-                    code, used = self._newton_on_set(
+                    code, used, w = self._newton_on_set(
                         eng, law, theta_p, dt, k_rate, free, sgn, active, lam, budget - it
                     )
                     it += used
@@ -976,6 +992,10 @@ class StaticsHinge:
                         at_stop[at] = True
                     if code == NEWTON_BUDGET:
                         return False
+                    cached = from_kernel(w)  # its evaluation at the pose it leaves
+            if cached is not None:
+                cs, ax, G, where, first, D, band, hp = cached
+            else:
                 cs, ax, G, where, first, D, band, hp = evaluate(is_full)
             cached = None
             Fi = np.nonzero(free.ravel())[0]
@@ -1147,20 +1167,27 @@ class StaticsHinge:
         active: list[tuple[int, int, int]],
         lam: dict[tuple[int, int, int], float],
         budget: int,
-    ) -> tuple[int, int]:
+    ) -> tuple[int, int, tuple[FloatArray, ...]]:
         """:func:`~tendrilsim.robot.engines._kernels.newton_on_set` from the engine's pose on the
         set ``active`` (its forces ``lam`` updated in place) with the hinges ``free``; the
         contacts' geometric stiffness shared with :meth:`_contact_stiffness`'s cache. Returns
-        the kernel's code and the Newton steps it made."""
+        the kernel's code, the Newton steps it made and its evaluation at the pose it leaves."""
         sim = self.sim
         H = sim.H
         Fi = np.nonzero(free.ravel())[0]
-        sup, seg, oth = (np.array(v, dtype=np.int64) for v in zip(*active, strict=True))
-        lv = np.array([lam[k] for k in active])
+        keys = tuple(active)
+        arrays = self._set_arrays.get(keys)
+        if arrays is None:
+            if len(self._set_arrays) > 64:
+                self._set_arrays.clear()
+            arrays = tuple(np.array(v, dtype=np.int64) for v in zip(*active, strict=True))
+            self._set_arrays[keys] = arrays
+        sup, seg, oth = arrays
+        lv = np.fromiter((lam[k] for k in active), np.float64, len(active))
         I, Hh = Fi // H, Fi % H
         arm = self.arm[I, Hh]
         diag = -arm * arm * (k_rate[I, Hh, 0] + k_rate[I, Hh, 1]) - self.damp[I, Hh] / dt
-        key = (tuple((int(j), int(h)) for j, h in zip(I, Hh, strict=True)), tuple(active))
+        key = (Fi.tobytes(), keys)
         valid = np.zeros(1, dtype=np.int64)
         if self._stiff is not None and self._stiff[0] == key:
             th_c = self._stiff[1].copy()
@@ -1171,7 +1198,7 @@ class StaticsHinge:
             Ki = np.empty((len(active), Fi.size, Fi.size))
         used = np.zeros(1, dtype=np.int64)
         C, mounted, arm_p, xi, m0, tension_only = law
-        code = newton_on_set(
+        code, w = newton_on_set(
             eng.frames, eng.theta, theta_p, self._hinge, sim.chain._upper_len, self.mass,
             self.payload, self.g, self.mu_press, sim.chain.segment_radius, self.shapes_table,
             sup, seg, oth, lv, Fi, sgn, self.tau_c, self.damp, dt, self.stop, diag, C, mounted,
@@ -1182,7 +1209,7 @@ class StaticsHinge:
             lam[k] = f
         if valid[0]:
             self._stiff = (key, th_c, Ki)
-        return int(code), int(used[0])
+        return int(code), int(used[0]), w
 
     def _minimise(
         self,
@@ -1311,7 +1338,8 @@ class StaticsHinge:
         (:func:`~tendrilsim.robot.engines._contact_set.contacts_at`), and the torques differenced.
         """
         sim = self.sim
-        key = (tuple(idx), tuple(cs.keys[int(i)] for i in A))
+        flat_idx = np.array([j * sim.H + h for j, h in idx], dtype=np.int64)
+        key = (flat_idx.tobytes(), tuple(cs.keys[int(i)] for i in A))
         if self._stiff is not None and self._stiff[0] == key:
             th_c, K_i = self._stiff[1], self._stiff[2]
             if float(np.max(np.abs(theta - th_c))) <= STIFFNESS_REUSE:
@@ -1389,9 +1417,10 @@ class StaticsHinge:
         out_of_set = np.ones(len(cs), dtype=bool)
         out_of_set[A] = False
         inactive = np.nonzero(out_of_set)[0]
+        inactive = inactive[cs.gap[inactive] < -CONTACT_PEN_TOL]
         if inactive.size:
             moves = np.any(np.abs(G[np.ix_(inactive, Fi)]) > 1e-14, axis=1) if Fi.size else False
-            deep = inactive[(cs.gap[inactive] < -CONTACT_PEN_TOL) & moves]
+            deep = inactive[moves]
             for i in deep[np.argsort(cs.gap[deep])]:
                 if _independent(G[A][:, Fi], G[int(i), Fi]):
                     k = cs.keys[int(i)]
@@ -1472,14 +1501,15 @@ class StaticsHinge:
         order = np.argsort(np.concatenate([np.arange(i.size), np.nonzero(own)[0]]), kind="stable")
         j = segs // 2
         sides = self.sim.sides_of(frames, j, -nvs)
-        return [
-            ContactForce(
-                module=int(j[k]), element="upper" if segs[k] % 2 else "basal", side=int(sides[k]),
-                support=int(sup[k]), point=pts[k].copy(), normal=nvs[k].copy(),
-                normal_force=float(force[k]),
-            )
-            for k in order.tolist()
-        ]  # fmt: skip
+        return ContactForce.many(
+            j[order],
+            (segs % 2 == 1)[order],
+            sides[order],
+            sup[order],
+            pts[order],
+            nvs[order],
+            force[order],
+        )
 
     def _newton(
         self,
