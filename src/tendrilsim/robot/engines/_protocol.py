@@ -47,6 +47,10 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
+#: the friction of a frictionless contact (:meth:`ContactForce.many`), read-only
+_NO_FRICTION = np.zeros(3)
+_NO_FRICTION.flags.writeable = False
+
 #: the named torque terms about each hinge, N m, shape (n, H) each; their sum is the residual of
 #: the hinge's balance (zero in statics, ``I theta''`` in dynamics). ``stop`` and ``contact``
 #: are reactions: what the stop and the contacts carry.
@@ -161,18 +165,22 @@ class ContactForce:
         """Frictionless contacts from arrays, shapes (k,) and (k, 3) (``upper``: on the upper
         element): the instances the constructor makes, with the fields set at once (an engine
         reports dozens per control period; a frozen dataclass's ``__init__`` sets them one by
-        one through ``object.__setattr__``)."""
+        one through ``object.__setattr__``). Each contact's ``point`` and ``normal`` are rows
+        of a read-only copy of the arrays given, its ``friction`` a shared read-only zero."""
         out: list[ContactForce] = []
         new = object.__new__
+        pts = np.array(point, dtype=np.float64)
+        nvs = np.array(normal, dtype=np.float64)
+        pts.flags.writeable = False
+        nvs.flags.writeable = False
         for j, up, sd, sp, pt, nv, f in zip(
-            module.tolist(), upper.tolist(), side.tolist(), support.tolist(), point, normal,
+            module.tolist(), upper.tolist(), side.tolist(), support.tolist(), pts, nvs,
             normal_force.tolist(), strict=True,
         ):  # fmt: skip
             c = new(cls)
             c.__dict__.update(
-                module=j, element="upper" if up else "basal", side=sd, support=sp,
-                point=pt.copy(), normal=nv.copy(), normal_force=f, friction=np.zeros(3),
-                slipping=False,
+                module=j, element="upper" if up else "basal", side=sd, support=sp, point=pt,
+                normal=nv, normal_force=f, friction=_NO_FRICTION, slipping=False,
             )  # fmt: skip
             out.append(c)
         return out

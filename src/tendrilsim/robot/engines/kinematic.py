@@ -1486,30 +1486,28 @@ class StaticsHinge:
         seg = cs.segment[i]
         oth = cs.other[i]
         own = oth >= 0
-        # the link pushed along the normal; a self contact's other link, pushed the other way
-        segs = np.concatenate([seg, oth[own]])
-        pts = np.concatenate(
-            [
-                cs.point[i] - r[seg][:, None] * nrm,
-                cs.other_point[i][own] + r[oth[own]][:, None] * nrm[own],
-            ]
-        )
-        nvs = np.concatenate([nrm, -nrm[own]])
-        force = np.concatenate([f, f[own]])
-        sup = np.concatenate([cs.support[i], cs.support[i][own]])
-        # in the order of the contacts, each self contact's two forces together
-        order = np.argsort(np.concatenate([np.arange(i.size), np.nonzero(own)[0]]), kind="stable")
+        if np.any(own):
+            # the link pushed along the normal; a self contact's other link, pushed the other
+            # way, in the order of the contacts (each self contact's two forces together)
+            order = np.argsort(
+                np.concatenate([np.arange(i.size), np.nonzero(own)[0]]), kind="stable"
+            )
+            segs = np.concatenate([seg, oth[own]])[order]
+            pts = np.concatenate(
+                [
+                    cs.point[i] - r[seg][:, None] * nrm,
+                    cs.other_point[i][own] + r[oth[own]][:, None] * nrm[own],
+                ]
+            )[order]
+            nvs = np.concatenate([nrm, -nrm[own]])[order]
+            force = np.concatenate([f, f[own]])[order]
+            sup = np.concatenate([cs.support[i], cs.support[i][own]])[order]
+        else:
+            segs, nvs, force, sup = seg, nrm, f, cs.support[i]
+            pts = cs.point[i] - r[seg][:, None] * nrm
         j = segs // 2
         sides = self.sim.sides_of(frames, j, -nvs)
-        return ContactForce.many(
-            j[order],
-            (segs % 2 == 1)[order],
-            sides[order],
-            sup[order],
-            pts[order],
-            nvs[order],
-            force[order],
-        )
+        return ContactForce.many(j, segs % 2 == 1, sides, sup, pts, nvs, force)
 
     def _newton(
         self,
