@@ -223,3 +223,71 @@ def test_compiled_newton_steps_give_the_python_solve(monkeypatch: pytest.MonkeyP
     assert fast.contact_force is not None and ref.contact_force is not None
     assert np.max(np.abs(fast.contact_force - ref.contact_force)) < 1e-8  # N
     assert fast.summary["engine_info"]["contact_solve_failures"] == 0
+
+
+def _frames_through(nodes: list[list[float]]) -> np.ndarray:
+    """Frames whose origins are the given nodes (the check reads only the positions)."""
+    F = np.tile(np.eye(4), (len(nodes), 1, 1))
+    F[:, :3, 3] = np.asarray(nodes, dtype=float)
+    return F
+
+
+def test_conditions_hold_flags_each_condition() -> None:
+    """``conditions_hold`` against the conditions of ``StaticsHinge._complementarity``, one at a
+    time, on hand-built states: a 2-module chain (4 links of 10 mm, radius 1 mm) along z."""
+    from tendrilsim.geometry import Cylinder
+    from tendrilsim.robot.engines._kernels import conditions_hold
+    from tendrilsim.shapes import shape_table
+
+    n, H = 2, 1
+    frames = _frames_through([[0, 0, 0.01 * k] for k in range(5)])
+    radius = np.full(4, 1e-3)
+    far = shape_table([Cylinder([0.05, 0, 0], [0, 0, 1], radius=5e-3)], ["cylinder"], ["support"])
+    # a pole whose surface lies 0.5 mm inside the links on x = 0: all four overlap it
+    near = shape_table(
+        [Cylinder([5.5e-3, 0, 0], [0, 0, 1], radius=5e-3)], ["cylinder"], ["support"]
+    )
+    z = np.zeros((n, H))
+    stop = np.full((n, H), 0.3)
+    band = np.full((n, H), 0.01)
+    none = np.zeros(0, dtype=np.int64)
+    no_force = np.zeros(0)
+
+    def check(table=far, sup=none, seg=none, oth=none, lam=no_force, free=None, at_stop=None,
+              theta=z, theta_p=z, sgn=z, D=z, fr=frames, sep=0.025):  # fmt: skip
+        free = np.zeros((n, H), bool) if free is None else free
+        at_stop = np.zeros((n, H), bool) if at_stop is None else at_stop
+        return conditions_hold(fr, theta, theta_p, radius, table, sup, seg, oth, lam, free,
+                               at_stop, sgn, stop, band, D, z, sep, 1e-8, 1e-9, 1e-10)  # fmt: skip
+
+    assert check()  # nothing touches, nothing loads the hinges
+    assert not check(table=near)  # four overlaps outside the set
+    all_four = np.arange(4, dtype=np.int64)
+    assert check(table=near, sup=np.zeros(4, np.int64), seg=all_four, oth=np.full(4, -1),
+                 lam=np.full(4, 0.1))  # the overlaps are the set's own contacts  # fmt: skip
+    assert not check(table=near, sup=np.zeros(4, np.int64), seg=all_four, oth=np.full(4, -1),
+                     lam=np.array([0.1, 0.1, -1e-6, 0.1]))  # one pulls  # fmt: skip
+    # a free hinge past its stop, one turned back against its sliding sense, one that slides
+    # from rest although it has friction
+    free = np.ones((n, H), bool)
+    assert not check(free=free, theta=np.array([[0.31], [0.0]]))
+    assert not check(free=free, theta=np.array([[-0.01], [0.0]]), sgn=np.array([[1.0], [0.0]]))
+    assert not check(free=free, theta=np.array([[0.01], [0.0]]))
+    assert check(free=free, theta=np.array([[0.01], [0.0]]), sgn=np.array([[1.0], [0.0]]))
+    # sticking: the band holds 0.01 N m, not more
+    assert check(D=np.array([[0.0099], [-0.0099]]))
+    assert not check(D=np.array([[0.0101], [0.0]]))
+    # at its stop (+0.3 rad, at rest): pushed into it by any torque, or pulled off by less than
+    # the band; pulled off by more, it leaves
+    at = np.array([[True], [False]])
+    th = np.array([[0.3], [0.0]])
+    assert check(at_stop=at, theta=th, theta_p=th, D=np.array([[5.0], [0.0]]))
+    assert check(at_stop=at, theta=th, theta_p=th, D=np.array([[-0.0099], [0.0]]))
+    assert not check(at_stop=at, theta=th, theta_p=th, D=np.array([[-0.0101], [0.0]]))
+    # a hairpin: links 0 and 3 cross 0.5 mm apart, 25 mm apart along the chain
+    pin = _frames_through([[0, 0, 0], [0, 0, 0.01], [0.0105, 0, 0.01], [0.0105, 0, 0],
+                           [0.0005, 0, 0]])  # fmt: skip
+    assert check(fr=pin, sep=0.05)  # too near along the chain to count
+    assert not check(fr=pin, sep=0.005)
+    assert check(fr=pin, sep=0.005, sup=np.array([SELF]), seg=np.array([3]), oth=np.array([0]),
+                 lam=np.array([0.1]))  # fmt: skip

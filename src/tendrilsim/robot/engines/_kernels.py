@@ -25,13 +25,14 @@ import math
 import numpy as np
 
 from tendrilsim._jit import njit
-from tendrilsim.behaviour._dispatch import shape_contact
+from tendrilsim.behaviour._dispatch import shape_contact, shape_min
 from tendrilsim.geometry._self import _seg_seg_st
 from tendrilsim.kinematics._kernels import hinge_chain_into
 from tendrilsim.mechanics.sma._element_kernel import pair_torque_kernel
 
 __all__ = [
     "axes_into",
+    "conditions_hold",
     "contacts_into",
     "gap_jacobian_into",
     "gravity_jacobian",
@@ -597,8 +598,132 @@ def _solve_kkt(M: np.ndarray, rhs: np.ndarray) -> np.ndarray:  # pragma: no cove
     return np.linalg.lstsq(M, rhs, rcond=2.220446049250313e-16 * M.shape[0])[0]
 
 
+@_jit
+def _in_set(
+    support: np.ndarray, segment: np.ndarray, other: np.ndarray, s: int, q: int, o: int
+) -> bool:  # pragma: no cover
+    for c in range(segment.shape[0]):
+        if support[c] == s and segment[c] == q and other[c] == o:
+            return True
+    return False
+
+
+@_jit
+def conditions_hold(
+    frames: np.ndarray,
+    theta: np.ndarray,
+    theta_p: np.ndarray,
+    radius: np.ndarray,
+    table: np.ndarray,
+    support: np.ndarray,
+    segment: np.ndarray,
+    other: np.ndarray,
+    lam: np.ndarray,
+    free: np.ndarray,
+    at_stop: np.ndarray,
+    sgn: np.ndarray,
+    stop: np.ndarray,
+    band: np.ndarray,
+    D: np.ndarray,
+    Ct: np.ndarray,
+    self_separation: float,
+    pen_tol: float,
+    force_tol: float,
+    balance_tol: float,
+) -> bool:  # pragma: no cover - compiled
+    """Whether every complementarity condition of a pose balanced on a set holds, as
+    ``StaticsHinge._complementarity`` checks them, or where it is in doubt False (the Python
+    check then decides): no link overlaps a shape or a link far from it along the chain by more
+    than ``pen_tol`` (m) outside the set; no force of the set pulls (``lam >= -force_tol``, N); no
+    free hinge is past its stop, has turned back past ``theta_p`` against ``sgn``, or slides
+    from rest where it has friction; every sticking hinge's friction band (``band``, N m) holds
+    ``-(D + Ct)``, and every hinge at its stop is pushed into it. ``free``, ``at_stop`` (n, H)
+    bool; ``D`` the springs', gravity's, the payload's and the damping's torques, ``Ct`` the
+    contacts', (n, H), N m.
+    """
+    n = theta.shape[0]
+    H = theta.shape[1]
+    nq = frames.shape[0] - 1
+    # 1. overlaps outside the set: the shapes, then the chain with itself
+    for si in range(table.shape[0]):
+        for q in range(nq):
+            c, _ = shape_min(
+                table, si, frames[q, 0, 3], frames[q, 1, 3], frames[q, 2, 3],
+                frames[q + 1, 0, 3], frames[q + 1, 1, 3], frames[q + 1, 2, 3],
+            )  # fmt: skip
+            if c - radius[q] < -pen_tol and not _in_set(support, segment, other, si, q, -1):
+                return False
+    arc = np.empty(nq + 1)
+    arc[0] = 0.0
+    for q in range(nq):
+        dx = frames[q + 1, 0, 3] - frames[q, 0, 3]
+        dy = frames[q + 1, 1, 3] - frames[q, 1, 3]
+        dz = frames[q + 1, 2, 3] - frames[q, 2, 3]
+        arc[q + 1] = arc[q] + math.sqrt(dx * dx + dy * dy + dz * dz)
+    for i in range(nq):
+        for j in range(i + 1, nq):
+            if arc[j] - arc[i + 1] < self_separation:
+                continue
+            # the spheres about the chords' middles first
+            mx = 0.5 * (
+                frames[i, 0, 3] + frames[i + 1, 0, 3] - frames[j, 0, 3] - frames[j + 1, 0, 3]
+            )
+            my = 0.5 * (
+                frames[i, 1, 3] + frames[i + 1, 1, 3] - frames[j, 1, 3] - frames[j + 1, 1, 3]
+            )
+            mz = 0.5 * (
+                frames[i, 2, 3] + frames[i + 1, 2, 3] - frames[j, 2, 3] - frames[j + 1, 2, 3]
+            )
+            half = 0.5 * (arc[i + 1] - arc[i] + arc[j + 1] - arc[j])
+            if math.sqrt(mx * mx + my * my + mz * mz) - half > radius[i] + radius[j]:
+                continue
+            P = frames[:, :3, 3]
+            s_, t_ = _seg_seg_st(P[i], P[i + 1], P[j], P[j + 1])
+            wx = P[i, 0] + s_ * (P[i + 1, 0] - P[i, 0]) - P[j, 0] - t_ * (P[j + 1, 0] - P[j, 0])
+            wy = P[i, 1] + s_ * (P[i + 1, 1] - P[i, 1]) - P[j, 1] - t_ * (P[j + 1, 1] - P[j, 1])
+            wz = P[i, 2] + s_ * (P[i + 1, 2] - P[i, 2]) - P[j, 2] - t_ * (P[j + 1, 2] - P[j, 2])
+            d = math.sqrt(wx * wx + wy * wy + wz * wz)
+            if d - radius[i] - radius[j] < -pen_tol and not _in_set(
+                support, segment, other, -2, j, i
+            ):
+                return False
+    # 2. a force that pulls
+    for c in range(lam.shape[0]):
+        if lam[c] < -force_tol:
+            return False
+    for j in range(n):
+        for h in range(H):
+            th = theta[j, h]
+            d_th = th - theta_p[j, h]
+            if free[j, h]:
+                # 3. past its stop; 4. turned back; 5. slides from rest against friction
+                if abs(th) > stop[j, h] + 1e-12:
+                    return False
+                if sgn[j, h] != 0.0 and d_th * sgn[j, h] < 0.0:
+                    return False
+                if sgn[j, h] == 0.0 and th != theta_p[j, h] and band[j, h] > 0.0:
+                    return False
+                continue
+            # 6. held by friction, or at its stop
+            hold = -(D[j, h] + Ct[j, h])
+            b = band[j, h]
+            if at_stop[j, h]:
+                if d_th != 0.0:
+                    f_stop = -(1.0 if d_th > 0 else -1.0) * b
+                else:
+                    f_stop = min(max(hold, -b), b)
+                sign_th = 1.0 if th > 0 else (-1.0 if th < 0 else 0.0)
+                if (hold - f_stop) * sign_th > balance_tol:
+                    return False
+            elif abs(hold) > b + balance_tol:
+                return False
+    return True
+
+
 #: what :func:`newton_on_set` returns
 NEWTON_CONVERGED, NEWTON_NO_STEP, NEWTON_AT_STOP, NEWTON_LOOSE_ROW, NEWTON_BUDGET = 0, 1, 2, 3, 4
+#: ... and where the pose balances and every complementarity condition holds
+NEWTON_BALANCED = 5
 
 
 @_jit
@@ -641,6 +766,12 @@ def newton_on_set(
     reuse: float,
     budget: int,
     used: np.ndarray,
+    check: bool,
+    free_mask: np.ndarray,
+    at_stop: np.ndarray,
+    self_separation: float,
+    pen_tol: float,
+    force_tol: float,
 ) -> tuple:  # pragma: no cover - compiled
     """The Newton iterations of the contact solve (``StaticsHinge._kkt``) on a fixed set of
     contacts and fixed hinge statuses, with its line search, in one call.
@@ -657,10 +788,13 @@ def newton_on_set(
     iteration found them), where a step takes a free hinge to its stop (:data:`NEWTON_AT_STOP`:
     the step taken), where a contact's row has no free hinge in it (:data:`NEWTON_LOOSE_ROW`),
     or after ``budget`` iterations (:data:`NEWTON_BUDGET`); ``used[0]`` is the iterations it
-    made. Returns the code and the evaluation at the pose it leaves (the work arrays of
-    :func:`_evaluate_set`). The springs' torques come from the element's law
-    (:func:`tendrilsim.mechanics.sma._element_kernel.pair_torque_kernel`; ``C``, ``mounted``,
-    ``xi``, ``m0`` per spring, ``arm`` per hinge).
+    made. Where it converges and ``check``, it checks every complementarity condition
+    (:func:`conditions_hold`, with the hinges' statuses ``free_mask`` and ``at_stop``, the
+    chain's ``self_separation`` and the tolerances ``pen_tol``, m, and ``force_tol``, N) and
+    returns :data:`NEWTON_BALANCED` where they hold. Returns the code and the evaluation at the
+    pose it leaves (the work arrays of :func:`_evaluate_set`). The springs' torques come from
+    the element's law (:func:`tendrilsim.mechanics.sma._element_kernel.pair_torque_kernel`;
+    ``C``, ``mounted``, ``xi``, ``m0`` per spring, ``arm`` per hinge).
     """
     n = theta.shape[0]
     H = theta.shape[1]
@@ -711,6 +845,27 @@ def newton_on_set(
         for c in range(m):
             worst_g = max(worst_g, abs(gap[c]))
         if worst_t <= 0.1 * balance_tol and worst_g <= closed:
+            if check:
+                grav, pay, band_t, G, spring = w[2], w[3], w[4], w[10], w[11]
+                D = np.empty((n, H))
+                band = np.empty((n, H))
+                Ct = np.zeros((n, H))
+                for j in range(n):
+                    for h in range(H):
+                        k = j * H + h
+                        D[j, h] = (
+                            spring[k] + grav[j, h] + pay[j, h]
+                            - damp[j, h] * (theta[j, h] - theta_p[j, h]) / dt
+                        )  # fmt: skip
+                        band[j, h] = tau_c[j, h] + band_t[j, h]
+                        for c in range(m):
+                            Ct[j, h] += G[c, j, h] * lam[c]
+                if conditions_hold(
+                    frames, theta, theta_p, radius, table, support, segment, other, lam,
+                    free_mask, at_stop, sgn, stop, band, D, Ct, self_separation, pen_tol,
+                    force_tol, balance_tol,
+                ):  # fmt: skip
+                    return NEWTON_BALANCED, w
             return NEWTON_CONVERGED, w
         # the Newton step
         first = w[5]

@@ -39,6 +39,7 @@ from tendrilsim.robot.engines._contact_set import (
 )
 from tendrilsim.robot.engines._kernels import (
     NEWTON_AT_STOP,
+    NEWTON_BALANCED,
     NEWTON_BUDGET,
     axes_into,
     gravity_jacobian,
@@ -983,8 +984,9 @@ class StaticsHinge:
                     # whatever it stops at (balanced, no step, a stop, a loose row), the
                     # iteration below sees at the pose it leaves
                     code, used, w = self._newton_on_set(
-                        eng, law, theta_p, dt, k_rate, free, sgn, active, lam, budget - it
-                    )
+                        eng, law, theta_p, dt, k_rate, free, at_stop, sgn, active, lam,
+                        budget - it,
+                    )  # fmt: skip
                     it += used
                     if code == NEWTON_AT_STOP:
                         at = free & (np.abs(theta) >= self.stop)
@@ -993,6 +995,10 @@ class StaticsHinge:
                     if code == NEWTON_BUDGET:
                         return False
                     cached = from_kernel(w)  # its evaluation at the pose it leaves
+                    if code == NEWTON_BALANCED:
+                        # every condition holds: the set's contacts and the loads, for _finish
+                        self._solved = (cached[0], cached[1], cached[2], cached[3], *pieces)
+                        return True
             if cached is not None:
                 cs, ax, G, where, first, D, band, hp = cached
             else:
@@ -1163,6 +1169,7 @@ class StaticsHinge:
         dt: float,
         k_rate: FloatArray,
         free: NDArray[np.bool_],
+        at_stop: NDArray[np.bool_],
         sgn: FloatArray,
         active: list[tuple[int, int, int]],
         lam: dict[tuple[int, int, int], float],
@@ -1203,7 +1210,8 @@ class StaticsHinge:
             self.payload, self.g, self.mu_press, sim.chain.segment_radius, self.shapes_table,
             sup, seg, oth, lv, Fi, sgn, self.tau_c, self.damp, dt, self.stop, diag, C, mounted,
             arm_p, xi, m0, tension_only, Ki, th_c, valid, CONTACT_GAP_TOL, BALANCE_TOL,
-            CONTACT_MAX_STEP, CONTACT_HALVINGS, STIFFNESS_REUSE, budget, used,
+            CONTACT_MAX_STEP, CONTACT_HALVINGS, STIFFNESS_REUSE, budget, used, True, free,
+            at_stop, float(self.self_separation), CONTACT_PEN_TOL, CONTACT_FORCE_TOL,
         )  # fmt: skip
         for k, f in zip(active, lv.tolist(), strict=True):
             lam[k] = f
