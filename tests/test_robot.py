@@ -622,3 +622,45 @@ def test_robot_scenario_from_dict_takes_si_numbers_by_default() -> None:
     with pytest.raises(InputError) as exc:
         robot_scenario_from_dict(data, units_required=True)
     assert len(exc.value.problems) >= 15 and all("has no unit" in p for p in exc.value.problems)
+
+
+def test_contact_sums_kernel_gives_the_add_at_formulation_bit_for_bit() -> None:
+    # robot/_contacts_kernel.contact_sums against its reference, robot/_contacts._sums_numpy
+    # (np.add.at contact after contact, np.cross): the same sums in the same order
+    from tendrilsim.robot import _contacts
+    from tendrilsim.robot.engines import ContactForce
+
+    if _contacts._kernel() is None:
+        pytest.skip("kernels interpreted: module_contacts takes its NumPy path")
+    rng = np.random.default_rng(31)
+    n = 22
+    for K in (1, 5, 32, 80):  # several contacts per module and element among them
+        contacts = []
+        for _ in range(K):
+            nv = rng.normal(size=3)
+            c = ContactForce(
+                module=int(rng.integers(n)), element=str(rng.choice(["basal", "upper"])),
+                side=int(rng.choice([-1, 0, 1])), support=int(rng.integers(-2, 2)),
+                point=rng.normal(size=3) * 0.1, normal=nv / np.linalg.norm(nv),
+                normal_force=float(rng.uniform(0.0, 2.0) * (rng.random() < 0.8)),
+                friction=rng.normal(size=3) * 0.1, slipping=bool(rng.random() < 0.3),
+            )  # fmt: skip
+            contacts.append(c)
+        got = _contacts.module_contacts(contacts, n)
+        j = np.array([c.module for c in contacts])
+        upper = np.array([c.element == "upper" for c in contacts])
+        fn = np.array([c.normal_force for c in contacts])
+        slipping = np.array([c.slipping for c in contacts])
+        vec = np.array([[getattr(c, a) for c in contacts] for a in ("friction", "normal", "point")])
+        ref = (np.zeros(n), np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3)),
+               np.zeros(n, dtype=bool), np.zeros((2 * n, 3)), np.zeros((2 * n, 3)))  # fmt: skip
+        _contacts._sums_numpy(j, upper, fn, vec, slipping, *ref)
+        names = ["contact_force", None, "contact_vector", "contact_point", "contact_slipping",
+                 "contact_element_force", "contact_element_moment"]  # fmt: skip
+        for name, r in zip(names, ref, strict=True):
+            if name is not None:
+                assert np.array_equal(got[name], r, equal_nan=r.dtype.kind == "f"), name
+        assert np.array_equal(got["contact_friction"], np.linalg.norm(ref[1], axis=1))
+        assert np.isnan(got["contact_point"]).any() == bool(np.any(got["contact_force"] == 0))
+    empty = _contacts.module_contacts([], n)
+    assert np.isnan(empty["contact_point"]).all() and not empty["contact_force"].any()

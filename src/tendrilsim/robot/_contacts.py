@@ -36,32 +36,35 @@ def module_contacts(contacts: Sequence[Any], n: int) -> dict[str, NDArray[Any]]:
     element, (2 n, 3).
 
     ``contact_force`` is the sum of the normal forces on each module (the result's array of
-    that name), the others those of :data:`CONTACT_ARRAYS`."""
+    that name), the others those of :data:`CONTACT_ARRAYS`. The sums are one compiled kernel
+    (:mod:`tendrilsim.robot._contacts_kernel`), or, where the process interprets its kernels,
+    NumPy's ``add.at`` (:func:`_sums_numpy`): the same numbers.
+    """
     normal = np.zeros(n)
-    force = np.zeros((n, 3))
     fric = np.zeros((n, 3))
-    moment = np.zeros((n, 3))
+    force = np.zeros((n, 3))
+    point = np.zeros((n, 3))
     slip = np.zeros(n, dtype=bool)
     e_force = np.zeros((2 * n, 3))
     e_moment = np.zeros((2 * n, 3))
-    if contacts:
-        j = np.array([int(c.module) for c in contacts], dtype=np.int64)
-        e = 2 * j + np.array([c.element == "upper" for c in contacts], dtype=np.int64)
-        fn = np.array([float(c.normal_force) for c in contacts])
-        f_t = np.array([np.asarray(c.friction, dtype=float) for c in contacts]).reshape(-1, 3)
-        nv = np.array([np.asarray(c.normal, dtype=float) for c in contacts]).reshape(-1, 3)
-        pt = np.array([np.asarray(c.point, dtype=float) for c in contacts]).reshape(-1, 3)
-        fv = fn[:, None] * nv + f_t
-        np.add.at(normal, j, fn)
-        np.add.at(fric, j, f_t)
-        np.add.at(force, j, fv)
-        np.add.at(moment, j, fn[:, None] * pt)
-        np.logical_or.at(slip, j, np.array([bool(c.slipping) for c in contacts]))
-        np.add.at(e_force, e, fv)
-        np.add.at(e_moment, e, np.cross(pt, fv))
-    point = np.full((n, 3), np.nan)
-    on = normal > 0
-    point[on] = moment[on] / normal[on, None]
+    out = (normal, fric, force, point, slip, e_force, e_moment)
+    if not contacts:
+        point[:] = np.nan
+    else:
+        K = len(contacts)
+        j = np.array([c.module for c in contacts], dtype=np.int64)
+        upper = np.array([c.element == "upper" for c in contacts], dtype=bool)
+        fn = np.array([c.normal_force for c in contacts], dtype=np.float64)
+        slipping = np.array([c.slipping for c in contacts], dtype=bool)
+        vec = np.concatenate(
+            [c.friction for c in contacts] + [c.normal for c in contacts]
+            + [c.point for c in contacts], dtype=np.float64,
+        ).reshape(3, K, 3)  # fmt: skip
+        kernel = _kernel()
+        if kernel is None:
+            _sums_numpy(j, upper, fn, vec, slipping, *out)
+        else:
+            kernel(j, upper, fn, vec, slipping, *out)
     return {
         "contact_force": normal,
         "contact_friction": np.linalg.norm(fric, axis=1),
@@ -71,6 +74,48 @@ def module_contacts(contacts: Sequence[Any], n: int) -> dict[str, NDArray[Any]]:
         "contact_element_force": e_force,
         "contact_element_moment": e_moment,
     }
+
+
+_KERNEL: list[Any] = []
+
+
+def _kernel() -> Any:
+    """:func:`tendrilsim.robot._contacts_kernel.contact_sums`, or None where the kernels are
+    interpreted (imported on first use: the JIT mode is decided then)."""
+    if not _KERNEL:
+        from tendrilsim import _jit
+
+        if _jit.interpreting():
+            _KERNEL.append(None)
+        else:
+            from tendrilsim.robot._contacts_kernel import contact_sums
+
+            _KERNEL.append(contact_sums)
+    return _KERNEL[0]
+
+
+def _sums_numpy(
+    j: NDArray[np.int64], upper: NDArray[np.bool_], fn: NDArray[np.float64],
+    vec: NDArray[np.float64], slipping: NDArray[np.bool_], normal: NDArray[np.float64],
+    fric: NDArray[np.float64], force: NDArray[np.float64], point: NDArray[np.float64],
+    slip: NDArray[np.bool_], e_force: NDArray[np.float64], e_moment: NDArray[np.float64],
+) -> None:  # fmt: skip
+    """:func:`~tendrilsim.robot._contacts_kernel.contact_sums` with ``np.add.at`` (the
+    kernel's reference): the same arguments, the outputs zeroed on entry."""
+    f_t, nv, pt = vec
+    e = 2 * j + upper.astype(np.int64)
+    fv = fn[:, None] * nv + f_t
+    moment = np.zeros_like(point)
+    np.add.at(normal, j, fn)
+    np.add.at(fric, j, f_t)
+    np.add.at(force, j, fv)
+    np.add.at(moment, j, fn[:, None] * pt)
+    np.logical_or.at(slip, j, slipping)
+    np.add.at(e_force, e, fv)
+    np.add.at(e_moment, e, np.cross(pt, fv))
+    point[:] = np.nan
+    on = normal > 0
+    point[on] = moment[on] / normal[on, None]
 
 
 def contact_summary(
