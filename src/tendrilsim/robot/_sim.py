@@ -104,6 +104,13 @@ class RobotSimulator:
             )
         self.progress = progress
         self.spring_element = _spring_grid(self.mods, self.H)
+        #: every spring's mounted length (n, H, 2) and every hinge's lever arm (n, H), m: the
+        #: same arrays in every SpringSet (to be read, not written; not flagged read-only, as
+        #: numba's dispatch of a read-only array to a kernel is some microseconds slower)
+        self._spring_mounts = (
+            np.array([[[m.actuator.mounted_length] * 2 for _ in range(self.H)] for m in self.mods]),
+            np.array([[m.lever_arm] * self.H for m in self.mods]),
+        )
         self._base_now = np.eye(4)
         #: whether the contact that last blocked each hinge was the chain itself (not a shape)
         self.held_by_self = np.zeros((self.n, self.H), dtype=bool)
@@ -116,6 +123,11 @@ class RobotSimulator:
         self._sensing_segments = (
             np.array([q for q, _ in segs], dtype=np.int64),
             np.array([j for _, j in segs], dtype=np.int64),
+        )
+        #: the radius and the switches' threshold of the module that watches each such link, m
+        self._sensing_reach = (
+            np.array([self.mods[j].radius for _, j in segs], dtype=np.float64),
+            np.array([self.mods[j].sensors.threshold for _, j in segs], dtype=np.float64),
         )
         #: the circumnutation law, the tendril's (``tendrilsim.trajectory``)
         self.law = SEARCH_MODES[scenario.circumnutation.mode].from_scenario(scenario.circumnutation)
@@ -182,14 +194,16 @@ class RobotSimulator:
         if not self.shapes:
             return pressed, info
         segs, owner = self._sensing_segments
+        radius, threshold = self._sensing_reach
         cps = self.chain.closest(frames, self.shapes, segs)
-        best = np.full(n, np.inf)
+        best = [math.inf] * n
         for si, cp in enumerate(cps):
-            for q in range(segs.shape[0]):
+            # clearance - radius - threshold of the owner module, for every watched segment
+            gaps = np.asarray(cp.clearance, dtype=np.float64) - radius - threshold
+            for q in np.flatnonzero(gaps <= _TOUCH_TOL).tolist():
                 j = int(owner[q])
-                m = self.mods[j]
-                gap = float(cp.clearance[q]) - m.radius - m.sensors.threshold
-                if gap <= _TOUCH_TOL and gap < best[j]:
+                gap = float(gaps[q])
+                if gap < best[j]:
                     side = self.side_of(frames, j, -cp.normal[q])
                     if side == 0:
                         continue  # a contact on the front or back face: no lateral switch there
@@ -202,8 +216,7 @@ class RobotSimulator:
         """The lateral side of module ``j`` that faces the direction ``d`` (from the module toward
         what it touches): +1, -1 (+2, -2 in 3d) along its basal element's x (y) axis, where its
         switches sit; 0 on the front or back face of a planar module."""
-        F = frames[2 * j]
-        dx, dy = float(d @ F[:3, 0]), float(d @ F[:3, 1])
+        dx, dy = float(d @ frames[2 * j, :3, 0]), float(d @ frames[2 * j, :3, 1])
         if self.H == 1:
             return (1 if dx > 0 else -1) if abs(dx) >= abs(dy) else 0
         return (1 if dx > 0 else -1) if abs(dx) >= abs(dy) else (2 if dy > 0 else -2)
@@ -383,9 +396,7 @@ class RobotSimulator:
     def cold_springs(self, st: _State | None = None) -> SpringSet:
         """The springs as they are at the start (cold, undriven), or in the state ``st``."""
         n, H = self.n, self.H
-        mods = self.mods
-        lm = np.array([[[m.actuator.mounted_length] * 2 for _ in range(H)] for m in mods])
-        arm = np.array([[m.lever_arm] * H for m in mods])
+        lm, arm = self._spring_mounts
         if st is None:
             return SpringSet(
                 element=self.spring_element, martensite=np.ones((n, H, 2)),
@@ -393,7 +404,7 @@ class RobotSimulator:
                 mounted_length=lm, lever_arm=arm, drive=np.zeros((n, H, 2)),
             )  # fmt: skip
         return SpringSet(
-            element=self.spring_element, martensite=st.xi.copy(), memory=st.memory.copy(),
+            element=self.spring_element, martensite=st.xi, memory=st.memory.copy(),
             temperature=st.temperature(), mounted_length=lm, lever_arm=arm,
             drive=st.applied.copy(),
         )  # fmt: skip
@@ -610,7 +621,26 @@ class _State:
                     hs.append(a.h)
                     eps.append(a.emissivity)
         self._sel = idx >= 0
+        #: every spring is an SMA spring: the bank's arrays are the (n, H, 2) grid, flattened
+        self._all_sma = bool(self._sel.all())
         self.bank = SMABank(wires, ambient=rb.ambient, h=hs, emissivity=eps) if wires else None
+        #: (j, h, p) of each of the bank's wires, in its order (that of the loop above)
+        self._jhp = np.argwhere(self._sel)
+        #: each wire's safe temperature (K, inf: none), and the constants of its resistance
+        #: ``r(xi) L / A`` (SMAWire.resistance: resistivities, length, cross-section)
+        self._limit = np.array(
+            [math.inf if w.material.max_temperature is None else w.material.max_temperature
+             for w in wires]
+        )  # fmt: skip
+        self._ohm_parts = tuple(
+            np.array([f(w) for w in wires], dtype=np.float64)
+            for f in (
+                lambda w: w.material.resistivity_martensite,
+                lambda w: w.material.resistivity_austenite,
+                lambda w: w.length,
+                lambda w: w.area,
+            )
+        )
         #: springs[j][h][p]: p = 0 pulls toward +, 1 toward - (None: ideal actuator); views of
         #: the bank with a stepper's attributes
         bank = self.bank
@@ -699,46 +729,54 @@ class _State:
             )
         return out
 
+    def _grid(self, values: NDArray[np.float64] | None, fill: float) -> NDArray[np.float64]:
+        """The bank's per-wire ``values`` on the (n, H, 2) grid of springs (a new array), ``fill``
+        where a module has an ideal actuator (or everywhere without a bank)."""
+        shape = (self.sim.n, self.sim.H, 2)
+        if values is not None and self._all_sma:
+            return np.array(values, dtype=np.float64).reshape(shape)
+        out = np.full(shape, fill)
+        if values is not None:
+            out[self._sel] = values
+        return out
+
     @property
     def xi(self) -> NDArray[np.float64]:
         """Martensite fraction of every spring, (n, H, 2) (1 for ideal actuators)."""
-        out = np.ones((self.sim.n, self.sim.H, 2))
-        if self.bank is not None:
-            out[self._sel] = self.bank.martensite_fraction
-        return out
+        return self._grid(None if self.bank is None else self.bank.martensite_fraction, 1.0)
 
     def temperature(self) -> NDArray[np.float64]:
         """Temperature of every spring, (n, H, 2), K (the air's for ideal actuators)."""
-        out = np.full((self.sim.n, self.sim.H, 2), self.sim.sc.robot.ambient)
-        if self.bank is not None:
-            out[self._sel] = self.bank.temperature
-        return out
+        bank = self.bank
+        return self._grid(None if bank is None else bank.temperature, self.sim.sc.robot.ambient)
 
     def energy(self) -> NDArray[np.float64]:
         """Electrical energy delivered to each module's springs so far, (n,), J."""
-        E = np.zeros((self.sim.n, self.sim.H, 2))
-        if self.bank is not None:
-            E[self._sel] = self.bank.energy
+        E = self._grid(None if self.bank is None else self.bank.energy, 0.0)
         return np.asarray(E.sum(axis=(1, 2)))
 
     def resistance(self) -> NDArray[np.float64]:
-        """Electrical resistance of every spring now, (n, H, 2), ohm (NaN for ideal ones)."""
-        R = np.full((self.sim.n, self.sim.H, 2), np.nan)
-        if self.bank is not None:
-            R[self._sel] = self.bank.resistance
-        return R
+        """Electrical resistance of every spring now, (n, H, 2), ohm (NaN for ideal ones).
+
+        ``SMAWire.resistance`` of every wire at once: ``(xi r_M + (1 - xi) r_A) L / A``, the
+        same operations (``xi`` clipped to [0, 1] as ``SMAMaterial.resistivity`` does)."""
+        if self.bank is None:
+            return self._grid(None, np.nan)
+        rM, rA, L, A = self._ohm_parts
+        x = np.clip(self.bank.martensite_fraction, 0.0, 1.0)
+        return self._grid((x * rM + (1.0 - x) * rA) * L / A, np.nan)
 
     def overheated(self) -> tuple[int, int, float, float] | None:
-        """(module, side, temperature, limit) of the first spring past its safe temperature."""
-        for j, hs in enumerate(self.springs):
-            for h, ps in enumerate(hs):
-                for p, s in enumerate(ps):
-                    if s is None:
-                        continue
-                    limit = s.wire.material.max_temperature
-                    if limit is not None and s.temperature > limit:
-                        return j, (h + 1) * (1 - 2 * p), s.temperature, limit
-        return None
+        """(module, side, temperature, limit) of the first spring past its safe temperature
+        (the first in (module, hinge, side) order: the bank's)."""
+        if self.bank is None:
+            return None
+        hot = np.flatnonzero(self.bank.temperature > self._limit)
+        if hot.size == 0:
+            return None
+        k = int(hot[0])
+        j, h, p = (int(v) for v in self._jhp[k])
+        return j, (h + 1) * (1 - 2 * p), float(self.bank.temperature[k]), float(self._limit[k])
 
     def take(self, es: EngineState) -> None:
         """Adopt the engine's state (angles, flags, torques)."""
