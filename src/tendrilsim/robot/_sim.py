@@ -216,7 +216,9 @@ class RobotSimulator:
         """The lateral side of module ``j`` that faces the direction ``d`` (from the module toward
         what it touches): +1, -1 (+2, -2 in 3d) along its basal element's x (y) axis, where its
         switches sit; 0 on the front or back face of a planar module."""
-        dx, dy = float(d @ frames[2 * j, :3, 0]), float(d @ frames[2 * j, :3, 1])
+        F = frames[2 * j]
+        d = np.asarray(d, dtype=np.float64)
+        dx, dy = float(d.dot(F[:3, 0])), float(d.dot(F[:3, 1]))  # d @ F[:3, i], faster
         if self.H == 1:
             return (1 if dx > 0 else -1) if abs(dx) >= abs(dy) else 0
         return (1 if dx > 0 else -1) if abs(dx) >= abs(dy) else (2 if dy > 0 else -2)
