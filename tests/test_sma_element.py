@@ -393,3 +393,16 @@ def test_the_compiled_pair_torque_gives_the_springset_numpy_path_bit_for_bit() -
         # other shapes (a batch of angles) take the NumPy path, with the same numbers
         batch = np.stack([theta, -theta])
         assert np.array_equal(springs.torque(batch)[0], ref)
+
+
+def test_memory_and_force_is_update_memory_then_force() -> None:
+    # SMAElement.memory_and_force (one kernel pass) against its definition, the two NumPy
+    # formulations in turn: m = _memory_numpy(...), F = _stress_numpy(L, xi, m) * F/s
+    rng = np.random.default_rng(11)
+    el = _random_spring_grid(rng, (22, 1, 2))
+    for _ in range(20):
+        L, xi, xi0, m = _random_state(rng, (22, 1, 2), 30e-3, 0.2)
+        m_ref = el._memory_numpy(L, xi, xi0, m)
+        F_ref = el._stress_numpy(L, xi, m_ref)[0] * el.force_per_stress
+        m_new, F = el.memory_and_force(L, xi, xi0, m)
+        assert np.array_equal(m_new, m_ref) and np.array_equal(F, F_ref)

@@ -124,6 +124,7 @@ class RobotSimulator:
             np.array([q for q, _ in segs], dtype=np.int64),
             np.array([j for _, j in segs], dtype=np.int64),
         )
+        self._sensing_owner = [j for _, j in segs]
         #: the radius and the switches' threshold of the module that watches each such link, m
         self._sensing_reach = (
             np.array([self.mods[j].radius for _, j in segs], dtype=np.float64),
@@ -193,23 +194,28 @@ class RobotSimulator:
         info: list[tuple[int, int, NDArray[Any], NDArray[Any]] | None] = [None] * n
         if not self.shapes:
             return pressed, info
-        segs, owner = self._sensing_segments
+        segs, _ = self._sensing_segments
         radius, threshold = self._sensing_reach
+        owner = self._sensing_owner
         cps = self.chain.closest(frames, self.shapes, segs)
         best = [math.inf] * n
         for si, cp in enumerate(cps):
             # clearance - radius - threshold of the owner module, for every watched segment
             gaps = np.asarray(cp.clearance, dtype=np.float64) - radius - threshold
-            for q in np.flatnonzero(gaps <= _TOUCH_TOL).tolist():
-                j = int(owner[q])
-                gap = float(gaps[q])
+            near = np.flatnonzero(gaps <= _TOUCH_TOL)
+            if near.size == 0:
+                continue
+            normal = np.asarray(cp.normal, dtype=np.float64)
+            on_segment = np.asarray(cp.on_segment, dtype=np.float64)
+            for q, gap in zip(near.tolist(), gaps[near].tolist(), strict=True):
+                j = owner[q]
                 if gap < best[j]:
-                    side = self.side_of(frames, j, -cp.normal[q])
+                    side = self.side_of(frames, j, -normal[q])
                     if side == 0:
                         continue  # a contact on the front or back face: no lateral switch there
                     best[j] = gap
                     pressed[j] = True
-                    info[j] = (side, si, cp.on_segment[q].copy(), cp.normal[q].copy())
+                    info[j] = (side, si, on_segment[q].copy(), normal[q].copy())
         return pressed, info
 
     def side_of(self, frames: NDArray[np.float64], j: int, d: NDArray[np.float64]) -> int:
@@ -825,8 +831,8 @@ class _State:
         if el is None or not self.engine_torques:
             return
         L = springs.lengths(self.theta)
-        self.memory = el.update_memory(L, springs.martensite, xi_before, self.memory)
-        F = el.force(L, springs.martensite, self.memory)
+        # update_memory, then the force at the new memory (one kernel)
+        self.memory, F = el.memory_and_force(L, springs.martensite, xi_before, self.memory)
         self.force = F
         # the stress that moves the transformation temperatures (Clausius-Clapeyron)
         self.stress = el.equivalent_stress(np.maximum(F, 0.0))

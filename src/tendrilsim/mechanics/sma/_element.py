@@ -361,6 +361,28 @@ class SMAElement:
         m = m * ratio
         return self._stress_numpy(length, x, m)[1]
 
+    def memory_and_force(
+        self, length: ArrayLike, xi: ArrayLike, xi_before: ArrayLike, memory: ArrayLike
+    ) -> tuple[FloatArray, FloatArray]:
+        """:meth:`update_memory` and the :meth:`force` at the memory it returns, in one pass.
+
+        Returns
+        -------
+        (ndarray, ndarray)
+            ``e_t`` at the end of the step, and the force then (N), both of the inputs'
+            broadcast shape: ``m = update_memory(length, xi, xi_before, memory)``,
+            ``force(length, xi, m)``.
+        """
+        args = self._kernel_args(length, xi, xi_before, memory)
+        if args is None:
+            m = self._memory_numpy(length, xi, xi_before, memory)
+            return m, self.force(length, xi, m)
+        C, (L, x1, x0, m1), shape = args
+        m_out = np.empty(L.shape[0])
+        f_out = np.empty(L.shape[0])
+        _kernels().memory_force_kernel(C, L, x1, x0, m1, self.tension_only, m_out, f_out)
+        return m_out.reshape(shape), f_out.reshape(shape)
+
     def _pair_torque(
         self, theta: ArrayLike, mounted_length: Any, lever_arm: Any, xi: Any, memory: Any
     ) -> FloatArray | None:

@@ -21,7 +21,14 @@ from typing import Any
 
 from tendrilsim._jit import njit
 
-__all__ = ["ROWS", "force_kernel", "memory_kernel", "pair_torque_kernel", "stress_kernel"]
+__all__ = [
+    "ROWS",
+    "force_kernel",
+    "memory_force_kernel",
+    "memory_kernel",
+    "pair_torque_kernel",
+    "stress_kernel",
+]
 
 #: rows of the constants table, in this order
 ROWS = (
@@ -139,3 +146,19 @@ def pair_torque_kernel(
         s1, _ = _law(C, j, mounted[j] - (-1.0 * a) * t, _min(_max(xi[j], 0.0), 1.0), m0[j],
                      tension_only)  # fmt: skip
         out[k] = a * (s0 * C[_FPS, i] - s1 * C[_FPS, j])
+
+
+@njit(cache=True, error_model="numpy")
+def memory_force_kernel(
+    C: Any, L: Any, xi: Any, xi_before: Any, m: Any, tension_only: bool, m_out: Any, f_out: Any
+) -> None:
+    """:func:`memory_kernel` (into ``m_out``) and then :func:`force_kernel` at the new memory
+    (into ``f_out``, N), in one pass: a step's memory and the force it leaves."""
+    for k in range(L.shape[0]):
+        x = _min(_max(xi[k], 0.0), 1.0)
+        x0 = _min(_max(xi_before[k], 0.0), 1.0)
+        ratio = x / x0 if (x < x0 and x0 > 0.0) else 1.0
+        _, mk = _law(C, k, L[k], _min(_max(x, 0.0), 1.0), m[k] * ratio, tension_only)
+        m_out[k] = mk
+        s, _ = _law(C, k, L[k], x, mk, tension_only)
+        f_out[k] = s * C[_FPS, k]
