@@ -400,22 +400,22 @@ class SMAElement:
         C = self._table
         shape = C.shape[1:]
         th = np.asarray(theta, dtype=np.float64)
+        arrays = (mounted_length, lever_arm, xi, memory)
         if not (
             shape[-1:] == (2,)
             and th.shape == shape[:-1]
-            and np.shape(lever_arm) == th.shape
-            and np.shape(mounted_length) == np.shape(xi) == np.shape(memory) == shape
+            and all(isinstance(a, np.ndarray) and a.dtype == np.float64 for a in arrays)
+            and lever_arm.shape == th.shape
+            and mounted_length.shape == xi.shape == memory.shape == shape
         ):
             return None
         P = th.size
-
-        def flat(a: Any, size: int) -> FloatArray:
-            return np.ascontiguousarray(a, dtype=np.float64).reshape(size)
-
+        # flat views (copies only where an array is not C-contiguous)
         out = np.empty(P)
         K.pair_torque_kernel(
-            C.reshape(C.shape[0], 2 * P), flat(th, P), flat(mounted_length, 2 * P),
-            flat(lever_arm, P), flat(xi, 2 * P), flat(memory, 2 * P), self.tension_only, out,
+            C.reshape(C.shape[0], 2 * P), th.reshape(P), mounted_length.reshape(2 * P),
+            lever_arm.reshape(P), xi.reshape(2 * P), memory.reshape(2 * P), self.tension_only,
+            out,
         )  # fmt: skip
         return out.reshape(th.shape)
 

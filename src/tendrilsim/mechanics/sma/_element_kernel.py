@@ -24,6 +24,7 @@ from tendrilsim._jit import njit
 __all__ = [
     "ROWS",
     "force_kernel",
+    "hinge_torque",
     "memory_force_kernel",
     "memory_kernel",
     "pair_torque_kernel",
@@ -125,27 +126,35 @@ def memory_kernel(
 
 
 @njit(cache=True, error_model="numpy")
+def hinge_torque(
+    C: Any, k: int, theta: float, mounted: Any, arm: float, xi: Any, m0: Any, tension_only: bool
+) -> float:
+    """Net torque ``a (F_0 - F_1)`` (N m) of hinge ``k``'s antagonistic pair at angle ``theta``
+    with lever arm ``arm``: springs ``2 k`` (pulling toward +, length ``L_m - a theta``) and
+    ``2 k + 1`` (toward -, ``L_m + a theta``), of the constants ``C[:, 2 k + p]``, mounted
+    lengths ``mounted``, fractions ``xi`` and memories ``m0`` at ``2 k + p`` (flat arrays).
+
+    The operations of ``SpringSet.torque`` (``mounted - (sign a) theta``, the force law, then
+    ``a (F_0 - F_1)``) in their order. Callable from other compiled kernels (with the
+    element's :attr:`~SMAElement._table` reshaped to ``(8, 2 P)`` for ``P`` hinges).
+    """
+    i = 2 * k
+    j = i + 1
+    s0, _ = _law(C, i, mounted[i] - (1.0 * arm) * theta, _min(_max(xi[i], 0.0), 1.0), m0[i],
+                 tension_only)  # fmt: skip
+    s1, _ = _law(C, j, mounted[j] - (-1.0 * arm) * theta, _min(_max(xi[j], 0.0), 1.0), m0[j],
+                 tension_only)  # fmt: skip
+    return arm * (s0 * C[_FPS, i] - s1 * C[_FPS, j])
+
+
+@njit(cache=True, error_model="numpy")
 def pair_torque_kernel(
     C: Any, theta: Any, mounted: Any, arm: Any, xi: Any, m0: Any, tension_only: bool, out: Any
 ) -> None:
-    """Net torque ``a (F_0 - F_1)`` of antagonistic pairs (``out``, N m, one per hinge ``k``).
-
-    Hinge ``k`` at angle ``theta[k]`` with lever arm ``arm[k]`` has springs ``2 k`` (pulling
-    toward +, length ``L_m - a theta``) and ``2 k + 1`` (toward -, ``L_m + a theta``), of the
-    constants ``C[:, 2 k + p]``, mounted lengths, fractions and memories at ``2 k + p``: the
-    operations of ``SpringSet.torque`` (``mounted - (sign a) theta``, the force law, then
-    ``a (F_0 - F_1)``) in their order.
-    """
+    """:func:`hinge_torque` of every hinge ``k`` (``out``, N m, at the angles ``theta[k]``
+    with the lever arms ``arm[k]``)."""
     for k in range(theta.shape[0]):
-        a = arm[k]
-        t = theta[k]
-        i = 2 * k
-        s0, _ = _law(C, i, mounted[i] - (1.0 * a) * t, _min(_max(xi[i], 0.0), 1.0), m0[i],
-                     tension_only)  # fmt: skip
-        j = i + 1
-        s1, _ = _law(C, j, mounted[j] - (-1.0 * a) * t, _min(_max(xi[j], 0.0), 1.0), m0[j],
-                     tension_only)  # fmt: skip
-        out[k] = a * (s0 * C[_FPS, i] - s1 * C[_FPS, j])
+        out[k] = hinge_torque(C, k, theta[k], mounted, arm[k], xi, m0, tension_only)
 
 
 @njit(cache=True, error_model="numpy")
