@@ -664,3 +664,34 @@ def test_contact_sums_kernel_gives_the_add_at_formulation_bit_for_bit() -> None:
         assert np.isnan(got["contact_point"]).any() == bool(np.any(got["contact_force"] == 0))
     empty = _contacts.module_contacts([], n)
     assert np.isnan(empty["contact_point"]).all() and not empty["contact_force"].any()
+
+
+@pytest.mark.parametrize("example", ["robot_pole.toml", "robot_3d.toml"])
+def test_side_of_and_the_sensed_sides_follow_the_rule_with_the_dot_products(example: str) -> None:
+    # reference: the rule of RobotSimulator.side_of's docstring with d @ F[:3, 0] and
+    # d @ F[:3, 1] (NumPy's dot products): +-1 along x where |d.x| >= |d.y|, else 0 (2d) or
+    # +-2 along y (3d). _sense takes the same sums for all its near segments at once.
+    from tendrilsim.robot._sim import RobotSimulator
+
+    sim = RobotSimulator(load_robot_scenario(EXAMPLES / example))
+    rng = np.random.default_rng(4)
+    n_pressed = 0
+    for _ in range(50):
+        theta = rng.uniform(-0.3, 0.3, (sim.n, sim.H))
+        frames = sim.chain.frames(sim.base(float(rng.uniform(0, 10))), theta)
+        for _ in range(10):
+            j = int(rng.integers(sim.n))
+            d = rng.normal(size=3)
+            dx, dy = float(d @ frames[2 * j][:3, 0]), float(d @ frames[2 * j][:3, 1])
+            if abs(dx) >= abs(dy):
+                ref = 1 if dx > 0 else -1
+            else:
+                ref = 0 if sim.H == 1 else (2 if dy > 0 else -2)
+            assert sim.side_of(frames, j, d) == ref
+        # every pressed module's side is side_of of its contact's normal
+        pressed, info = sim._sense(frames)
+        n_pressed += int(pressed.sum())
+        for j in np.nonzero(pressed)[0]:
+            side, _, _, normal = info[j]
+            assert side == sim.side_of(frames, int(j), -normal) != 0
+    assert n_pressed > 100  # the random poses press switches (110 and 221 of them)

@@ -194,7 +194,7 @@ class RobotSimulator:
         info: list[tuple[int, int, NDArray[Any], NDArray[Any]] | None] = [None] * n
         if not self.shapes:
             return pressed, info
-        segs, _ = self._sensing_segments
+        segs, owner_arr = self._sensing_segments
         radius, threshold = self._sensing_reach
         owner = self._sensing_owner
         cps = self.chain.closest(frames, self.shapes, segs)
@@ -207,24 +207,37 @@ class RobotSimulator:
                 continue
             normal = np.asarray(cp.normal, dtype=np.float64)
             on_segment = np.asarray(cp.on_segment, dtype=np.float64)
-            for q, gap in zip(near.tolist(), gaps[near].tolist(), strict=True):
+            # side_of of every near segment at once (its sums, element by element)
+            F = frames[2 * owner_arr[near], :3, :2]
+            d = -normal[near]
+            dx = (d[:, 0] * F[:, 0, 0] + d[:, 1] * F[:, 1, 0]) + d[:, 2] * F[:, 2, 0]
+            dy = (d[:, 0] * F[:, 0, 1] + d[:, 1] * F[:, 1, 1]) + d[:, 2] * F[:, 2, 1]
+            lateral = np.where(dx > 0, 1, -1)
+            off = 0 if self.H == 1 else np.where(dy > 0, 2, -2)
+            sides = np.where(np.abs(dx) >= np.abs(dy), lateral, off).tolist()
+            points, normals = on_segment[near], normal[near]  # copies (rows handed out below)
+            for i, (q, gap, side) in enumerate(
+                zip(near.tolist(), gaps[near].tolist(), sides, strict=True)
+            ):
                 j = owner[q]
                 if gap < best[j]:
-                    side = self.side_of(frames, j, -normal[q])
                     if side == 0:
                         continue  # a contact on the front or back face: no lateral switch there
                     best[j] = gap
                     pressed[j] = True
-                    info[j] = (side, si, on_segment[q].copy(), normal[q].copy())
+                    info[j] = (side, si, points[i], normals[i])
         return pressed, info
 
     def side_of(self, frames: NDArray[np.float64], j: int, d: NDArray[np.float64]) -> int:
         """The lateral side of module ``j`` that faces the direction ``d`` (from the module toward
         what it touches): +1, -1 (+2, -2 in 3d) along its basal element's x (y) axis, where its
         switches sit; 0 on the front or back face of a planar module."""
-        F = frames[2 * j]
-        d = np.asarray(d, dtype=np.float64)
-        dx, dy = float(d.dot(F[:3, 0])), float(d.dot(F[:3, 1]))  # d @ F[:3, i], faster
+        # d . x and d . y of the basal frame, summed in order ((d0 F0 + d1 F1) + d2 F2), as
+        # d @ F[:3, i] sums three terms (and as _sense does for many segments at once)
+        (x0, y0), (x1, y1), (x2, y2) = frames[2 * j, :3, :2].tolist()
+        d0, d1, d2 = np.asarray(d, dtype=np.float64).tolist()
+        dx = d0 * x0 + d1 * x1 + d2 * x2
+        dy = d0 * y0 + d1 * y1 + d2 * y2
         if self.H == 1:
             return (1 if dx > 0 else -1) if abs(dx) >= abs(dy) else 0
         return (1 if dx > 0 else -1) if abs(dx) >= abs(dy) else (2 if dy > 0 else -2)
