@@ -806,7 +806,8 @@ class _State:
         self.saturated = es.at_stop.copy()
         self.moved = es.moved
         self.torques = es.torques
-        self.contact_force = np.asarray(es.info.get("contact_force", np.zeros(self.sim.n)))
+        cf = es.info.get("contact_force")
+        self.contact_force = np.zeros(self.sim.n) if cf is None else np.asarray(cf)
         self.contact_arrays = module_contacts(es.contacts, self.sim.n)
         self.peak_angle = np.maximum(self.peak_angle, np.abs(self.theta))
         self.sim._base_now = es.base
@@ -911,7 +912,8 @@ class _Recorder:
         self.memory.append(st.memory.copy())
         self.contact_force.append(st.contact_force.copy())
         for k in self.contacts:
-            self.contacts[k].append(st.contact_arrays[k].copy())
+            # module_contacts' arrays are new at every take and never written: no copy
+            self.contacts[k].append(st.contact_arrays[k])
         for k, v in self.torques.items():
             tq = st.torques.get(k) if st.engine_torques else None
             v.append(np.full((n, H), np.nan) if tq is None else np.array(tq, dtype=float))

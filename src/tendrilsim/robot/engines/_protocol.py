@@ -50,6 +50,9 @@ FloatArray = NDArray[np.float64]
 #: the friction of a frictionless contact (:meth:`ContactForce.many`), read-only
 _NO_FRICTION = np.zeros(3)
 _NO_FRICTION.flags.writeable = False
+#: the sides of a hinge's pair: spring 0 shortens as theta grows, spring 1 lengthens
+_SIGN = np.array([1.0, -1.0])
+_SIGN.flags.writeable = False
 
 #: the named torque terms about each hinge, N m, shape (n, H) each; their sum is the residual of
 #: the hinge's balance (zero in statics, ``I theta''`` in dynamics). ``stop`` and ``contact``
@@ -90,8 +93,7 @@ class SpringSet:
     def lengths(self, theta: FloatArray) -> FloatArray:
         """Spring lengths at hinge angles ``theta`` (n, H): shape (n, H, 2), m."""
         th = np.asarray(theta, dtype=np.float64)[..., None]
-        sign = np.array([1.0, -1.0])
-        return np.asarray(self.mounted_length - sign * self.lever_arm[..., None] * th)
+        return np.asarray(self.mounted_length - _SIGN * self.lever_arm[..., None] * th)
 
     def forces(self, theta: FloatArray) -> FloatArray:
         """Spring tensions at ``theta``: shape (n, H, 2), N (zeros for ideal actuators)."""
