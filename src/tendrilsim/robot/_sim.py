@@ -729,7 +729,7 @@ class _State:
 
     def driven(self, t: float) -> bool:
         """Whether any actuator has current at ``t``."""
-        return bool(np.any((self.current > 0) & (self.until > t + 1e-12)))
+        return bool(((self.current > 0) & (self.until > t + 1e-12)).any())
 
     def unit_states(self) -> list[UnitState]:
         out = []
@@ -784,7 +784,7 @@ class _State:
         if self.bank is None:
             return self._grid(None, np.nan)
         rM, rA, L, A = self._ohm_parts
-        x = np.clip(self.bank.martensite_fraction, 0.0, 1.0)
+        x = np.minimum(np.maximum(self.bank.martensite_fraction, 0.0), 1.0)
         return self._grid((x * rM + (1.0 - x) * rA) * L / A, np.nan)
 
     def overheated(self) -> tuple[int, int, float, float] | None:
