@@ -406,3 +406,31 @@ def test_memory_and_force_is_update_memory_then_force() -> None:
         F_ref = el._stress_numpy(L, xi, m_ref)[0] * el.force_per_stress
         m_new, F = el.memory_and_force(L, xi, xi0, m)
         assert np.array_equal(m_new, m_ref) and np.array_equal(F, F_ref)
+
+
+def test_the_compiled_pair_step_gives_the_numpy_sequence_bit_for_bit() -> None:
+    # SMAElement._pair_step (the robot loop's update_forces in one kernel) against the NumPy
+    # sequence it replaces: lengths L_m - sign a theta, _memory_numpy, _stress_numpy at the new
+    # memory times F/s, then equivalent_stress(max(F, 0))
+    from tendrilsim.mechanics.sma import _element
+
+    if _element._kernels() is None:
+        pytest.skip("kernels interpreted: update_forces takes its NumPy path")
+    rng = np.random.default_rng(23)
+    n, H = 22, 2
+    el = _random_spring_grid(rng, (n, H, 2))
+    mounted = el.trained_length * rng.uniform(1.0, 1.4, (n, H, 2))
+    arm = rng.uniform(5e-3, 20e-3, (n, H))
+    for _ in range(20):
+        _, xi, xi0, m = _random_state(rng, (n, H, 2), 30e-3, 0.2)
+        theta = rng.uniform(-0.5, 0.5, (n, H))
+        L = mounted - np.array([1.0, -1.0]) * arm[..., None] * theta[..., None]
+        m_ref = el._memory_numpy(L, xi, xi0, m)
+        F_ref = el._stress_numpy(L, xi, m_ref)[0] * el.force_per_stress
+        s_ref = el.equivalent_stress(np.maximum(F_ref, 0.0))
+        out = el._pair_step(theta, mounted, arm, xi, xi0, m)
+        assert out is not None
+        for got, ref in zip(out, (m_ref, F_ref, s_ref), strict=True):
+            assert np.array_equal(got, ref)
+    # a shape that is not the element's: no kernel (the caller takes the NumPy sequence)
+    assert el._pair_step(np.zeros((n, 1)), mounted, arm, xi, xi0, m) is None

@@ -844,12 +844,19 @@ class _State:
         el = self.sim.spring_element
         if el is None or not self.engine_torques:
             return
-        L = springs.lengths(self.theta)
-        # update_memory, then the force at the new memory (one kernel)
-        self.memory, F = el.memory_and_force(L, springs.martensite, xi_before, self.memory)
+        step = el._pair_step(
+            self.theta, springs.mounted_length, springs.lever_arm, springs.martensite, xi_before,
+            self.memory,
+        )  # fmt: skip
+        if step is None:  # the NumPy formulation (what the kernel computes)
+            L = springs.lengths(self.theta)
+            # update_memory, then the force at the new memory
+            self.memory, F = el.memory_and_force(L, springs.martensite, xi_before, self.memory)
+            # the stress that moves the transformation temperatures (Clausius-Clapeyron)
+            self.stress = el.equivalent_stress(np.maximum(F, 0.0))
+        else:
+            self.memory, F, self.stress = step
         self.force = F
-        # the stress that moves the transformation temperatures (Clausius-Clapeyron)
-        self.stress = el.equivalent_stress(np.maximum(F, 0.0))
         self.peak_force = np.maximum(self.peak_force, F)
 
 

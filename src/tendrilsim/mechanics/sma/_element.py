@@ -419,6 +419,40 @@ class SMAElement:
         )  # fmt: skip
         return out.reshape(th.shape)
 
+    def _pair_step(
+        self, theta: ArrayLike, mounted_length: Any, lever_arm: Any, xi: Any, xi_before: Any,
+        memory: Any,
+    ) -> tuple[FloatArray, FloatArray, FloatArray] | None:  # fmt: skip
+        """The end of a control step for antagonistic pairs at the angles ``theta`` (spring
+        ``(..., 0)`` ``L_m - a theta`` long, ``(..., 1)`` ``L_m + a theta``): the memory and
+        force of :meth:`memory_and_force` and ``equivalent_stress(max(F, 0))``, from one
+        compiled kernel; None where it does not apply (as :meth:`_pair_torque`)."""
+        K = _kernels()
+        if K is None:
+            return None
+        C = self._table
+        shape = C.shape[1:]
+        th = np.asarray(theta, dtype=np.float64)
+        arrays = (mounted_length, lever_arm, xi, xi_before, memory)
+        if not (
+            shape[-1:] == (2,)
+            and th.shape == shape[:-1]
+            and all(isinstance(a, np.ndarray) and a.dtype == np.float64 for a in arrays)
+            and lever_arm.shape == th.shape
+            and mounted_length.shape == xi.shape == xi_before.shape == memory.shape == shape
+        ):
+            return None
+        P = th.size
+        m = np.empty(2 * P)
+        F = np.empty(2 * P)
+        s = np.empty(2 * P)
+        K.pair_step_kernel(
+            C.reshape(C.shape[0], 2 * P), th.reshape(P), mounted_length.reshape(2 * P),
+            lever_arm.reshape(P), xi.reshape(2 * P), xi_before.reshape(2 * P),
+            memory.reshape(2 * P), self.tension_only, float(self.equivalent), m, F, s,
+        )  # fmt: skip
+        return m.reshape(shape), F.reshape(shape), s.reshape(shape)
+
     def equivalent_stress(self, force: ArrayLike) -> FloatArray:
         """Equivalent tensile stress for the Clausius-Clapeyron shift, Pa (>= 0)."""
         f = np.abs(np.asarray(force, dtype=np.float64))

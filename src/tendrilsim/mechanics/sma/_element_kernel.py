@@ -27,6 +27,7 @@ __all__ = [
     "hinge_torque",
     "memory_force_kernel",
     "memory_kernel",
+    "pair_step_kernel",
     "pair_torque_kernel",
     "stress_kernel",
 ]
@@ -171,3 +172,31 @@ def memory_force_kernel(
         m_out[k] = mk
         s, _ = _law(C, k, L[k], x, mk, tension_only)
         f_out[k] = s * C[_FPS, k]
+
+
+@njit(cache=True, error_model="numpy")
+def pair_step_kernel(
+    C: Any, theta: Any, mounted: Any, arm: Any, xi: Any, xi_before: Any, m: Any,
+    tension_only: bool, equivalent: float, m_out: Any, f_out: Any, stress_out: Any,
+) -> None:  # fmt: skip
+    """The end of a robot's control step for every spring of antagonistic pairs: at the lengths
+    ``L_m -+ a theta`` (hinge ``k``'s springs ``2 k``, ``2 k + 1``, as :func:`hinge_torque`),
+    the memory (``m_out``) and force (``f_out``, N) of :func:`memory_force_kernel`, and the
+    equivalent tensile stress of the tension (``stress_out``, Pa): ``equivalent
+    |max(F, 0)| / force_per_stress``, as ``SMAElement.equivalent_stress(np.maximum(F, 0))``."""
+    for k in range(theta.shape[0]):
+        a = arm[k]
+        t = theta[k]
+        for p in range(2):
+            i = 2 * k + p
+            sgn = 1.0 if p == 0 else -1.0
+            L = mounted[i] - (sgn * a) * t
+            x = _min(_max(xi[i], 0.0), 1.0)
+            x0 = _min(_max(xi_before[i], 0.0), 1.0)
+            ratio = x / x0 if (x < x0 and x0 > 0.0) else 1.0
+            _, mk = _law(C, i, L, _min(_max(x, 0.0), 1.0), m[i] * ratio, tension_only)
+            m_out[i] = mk
+            s, _ = _law(C, i, L, x, mk, tension_only)
+            F = s * C[_FPS, i]
+            f_out[i] = F
+            stress_out[i] = equivalent * abs(_max(F, 0.0)) / C[_FPS, i]
