@@ -104,6 +104,13 @@ class RobotSimulator:
             )
         self.progress = progress
         self.spring_element = _spring_grid(self.mods, self.H)
+        #: every spring's mounted length (n, H, 2) and every hinge's lever arm (n, H), m: the
+        #: same arrays in every SpringSet (to be read, not written; not flagged read-only, as
+        #: numba's dispatch of a read-only array to a kernel is some microseconds slower)
+        self._spring_mounts = (
+            np.array([[[m.actuator.mounted_length] * 2 for _ in range(self.H)] for m in self.mods]),
+            np.array([[m.lever_arm] * self.H for m in self.mods]),
+        )
         self._base_now = np.eye(4)
         #: whether the contact that last blocked each hinge was the chain itself (not a shape)
         self.held_by_self = np.zeros((self.n, self.H), dtype=bool)
@@ -116,6 +123,12 @@ class RobotSimulator:
         self._sensing_segments = (
             np.array([q for q, _ in segs], dtype=np.int64),
             np.array([j for _, j in segs], dtype=np.int64),
+        )
+        self._sensing_owner = [j for _, j in segs]
+        #: the radius and the switches' threshold of the module that watches each such link, m
+        self._sensing_reach = (
+            np.array([self.mods[j].radius for _, j in segs], dtype=np.float64),
+            np.array([self.mods[j].sensors.threshold for _, j in segs], dtype=np.float64),
         )
         #: the circumnutation law, the tendril's (``tendrilsim.trajectory``)
         self.law = SEARCH_MODES[scenario.circumnutation.mode].from_scenario(scenario.circumnutation)
@@ -181,29 +194,50 @@ class RobotSimulator:
         info: list[tuple[int, int, NDArray[Any], NDArray[Any]] | None] = [None] * n
         if not self.shapes:
             return pressed, info
-        segs, owner = self._sensing_segments
+        segs, owner_arr = self._sensing_segments
+        radius, threshold = self._sensing_reach
+        owner = self._sensing_owner
         cps = self.chain.closest(frames, self.shapes, segs)
-        best = np.full(n, np.inf)
+        best = [math.inf] * n
         for si, cp in enumerate(cps):
-            for q in range(segs.shape[0]):
-                j = int(owner[q])
-                m = self.mods[j]
-                gap = float(cp.clearance[q]) - m.radius - m.sensors.threshold
-                if gap <= _TOUCH_TOL and gap < best[j]:
-                    side = self.side_of(frames, j, -cp.normal[q])
+            # clearance - radius - threshold of the owner module, for every watched segment
+            gaps = np.asarray(cp.clearance, dtype=np.float64) - radius - threshold
+            near = np.flatnonzero(gaps <= _TOUCH_TOL)
+            if near.size == 0:
+                continue
+            normal = np.asarray(cp.normal, dtype=np.float64)
+            on_segment = np.asarray(cp.on_segment, dtype=np.float64)
+            # side_of of every near segment at once (its sums, element by element)
+            F = frames[2 * owner_arr[near], :3, :2]
+            d = -normal[near]
+            dx = (d[:, 0] * F[:, 0, 0] + d[:, 1] * F[:, 1, 0]) + d[:, 2] * F[:, 2, 0]
+            dy = (d[:, 0] * F[:, 0, 1] + d[:, 1] * F[:, 1, 1]) + d[:, 2] * F[:, 2, 1]
+            lateral = np.where(dx > 0, 1, -1)
+            off = 0 if self.H == 1 else np.where(dy > 0, 2, -2)
+            sides = np.where(np.abs(dx) >= np.abs(dy), lateral, off).tolist()
+            points, normals = on_segment[near], normal[near]  # copies (rows handed out below)
+            for i, (q, gap, side) in enumerate(
+                zip(near.tolist(), gaps[near].tolist(), sides, strict=True)
+            ):
+                j = owner[q]
+                if gap < best[j]:
                     if side == 0:
                         continue  # a contact on the front or back face: no lateral switch there
                     best[j] = gap
                     pressed[j] = True
-                    info[j] = (side, si, cp.on_segment[q].copy(), cp.normal[q].copy())
+                    info[j] = (side, si, points[i], normals[i])
         return pressed, info
 
     def side_of(self, frames: NDArray[np.float64], j: int, d: NDArray[np.float64]) -> int:
         """The lateral side of module ``j`` that faces the direction ``d`` (from the module toward
         what it touches): +1, -1 (+2, -2 in 3d) along its basal element's x (y) axis, where its
         switches sit; 0 on the front or back face of a planar module."""
-        F = frames[2 * j]
-        dx, dy = float(d @ F[:3, 0]), float(d @ F[:3, 1])
+        # d . x and d . y of the basal frame, summed in order ((d0 F0 + d1 F1) + d2 F2), as
+        # d @ F[:3, i] sums three terms (and as _sense does for many segments at once)
+        (x0, y0), (x1, y1), (x2, y2) = frames[2 * j, :3, :2].tolist()
+        d0, d1, d2 = np.asarray(d, dtype=np.float64).tolist()
+        dx = d0 * x0 + d1 * x1 + d2 * x2
+        dy = d0 * y0 + d1 * y1 + d2 * y2
         if self.H == 1:
             return (1 if dx > 0 else -1) if abs(dx) >= abs(dy) else 0
         return (1 if dx > 0 else -1) if abs(dx) >= abs(dy) else (2 if dy > 0 else -2)
@@ -383,9 +417,7 @@ class RobotSimulator:
     def cold_springs(self, st: _State | None = None) -> SpringSet:
         """The springs as they are at the start (cold, undriven), or in the state ``st``."""
         n, H = self.n, self.H
-        mods = self.mods
-        lm = np.array([[[m.actuator.mounted_length] * 2 for _ in range(H)] for m in mods])
-        arm = np.array([[m.lever_arm] * H for m in mods])
+        lm, arm = self._spring_mounts
         if st is None:
             return SpringSet(
                 element=self.spring_element, martensite=np.ones((n, H, 2)),
@@ -393,7 +425,7 @@ class RobotSimulator:
                 mounted_length=lm, lever_arm=arm, drive=np.zeros((n, H, 2)),
             )  # fmt: skip
         return SpringSet(
-            element=self.spring_element, martensite=st.xi.copy(), memory=st.memory.copy(),
+            element=self.spring_element, martensite=st.xi, memory=st.memory.copy(),
             temperature=st.temperature(), mounted_length=lm, lever_arm=arm,
             drive=st.applied.copy(),
         )  # fmt: skip
@@ -610,7 +642,26 @@ class _State:
                     hs.append(a.h)
                     eps.append(a.emissivity)
         self._sel = idx >= 0
+        #: every spring is an SMA spring: the bank's arrays are the (n, H, 2) grid, flattened
+        self._all_sma = bool(self._sel.all())
         self.bank = SMABank(wires, ambient=rb.ambient, h=hs, emissivity=eps) if wires else None
+        #: (j, h, p) of each of the bank's wires, in its order (that of the loop above)
+        self._jhp = np.argwhere(self._sel)
+        #: each wire's safe temperature (K, inf: none), and the constants of its resistance
+        #: ``r(xi) L / A`` (SMAWire.resistance: resistivities, length, cross-section)
+        self._limit = np.array(
+            [math.inf if w.material.max_temperature is None else w.material.max_temperature
+             for w in wires]
+        )  # fmt: skip
+        self._ohm_parts = tuple(
+            np.array([f(w) for w in wires], dtype=np.float64)
+            for f in (
+                lambda w: w.material.resistivity_martensite,
+                lambda w: w.material.resistivity_austenite,
+                lambda w: w.length,
+                lambda w: w.area,
+            )
+        )
         #: springs[j][h][p]: p = 0 pulls toward +, 1 toward - (None: ideal actuator); views of
         #: the bank with a stepper's attributes
         bank = self.bank
@@ -678,7 +729,7 @@ class _State:
 
     def driven(self, t: float) -> bool:
         """Whether any actuator has current at ``t``."""
-        return bool(np.any((self.current > 0) & (self.until > t + 1e-12)))
+        return bool(((self.current > 0) & (self.until > t + 1e-12)).any())
 
     def unit_states(self) -> list[UnitState]:
         out = []
@@ -699,46 +750,54 @@ class _State:
             )
         return out
 
+    def _grid(self, values: NDArray[np.float64] | None, fill: float) -> NDArray[np.float64]:
+        """The bank's per-wire ``values`` on the (n, H, 2) grid of springs (a new array), ``fill``
+        where a module has an ideal actuator (or everywhere without a bank)."""
+        shape = (self.sim.n, self.sim.H, 2)
+        if values is not None and self._all_sma:
+            return np.array(values, dtype=np.float64).reshape(shape)
+        out = np.full(shape, fill)
+        if values is not None:
+            out[self._sel] = values
+        return out
+
     @property
     def xi(self) -> NDArray[np.float64]:
         """Martensite fraction of every spring, (n, H, 2) (1 for ideal actuators)."""
-        out = np.ones((self.sim.n, self.sim.H, 2))
-        if self.bank is not None:
-            out[self._sel] = self.bank.martensite_fraction
-        return out
+        return self._grid(None if self.bank is None else self.bank.martensite_fraction, 1.0)
 
     def temperature(self) -> NDArray[np.float64]:
         """Temperature of every spring, (n, H, 2), K (the air's for ideal actuators)."""
-        out = np.full((self.sim.n, self.sim.H, 2), self.sim.sc.robot.ambient)
-        if self.bank is not None:
-            out[self._sel] = self.bank.temperature
-        return out
+        bank = self.bank
+        return self._grid(None if bank is None else bank.temperature, self.sim.sc.robot.ambient)
 
     def energy(self) -> NDArray[np.float64]:
         """Electrical energy delivered to each module's springs so far, (n,), J."""
-        E = np.zeros((self.sim.n, self.sim.H, 2))
-        if self.bank is not None:
-            E[self._sel] = self.bank.energy
+        E = self._grid(None if self.bank is None else self.bank.energy, 0.0)
         return np.asarray(E.sum(axis=(1, 2)))
 
     def resistance(self) -> NDArray[np.float64]:
-        """Electrical resistance of every spring now, (n, H, 2), ohm (NaN for ideal ones)."""
-        R = np.full((self.sim.n, self.sim.H, 2), np.nan)
-        if self.bank is not None:
-            R[self._sel] = self.bank.resistance
-        return R
+        """Electrical resistance of every spring now, (n, H, 2), ohm (NaN for ideal ones).
+
+        ``SMAWire.resistance`` of every wire at once: ``(xi r_M + (1 - xi) r_A) L / A``, the
+        same operations (``xi`` clipped to [0, 1] as ``SMAMaterial.resistivity`` does)."""
+        if self.bank is None:
+            return self._grid(None, np.nan)
+        rM, rA, L, A = self._ohm_parts
+        x = np.minimum(np.maximum(self.bank.martensite_fraction, 0.0), 1.0)
+        return self._grid((x * rM + (1.0 - x) * rA) * L / A, np.nan)
 
     def overheated(self) -> tuple[int, int, float, float] | None:
-        """(module, side, temperature, limit) of the first spring past its safe temperature."""
-        for j, hs in enumerate(self.springs):
-            for h, ps in enumerate(hs):
-                for p, s in enumerate(ps):
-                    if s is None:
-                        continue
-                    limit = s.wire.material.max_temperature
-                    if limit is not None and s.temperature > limit:
-                        return j, (h + 1) * (1 - 2 * p), s.temperature, limit
-        return None
+        """(module, side, temperature, limit) of the first spring past its safe temperature
+        (the first in (module, hinge, side) order: the bank's)."""
+        if self.bank is None:
+            return None
+        hot = np.flatnonzero(self.bank.temperature > self._limit)
+        if hot.size == 0:
+            return None
+        k = int(hot[0])
+        j, h, p = (int(v) for v in self._jhp[k])
+        return j, (h + 1) * (1 - 2 * p), float(self.bank.temperature[k]), float(self._limit[k])
 
     def take(self, es: EngineState) -> None:
         """Adopt the engine's state (angles, flags, torques)."""
@@ -747,7 +806,8 @@ class _State:
         self.saturated = es.at_stop.copy()
         self.moved = es.moved
         self.torques = es.torques
-        self.contact_force = np.asarray(es.info.get("contact_force", np.zeros(self.sim.n)))
+        cf = es.info.get("contact_force")
+        self.contact_force = np.zeros(self.sim.n) if cf is None else np.asarray(cf)
         self.contact_arrays = module_contacts(es.contacts, self.sim.n)
         self.peak_angle = np.maximum(self.peak_angle, np.abs(self.theta))
         self.sim._base_now = es.base
@@ -784,12 +844,19 @@ class _State:
         el = self.sim.spring_element
         if el is None or not self.engine_torques:
             return
-        L = springs.lengths(self.theta)
-        self.memory = el.update_memory(L, springs.martensite, xi_before, self.memory)
-        F = el.force(L, springs.martensite, self.memory)
+        step = el._pair_step(
+            self.theta, springs.mounted_length, springs.lever_arm, springs.martensite, xi_before,
+            self.memory,
+        )  # fmt: skip
+        if step is None:  # the NumPy formulation (what the kernel computes)
+            L = springs.lengths(self.theta)
+            # update_memory, then the force at the new memory
+            self.memory, F = el.memory_and_force(L, springs.martensite, xi_before, self.memory)
+            # the stress that moves the transformation temperatures (Clausius-Clapeyron)
+            self.stress = el.equivalent_stress(np.maximum(F, 0.0))
+        else:
+            self.memory, F, self.stress = step
         self.force = F
-        # the stress that moves the transformation temperatures (Clausius-Clapeyron)
-        self.stress = el.equivalent_stress(np.maximum(F, 0.0))
         self.peak_force = np.maximum(self.peak_force, F)
 
 
@@ -852,7 +919,8 @@ class _Recorder:
         self.memory.append(st.memory.copy())
         self.contact_force.append(st.contact_force.copy())
         for k in self.contacts:
-            self.contacts[k].append(st.contact_arrays[k].copy())
+            # module_contacts' arrays are new at every take and never written: no copy
+            self.contacts[k].append(st.contact_arrays[k])
         for k, v in self.torques.items():
             tq = st.torques.get(k) if st.engine_torques else None
             v.append(np.full((n, H), np.nan) if tq is None else np.array(tq, dtype=float))

@@ -361,6 +361,28 @@ class SMAElement:
         m = m * ratio
         return self._stress_numpy(length, x, m)[1]
 
+    def memory_and_force(
+        self, length: ArrayLike, xi: ArrayLike, xi_before: ArrayLike, memory: ArrayLike
+    ) -> tuple[FloatArray, FloatArray]:
+        """:meth:`update_memory` and the :meth:`force` at the memory it returns, in one pass.
+
+        Returns
+        -------
+        (ndarray, ndarray)
+            ``e_t`` at the end of the step, and the force then (N), both of the inputs'
+            broadcast shape: ``m = update_memory(length, xi, xi_before, memory)``,
+            ``force(length, xi, m)``.
+        """
+        args = self._kernel_args(length, xi, xi_before, memory)
+        if args is None:
+            m = self._memory_numpy(length, xi, xi_before, memory)
+            return m, self.force(length, xi, m)
+        C, (L, x1, x0, m1), shape = args
+        m_out = np.empty(L.shape[0])
+        f_out = np.empty(L.shape[0])
+        _kernels().memory_force_kernel(C, L, x1, x0, m1, self.tension_only, m_out, f_out)
+        return m_out.reshape(shape), f_out.reshape(shape)
+
     def _pair_torque(
         self, theta: ArrayLike, mounted_length: Any, lever_arm: Any, xi: Any, memory: Any
     ) -> FloatArray | None:
@@ -378,24 +400,58 @@ class SMAElement:
         C = self._table
         shape = C.shape[1:]
         th = np.asarray(theta, dtype=np.float64)
+        arrays = (mounted_length, lever_arm, xi, memory)
         if not (
             shape[-1:] == (2,)
             and th.shape == shape[:-1]
-            and np.shape(lever_arm) == th.shape
-            and np.shape(mounted_length) == np.shape(xi) == np.shape(memory) == shape
+            and all(isinstance(a, np.ndarray) and a.dtype == np.float64 for a in arrays)
+            and lever_arm.shape == th.shape
+            and mounted_length.shape == xi.shape == memory.shape == shape
         ):
             return None
         P = th.size
-
-        def flat(a: Any, size: int) -> FloatArray:
-            return np.ascontiguousarray(a, dtype=np.float64).reshape(size)
-
+        # flat views (copies only where an array is not C-contiguous)
         out = np.empty(P)
         K.pair_torque_kernel(
-            C.reshape(C.shape[0], 2 * P), flat(th, P), flat(mounted_length, 2 * P),
-            flat(lever_arm, P), flat(xi, 2 * P), flat(memory, 2 * P), self.tension_only, out,
+            C.reshape(C.shape[0], 2 * P), th.reshape(P), mounted_length.reshape(2 * P),
+            lever_arm.reshape(P), xi.reshape(2 * P), memory.reshape(2 * P), self.tension_only,
+            out,
         )  # fmt: skip
         return out.reshape(th.shape)
+
+    def _pair_step(
+        self, theta: ArrayLike, mounted_length: Any, lever_arm: Any, xi: Any, xi_before: Any,
+        memory: Any,
+    ) -> tuple[FloatArray, FloatArray, FloatArray] | None:  # fmt: skip
+        """The end of a control step for antagonistic pairs at the angles ``theta`` (spring
+        ``(..., 0)`` ``L_m - a theta`` long, ``(..., 1)`` ``L_m + a theta``): the memory and
+        force of :meth:`memory_and_force` and ``equivalent_stress(max(F, 0))``, from one
+        compiled kernel; None where it does not apply (as :meth:`_pair_torque`)."""
+        K = _kernels()
+        if K is None:
+            return None
+        C = self._table
+        shape = C.shape[1:]
+        th = np.asarray(theta, dtype=np.float64)
+        arrays = (mounted_length, lever_arm, xi, xi_before, memory)
+        if not (
+            shape[-1:] == (2,)
+            and th.shape == shape[:-1]
+            and all(isinstance(a, np.ndarray) and a.dtype == np.float64 for a in arrays)
+            and lever_arm.shape == th.shape
+            and mounted_length.shape == xi.shape == xi_before.shape == memory.shape == shape
+        ):
+            return None
+        P = th.size
+        m = np.empty(2 * P)
+        F = np.empty(2 * P)
+        s = np.empty(2 * P)
+        K.pair_step_kernel(
+            C.reshape(C.shape[0], 2 * P), th.reshape(P), mounted_length.reshape(2 * P),
+            lever_arm.reshape(P), xi.reshape(2 * P), xi_before.reshape(2 * P),
+            memory.reshape(2 * P), self.tension_only, float(self.equivalent), m, F, s,
+        )  # fmt: skip
+        return m.reshape(shape), F.reshape(shape), s.reshape(shape)
 
     def equivalent_stress(self, force: ArrayLike) -> FloatArray:
         """Equivalent tensile stress for the Clausius-Clapeyron shift, Pa (>= 0)."""

@@ -21,7 +21,16 @@ from typing import Any
 
 from tendrilsim._jit import njit
 
-__all__ = ["ROWS", "force_kernel", "memory_kernel", "pair_torque_kernel", "stress_kernel"]
+__all__ = [
+    "ROWS",
+    "force_kernel",
+    "hinge_torque",
+    "memory_force_kernel",
+    "memory_kernel",
+    "pair_step_kernel",
+    "pair_torque_kernel",
+    "stress_kernel",
+]
 
 #: rows of the constants table, in this order
 ROWS = (
@@ -118,24 +127,76 @@ def memory_kernel(
 
 
 @njit(cache=True, error_model="numpy")
+def hinge_torque(
+    C: Any, k: int, theta: float, mounted: Any, arm: float, xi: Any, m0: Any, tension_only: bool
+) -> float:
+    """Net torque ``a (F_0 - F_1)`` (N m) of hinge ``k``'s antagonistic pair at angle ``theta``
+    with lever arm ``arm``: springs ``2 k`` (pulling toward +, length ``L_m - a theta``) and
+    ``2 k + 1`` (toward -, ``L_m + a theta``), of the constants ``C[:, 2 k + p]``, mounted
+    lengths ``mounted``, fractions ``xi`` and memories ``m0`` at ``2 k + p`` (flat arrays).
+
+    The operations of ``SpringSet.torque`` (``mounted - (sign a) theta``, the force law, then
+    ``a (F_0 - F_1)``) in their order. Callable from other compiled kernels (with the
+    element's :attr:`~SMAElement._table` reshaped to ``(8, 2 P)`` for ``P`` hinges).
+    """
+    i = 2 * k
+    j = i + 1
+    s0, _ = _law(C, i, mounted[i] - (1.0 * arm) * theta, _min(_max(xi[i], 0.0), 1.0), m0[i],
+                 tension_only)  # fmt: skip
+    s1, _ = _law(C, j, mounted[j] - (-1.0 * arm) * theta, _min(_max(xi[j], 0.0), 1.0), m0[j],
+                 tension_only)  # fmt: skip
+    return arm * (s0 * C[_FPS, i] - s1 * C[_FPS, j])
+
+
+@njit(cache=True, error_model="numpy")
 def pair_torque_kernel(
     C: Any, theta: Any, mounted: Any, arm: Any, xi: Any, m0: Any, tension_only: bool, out: Any
 ) -> None:
-    """Net torque ``a (F_0 - F_1)`` of antagonistic pairs (``out``, N m, one per hinge ``k``).
+    """:func:`hinge_torque` of every hinge ``k`` (``out``, N m, at the angles ``theta[k]``
+    with the lever arms ``arm[k]``)."""
+    for k in range(theta.shape[0]):
+        out[k] = hinge_torque(C, k, theta[k], mounted, arm[k], xi, m0, tension_only)
 
-    Hinge ``k`` at angle ``theta[k]`` with lever arm ``arm[k]`` has springs ``2 k`` (pulling
-    toward +, length ``L_m - a theta``) and ``2 k + 1`` (toward -, ``L_m + a theta``), of the
-    constants ``C[:, 2 k + p]``, mounted lengths, fractions and memories at ``2 k + p``: the
-    operations of ``SpringSet.torque`` (``mounted - (sign a) theta``, the force law, then
-    ``a (F_0 - F_1)``) in their order.
-    """
+
+@njit(cache=True, error_model="numpy")
+def memory_force_kernel(
+    C: Any, L: Any, xi: Any, xi_before: Any, m: Any, tension_only: bool, m_out: Any, f_out: Any
+) -> None:
+    """:func:`memory_kernel` (into ``m_out``) and then :func:`force_kernel` at the new memory
+    (into ``f_out``, N), in one pass: a step's memory and the force it leaves."""
+    for k in range(L.shape[0]):
+        x = _min(_max(xi[k], 0.0), 1.0)
+        x0 = _min(_max(xi_before[k], 0.0), 1.0)
+        ratio = x / x0 if (x < x0 and x0 > 0.0) else 1.0
+        _, mk = _law(C, k, L[k], _min(_max(x, 0.0), 1.0), m[k] * ratio, tension_only)
+        m_out[k] = mk
+        s, _ = _law(C, k, L[k], x, mk, tension_only)
+        f_out[k] = s * C[_FPS, k]
+
+
+@njit(cache=True, error_model="numpy")
+def pair_step_kernel(
+    C: Any, theta: Any, mounted: Any, arm: Any, xi: Any, xi_before: Any, m: Any,
+    tension_only: bool, equivalent: float, m_out: Any, f_out: Any, stress_out: Any,
+) -> None:  # fmt: skip
+    """The end of a robot's control step for every spring of antagonistic pairs: at the lengths
+    ``L_m -+ a theta`` (hinge ``k``'s springs ``2 k``, ``2 k + 1``, as :func:`hinge_torque`),
+    the memory (``m_out``) and force (``f_out``, N) of :func:`memory_force_kernel`, and the
+    equivalent tensile stress of the tension (``stress_out``, Pa): ``equivalent
+    |max(F, 0)| / force_per_stress``, as ``SMAElement.equivalent_stress(np.maximum(F, 0))``."""
     for k in range(theta.shape[0]):
         a = arm[k]
         t = theta[k]
-        i = 2 * k
-        s0, _ = _law(C, i, mounted[i] - (1.0 * a) * t, _min(_max(xi[i], 0.0), 1.0), m0[i],
-                     tension_only)  # fmt: skip
-        j = i + 1
-        s1, _ = _law(C, j, mounted[j] - (-1.0 * a) * t, _min(_max(xi[j], 0.0), 1.0), m0[j],
-                     tension_only)  # fmt: skip
-        out[k] = a * (s0 * C[_FPS, i] - s1 * C[_FPS, j])
+        for p in range(2):
+            i = 2 * k + p
+            sgn = 1.0 if p == 0 else -1.0
+            L = mounted[i] - (sgn * a) * t
+            x = _min(_max(xi[i], 0.0), 1.0)
+            x0 = _min(_max(xi_before[i], 0.0), 1.0)
+            ratio = x / x0 if (x < x0 and x0 > 0.0) else 1.0
+            _, mk = _law(C, i, L, _min(_max(x, 0.0), 1.0), m[i] * ratio, tension_only)
+            m_out[i] = mk
+            s, _ = _law(C, i, L, x, mk, tension_only)
+            F = s * C[_FPS, i]
+            f_out[i] = F
+            stress_out[i] = equivalent * abs(_max(F, 0.0)) / C[_FPS, i]
