@@ -517,6 +517,31 @@ def test_hinge_friction_and_damping_balance_and_act_as_the_hand_calculation_says
     assert s["outcome"] == "underpowered" and "friction" in s["reason"]
 
 
+def test_a_contact_solve_that_does_not_converge_is_reported_where_it_happens() -> None:
+    # hinge friction on the 22-module pole: the chain falls onto the frictionless pole at about
+    # 7 s and a few periods' solves do not close (measured 2026-12-22: 6 of 798 periods; 49
+    # before a contact that blocks every step joined the set; docs/robot.md, "Forces")
+    sc = robot_scenario_from_dict(
+        _pole(robot__module__hinge_friction="0.005 N*m"), units_required=True
+    )
+    r = simulate_robot(sc)
+    info = r.summary["engine_info"]
+    fails = info["contact_solve_failures"]
+    assert 0 < fails <= 10
+    # the periods whose recorded torques do not sum to zero are exactly those counted
+    res = np.abs(r.torque_residual()).reshape(r.time.size, -1)
+    rows = np.isfinite(res[:, 0])
+    bad = r.time[rows][np.max(res[rows], axis=1) > 1e-8]
+    assert bad.size == fails
+    assert bad[0] == pytest.approx(info["first_contact_solve_failure"], abs=1e-9)
+    note = [s for s in r.summary["notes"] if "did not converge" in s]
+    assert len(note) == 1 and f"{fails} control period" in note[0]
+    # every other period balances
+    good = np.ones(r.time.size, dtype=bool)
+    good[rows] = np.max(res[rows], axis=1) <= 1e-8
+    assert good.sum() == r.time.size - fails
+
+
 def test_the_torques_are_saved_and_loaded_with_their_units(tmp_path: Path) -> None:
     import json
 

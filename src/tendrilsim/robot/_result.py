@@ -484,10 +484,20 @@ def build_result(
     r_min = pitch / (2.0 * math.tan(0.5 * m0.limit_angle)) - m0.radius
     after = n - (first["module"] if first is not None else 0)
     notes = []
+    summary_engine = _engine_summary(st.engine)
     if rb.supply_limit is not None and st.supply_peak > rb.supply_limit + 1e-12:
         notes.append(
             f"peak supply current {st.supply_peak:.4g} A exceeds the supply limit "
             f"{rb.supply_limit:.4g} A"
+        )
+    fails = int(summary_engine.get("contact_solve_failures", 0))
+    if fails:
+        worst = float(np.nanmax(np.abs(res.torque_residual()))) if res.torques else float("nan")
+        notes.append(
+            f"{fails} control period(s)' contact solve did not converge, the first ending at "
+            f"{summary_engine.get('first_contact_solve_failure'):.4g} s: their balance is not "
+            f"closed (largest recorded torque residual {worst:.3g} N m), and the run from there "
+            'is not a finding (docs/robot.md, "Forces")'
         )
     angle_from_stroke = m0.free_angle
     if angle_from_stroke < m0.limit_angle:
@@ -504,7 +514,7 @@ def build_result(
         "reason": reason,
         "modules": n,
         "dof": m0.dof,
-        "engine_info": _engine_summary(st.engine),
+        "engine_info": summary_engine,
         "contacts": contact_summary(
             res.time, np.asarray(rec.contact_force), np.asarray(rec.contacts["contact_slipping"])
         ),

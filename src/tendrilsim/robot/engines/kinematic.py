@@ -734,7 +734,7 @@ class StaticsHinge:
         if not converged:
             theta[:] = theta_start
             sim.chain.frames_from(eng.frames, 0, theta)
-            self._minimise(eng, springs, theta_p, dt, ideal)
+            forces = self._minimise(eng, springs, theta_p, dt, ideal)
             self.minimisations += 1
             at_stop = (np.abs(theta) >= self.stop - 1e-9) & ~ideal
             theta[at_stop] = np.copysign(self.stop, theta)[at_stop]
@@ -745,9 +745,12 @@ class StaticsHinge:
             sgn = np.where(theta != theta_p, np.sign(theta - theta_p), 0.0)
             active.clear()
             lam.clear()
+            # from the minimum's contacts and forces (its multipliers), where it has them
+            active.extend(forces)
+            lam.update(forces)
             converged = self._kkt(
                 eng, springs, theta_p, dt, k_rate, free, at_stop, ideal, sgn, active, lam,
-                CONTACT_ITERATIONS,
+                CONTACT_ITERATIONS, warm=bool(forces),
             )  # fmt: skip
         self.contact_converged = converged
         if not converged:
@@ -1082,6 +1085,7 @@ class StaticsHinge:
             stop_flat = self.stop.reshape(-1)
             base_gap = {k: float(cs.gap[i]) for k, i in where.items()}
             accepted = False
+            blocker: tuple[int, int, int] | None = None
             alpha = 1.0
             for _ls in range(CONTACT_HALVINGS):
                 flat[:] = th0.reshape(-1)
@@ -1092,12 +1096,15 @@ class StaticsHinge:
                 cs2, _a, G2, where2, _f, D2, band2, _h = evaluate(False)
                 # a contact outside the set that the step pushes into: the step stops short
                 act = set(active)
-                into = any(
-                    k not in act and cs2.gap[i] < -CONTACT_PEN_TOL
+                pushed = [
+                    (float(cs2.gap[i]), k) for i, k in enumerate(cs2.keys)
+                    if k not in act and cs2.gap[i] < -CONTACT_PEN_TOL
                     and cs2.gap[i] < base_gap.get(k, np.inf) - CONTACT_PEN_TOL
                     and np.any(np.abs(G2[i, Fi]) > 1e-14)
-                    for i, k in enumerate(cs2.keys)
-                )  # fmt: skip
+                ]  # fmt: skip
+                into = bool(pushed)
+                if into and blocker is None:
+                    blocker = min(pushed)[1]  # the deepest, at the longest step it blocks
                 if not into and all(k in where2 for k in active):
                     RF2, gA2, *_ = residuals(G2, where2, D2, band2, cs2)
                     # a hinge the step takes to its stop, pushed into it: the stop carries it
@@ -1116,6 +1123,12 @@ class StaticsHinge:
                 lam.update(lam0)
                 sim.chain.frames_from(eng.frames, 0, theta)
                 lv0 = np.array([lam0[k] for k in active])
+                if blocker is not None:
+                    # no step helps: a contact outside the set blocks it (the chain lies within
+                    # reach of it, not on it): it joins the set
+                    active.append(blocker)
+                    lam[blocker] = 0.0
+                    continue
                 if lv0.size and float(np.min(lv0)) < -CONTACT_FORCE_TOL:
                     # no step helps: the contact that pulls leaves the set
                     k = active[int(np.argmin(lv0))]
@@ -1226,7 +1239,7 @@ class StaticsHinge:
         theta_p: FloatArray,
         dt: float,
         ideal: NDArray[np.bool_],
-    ) -> None:
+    ) -> dict[tuple[int, int, int], float]:
         """Move the hinges to the minimum of the period's incremental energy (SLSQP).
 
         ``Pi(theta) = U_springs + U_gravity + c |theta - theta_p|^2 / (2 dt) + sum band |theta -
@@ -1245,7 +1258,7 @@ class StaticsHinge:
         V = np.nonzero(~ideal.ravel())[0]
         nv = V.size
         if nv == 0:
-            return
+            return {}
         radius = sim.chain.segment_radius
         _, _, band_t, _, _ = self.loads(eng.frames, theta)
         band = (self.tau_c + band_t).ravel()[V]
@@ -1328,6 +1341,15 @@ class StaticsHinge:
         )  # fmt: skip
         theta.reshape(-1)[V] = np.clip(res.x[:nv], -stop, stop)
         sim.chain.frames_from(eng.frames, 0, theta)
+        # the contacts' multipliers are their normal forces at the minimum (N): the balance's
+        # start (its set and forces)
+        mult = np.asarray(getattr(res, "multipliers", np.zeros(0)), dtype=float).ravel()
+        forces: dict[tuple[int, int, int], float] = {}
+        if keys and mult.size == 2 * nv + len(keys):
+            for k, f in zip(keys, mult[2 * nv :].tolist(), strict=True):
+                if f > CONTACT_FORCE_TOL:
+                    forces[k] = float(f)
+        return forces
 
     def _contact_stiffness(
         self,
@@ -1444,25 +1466,23 @@ class StaticsHinge:
                 active.pop(q)
                 return False
         # a moving hinge past its stop: it stays at the stop
+        # (these three are decided for every hinge at once: each hinge's own motion decides it)
         over = free & (np.abs(theta) > self.stop + 1e-12)
         if np.any(over):
-            j, h = (int(v[0]) for v in np.nonzero(over))
-            theta[j, h] = math.copysign(float(self.stop[j, h]), float(theta[j, h]))
-            free[j, h] = False
-            at_stop[j, h] = True
+            theta[over] = np.copysign(self.stop, theta)[over]
+            free[over] = False
+            at_stop[over] = True
             return True
         # a sliding hinge that turned back past where it started: it sticks there
         back = free & (sgn != 0.0) & ((theta - theta_p) * sgn < 0.0)
         if np.any(back):
-            j, h = (int(v[0]) for v in np.nonzero(back))
-            theta[j, h] = theta_p[j, h]
-            free[j, h] = False
+            theta[back] = theta_p[back]
+            free[back] = False
             return True
         # a held hinge that now slides: its friction acts against the motion
         start = free & (sgn == 0.0) & (theta != theta_p) & (band > 0.0)
         if np.any(start):
-            j, h = (int(v[0]) for v in np.nonzero(start))
-            sgn[j, h] = math.copysign(1.0, float(theta[j, h] - theta_p[j, h]))
+            sgn[start] = np.sign(theta - theta_p)[start]
             return False
         # a hinge that sticks or sits at its stop: can its friction (and the stop) hold it?
         hold = -(D + Ct)
@@ -1672,16 +1692,20 @@ class KinematicEngine:
         self.blocked = np.zeros((n, H), dtype=bool)
         self.at_stop = np.zeros((n, H), dtype=bool)
         self.moved = False
+        #: the end times of the control periods whose contact solve did not converge, s
+        self.failure_times: list[float] = []
 
     def summary_info(self) -> dict[str, Any]:
         """What the summary's ``engine`` reports: the contact solve's periods that needed the
-        energy minimisation and those that did not converge (0 in every example)."""
+        energy minimisation and those that did not converge (0 in every example; the first
+        such period's time, s, or None)."""
         h = self.hinge
         if not getattr(h, "computes_torques", False):
             return {}
         return {
             "contact_minimisations": int(getattr(h, "minimisations", 0)),
             "contact_solve_failures": int(getattr(h, "failures", 0)),
+            "first_contact_solve_failure": self.failure_times[0] if self.failure_times else None,
         }
 
     @property
@@ -1698,7 +1722,10 @@ class KinematicEngine:
 
     def advance(self, t: float, dt: float, springs: SpringSet) -> EngineState:
         self.moved = False
+        failed = getattr(self.hinge, "failures", 0)
         torques = self.hinge.advance(self, t, dt, springs)
+        if getattr(self.hinge, "failures", 0) > failed:
+            self.failure_times.append(float(t + dt))  # the state it leaves, at t + dt
         return self._state(torques)
 
     def _state(self, torques: dict[str, FloatArray]) -> EngineState:
