@@ -97,3 +97,73 @@ def test_ctrl_c_during_a_sweep_keeps_the_chunks_and_resumes(tmp_path: Path) -> N
     assert again.returncode == 0, again.stderr
     df = pd.read_parquet(out)
     assert sorted(df["scenario"]) == list(range(3600))  # all of them, each once
+
+
+KERNEL_CTRL_C = """
+import os, signal, threading
+import numpy as np
+from numba import njit
+from tendrilsim._jit import ctrl_c_as_interrupt, interrupted
+
+@njit(cache=False)
+def long(n):  # returns new arrays: numba boxes them (and fetches their dtype) on return
+    s = 0.0
+    for i in range(n):
+        s += np.sin(i * 1e-3)
+    return np.full(3, s), np.zeros(2)
+
+long(1)  # compiled before the clock starts
+def ctrl_c():
+    os.kill(os.getpid(), signal.SIGINT)
+for guarded in (False, True):
+    threading.Timer(0.2, ctrl_c).start()
+    try:
+        if guarded:
+            with ctrl_c_as_interrupt():
+                long(10**8)
+        else:
+            long(10**8)
+        print("finished")
+    except BaseException as exc:
+        print(guarded, type(exc).__name__, interrupted(exc))
+"""
+
+
+def test_a_ctrl_c_inside_a_compiled_kernel_is_an_interrupt(tmp_path: Path) -> None:
+    # the failure seen in CI on 2026-12-22: the SIGINT landed inside the statics' compiled
+    # Newton iterations, and the run exited 1 with numba's SystemError ("returned a result with
+    # an exception set", caused by the KeyboardInterrupt) instead of 130
+    done = subprocess.run(
+        [sys.executable, "-c", KERNEL_CTRL_C], cwd=tmp_path, env=ENV, capture_output=True,
+        text=True, timeout=120, check=False,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    raw, guarded = done.stdout.split("\n")[:2]
+    # whatever numba raises (SystemError in 0.68, perhaps the KeyboardInterrupt itself later),
+    # a Ctrl-C lies behind it, and the guard makes it a KeyboardInterrupt
+    assert raw.split()[0] == "False" and raw.endswith("True"), done.stdout
+    assert guarded == "True KeyboardInterrupt True", done.stdout
+
+
+def test_the_cli_exits_130_where_a_ctrl_c_comes_back_as_numbas_system_error(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import tendrilsim._cli.run as run_cmd
+    from tendrilsim.cli import main
+
+    def interrupted_in_a_kernel(args: object) -> int:
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt as exc:
+            raise SystemError("returned a result with an exception set") from exc
+
+    monkeypatch.setattr(run_cmd, "run", interrupted_in_a_kernel)
+    assert main(["run", "x.toml"]) == 130
+    assert "interrupted; no output written" in capsys.readouterr().err
+
+    def broken(args: object) -> int:
+        raise SystemError("a real one")
+
+    monkeypatch.setattr(run_cmd, "run", broken)
+    with pytest.raises(SystemError, match="a real one"):
+        main(["run", "x.toml"])

@@ -27,7 +27,7 @@ import os
 
 TYPE_CHECKING = False
 if TYPE_CHECKING:
-    from collections.abc import Callable
+    from collections.abc import Callable, Iterator
     from typing import Any
 
 #: environment variable read when the first kernel is defined: ``off`` interprets, ``on`` compiles
@@ -92,3 +92,45 @@ def __getattr__(name: str) -> Any:
     import numba
 
     return getattr(numba, name)
+
+
+def interrupted(exc: BaseException) -> bool:
+    """Whether a Ctrl-C (``KeyboardInterrupt``) lies behind ``exc``.
+
+    A SIGINT that arrives while a compiled kernel runs is raised when the kernel next calls into
+    Python, at the latest when it boxes the arrays it returns (numba fetches their dtype through
+    its ``numba_unpickle`` helper). numba then reports a ``SystemError`` ("returned a result
+    with an exception set") whose cause is the ``KeyboardInterrupt`` (numba 0.68; reproduced in
+    ``tests/test_interrupt.py``).
+
+    Parameters
+    ----------
+    exc : BaseException
+        The exception raised.
+
+    Returns
+    -------
+    bool
+        True if ``exc`` or any exception in its chain of causes and contexts is a
+        ``KeyboardInterrupt``.
+    """
+    seen: set[int] = set()
+    e: BaseException | None = exc
+    while e is not None and id(e) not in seen:
+        if isinstance(e, KeyboardInterrupt):
+            return True
+        seen.add(id(e))
+        e = e.__cause__ or e.__context__
+    return False
+
+
+@contextlib.contextmanager
+def ctrl_c_as_interrupt() -> Iterator[None]:
+    """Raise ``KeyboardInterrupt`` where a Ctrl-C reaches the code inside as another error
+    (:func:`interrupted`): what the user did, not a crash."""
+    try:
+        yield
+    except SystemError as exc:
+        if interrupted(exc):
+            raise KeyboardInterrupt from exc
+        raise

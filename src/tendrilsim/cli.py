@@ -16,6 +16,7 @@ import argparse
 import importlib
 import sys
 
+from tendrilsim._jit import interrupted
 from tendrilsim.errors import InputError
 
 TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing (fast --help)
@@ -109,6 +110,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         )
         return 2
     except KeyboardInterrupt:
+        print(f"tendrilsim {args.command}: interrupted; no output written", file=sys.stderr)
+        return 130
+    except SystemError as exc:
+        if not interrupted(exc):  # a Ctrl-C that reached a compiled kernel: numba's SystemError
+            raise
         print(f"tendrilsim {args.command}: interrupted; no output written", file=sys.stderr)
         return 130
 

@@ -911,11 +911,13 @@ def simulate(scenario: Scenario, progress: Progress | None = None) -> Result:
         If a root search reached its work limit (``MAX_EVALUATIONS`` evaluations): the message
         says what to change.
     """
+    from tendrilsim._jit import ctrl_c_as_interrupt
     from tendrilsim.behaviour._roots import MAX_EVALUATIONS, RootSearchLimit
     from tendrilsim.errors import WorkLimitError
 
     try:
-        return Simulator(scenario, progress).run()
+        with ctrl_c_as_interrupt():  # a Ctrl-C inside a kernel: KeyboardInterrupt
+            return Simulator(scenario, progress).run()
     except RootSearchLimit:
         raise WorkLimitError(
             f"{scenario.name}: a contact search needed more than {MAX_EVALUATIONS:,} clearance "

@@ -356,4 +356,7 @@ class ClimberSimulator:
 
 def simulate_climber(scenario: ClimberScenario, progress: Progress | None = None) -> ClimberResult:
     """Run a climber scenario (see :mod:`tendrilsim.climber`) and return its result."""
-    return ClimberSimulator(scenario, progress).run()
+    from tendrilsim._jit import ctrl_c_as_interrupt
+
+    with ctrl_c_as_interrupt():  # a Ctrl-C inside a kernel: KeyboardInterrupt
+        return ClimberSimulator(scenario, progress).run()

@@ -961,5 +961,13 @@ def simulate_robot(
         Use this controller instead of the scenario's (a user's own, for instance).
     progress : callable, optional
         ``progress(phase, fraction)``.
+
+    Raises
+    ------
+    KeyboardInterrupt
+        On Ctrl-C, also where it reaches a compiled kernel (:func:`tendrilsim._jit.interrupted`).
     """
-    return RobotSimulator(scenario, controller, progress).run()
+    from tendrilsim._jit import ctrl_c_as_interrupt
+
+    with ctrl_c_as_interrupt():
+        return RobotSimulator(scenario, controller, progress).run()
