@@ -517,12 +517,42 @@ def test_hinge_friction_and_damping_balance_and_act_as_the_hand_calculation_says
     assert s["outcome"] == "underpowered" and "friction" in s["reason"]
 
 
-def test_a_contact_solve_that_does_not_converge_is_reported_where_it_happens() -> None:
+def test_a_chain_that_falls_onto_a_shape_with_hinge_friction_balances_in_every_period() -> None:
     # hinge friction on the 22-module pole: the chain falls onto the frictionless pole at about
-    # 7 s and a few periods' solves do not close (measured 2026-12-22: 6 of 798 periods; 49
-    # before a contact that blocks every step joined the set; docs/robot.md, "Forces")
+    # 7 s, lying on many contacts with most hinges sticking (statically indeterminate); the
+    # solve now closes every period (measured 2026-12-22 over the whole run: 0 of the periods
+    # at 0.1 / 0.5 / 1 / 2 / 5 / 10 mN m; 8 / 21 / 10 / 3 / 6 / 4 before the balance with the
+    # statuses held, all between 7.0 and 10.6 s; docs/robot.md, "Forces"). The first 12 s:
     sc = robot_scenario_from_dict(
-        _pole(robot__module__hinge_friction="0.005 N*m"), units_required=True
+        _pole(robot__module__hinge_friction="0.005 N*m", robot__duration="12 s"),
+        units_required=True,
+    )
+    r = simulate_robot(sc)
+    info = r.summary["engine_info"]
+    fails = info["contact_solve_failures"]
+    # the periods whose recorded torques do not sum to zero are exactly those counted: none
+    res = np.abs(r.torque_residual()).reshape(r.time.size, -1)
+    rows = np.isfinite(res[:, 0])
+    bad = r.time[rows][np.max(res[rows], axis=1) > 1e-8]
+    assert bad.size == fails == 0
+    assert info["first_contact_solve_failure"] is None
+    assert not [s for s in r.summary["notes"] if "did not converge" in s]
+    assert r.time[-1] > 11.0 and np.any(r.contact_force > 0.0)
+    # and every period balances with admissible reactions, recomputed from the record
+    check_balance(sc, r)
+
+
+def test_a_contact_solve_that_does_not_converge_is_reported_where_it_happens(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # the same run without the balance with the statuses held (the solve as it was before it):
+    # a few periods' solves do not close (measured 2026-12-22: 6 in the first 12 s)
+    from tendrilsim.robot.engines.kinematic import StaticsHinge
+
+    monkeypatch.setattr(StaticsHinge, "_polish", lambda self, *args: None)
+    sc = robot_scenario_from_dict(
+        _pole(robot__module__hinge_friction="0.005 N*m", robot__duration="12 s"),
+        units_required=True,
     )
     r = simulate_robot(sc)
     info = r.summary["engine_info"]

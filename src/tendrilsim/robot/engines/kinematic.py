@@ -90,6 +90,19 @@ MOVED_TOL = 1e-9
 CONTACT_HALVINGS = 12
 #: largest turn of a hinge in one Newton step of the contact solve, rad
 CONTACT_MAX_STEP = 0.3
+#: linear programs of the balance with the statuses held (:meth:`StaticsHinge._polish`)
+POLISH_ITERATIONS = 30
+#: how far inside a stick band or a stop's bound its forces are put, at least, N m
+POLISH_MARGIN = 1e-12
+#: a hinge the energy minimum turned by at most this has not moved (it sticks), rad: the
+#: statuses :meth:`StaticsHinge._polish` tries in turn
+POLISH_STILL = (1e-11, 1e-9, 1e-7)
+#: status changes of :meth:`StaticsHinge._polish`, at most
+POLISH_CHANGES = 20
+#: below this residual (N m) :meth:`StaticsHinge._polish` closes the balance by Newton steps
+#: on its equations alone, at most this many in a row
+POLISH_NEAR = 1e-7
+POLISH_FIXES = 4
 
 
 def _kkt_solve(M: FloatArray, rhs: FloatArray) -> FloatArray:
@@ -748,10 +761,32 @@ class StaticsHinge:
             # from the minimum's contacts and forces (its multipliers), where it has them
             active.extend(forces)
             lam.update(forces)
+            minimum = theta.copy()
             converged = self._kkt(
                 eng, springs, theta_p, dt, k_rate, free, at_stop, ideal, sgn, active, lam,
                 CONTACT_ITERATIONS, warm=bool(forces),
             )  # fmt: skip
+            if not converged:
+                # the statuses the minimum shows, held (:meth:`_polish`); where that finds no
+                # balance either, the failed solve's pose and statuses stay
+                failed = (theta.copy(), free.copy(), at_stop.copy(), sgn.copy())
+                failed_set = (list(active), dict(lam))
+                for still_tol in POLISH_STILL:
+                    theta[:] = minimum
+                    sim.chain.frames_from(eng.frames, 0, theta)
+                    got = self._polish(eng, springs, theta_p, dt, k_rate, ideal, forces, still_tol)
+                    if got is not None:
+                        free, at_stop, sgn, active[:], lam_p = got
+                        lam.clear()
+                        lam.update(lam_p)
+                        converged = True
+                        break
+                else:
+                    theta[:], free[:], at_stop[:], sgn[:] = failed
+                    active[:] = failed_set[0]
+                    lam.clear()
+                    lam.update(failed_set[1])
+                    sim.chain.frames_from(eng.frames, 0, theta)
         self.contact_converged = converged
         if not converged:
             self.failures += 1
@@ -860,7 +895,16 @@ class StaticsHinge:
         if not ok:
             theta[:] = theta_start
             eng.frames[:] = frames_start
-            return None
+            # at rest where it lies: every hinge sticks (or stays at its stop) and the
+            # contacts carry what the bands cannot (:meth:`_polish` with nothing moving)
+            got = self._polish(eng, springs, theta_p, dt, k_rate, ideal, self.last_forces, 0.0)
+            if got is None:
+                theta[:] = theta_start
+                eng.frames[:] = frames_start
+                return None
+            free, at_stop, sgn, active[:], lam_p = got
+            lam.clear()
+            lam.update(lam_p)
         self.contact_converged = True
         return self._finish(
             eng, springs, theta_p, dt, free, at_stop, ideal, sgn, active, lam, theta_start, None
@@ -1152,6 +1196,255 @@ class StaticsHinge:
                 free.reshape(-1)[k] = False
                 at_stop.reshape(-1)[k] = True
         return False
+
+    def _polish(
+        self,
+        eng: KinematicEngine,
+        springs: SpringSet,
+        theta_p: FloatArray,
+        dt: float,
+        k_rate: FloatArray,
+        ideal: NDArray[np.bool_],
+        forces: dict[tuple[int, int, int], float],
+        still_tol: float,
+    ) -> tuple[Any, ...] | None:
+        """The balance with the statuses held that the engine's pose shows (the energy
+        minimum's, or the last period's at rest with ``still_tol = 0``), where :meth:`_kkt`
+        finds none from there: the hinges that turned by more than ``still_tol`` slide against
+        their motion, the others stick where they were or stay at their stops, and the contacts
+        that touch (within :data:`CONTACT_WITHIN`; ``forces``, the minimum's multipliers, as
+        their start) carry the chain.
+
+        A chain that lies on many contacts with few hinges sliding is statically indeterminate:
+        the contact forces that balance the sliding hinges are not unique, and those that leave
+        every sticking hinge within its band and every stop pushing back form a polytope, which
+        :meth:`_kkt` (the sliding hinges' equations alone, a contact that no sliding hinge moves
+        left out) does not search. Each step here is a linear program in the sliding hinges'
+        turns, the forces ``lambda >= 0`` and a margin: the sliding hinges' balance and the
+        gaps of the contacts that carry (those independent of each other) linearised as
+        equations; the sticking hinges' bands, the stops' push and the other gaps as bounds,
+        each with a costly slack; the margin inside the bounds maximised. A bound that needs its
+        slack changes its status (the hinge slides, the contact joins and stays closed); near
+        the balance, Newton steps on the equations close it; there the complementarity
+        conditions are checked (:meth:`_complementarity`) and a condition that fails changes
+        its status too (at most :data:`POLISH_CHANGES` changes).
+
+        Returns the statuses, the active set and the forces (``free, at_stop, sgn, active,
+        lam``), the engine at the pose, where the sliding hinges balance within
+        ``0.1 BALANCE_TOL``, every contact that carries is closed within
+        :data:`CONTACT_PEN_TOL` and every complementarity condition holds; else None (the pose
+        is the caller's to restore)."""
+        from scipy.optimize import linprog
+
+        sim = self.sim
+        n, H = sim.n, sim.H
+        nh = n * H
+        radius = sim.chain.segment_radius
+        theta = eng.theta
+        flat = theta.reshape(-1)
+        stop_flat = self.stop.reshape(-1)
+        tp_flat = theta_p.reshape(-1)
+        at_stop = (np.abs(theta) >= self.stop - 1e-9) & ~ideal
+        theta[at_stop] = np.copysign(self.stop, theta)[at_stop]
+        still = (np.abs(theta - theta_p) <= still_tol) & ~at_stop & ~ideal
+        theta[still] = theta_p[still]
+        sim.chain.frames_from(eng.frames, 0, theta)
+        free = ~at_stop & ~ideal & ~still
+        sgn = np.where(free, np.sign(theta - theta_p), 0.0)
+        rows_all = np.nonzero(~ideal.ravel())[0]
+        idx_all = [(int(k) // H, int(k) % H) for k in rows_all]
+        pos = {int(k): q for q, k in enumerate(rows_all)}
+        keys: list[tuple[int, int, int]] | None = None
+        lam0 = np.zeros(0)
+        changes = 0
+        fixes = 0  # Newton steps on the equations alone since the last linear program
+        TS, GS = 1e-3, 1e-6  # the linear programs' units of torque (N m) and of gap (m)
+        shut: set[tuple[int, int, int]] = set()  # contacts held closed without a force yet
+        for _ in range(POLISH_ITERATIONS):
+            Fi = np.nonzero(free.ravel())[0]
+            Si = np.nonzero((~free & ~at_stop & ~ideal).ravel())[0]
+            Ti = np.nonzero(at_stop.ravel())[0]
+            cols = [pos[int(k)] for k in Fi]
+            nf = Fi.size
+            grav, pay, band_t, first, ax, hp = self._loads_all(eng.frames, theta)
+            cs = find_contacts(
+                eng.frames, radius, sim.shapes, self.self_separation, 1e-3, self.shapes_table
+            )
+            G = gap_jacobian(cs, ax, hp).reshape(len(cs), nh)
+            where = {k: i for i, k in enumerate(cs.keys)}
+            if keys is None:
+                # the contacts that touch at the minimum, those with its forces first (a
+                # multiplier on an open gap carries nothing)
+                near = [cs.keys[int(i)] for i in np.argsort(cs.gap) if cs.gap[i] <= CONTACT_WITHIN]
+                keys = [k for k in forces if k in near] + [k for k in near if k not in forces]
+                lam0 = np.array([forces.get(k, 0.0) for k in keys])
+            if not all(k in where for k in keys):  # out of reach: open, it carries nothing
+                there = [q for q, k in enumerate(keys) if k in where]
+                keys = [keys[q] for q in there]
+                lam0 = lam0[there]
+            D = springs.torque(theta) + grav + pay - self.damp * (theta - theta_p) / dt
+            band = self.tau_c + band_t
+            A = np.array([where[k] for k in keys], dtype=np.int64)
+            na = A.size
+            f = np.where(free, -sgn * band, 0.0).ravel()
+            Ct = G[A].T @ lam0 if na else np.zeros(nh)
+            RF = (D.ravel() + f + Ct)[Fi]
+            gA = cs.gap[A]
+            carry = lam0 > 0.0
+            if (RF.size == 0 or float(np.max(np.abs(RF))) <= 0.1 * BALANCE_TOL) and (
+                not np.any(carry) or float(np.max(np.abs(gA[carry]))) <= CONTACT_PEN_TOL
+            ):
+                act = [k for k, c in zip(keys, carry, strict=True) if c]
+                lam = {k: float(v) for k, v in zip(keys, lam0, strict=True) if v > 0.0}
+                change = self._complementarity(
+                    cs, G, A[carry], act, lam, theta, theta_p, free, at_stop, ideal, sgn, D,
+                    Ct.reshape(n, H), band,
+                )  # fmt: skip
+                if change is None:
+                    self._solved = None
+                    return free, at_stop, sgn, act, lam
+                # a condition fails: the status it names changes (a contact joins or leaves,
+                # a hinge sticks, slides or stops), and the solve goes on from there
+                changes += 1
+                if changes > POLISH_CHANGES:
+                    return None
+                if change:
+                    sim.chain.frames_from(eng.frames, 0, theta)
+                keys = act + [
+                    k for k in keys if k not in act and cs.gap[where[k]] <= CONTACT_WITHIN
+                ]
+                lam0 = np.array([lam.get(k, 0.0) for k in keys])
+                continue
+            # the linear program: x = (the sliding hinges' turns, the forces, the margin)
+            J = self._jacobian(idx_all, first, ax, k_rate, dt)
+            if na and nf:
+                J = J + self._contact_stiffness(idx_all, eng.frames, theta, cs, A, lam0)
+            Jc = J[:, cols]  # d D_q / d theta_F on every hinge q that is not ideal
+
+            def rows_of(ix: NDArray[np.int64], Jc: FloatArray = Jc, nf: int = nf) -> FloatArray:
+                return np.asarray(Jc[[pos[int(k)] for k in ix]]).reshape(ix.size, nf)
+
+            rows: list[FloatArray] = []
+            closed = []  # the contacts held closed: those that carry, independent of each other
+            for q in np.argsort(-lam0, kind="stable"):
+                i = int(A[q])
+                if (lam0[q] > 0.0 or keys[q] in shut) and _independent(
+                    np.array(rows).reshape(len(rows), nf), G[i, Fi]
+                ):
+                    rows.append(G[i, Fi])
+                    closed.append(int(q))
+            if fixes < POLISH_FIXES and float(np.max(np.abs(RF), initial=0.0)) <= POLISH_NEAR:
+                # near: Newton steps on the equations alone (the forces that carry and the
+                # sliding hinges' turns, least squares), the bounds kept by the margin
+                fixes += 1
+                use = np.nonzero(carry)[0]
+                M = np.zeros((nf + len(closed), nf + use.size))
+                M[:nf, :nf] = Jc[[pos[int(k)] for k in Fi]]
+                M[:nf, nf:] = G[A[use]][:, Fi].T
+                M[nf:, :nf] = G[A[closed]][:, Fi]
+                rhs = -np.concatenate([RF, cs.gap[A[closed]]])
+                sol = np.linalg.lstsq(M, rhs, rcond=None)[0]
+                flat[Fi] += sol[:nf]
+                lam0[use] += sol[nf:]
+                sim.chain.frames_from(eng.frames, 0, theta)
+                continue
+            GAt = G[A].T  # (nh, na)
+            nx = nf + na + 1
+            eq_a = np.zeros((nf, nx))
+            eq_a[:, :nf] = rows_of(Fi) / TS
+            eq_a[:, nf : nf + na] = GAt[Fi] / TS
+            eq_b = -(D.ravel()[Fi] + f[Fi]) / TS
+            ub_a: list[FloatArray] = []
+            ub_b: list[FloatArray] = []
+            kind: list[tuple[int, int, float]] = []  # per bound row: (what, which, side)
+            if nf:
+                # the contacts that carry the chain stay closed (the rest follow to first
+                # order), none opens or closes beyond them
+                if closed:
+                    ge = np.zeros((len(closed), nx))
+                    ge[:, :nf] = G[A[closed]][:, Fi] / GS
+                    eq_a = np.vstack([eq_a, ge])
+                    eq_b = np.concatenate([eq_b, -cs.gap[A[closed]] / GS])
+                ins = np.nonzero(np.any(np.abs(G[:, Fi]) > 1e-14, axis=1))[0]
+                gi = np.zeros((ins.size, nx))
+                gi[:, :nf] = -G[ins][:, Fi] / GS
+                ub_a.append(gi)
+                ub_b.append((cs.gap[ins] + 0.5 * CONTACT_PEN_TOL) / GS)
+                kind += [(0, int(i), 0.0) for i in ins]
+            elif np.any(carry) and float(np.max(np.abs(gA[carry]))) > CONTACT_PEN_TOL:
+                return None
+            # the sticking hinges within their bands, by the margin
+            JS, DS, bS = rows_of(Si), D.ravel()[Si], band.ravel()[Si]
+            for s in (1.0, -1.0):
+                r = np.zeros((Si.size, nx))
+                r[:, :nf] = s * JS / TS
+                r[:, nf : nf + na] = s * GAt[Si] / TS
+                r[:, -1] = 1.0
+                ub_a.append(r)
+                ub_b.append((bS - s * DS - POLISH_MARGIN) / TS)
+                kind += [(1, int(k), s) for k in Si]
+            # the stops push back (a hinge that reached its stop in the period: with the band
+            # against its motion; one that stayed there: the band takes what it can)
+            st = np.sign(flat[Ti])
+            went = flat[Ti] != tp_flat[Ti]
+            lim = np.where(went, -st * np.sign(flat[Ti] - tp_flat[Ti]), 1.0)
+            r = np.zeros((Ti.size, nx))
+            r[:, :nf] = -st[:, None] * rows_of(Ti) / TS
+            r[:, nf : nf + na] = -st[:, None] * GAt[Ti] / TS
+            r[:, -1] = 1.0
+            ub_a.append(r)
+            ub_b.append((lim * band.ravel()[Ti] + st * D.ravel()[Ti] - POLISH_MARGIN) / TS)
+            kind += [(2, int(k), -float(v)) for k, v in zip(Ti, st, strict=True)]
+            lo = np.maximum(-stop_flat[Fi] - flat[Fi], -CONTACT_MAX_STEP)
+            hi = np.minimum(stop_flat[Fi] - flat[Fi], CONTACT_MAX_STEP)
+            bounds: list[tuple[float, float | None]] = [
+                (float(min(a, 0.0)), float(max(b, 0.0))) for a, b in zip(lo, hi, strict=True)
+            ]
+            # every bound elastic (a slack each, its use costly): where one cannot hold, the
+            # status it bounds changes below
+            nu = len(kind)
+            bounds += [(0.0, None)] * na + [(0.0, 1.0)] + [(0.0, None)] * nu
+            U = np.hstack([np.vstack(ub_a), -np.eye(nu)])
+            what = np.array([w for w, _, _ in kind])
+            weight = np.full(nu, 1e3)
+            c = np.concatenate([np.zeros(nx - 1), [-1.0], weight])
+            eq_full = np.hstack([eq_a, np.zeros((eq_a.shape[0], nu))])
+            res = linprog(
+                c, A_ub=U, b_ub=np.concatenate(ub_b),
+                A_eq=eq_full if eq_b.size else None, b_eq=eq_b if eq_b.size else None,
+                bounds=bounds, method="highs",
+                options={"primal_feasibility_tolerance": 1e-9,
+                         "dual_feasibility_tolerance": 1e-9},
+            )  # fmt: skip
+            if res.status != 0 or res.x is None:
+                return None
+            x = np.asarray(res.x)
+            fixes = 0
+            v = x[nx:]
+            over = np.where(what == 0, v * GS > 0.1 * CONTACT_PEN_TOL, v * TS > BALANCE_TOL)
+            if np.any(over):
+                changes += 1
+                if changes > POLISH_CHANGES:
+                    return None
+                q = int(np.argmax(np.where(over, v * weight, -np.inf)))
+                w, k, side = kind[q]
+                if w == 0:  # a contact the motion needs closes: it joins, and stays closed
+                    key = cs.keys[k]
+                    if key in shut:
+                        return None
+                    shut.add(key)
+                    if key not in keys:
+                        keys.append(key)
+                        lam0 = np.append(lam0, 0.0)
+                else:  # a hinge its band (or its stop) cannot hold: it slides
+                    free.reshape(-1)[k] = True
+                    at_stop.reshape(-1)[k] = False
+                    sgn.reshape(-1)[k] = side
+                continue
+            flat[Fi] = np.clip(flat[Fi] + x[:nf], -stop_flat[Fi], stop_flat[Fi])
+            lam0 = np.maximum(x[nf : nf + na], 0.0)
+            sim.chain.frames_from(eng.frames, 0, theta)
+        return None
 
     def _spring_law(self, springs: SpringSet) -> tuple[Any, ...] | None:
         """The springs' force law as the compiled Newton iterations take it (constants table,
