@@ -545,11 +545,13 @@ def test_a_chain_that_falls_onto_a_shape_with_hinge_friction_balances_in_every_p
 def test_a_contact_solve_that_does_not_converge_is_reported_where_it_happens(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    # the same run without the balance with the statuses held (the solve as it was before it):
-    # a few periods' solves do not close (measured 2026-12-22: 6 in the first 12 s)
-    from tendrilsim.robot.engines.kinematic import StaticsHinge
+    # the same run without the balance with the statuses held and without giving up on a cycle
+    # (the solve as it was before them): a few periods' solves do not close (measured
+    # 2026-12-22: 6 in the first 12 s)
+    from tendrilsim.robot.engines import kinematic
 
-    monkeypatch.setattr(StaticsHinge, "_polish", lambda self, *args: None)
+    monkeypatch.setattr(kinematic.StaticsHinge, "_polish", lambda self, *args: None)
+    monkeypatch.setattr(kinematic, "CONTACT_REVISITS", 10**9)
     sc = robot_scenario_from_dict(
         _pole(robot__module__hinge_friction="0.005 N*m", robot__duration="12 s"),
         units_required=True,

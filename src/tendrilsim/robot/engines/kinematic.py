@@ -86,6 +86,9 @@ CONTACT_ITERATIONS = 150
 STIFFNESS_REUSE = 1e-3
 #: a hinge turned by less than this in a period has not moved (for the run's end), rad
 MOVED_TOL = 1e-9
+#: the contact solve gives up where it balances on the same set and statuses this often, their
+#: conditions failing each time (a cycle)
+CONTACT_REVISITS = 3
 #: step halvings of the contact solve's line search
 CONTACT_HALVINGS = 12
 #: largest turn of a hinge in one Newton step of the contact solve, rad
@@ -937,6 +940,7 @@ class StaticsHinge:
         self._solved = None
         first_round = not warm  # warm: the set given (the last period's) is the start
         stuck_gap = False
+        visits: dict[tuple[Any, ...], int] = {}  # sets and statuses whose conditions failed
 
         pieces: list[FloatArray] = []  # the last evaluation's spring, gravity, payload, band
 
@@ -1090,6 +1094,7 @@ class StaticsHinge:
                     )
                     is_full = True
                     RF, gA, Ct, A, Fi = residuals(G, where, D, band, cs)
+                state = (tuple(active), free.tobytes(), at_stop.tobytes(), sgn.tobytes())
                 change = self._complementarity(
                     cs, G, A, active, lam, theta, theta_p, free, at_stop, ideal, sgn, D, Ct, band
                 )
@@ -1097,6 +1102,12 @@ class StaticsHinge:
                     # the pose's contacts and loads (its last evaluation), for _finish
                     self._solved = (cs, ax, G, where, *pieces)
                     return True
+                # balanced again on a set and statuses whose conditions failed before: the
+                # solve cycles (a chain held by its hinges' friction on contacts that no
+                # sliding hinge moves), and no balance is near
+                visits[state] = visits.get(state, 0) + 1
+                if visits[state] >= CONTACT_REVISITS:
+                    return False
                 if change:
                     sim.chain.frames_from(eng.frames, 0, theta)
                 continue
