@@ -752,13 +752,7 @@ class StaticsHinge:
             sim.chain.frames_from(eng.frames, 0, theta)
             forces = self._minimise(eng, springs, theta_p, dt, ideal)
             self.minimisations += 1
-            at_stop = (np.abs(theta) >= self.stop - 1e-9) & ~ideal
-            theta[at_stop] = np.copysign(self.stop, theta)[at_stop]
-            still = (np.abs(theta - theta_p) <= 1e-11) & ~at_stop & ~ideal
-            theta[still] = theta_p[still]
-            sim.chain.frames_from(eng.frames, 0, theta)
-            free = ~at_stop & ~ideal & ~still
-            sgn = np.where(theta != theta_p, np.sign(theta - theta_p), 0.0)
+            free, at_stop, sgn = self._statuses_shown(eng, theta_p, ideal, POLISH_STILL[0])
             active.clear()
             lam.clear()
             # from the minimum's contacts and forces (its multipliers), where it has them
@@ -1208,6 +1202,26 @@ class StaticsHinge:
                 at_stop.reshape(-1)[k] = True
         return False
 
+    def _statuses_shown(
+        self,
+        eng: KinematicEngine,
+        theta_p: FloatArray,
+        ideal: NDArray[np.bool_],
+        still_tol: float,
+    ) -> tuple[NDArray[np.bool_], NDArray[np.bool_], FloatArray]:
+        """The hinges' statuses that the engine's pose shows (an energy minimum's), the pose
+        snapped to them: a hinge within 1e-9 rad of its stop is at it, one that turned by at most
+        ``still_tol`` (rad) sticks where the period started, the rest slide against their motion.
+        Returns ``free, at_stop, sgn``, each (n, H) (``sgn`` 0 where not free)."""
+        theta = eng.theta
+        at_stop = (np.abs(theta) >= self.stop - 1e-9) & ~ideal
+        theta[at_stop] = np.copysign(self.stop, theta)[at_stop]
+        still = (np.abs(theta - theta_p) <= still_tol) & ~at_stop & ~ideal
+        theta[still] = theta_p[still]
+        self.sim.chain.frames_from(eng.frames, 0, theta)
+        free = ~at_stop & ~ideal & ~still
+        return free, at_stop, np.where(free, np.sign(theta - theta_p), 0.0)
+
     def _polish(
         self,
         eng: KinematicEngine,
@@ -1255,13 +1269,7 @@ class StaticsHinge:
         flat = theta.reshape(-1)
         stop_flat = self.stop.reshape(-1)
         tp_flat = theta_p.reshape(-1)
-        at_stop = (np.abs(theta) >= self.stop - 1e-9) & ~ideal
-        theta[at_stop] = np.copysign(self.stop, theta)[at_stop]
-        still = (np.abs(theta - theta_p) <= still_tol) & ~at_stop & ~ideal
-        theta[still] = theta_p[still]
-        sim.chain.frames_from(eng.frames, 0, theta)
-        free = ~at_stop & ~ideal & ~still
-        sgn = np.where(free, np.sign(theta - theta_p), 0.0)
+        free, at_stop, sgn = self._statuses_shown(eng, theta_p, ideal, still_tol)
         rows_all = np.nonzero(~ideal.ravel())[0]
         idx_all = [(int(k) // H, int(k) % H) for k in rows_all]
         pos = {int(k): q for q, k in enumerate(rows_all)}
