@@ -517,23 +517,33 @@ def test_hinge_friction_and_damping_balance_and_act_as_the_hand_calculation_says
     assert s["outcome"] == "underpowered" and "friction" in s["reason"]
 
 
+def _friction_pole() -> RobotScenario:
+    """The pole example's first 12 s with 5 mN m of hinge friction."""
+    return robot_scenario_from_dict(
+        _pole(robot__module__hinge_friction="0.005 N*m", robot__duration="12 s"),
+        units_required=True,
+    )
+
+
+def _unbalanced_times(r: RobotResult) -> np.ndarray:
+    """The recorded times whose torque terms do not sum to zero (above 1e-8 N m), s."""
+    res = np.abs(r.torque_residual()).reshape(r.time.size, -1)
+    rows = np.isfinite(res[:, 0])
+    return r.time[rows][np.max(res[rows], axis=1) > 1e-8]
+
+
 def test_a_chain_that_falls_onto_a_shape_with_hinge_friction_balances_in_every_period() -> None:
     # hinge friction on the 22-module pole: the chain falls onto the frictionless pole at about
     # 7 s, lying on many contacts with most hinges sticking (statically indeterminate); the
     # solve now closes every period (measured 2026-12-22 over the whole run: 0 of the periods
     # at 0.1 / 0.5 / 1 / 2 / 5 / 10 mN m; 8 / 21 / 10 / 3 / 6 / 4 before the balance with the
     # statuses held, all between 7.0 and 10.6 s; docs/robot.md, "Forces"). The first 12 s:
-    sc = robot_scenario_from_dict(
-        _pole(robot__module__hinge_friction="0.005 N*m", robot__duration="12 s"),
-        units_required=True,
-    )
+    sc = _friction_pole()
     r = simulate_robot(sc)
     info = r.summary["engine_info"]
     fails = info["contact_solve_failures"]
     # the periods whose recorded torques do not sum to zero are exactly those counted: none
-    res = np.abs(r.torque_residual()).reshape(r.time.size, -1)
-    rows = np.isfinite(res[:, 0])
-    bad = r.time[rows][np.max(res[rows], axis=1) > 1e-8]
+    bad = _unbalanced_times(r)
     assert bad.size == fails == 0
     assert info["first_contact_solve_failure"] is None
     assert not [s for s in r.summary["notes"] if "did not converge" in s]
@@ -552,23 +562,20 @@ def test_a_contact_solve_that_does_not_converge_is_reported_where_it_happens(
 
     monkeypatch.setattr(kinematic.StaticsHinge, "_polish", lambda self, *args: None)
     monkeypatch.setattr(kinematic, "CONTACT_REVISITS", 10**9)
-    sc = robot_scenario_from_dict(
-        _pole(robot__module__hinge_friction="0.005 N*m", robot__duration="12 s"),
-        units_required=True,
-    )
+    sc = _friction_pole()
     r = simulate_robot(sc)
     info = r.summary["engine_info"]
     fails = info["contact_solve_failures"]
     assert 0 < fails <= 10
     # the periods whose recorded torques do not sum to zero are exactly those counted
-    res = np.abs(r.torque_residual()).reshape(r.time.size, -1)
-    rows = np.isfinite(res[:, 0])
-    bad = r.time[rows][np.max(res[rows], axis=1) > 1e-8]
+    bad = _unbalanced_times(r)
     assert bad.size == fails
     assert bad[0] == pytest.approx(info["first_contact_solve_failure"], abs=1e-9)
     note = [s for s in r.summary["notes"] if "did not converge" in s]
     assert len(note) == 1 and f"{fails} control period" in note[0]
     # every other period balances
+    res = np.abs(r.torque_residual()).reshape(r.time.size, -1)
+    rows = np.isfinite(res[:, 0])
     good = np.ones(r.time.size, dtype=bool)
     good[rows] = np.max(res[rows], axis=1) <= 1e-8
     assert good.sum() == r.time.size - fails
