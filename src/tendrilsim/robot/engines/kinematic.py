@@ -730,8 +730,9 @@ class StaticsHinge:
         that slides off a shape it cannot stand on), the step's incremental energy is minimised
         instead (:meth:`_minimise`: the springs', gravity's, the damping's and the friction's,
         with every contact and stop as a constraint), and the balance is then solved from the
-        minimum. ``torque_contact`` is ``G^T lambda``, the contacts' torques on every hinge, and
-        ``self.contacts`` the forces.
+        minimum; where that fails too, with the statuses the minimum shows held
+        (:meth:`_polish`). ``torque_contact`` is ``G^T lambda``, the contacts' torques on every
+        hinge, and ``self.contacts`` the forces.
         """
         sim = self.sim
         n, H = sim.n, sim.H
