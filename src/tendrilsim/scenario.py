@@ -38,6 +38,7 @@ from tendrilsim.limits import (
     quoted,
     show,
 )
+from tendrilsim.mechanics._friction import DEFAULT_FRICTION
 from tendrilsim.units import to_si
 
 __all__ = [
@@ -504,6 +505,11 @@ class CylinderSpec(_Model):
     length: ShapeSize | None = None
     role: Literal["support", "obstacle"] = "support"
     name: str | None = None
+    friction: Annotated[float, _quantity("dimensionless", *RANGES["friction"])] = Field(
+        default=DEFAULT_FRICTION,
+        description="Coulomb coefficient mu of the shape's surface (robot contacts; combined "
+        "with the chain's by tendrilsim.mechanics.combine_friction)",
+    )
 
     @field_validator("axis")
     @classmethod
@@ -521,6 +527,11 @@ class SphereSpec(_Model):
     radius: ShapeSize
     role: Literal["obstacle"] = "obstacle"
     name: str | None = None
+    friction: Annotated[float, _quantity("dimensionless", *RANGES["friction"])] = Field(
+        default=DEFAULT_FRICTION,
+        description="Coulomb coefficient mu of the shape's surface (robot contacts; combined "
+        "with the chain's by tendrilsim.mechanics.combine_friction)",
+    )
 
 
 class PlaneSpec(_Model):
@@ -531,6 +542,11 @@ class PlaneSpec(_Model):
     normal: Direction
     role: Literal["obstacle"] = "obstacle"
     name: str | None = None
+    friction: Annotated[float, _quantity("dimensionless", *RANGES["friction"])] = Field(
+        default=DEFAULT_FRICTION,
+        description="Coulomb coefficient mu of the shape's surface (robot contacts; combined "
+        "with the chain's by tendrilsim.mechanics.combine_friction)",
+    )
 
     @field_validator("normal")
     @classmethod

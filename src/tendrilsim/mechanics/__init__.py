@@ -5,6 +5,7 @@
   :func:`spring_index`, :func:`spring_force` and :func:`design_spring`.
 - Perversion: :func:`perversion_centreline`, two opposite-handed helices with zero net twist.
 - Capstan grip of the coils: :func:`capstan_ratio`, :func:`capstan_holding_force`.
+- A contact's Coulomb coefficient from its two bodies': :func:`combine_friction` (Drake's rule).
 - The tendril's bending demand: :func:`bending_demand` (strain ``r kappa``, moment ``E I kappa``).
 - Shape-memory-alloy actuators: :mod:`tendrilsim.mechanics.sma`; materials:
   :mod:`tendrilsim.mechanics.materials`; figures: :mod:`tendrilsim.mechanics.plots`
@@ -27,6 +28,7 @@ from tendrilsim.mechanics._capstan import (
     wrap_angle_from_coils,
 )
 from tendrilsim.mechanics._demand import bending_demand
+from tendrilsim.mechanics._friction import DEFAULT_FRICTION, combine_friction
 from tendrilsim.mechanics._perversion import (
     Perversion,
     perversion_centreline,
@@ -49,6 +51,7 @@ from tendrilsim.mechanics._spring import (
 )
 
 __all__ = [
+    "DEFAULT_FRICTION",
     "SPRING_INDEX_RANGE",
     "Perversion",
     "SpringDesign",
@@ -60,6 +63,7 @@ __all__ = [
     "capstan_tension_profile",
     "coiled_length",
     "coils_from_length",
+    "combine_friction",
     "design_spring",
     "helix_pitch_angle",
     "materials",

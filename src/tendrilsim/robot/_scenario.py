@@ -21,7 +21,8 @@ from pydantic import BaseModel, ConfigDict, ValidationError
 
 from tendrilsim.behaviour.control import CONTROLLERS
 from tendrilsim.errors import InputError
-from tendrilsim.limits import ROBOT_WORK_BUDGET
+from tendrilsim.limits import RANGES, ROBOT_WORK_BUDGET
+from tendrilsim.mechanics._friction import DEFAULT_FRICTION
 from tendrilsim.mechanics.sma import DEVICES, MAX_CURRENT, SMADevice, SMASpring, SMAWire, get_device
 from tendrilsim.scenario import (
     _STRICT,
@@ -116,6 +117,7 @@ class ModuleSpec(_Frozen):
     mass_center: float = math.nan
     hinge_friction: float = 0.0
     hinge_damping: float = 0.0
+    friction: float = DEFAULT_FRICTION
 
     @property
     def center(self) -> float:
@@ -371,7 +373,7 @@ def _interval(
 
 _MODULE_KEYS = {
     "length", "hinge", "width", "mass", "dof", "limit_angle", "lever_arm", "mass_center",
-    "hinge_friction", "hinge_damping",
+    "hinge_friction", "hinge_damping", "friction",
 }  # fmt: skip
 _ACTUATOR_KEYS = {
     "model", "preset", "wire_diameter", "outer_diameter", "active_length", "mounted_length",
@@ -491,6 +493,8 @@ def _module(r: _Reader, raw: Any, path: str) -> ModuleSpec | None:
     damp = r.quantity(
         raw, "hinge_damping", path, "rotational_damping", "N*m*s/rad", 0.0, ge=0.0, le=1e3
     )
+    lo, hi = RANGES["friction"]
+    mu = r.quantity(raw, "friction", path, "dimensionless", "", DEFAULT_FRICTION, ge=lo, le=hi)
     dof = r.choice(raw, "dof", path, ("2d", "3d"), "2d")
     limit = r.quantity(
         raw, "limit_angle", path, "angle", "deg", math.radians(17.0), gt=0.0, le=math.pi / 2
@@ -510,7 +514,7 @@ def _module(r: _Reader, raw: Any, path: str) -> ModuleSpec | None:
         length=length, hinge=hinge, width=width, mass=mass, dof=dof,  # type: ignore[arg-type]
         limit_angle=limit, lever_arm=lever, actuator=act,
         sensors=SensorSpec(span=span, threshold=thr),  # type: ignore[arg-type]
-        mass_center=center, hinge_friction=fric, hinge_damping=damp,
+        mass_center=center, hinge_friction=fric, hinge_damping=damp, friction=mu,
     )  # fmt: skip
 
 
