@@ -117,7 +117,9 @@ def test_the_mjcf_loads_with_links_hinges_springs_switches_shapes_and_the_table(
     spec = robot_mjcf(sc)
     m = mujoco.MjModel.from_xml_string(spec.xml)
     assert m.nbody == 1 + 2 * 2  # world + two links per module
-    assert m.njnt == 2 and m.ntendon == 4 and m.nu == 4
+    # two hinges, and a slide along the table's normal per upper element (the chain lies on it)
+    assert m.njnt == 2 + 2 and m.ntendon == 4 and m.nu == 4
+    assert [m.joint(i).name for i in range(m.njnt)] == ["m0_h0", "m0_lie", "m1_h0", "m1_lie"]
     assert m.nsensor == 2 * 2  # a touch sensor on each lateral side of each basal element
     assert np.allclose(m.jnt_range[0], [-math.radians(17), math.radians(17)])
     assert m.dof_damping[0] == pytest.approx(2e-3)
@@ -130,6 +132,14 @@ def test_the_mjcf_loads_with_links_hinges_springs_switches_shapes_and_the_table(
     iy = MASS * 48 / 78 * (0.024**2 + 0.048**2) / 12
     assert m.body("m0_upper").inertia[1] == pytest.approx(iy)
     assert m.geom("table").friction[0] == pytest.approx(0.3)
+    # every link meets every shape through an explicit pair with the scenario's coefficient: the
+    # table's 0.3 as it is, the support's 0.5 combined with the modules' 0.5 (2 ab / (a + b))
+    pairs = {frozenset((m.geom(int(a)).name, m.geom(int(b)).name)): float(f[0])
+             for a, b, f in zip(m.pair_geom1, m.pair_geom2, m.pair_friction, strict=True)}
+    assert set(pairs) == {frozenset((g, s)) for g in ("m0_upper", "m1_basal", "m1_upper")
+                          for s in ("support0", "table")}  # fmt: skip
+    assert all(mu == pytest.approx(0.3 if "table" in k else 0.5) for k, mu in pairs.items())
+    assert m.geom("support0").contype == 0 and m.geom("support0").conaffinity == 0
     # the cold springs (k_M = 74.2 N/m, rest 29 mm) hold the straight chain: zero net torque
     d = mujoco.MjData(m)
     mujoco.mj_forward(m, d)

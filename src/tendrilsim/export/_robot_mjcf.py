@@ -15,7 +15,9 @@ The model (``docs/robot.md``, "The MuJoCo engine"; ``docs/export.md``), SI units
 - **Hinges.** Joint ``m{j}_h0`` about the upper body's y axis (it bends toward +x, ``Ry``), and
   for 3d modules ``m{j}_h1`` about -x (toward +y): the product ``Ry(a) Rx(-b)`` of
   :class:`~tendrilsim.robot.ModuleChain`. The hinge stop is the joint range; damping and friction
-  loss from the scenario.
+  loss from the scenario. An ideal actuator (``model = "ideal"``) is a joint equality per hinge,
+  ``m{j}_h{h}_drive``, holding it at the commanded angle (its ``polycoef[0]``), with whatever
+  torque that takes.
 - **Springs.** A fixed tendon per spring, ``m{j}_h{h}_s0`` (pulls toward +, length
   ``L_m - a theta``) and ``_s1`` (toward -, ``L_m + a theta``): the tendon's length is the
   spring's length minus its mounted length ``L_m``. Each has a tendon spring (stiffness and rest
@@ -28,10 +30,22 @@ The model (``docs/robot.md``, "The MuJoCo engine"; ``docs/export.md``), SI units
   element with ``span = "body"``). The switch's reach (``threshold``) is a distance: the engine
   asks MuJoCo for the distance between the sensing link and each shape (``mj_geomDistance``).
 - **World.** Supports and obstacles are static geoms of the same shapes; the table (``[world]
-  table``) a plane; gravity from ``[world]``.
+  table``) a plane; gravity from ``[world]``. A planar chain (``dof = "2d"``) on a table whose
+  normal is its hinges' axis lies on the table as the statics has it: each upper element (with
+  the next module's basal element welded to it) gets a slide joint along the normal
+  (``m{j}_lie``, range the link's radius), so that the table, not the hinge pins, carries each
+  body's weight and its friction loads the hinges.
+- **Contact friction** is the scenario's on every pair: the shapes and the table make no contacts
+  by MuJoCo's type bits (``contype = conaffinity = 0``); each link meets each shape through an
+  explicit ``<pair>`` whose friction is :func:`tendrilsim.mechanics.combine_friction` of the
+  module's ``friction`` and the shape's (the table's ``friction`` as it is). Two links of the
+  chain meet by MuJoCo's type bits with the modules' own ``friction`` on their geoms (MuJoCo takes
+  the larger, equal to the combined coefficient where the two modules' are equal; links of
+  modules with different coefficients get explicit pairs).
 - **Contact settings** (:data:`CONTACT`): elliptic friction cone, ``impratio`` 10, ``solref``
-  and ``solimp`` below; friction from the table, from a shape's ``friction`` or
-  :data:`DEFAULT_FRICTION`.
+  and ``solimp`` below, and MuJoCo's noslip post-solver (:data:`CONTACT` ``noslip_iterations``),
+  which removes the soft model's creep in every friction dimension: the contacts' (the capstan
+  holds) and the hinges' friction loss (a hinge stays inside its friction band).
 
 Only the standard library's XML and NumPy are used here; MuJoCo loads the text.
 """
@@ -49,6 +63,7 @@ from numpy.typing import NDArray
 from tendrilsim.export._chain import rotation_to
 from tendrilsim.export._io import fmt, fmt_vec, xml_text
 from tendrilsim.export._mjcf import _pose
+from tendrilsim.mechanics import DEFAULT_FRICTION, combine_friction
 
 __all__ = [
     "CONTACT",
@@ -65,8 +80,6 @@ FloatArray = NDArray[np.float64]
 #: each link's thickness (y, across the bending plane) as a fraction of its width: the paper's
 #: module (Fig. 11) is a square section, 24 mm by 24 mm
 THICKNESS_RATIO = 1.0
-#: Coulomb coefficient between the modules and a shape that does not give its own
-DEFAULT_FRICTION = 0.5
 #: the largest physics timestep, s (the control period is split into equal steps no longer):
 #: half the contact time constant (``solref``), MuJoCo's stability limit for soft contacts
 MAX_TIMESTEP = 2.0e-3
@@ -80,7 +93,11 @@ CONTACT: dict[str, str] = {
     "solref": "0.004 1",  # time constant 4 ms (= 2 physics steps of 2 ms), critically damped
     "solimp": "0.95 0.99 0.001 0.5 2",
     "solreflimit": "0.004 1",  # the hinge stops
-    "noslip_iterations": "0",
+    # the stops and the hinges' friction loss: impedance near 1, so that a stop holds within
+    # 0.5 deg under the chain's weight and on impact
+    "solimplimit": "0.99 0.9999 0.0005 0.5 2",
+    "noslip_iterations": "20",
+    "noslip_tolerance": "1e-10",
 }
 #: the most bodies nested in one MJCF file (MuJoCo's XML reader: 500 nested elements)
 MAX_DEPTH = 480
@@ -159,6 +176,11 @@ class RobotMJCF:
         ``("table", -1)``.
     timestep : float, s
     steps_per_period : int
+    max_step : float, s
+    payload_body : str or None
+    drives : list of list of str
+        ``drives[j][h]``: the joint equality that holds hinge ``h`` of an ideal module ``j`` at
+        its commanded angle (its ``polycoef[0]``, rad); empty for SMA modules.
     """
 
     xml: str
@@ -170,6 +192,7 @@ class RobotMJCF:
     steps_per_period: int = 1
     max_step: float = MAX_TIMESTEP
     payload_body: str | None = None
+    drives: list[list[str]] = field(default_factory=list)
 
 
 def _link_inertial(body: ET.Element, mass: float, length: float, width: float, z0: float) -> None:
@@ -211,11 +234,21 @@ def _mass_split(mod: Any) -> tuple[float, float, float, float]:
     return mb, zb, mu, min(max(zu_abs - h, 0.0), L - h)
 
 
+def _friction(mu: float) -> str:
+    """A geom's or a pair's friction: sliding ``mu``, MuJoCo's default torsional and rolling."""
+    return fmt_vec([mu, 0.005, 0.0001])
+
+
+def _pair_friction(mu: float) -> str:
+    """A ``<pair>``'s five coefficients: ``mu`` in both tangential directions, then the rest."""
+    return fmt_vec([mu, mu, 0.005, 0.0001, 0.0001])
+
+
 def _shape_geom(world: ET.Element, i: int, spec: Any, reach: float, center: FloatArray) -> str:
     kind = spec.kind
     name = f"{spec.role}{i}"
     mu = float(_attr(spec, ("friction",), DEFAULT_FRICTION))
-    attrs = {"name": name, "class": "shape", "friction": fmt_vec([mu, 0.005, 0.0001])}
+    attrs = {"name": name, "class": "shape", "friction": _friction(mu)}
     T = np.eye(4)
     if kind == "cylinder":
         c = np.asarray(spec.center, dtype=float)
@@ -309,6 +342,7 @@ def robot_mjcf(
         "impratio": CONTACT["impratio"],
         "integrator": CONTACT["integrator"],
         "noslip_iterations": CONTACT["noslip_iterations"],
+        "noslip_tolerance": CONTACT["noslip_tolerance"],
         "ccd_tolerance": "1e-10",
         "ccd_iterations": "100",
     }
@@ -321,8 +355,10 @@ def robot_mjcf(
     default = ET.SubElement(root, "default")
     ET.SubElement(default, "geom", {"solref": CONTACT["solref"], "solimp": CONTACT["solimp"]})
     ET.SubElement(
-        default, "joint", {"armature": fmt(ARMATURE), "solreflimit": CONTACT["solreflimit"]}
-    )
+        default, "joint",
+        {"armature": fmt(ARMATURE), "solreflimit": CONTACT["solreflimit"],
+         "solimplimit": CONTACT["solimplimit"]},
+    )  # fmt: skip
     chain_cls = ET.SubElement(default, "default", {"class": "link"})
     ET.SubElement(
         chain_cls, "geom",
@@ -332,8 +368,7 @@ def robot_mjcf(
     shape_cls = ET.SubElement(default, "default", {"class": "shape"})
     ET.SubElement(
         shape_cls, "geom",
-        {"contype": str(_SHAPE_TYPE), "conaffinity": str(_CHAIN_TYPE), "condim": "3",
-         "rgba": "0.45 0.35 0.25 0.6"},
+        {"contype": "0", "conaffinity": "0", "condim": "3", "rgba": "0.45 0.35 0.25 0.6"},
     )  # fmt: skip
     sens_cls = ET.SubElement(default, "default", {"class": "switch"})
     ET.SubElement(sens_cls, "site", {"type": "box", "rgba": "0.9 0.2 0.2 0.3", "group": "3"})
@@ -355,7 +390,7 @@ def robot_mjcf(
             world, "geom",
             {"name": "table", "class": "shape", "type": "plane",
              "size": fmt_vec([2 * reach, 2 * reach, 0.1 * reach]),
-             "friction": fmt_vec([table.friction, 0.005, 0.0001])},
+             "friction": _friction(table.friction)},
         )  # fmt: skip
         _pose(g, T)
         geoms["table"] = ("table", -1)
@@ -363,6 +398,8 @@ def robot_mjcf(
     joints: list[list[str]] = []
     tendons: list[list[list[str]]] = []
     touch: list[dict[int, list[str]]] = []
+    lie = table is not None and _lies_on(table, B, mods)
+    link_geoms: list[tuple[str, float, int]] = []  # (name, the module's friction, module)
     parent = world
     offset = B.copy()
     qpos: list[float] = []
@@ -378,7 +415,7 @@ def robot_mjcf(
         upper = ET.SubElement(basal, "body", {"name": f"m{j}_upper", "pos": fmt_vec([0, 0, hb])})
         names = []
         damping = float(_attr(mod, ("damping", "hinge_damping"), 0.0))
-        friction = float(_attr(mod, ("friction", "hinge_friction", "frictionloss"), 0.0))
+        friction = float(_attr(mod, ("hinge_friction", "frictionloss"), 0.0))
         for h, axis in zip(range(H), ([0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]), strict=False):
             jn = f"m{j}_h{h}"
             attrs = {"name": jn, "type": "hinge", "axis": fmt_vec(axis),
@@ -390,11 +427,22 @@ def robot_mjcf(
             ET.SubElement(upper, "joint", attrs)
             names.append(jn)
             qpos.append(float(th[j, h]))
+        if lie:
+            r_lie = fmt(r)
+            ET.SubElement(
+                upper, "joint",
+                {"name": f"m{j}_lie", "type": "slide", "axis": "0 1 0",
+                 "range": f"-{r_lie} {r_lie}"},
+            )  # fmt: skip
+            qpos.append(0.0)
         joints.append(names)
         _link_inertial(upper, mu, hu, mod.width, zu)
         for body, ln, elem in ((basal, hb, "basal"), (upper, hu, "upper")):
             gname = f"m{j}_{elem}"
-            attrs = {"name": gname, "class": "link", "size": fmt(r)}
+            mu_link = float(getattr(mod, "friction", DEFAULT_FRICTION))
+            attrs = {"name": gname, "class": "link", "size": fmt(r), "friction": _friction(mu_link)}
+            if not (j == 0 and elem == "basal"):  # the first basal element is welded to the world
+                link_geoms.append((gname, mu_link, j))
             if ln > 0:
                 attrs["fromto"] = fmt_vec([0.0, 0.0, 0.0, 0.0, 0.0, ln])
             else:
@@ -443,6 +491,30 @@ def robot_mjcf(
     # the first basal element is welded to the world, where MuJoCo's parent-child filter stops
     contact = ET.SubElement(root, "contact")
     ET.SubElement(contact, "exclude", {"body1": "m0_basal", "body2": "m0_upper"})
+    shape_mu = [
+        (name, float(table.friction) if who[0] == "table" else float(
+            _attr(scenario.support[who[1]], ("friction",), DEFAULT_FRICTION)), who[0] == "table")
+        for name, who in geoms.items()
+        if who[0] in ("support", "table")
+    ]  # fmt: skip
+    for gname, mu_link, _ in link_geoms:
+        for sname, mu_shape, is_table in shape_mu:
+            mu = mu_shape if is_table else float(combine_friction(mu_link, mu_shape))
+            ET.SubElement(
+                contact, "pair",
+                {"geom1": gname, "geom2": sname, "condim": "3", "friction": _pair_friction(mu),
+                 "solref": CONTACT["solref"], "solimp": CONTACT["solimp"]},
+            )  # fmt: skip
+    if len({mu for _, mu, _ in link_geoms}) > 1:  # modules of different friction meet
+        for a, (ga, mua, ja) in enumerate(link_geoms):
+            for gb, mub, jb in link_geoms[a + 1 :]:
+                if mua != mub and abs(ja - jb) > 1:
+                    mu = float(combine_friction(mua, mub))
+                    ET.SubElement(
+                        contact, "pair",
+                        {"geom1": ga, "geom2": gb, "condim": "3", "friction": _pair_friction(mu),
+                         "solref": CONTACT["solref"], "solimp": CONTACT["solimp"]},
+                    )  # fmt: skip
     ten = ET.SubElement(root, "tendon")
     act = ET.SubElement(root, "actuator")
     for j, mod in enumerate(mods):
@@ -460,6 +532,20 @@ def robot_mjcf(
                     fx, "joint", {"joint": joints[j][hh], "coef": fmt(sign * mod.lever_arm)}
                 )
                 ET.SubElement(act, "motor", {"name": name, "tendon": name, "gear": "1"})
+    drives: list[list[str]] = []
+    eq = None
+    for j, mod in enumerate(mods):
+        if getattr(mod.actuator, "model", "sma") != "ideal":
+            drives.append([])
+            continue
+        eq = ET.SubElement(root, "equality") if eq is None else eq
+        drives.append([f"{jn}_drive" for jn in joints[j]])
+        for jn, q in zip(joints[j], th[j], strict=True):
+            ET.SubElement(
+                eq, "joint",
+                {"name": f"{jn}_drive", "joint1": jn, "polycoef": fmt_vec([q, 0, 0, 0, 0]),
+                 "solref": CONTACT["solreflimit"], "solimp": CONTACT["solimplimit"]},
+            )  # fmt: skip
     sens = ET.SubElement(root, "sensor")
     for j in range(n):
         for side in sorted(touch[j]):
@@ -470,7 +556,17 @@ def robot_mjcf(
     return RobotMJCF(
         xml=xml_text(root, comment), joints=joints, tendons=tendons, touch=touch, geoms=geoms,
         timestep=dt, steps_per_period=k, payload_body=payload_body, max_step=max_step,
+        drives=drives,
     )  # fmt: skip
+
+
+def _lies_on(table: Any, base: FloatArray, mods: Any) -> bool:
+    """Whether a planar chain lies on the table: 2d modules, the table's normal along the
+    hinges' axis (the base's y) — the chain's bodies then slide on it along that normal."""
+    if any(getattr(m, "dof", "2d") != "2d" for m in mods):
+        return False
+    n = np.asarray(table.unit_normal, dtype=float)
+    return abs(float(n @ np.asarray(base, dtype=float)[:3, 1])) > 1.0 - 1e-9
 
 
 def spring_element(actuator: Any) -> Any:

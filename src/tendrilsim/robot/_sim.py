@@ -457,7 +457,8 @@ class RobotSimulator:
         for k in range(steps):
             pressed = es.pressed
             st.touching = pressed
-            info = {c.module: c for c in es.contacts if c.side != 0}
+            # the shape each pressed switch meets (a lateral contact with a support or obstacle)
+            info = {c.module: c for c in es.contacts if c.side != 0 and c.support >= 0}
             commands: list[Command] = []
             for j in np.nonzero(pressed & ~pressed_prev)[0]:
                 c = info[int(j)]

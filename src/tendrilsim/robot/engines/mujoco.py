@@ -43,7 +43,7 @@ from tendrilsim.robot.engines._protocol import (
     SpringSet,
 )
 
-__all__ = ["SLIP_SPEED", "MujocoEngine", "import_mujoco"]
+__all__ = ["SETTLE_SPEED", "SLIP_SPEED", "MujocoEngine", "import_mujoco"]
 
 FloatArray = NDArray[np.float64]
 
@@ -55,6 +55,9 @@ _LINEAR_RTOL = 1e-9
 #: a hinge counts as moved when it turns more than this in a control period, rad: MuJoCo's soft
 #: contacts creep under a static load (about 2e-5 rad/s on the pole example), which is rest
 _MOVE_TOL = 1e-4
+#: the chain has settled when its kinetic energy is below ``M v^2 / 2`` for this speed ``v``
+#: (m/s), ``M`` the mass of the chain and the payload: on average slower than 1 mm/s
+SETTLE_SPEED = 1.0e-3
 
 
 def import_mujoco() -> Any:
@@ -85,12 +88,11 @@ class MujocoEngine:
         self.sim = simulator
         self.sc = simulator.sc
         self.n, self.H = int(simulator.n), int(simulator.H)
-        for j, m in enumerate(self.sc.robot.modules):
-            if m.actuator.model != "sma":
-                raise InputError(
-                    f"robot.module[{j}].actuator.model = 'ideal' has no force for the mujoco "
-                    "engine to apply; use model = 'sma' or engine = 'kinematic'"
-                )
+        mods = self.sc.robot.modules
+        self._ideal = np.array([m.actuator.model == "ideal" for m in mods], dtype=bool)
+        self._rate = np.array(
+            [float(m.actuator.rate) if m.actuator.model == "ideal" else 0.0 for m in mods]
+        )
         self.model: Any = None
         self.data: Any = None
         self.spec: RobotMJCF | None = None
@@ -127,7 +129,6 @@ class MujocoEngine:
         self._geom_owner: dict[int, tuple[Any, Any]] = {
             m.geom(nm).id: who for nm, who in self.spec.geoms.items()
         }
-        self._geom_friction = {gid: float(m.geom_friction[gid, 0]) for gid in self._geom_owner}
         self._touch: list[dict[int, list[int]]] = [
             {
                 side: [int(m.sensor_adr[m.sensor(f"{s}_touch").id]) for s in sites]
@@ -136,16 +137,25 @@ class MujocoEngine:
             for sides in self.spec.touch
         ]
         self._payload = -1 if self.spec.payload_body is None else m.body(self.spec.payload_body).id
+        # ideal actuators: the joint equality of each hinge and its commanded angle (rad)
+        self._drive = np.array(
+            [[m.equality(nm).id for nm in hs] if hs else [-1] * self.H for hs in self.spec.drives],
+            dtype=np.int64,
+        ).reshape(self.n, self.H)
+        self._goal = np.asarray(theta, dtype=float).reshape(self.n, self.H).copy()
+        self._ideal_ten = np.broadcast_to(self._ideal[:, None, None], (self.n, self.H, 2)).ravel()
+        # the chain's mass (and the payload's): the kinetic-energy bound of a settled chain
+        self._mass = float(np.sum(m.body_mass))
         self._basal = np.array([m.body(f"m{j}_basal").id for j in range(self.n)], dtype=np.int64)
-        self._shape_geoms = [
-            gid for gid, who in self._geom_owner.items() if isinstance(who[0], str)
-        ]
+        # what the switches sense: the supports and obstacles (not the table, not the chain)
+        self._shape_geoms = [gid for gid, who in self._geom_owner.items() if who[0] == "support"]
         self._sensing = [
             [m.geom(f"m{j}_basal").id]
             + ([m.geom(f"m{j}_upper").id] if md.sensors.span == "body" else [])
             for j, md in enumerate(self.sc.robot.modules)
         ]
         self._thr = np.array([float(md.sensors.threshold) for md in self.sc.robot.modules])
+        self._span_body = [md.sensors.span == "body" for md in self.sc.robot.modules]
         self._stop = np.array([float(md.limit_angle) for md in self.sc.robot.modules])
         self.data.qpos[self._qadr] = np.asarray(theta, dtype=float).ravel()
         self._forward()
@@ -160,6 +170,11 @@ class MujocoEngine:
         mj.mj_forward(m, self.data)
         m.opt.enableflags &= ~energy
         m.opt.disableflags |= sensor  # the touch sensors are read once per control period
+
+    @property
+    def settled_energy(self) -> float:
+        """Kinetic energy below which the chain has settled, J: ``M SETTLE_SPEED^2 / 2``."""
+        return 0.5 * self._mass * SETTLE_SPEED**2
 
     @property
     def timestep(self) -> float:
@@ -185,26 +200,45 @@ class MujocoEngine:
         h, k = physics_timestep(dt, self.spec.max_step)
         m.opt.timestep = h
         before = self.theta()
-        if springs.element is None:
-            raise InputError("the mujoco engine needs the springs' force element (SMA springs)")
-        linear = self._linear(springs)
         ten, act = self._ten.ravel(), self._act.ravel()
-        if linear is not None:
+        # ideal actuators: the commanded angle turns at the rate while one side is driven
+        turn = np.zeros((self.n, self.H))
+        if np.any(self._ideal):
+            on = springs.drive > 0
+            turn = np.where(on[..., 0] & ~on[..., 1], 1.0, np.where(on[..., 1] & ~on[..., 0],
+                                                                    -1.0, 0.0))  # fmt: skip
+            turn = turn * (self._rate * self._ideal)[:, None]
+        stop = self._stop[:, None]
+        turning = bool(np.any(turn != 0.0))
+        linear = None if springs.element is None else self._linear(springs)
+        if springs.element is None:  # ideal actuators only: no springs
+            m.tendon_stiffness[ten] = 0.0
+            d.ctrl[act] = 0.0
+        elif linear is not None:
             K, rest = linear
-            m.tendon_stiffness[ten] = K.ravel()
+            K = np.where(self._ideal_ten, 0.0, K.ravel())
+            m.tendon_stiffness[ten] = K
             L0 = springs.mounted_length.ravel()
             m.tendon_lengthspring[ten, 0] = rest.ravel() - L0
             m.tendon_lengthspring[ten, 1] = rest.ravel() - L0
             d.ctrl[act] = 0.0
+        else:
+            m.tendon_stiffness[ten] = 0.0
+        if (linear is not None or springs.element is None) and not turning:
             mj.mj_step(m, d, nstep=k)
             self.mode_steps["tendon"] += k
         else:
-            m.tendon_stiffness[ten] = 0.0
+            eqs = self._drive[self._ideal].ravel()
             for _ in range(k):
-                F = springs.forces(self.theta())
-                d.ctrl[act] = -F.ravel()  # a tension shortens the tendon
+                if springs.element is not None and linear is None:
+                    F = np.where(self._ideal_ten, 0.0, springs.forces(self.theta()).ravel())
+                    d.ctrl[act] = -F  # a tension shortens the tendon
+                if turning:
+                    self._goal = np.clip(self._goal + turn * h, -stop, stop)
+                    m.eq_data[eqs, 0] = self._goal[self._ideal].ravel()
                 mj.mj_step(m, d)
-            self.mode_steps["element"] += k
+            self.mode_steps["element" if linear is None and springs.element is not None
+                            else "tendon"] += k  # fmt: skip
         self.steps_total += k
         self._forward()
         st = self._state(before, k)
@@ -281,6 +315,7 @@ class MujocoEngine:
         adr = np.asarray(d.contact.efc_address[:ncon])
         excl = np.asarray(d.contact.exclude[:ncon])
         dims = np.asarray(d.contact.dim[:ncon])
+        mus = np.asarray(d.contact.friction[:ncon]).reshape(-1, 5)[:, 0]
         efc_vel = np.asarray(d.efc_vel[:nefc])
         self._Rb = np.asarray(d.xmat[self._basal]).reshape(n, 3, 3)
         for i in range(ncon):
@@ -299,7 +334,7 @@ class MujocoEngine:
             # MuJoCo's relative tangential velocity at the contact (its friction rows' J v)
             a0 = int(adr[i])
             v_t = math.hypot(*efc_vel[a0 + 1 : a0 + int(dims[i])]) if dims[i] > 1 else 0.0
-            mu = min(self._geom_friction.get(g1, 1.0), self._geom_friction.get(g2, 1.0))
+            mu = float(mus[i])  # the pair's (the scenario's combined) coefficient
             for own, other, sgn in ((o1, o2, -1.0), (o2, o1, 1.0)):
                 if isinstance(own[0], str):
                     continue  # a shape or the table
@@ -347,7 +382,7 @@ class MujocoEngine:
                         self._reach[j] = (sid, ft6[:3].copy(), toward.copy())
         # a switch pressed by reach (no force yet) is reported as a contact carrying nothing, so
         # that the loop knows the shape, point and normal it met
-        lateral = {c.module for c in contacts if c.side != 0}
+        lateral = {c.module for c in contacts if c.side != 0 and c.support >= 0}
         for jj in np.nonzero(pressed)[0]:
             reach = self._reach[int(jj)]
             if int(jj) not in lateral and reach is not None:
@@ -361,21 +396,30 @@ class MujocoEngine:
                         normal=-u, normal_force=0.0,
                     )
                 )  # fmt: skip
+        # a switch is pressed by a support (not by the table or the chain, which its touch
+        # sensor also feels): the reach above, or a support's force on a lateral side of a
+        # sensing link
+        for c in contacts:
+            if (c.support >= 0 and c.side != 0 and c.normal_force > 0 and not pressed[c.module]
+                    and (c.element == "basal" or self._span_body[c.module])):  # fmt: skip
+                pressed[c.module] = True
+                side_of[c.module] = c.side
         touch = np.asarray(d.sensordata)
         readings: list[dict[int, float]] = []
         for j in range(n):
             rd = {sd: float(sum(touch[q] for q in adrs)) for sd, adrs in self._touch[j].items()}
             readings.append(rd)
-            for sd, val in rd.items():
-                if val > 0 and not pressed[j]:
-                    pressed[j] = True
-                    side_of[j] = sd
         # torques about every hinge
         con_rows = is_contact & np.isin(eid, np.nonzero(~table_con)[0]) if nefc else is_contact
         tab_rows = is_contact & np.isin(eid, np.nonzero(table_con)[0]) if nefc else is_contact
         grav, pay = self._gravity()
+        drive = (
+            self._jt(etype == int(mj.mjtConstraint.mjCNSTR_EQUALITY))
+            if np.any(self._ideal) else np.zeros((n, H))
+        )  # fmt: skip
         torques = {
-            "spring": (d.qfrc_spring[self._dadr] + d.qfrc_actuator[self._dadr]).reshape(n, H),
+            "spring": (d.qfrc_spring[self._dadr] + d.qfrc_actuator[self._dadr]).reshape(n, H)
+            + drive,
             "gravity": grav,
             "payload": pay,
             "table": self._jt(tab_rows),
@@ -414,7 +458,9 @@ class MujocoEngine:
         return EngineState(
             theta=theta.copy(), base=self.base.copy(), contacts=contacts, pressed=pressed,
             side=side_of, torques=torques, blocked=blocked, at_stop=at_stop,
-            moved=bool(np.max(np.abs(theta - before), initial=0.0) > _MOVE_TOL), info=info,
+            moved=bool(np.max(np.abs(theta - before), initial=0.0) > _MOVE_TOL
+                       or info["kinetic_energy"] > self.settled_energy),
+            info=info,
         )  # fmt: skip
 
     def summary_info(self) -> dict[str, Any]:
