@@ -134,8 +134,10 @@ def test_the_mjcf_loads_with_links_hinges_springs_switches_shapes_and_the_table(
     assert m.geom("table").friction[0] == pytest.approx(0.3)
     # every link meets every shape through an explicit pair with the scenario's coefficient: the
     # table's 0.3 as it is, the support's 0.5 combined with the modules' 0.5 (2 ab / (a + b))
-    pairs = {frozenset((m.geom(int(a)).name, m.geom(int(b)).name)): float(f[0])
-             for a, b, f in zip(m.pair_geom1, m.pair_geom2, m.pair_friction, strict=True)}
+    pairs = {
+        frozenset((m.geom(int(a)).name, m.geom(int(b)).name)): float(f[0])
+        for a, b, f in zip(m.pair_geom1, m.pair_geom2, m.pair_friction, strict=True)
+    }
     assert set(pairs) == {frozenset((g, s)) for g in ("m0_upper", "m1_basal", "m1_upper")
                           for s in ("support0", "table")}  # fmt: skip
     assert all(mu == pytest.approx(0.3 if "table" in k else 0.5) for k, mu in pairs.items())
