@@ -491,12 +491,13 @@ def robot_mjcf(
     # the first basal element is welded to the world, where MuJoCo's parent-child filter stops
     contact = ET.SubElement(root, "contact")
     ET.SubElement(contact, "exclude", {"body1": "m0_basal", "body2": "m0_upper"})
-    shape_mu = [
-        (name, float(table.friction) if who[0] == "table" else float(
-            _attr(scenario.support[who[1]], ("friction",), DEFAULT_FRICTION)), who[0] == "table")
+    shape_mu: list[tuple[str, float, bool]] = [
+        (name, float(_attr(scenario.support[who[1]], ("friction",), DEFAULT_FRICTION)), False)
         for name, who in geoms.items()
-        if who[0] in ("support", "table")
-    ]  # fmt: skip
+        if who[0] == "support"
+    ]
+    if table is not None:
+        shape_mu.append(("table", float(table.friction), True))
     for gname, mu_link, _ in link_geoms:
         for sname, mu_shape, is_table in shape_mu:
             mu = mu_shape if is_table else float(combine_friction(mu_link, mu_shape))
