@@ -137,3 +137,79 @@ def test_ideal_actuators_turn_at_their_rate_to_the_stop(gravity: str) -> None:
         assert float(a[-1]) == pytest.approx(17.0, abs=0.05), engine
         out[engine] = r.summary["outcome"]
     assert out["mujoco"] == out["kinematic"]
+
+
+def _capstan_slide(mu: float, wrap: float, ratio: float, seconds: float = 0.2) -> float:
+    """How far (m) the held end of a chain wrapped ``wrap`` round a pole slides in ``seconds``
+    when it is held with 1 N and its other end pulled with ``ratio exp(mu wrap)`` N.
+
+    The scene is the engine's own MJCF (:func:`robot_mjcf`: its links, the contact pairs with
+    the combined friction, its contact settings): modules 1 mm long and 0.6 mm wide (issue 19's
+    trial) wrapped as a regular polygon whose edges touch a 20 mm pole, the module's and the
+    pole's friction both ``mu`` (combined: ``mu``), gravity off. Two edits make it a rope: the
+    first basal element gets a free joint (it is welded to the world in a robot) and the springs
+    no stiffness (the hinges turn freely); the physics step is 0.5 ms.
+    """
+    import xml.etree.ElementTree as ET
+
+    import mujoco
+
+    from tendrilsim.export._robot_mjcf import robot_mjcf
+
+    L, r, R, nt, dt = 1e-3, 0.3e-3, 20e-3, 4, 5e-4
+    na = max(2, round(wrap / (2.0 * math.atan(L / (2.0 * (R + r))))))
+    delta = wrap / na  # each arc hinge turns by delta; the edges' middles at R + r from the axis
+    n = 2 * nt + na
+    data = {
+        "robot": {"modules": n, "control_period": "100 ms", "engine": "mujoco",
+                  "module": {"length": f"{L} m", "hinge": f"{L / 2} m", "width": f"{2 * r} m",
+                             "mass": "1e-4 kg", "limit_angle": "30 deg", "friction": mu,
+                             "hinge_damping": "1e-5 N*m*s/rad"}},
+        "circumnutation": {"mode": "2d", "cone_angle": "5 deg", "period": "60 s"},
+        "world": {"gravity": "0 m/s^2"},
+        # the first arc hinge at z = L/2 + nt L; the edge before it ends there, its middle at the
+        # pole's centre height, R + r from the axis
+        "support": [{"kind": "cylinder", "center": [f"{R + r} m", "0 m", f"{nt * L} m"],
+                     "axis": [0, 1, 0], "radius": f"{R} m", "friction": mu}],
+    }  # fmt: skip
+    th = np.zeros((n, 1))
+    th[nt : nt + na, 0] = delta
+    root = ET.fromstring(robot_mjcf(robot_scenario_from_dict(data), np.eye(4), th).xml)
+    key = root.find("keyframe")
+    assert key is not None
+    root.remove(key)
+    hold = root.find(".//body[@name='m0_basal']")
+    assert hold is not None
+    hold.insert(0, ET.Element("freejoint", {"name": "hold"}))
+    m = mujoco.MjModel.from_xml_string(ET.tostring(root, encoding="unicode"))
+    pair = next(i for i in range(m.npair) if "support0" in (
+        m.geom(int(m.pair_geom1[i])).name, m.geom(int(m.pair_geom2[i])).name))  # fmt: skip
+    assert m.pair_friction[pair, 0] == pytest.approx(mu)
+    m.tendon_stiffness[:] = 0.0
+    m.opt.timestep = dt
+    d = mujoco.MjData(m)
+    for j in range(n):
+        d.qpos[m.jnt_qposadr[m.joint(f"m{j}_h0").id]] = th[j, 0]
+    mujoco.mj_forward(m, d)
+    first, last = m.body("m0_basal").id, m.body(f"m{n - 1}_upper").id
+    x0 = d.xpos[first].copy()
+    steps = round(seconds / dt)
+    for k in range(steps):
+        ramp = min(1.0, k / (0.2 * steps))
+        d.xfrc_applied[last, :3] = ramp * ratio * math.exp(mu * wrap) * np.array(
+            [math.sin(wrap), 0.0, math.cos(wrap)])  # fmt: skip
+        d.xfrc_applied[first, :3] = ramp * np.array([0.0, 0.0, -1.0])
+        mujoco.mj_step(m, d)
+    return float(np.linalg.norm(d.xpos[first] - x0))
+
+
+@pytest.mark.parametrize("mu", [0.2, 0.5])
+@pytest.mark.parametrize("wrap", [math.pi / 2, math.pi])
+def test_the_engines_chain_holds_0_9_and_slips_at_1_1_times_the_capstan_load(
+    mu: float, wrap: float
+) -> None:
+    # Euler-Eytelwein: a wrap holds while T_load <= exp(mu theta) T_tip. At 0.9 x the held end
+    # moves less than 1 mm in 0.2 s (the chain settling on the pole: 0.43, 0.29, 0.27 mm after
+    # 0.2, 0.4, 0.8 s at mu 0.5, 180 deg, no creep), at 1.1 x it runs off (> 0.5 m)
+    assert _capstan_slide(mu, wrap, 0.9) < 1e-3
+    assert _capstan_slide(mu, wrap, 1.1) > 0.5
