@@ -126,13 +126,21 @@ def main() -> None:
 
 
 def mujoco_vs_kinematic(base: object, runs: int) -> None:
-    """``examples/robot_pole.toml`` with the ``mujoco`` engine against the ``kinematic`` one
+    """``examples/robot_pole.toml`` (its hinges damped by MuJoCo's default pin damping) and
+    ``examples/mujoco_robot_pole.toml`` with the ``mujoco`` engine against the ``kinematic`` one
     (its default hinge), run in turns; skipped without MuJoCo."""
     try:
         import mujoco  # noqa: F401
     except ImportError:
         print("mujoco engine: MuJoCo not installed (pip install 'tendrilsim[physics]'): skipped")
         return
+    examples = Path(__file__).resolve().parents[1] / "examples"
+    for sc in (base, load_robot_scenario(examples / "mujoco_robot_pole.toml")):
+        _mujoco_rows(sc, runs)
+
+
+def _mujoco_rows(base: object, runs: int) -> None:
+    """One file's MuJoCo rows: the physics step, each engine's steps, outcome and times."""
     from tendrilsim.export._robot_mjcf import physics_timestep, stable_step
     from tendrilsim.robot import RobotScenario
 
@@ -168,8 +176,8 @@ def mujoco_vs_kinematic(base: object, runs: int) -> None:
             f"({len(whole[e])} runs)"
         )
     print(
-        f"  mujoco / kinematic: {med['mujoco'] / med['kinematic']:.2f} per run, "
-        f"{med_step['mujoco'] / med_step['kinematic']:.2f} per control step (target <= 2)"
+        f"  mujoco / kinematic: {med['mujoco'] / med['kinematic']:.2f} per run (target <= 2), "
+        f"{med_step['mujoco'] / med_step['kinematic']:.2f} per control step"
     )
 
 

@@ -68,6 +68,7 @@ from tendrilsim.mechanics import DEFAULT_FRICTION, combine_friction
 __all__ = [
     "CONTACT",
     "DEFAULT_FRICTION",
+    "PIN_DAMPING",
     "THICKNESS_RATIO",
     "RobotMJCF",
     "physics_timestep",
@@ -80,6 +81,13 @@ FloatArray = NDArray[np.float64]
 #: each link's thickness (y, across the bending plane) as a fraction of its width: the paper's
 #: module (Fig. 11) is a square section, 24 mm by 24 mm
 THICKNESS_RATIO = 1.0
+#: viscous damping of a hinge whose file gives no ``hinge_damping``, N m s/rad: the paper's pin
+#: joint (a pin in a printed bore) is not characterised in the paper; this is an estimate, about
+#: five times the critical damping ``2 sqrt(2 a^2 k_M I)`` of one cold upper element of the
+#: paper's module (0.0019 N m s/rad, ``I`` = 4.0e-5 kg m^2 about the hinge), so that a module
+#: that hangs free stops swinging within seconds and a run under gravity settles
+#: (``examples/robot_pole.toml``)
+PIN_DAMPING = 0.01
 #: the largest physics timestep, s (the control period is split into equal steps no longer):
 #: half the contact time constant (``solref``), MuJoCo's stability limit for soft contacts
 MAX_TIMESTEP = 2.0e-3
@@ -415,6 +423,8 @@ def robot_mjcf(
         upper = ET.SubElement(basal, "body", {"name": f"m{j}_upper", "pos": fmt_vec([0, 0, hb])})
         names = []
         damping = float(_attr(mod, ("damping", "hinge_damping"), 0.0))
+        if not getattr(mod, "damping_written", True):
+            damping = PIN_DAMPING
         friction = float(_attr(mod, ("hinge_friction", "frictionloss"), 0.0))
         for h, axis in zip(range(H), ([0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]), strict=False):
             jn = f"m{j}_h{h}"

@@ -118,6 +118,10 @@ class ModuleSpec(_Frozen):
     hinge_friction: float = 0.0
     hinge_damping: float = 0.0
     friction: float = DEFAULT_FRICTION
+    #: whether the file gave ``hinge_damping``: where it did not, the MuJoCo engine gives the
+    #: paper's pin joint its estimated damping (``tendrilsim.export._robot_mjcf.PIN_DAMPING``);
+    #: the statics' balances do not depend on damping
+    damping_written: bool = True
 
     @property
     def center(self) -> float:
@@ -515,6 +519,7 @@ def _module(r: _Reader, raw: Any, path: str) -> ModuleSpec | None:
         limit_angle=limit, lever_arm=lever, actuator=act,
         sensors=SensorSpec(span=span, threshold=thr),  # type: ignore[arg-type]
         mass_center=center, hinge_friction=fric, hinge_damping=damp, friction=mu,
+        damping_written="hinge_damping" in raw,
     )  # fmt: skip
 
 
