@@ -213,3 +213,32 @@ def test_the_engines_chain_holds_0_9_and_slips_at_1_1_times_the_capstan_load(
     # 0.2, 0.4, 0.8 s at mu 0.5, 180 deg, no creep), at 1.1 x it runs off (> 0.5 m)
     assert _capstan_slide(mu, wrap, 0.9) < 1e-3
     assert _capstan_slide(mu, wrap, 1.1) > 0.5
+
+
+def test_a_chain_longer_than_the_xml_reader_takes_is_nested_in_segments() -> None:
+    # MuJoCo's XML reader takes 500 nested elements (240 modules of two bodies); the engine's
+    # model nests longer chains segment by segment (MjSpec): 300 modules, two segments. Its pose
+    # is ModuleChain's (the kinematic engine's) to 1e-12 m, and a control period runs
+    import types
+
+    from tendrilsim.robot import ModuleChain
+    from tendrilsim.robot.engines.mujoco import MujocoEngine
+
+    n = 300
+    data = _free(mass="0.001 kg", hinge_damping="0.002 N*m*s/rad")
+    data["robot"]["modules"] = n
+    sc = robot_scenario_from_dict(data, units_required=True)
+    eng = MujocoEngine(types.SimpleNamespace(sc=sc, n=n, H=1))
+    theta = np.full((n, 1), 0.001)
+    st = eng.start(0.0, np.eye(4), theta)
+    m = eng.model
+    assert m.nbody == 1 + 2 * n and m.njnt == n
+    first = m.body(eng.spec.name(240, "m240_basal")).id
+    assert m.body_parentid[first] == m.body("m239_upper").id
+    mods = sc.robot.modules
+    chain = ModuleChain([md.length for md in mods], [md.hinge for md in mods],
+                        [md.width / 2 for md in mods], 1)  # fmt: skip
+    frames = chain.frames(np.eye(4), theta)
+    ids = [m.body(eng.spec.name(j, f"m{j}_basal")).id for j in range(n)]
+    np.testing.assert_allclose(eng.data.xpos[ids], frames[0 : 2 * n : 2, :3, 3], atol=1e-12)
+    np.testing.assert_allclose(st.theta, theta, atol=1e-15)

@@ -184,6 +184,11 @@ class RobotMJCF:
         ``("table", -1)``.
     timestep : float, s
     steps_per_period : int
+    cuts : list of (str, str)
+        A chain in segments: each segment's first body and the body it is nested under.
+    prefixes : list of str
+        Per module, what the compiled model puts before its bodies', joints', geoms' and
+        sites' names (:meth:`name`; empty but for a chain in segments).
     max_step : float, s
     payload_body : str or None
     drives : list of list of str
@@ -201,6 +206,26 @@ class RobotMJCF:
     max_step: float = MAX_TIMESTEP
     payload_body: str | None = None
     drives: list[list[str]] = field(default_factory=list)
+    cuts: list[tuple[str, str]] = field(default_factory=list)
+    prefixes: list[str] = field(default_factory=list)
+
+    def name(self, j: int, name: str) -> str:
+        """The compiled model's name of module ``j``'s body, joint, geom or site ``name``."""
+        return (self.prefixes[j] if self.prefixes else "") + name
+
+    def compile(self, mj: Any) -> Any:
+        """The ``MjModel`` (``mj`` the ``mujoco`` module): the text itself, or, for a chain in
+        segments, the text with each segment nested under the body before it (``MjSpec``)."""
+        if not self.cuts:
+            return mj.MjModel.from_xml_string(self.xml)
+        spec = mj.MjSpec.from_string(self.xml)
+        spec.copy_during_attach = True
+        for k, (first, under) in enumerate(self.cuts, start=1):
+            parent = spec.body(_segment_prefix(k - 1) + under)
+            root = spec.body(first)
+            parent.add_frame().attach_body(root, _segment_prefix(k), "")
+            spec.delete(root)
+        return spec.compile()
 
 
 def _link_inertial(body: ET.Element, mass: float, length: float, width: float, z0: float) -> None:
@@ -299,6 +324,7 @@ def robot_mjcf(
     theta: FloatArray | None = None,
     *,
     comment: str | None = None,
+    segments: bool = False,
 ) -> RobotMJCF:
     """The MJCF of a robot scenario with its chain's base at ``base`` (4, 4).
 
@@ -312,6 +338,11 @@ def robot_mjcf(
         Hinge angles written as the keyframe ``start`` (default zeros).
     comment : str, optional
         Put before the root element.
+    segments : bool
+        Allow a chain deeper than MuJoCo's XML reader takes (more than ``MAX_DEPTH / 2``
+        modules): the text then holds the chain in segments of ``MAX_DEPTH / 2`` modules, each
+        under the world, and :meth:`RobotMJCF.compile` nests them (the engine's model; such a
+        text is not a model by itself). False: refuse such a chain (a file to export).
 
     Returns
     -------
@@ -321,12 +352,13 @@ def robot_mjcf(
     mods = rb.modules
     n = len(mods)
     H = mods[0].hinges
-    if 2 * n > MAX_DEPTH:
+    if 2 * n > MAX_DEPTH and not segments:
         from tendrilsim.errors import InputError
 
         raise InputError(
             f"MJCF of a robot: {n} modules nest {2 * n} bodies; MuJoCo's XML reader takes at most "
-            f"500 nested elements, so at most {MAX_DEPTH // 2} modules fit in one file"
+            f"500 nested elements, so at most {MAX_DEPTH // 2} modules fit in one file (the "
+            "mujoco engine runs longer chains)"
         )
     B = np.eye(4) if base is None else np.asarray(base, dtype=float)
     th = np.zeros((n, H)) if theta is None else np.asarray(theta, dtype=float).reshape(n, H)
@@ -411,7 +443,12 @@ def robot_mjcf(
     parent = world
     offset = B.copy()
     qpos: list[float] = []
+    per = MAX_DEPTH // 2
+    cuts: list[tuple[str, str]] = []  # (a segment's first body, the body it belongs under)
     for j, mod in enumerate(mods):
+        if j > 0 and j % per == 0:  # a new segment: under the world until compile() nests it
+            cuts.append((f"m{j}_basal", f"m{j - 1}_upper"))
+            parent = world
         r = 0.5 * mod.width
         thr = float(mod.sensors.threshold)
         span = mod.sensors.span
@@ -567,8 +604,13 @@ def robot_mjcf(
     return RobotMJCF(
         xml=xml_text(root, comment), joints=joints, tendons=tendons, touch=touch, geoms=geoms,
         timestep=dt, steps_per_period=k, payload_body=payload_body, max_step=max_step,
-        drives=drives,
+        drives=drives, cuts=cuts, prefixes=[_segment_prefix(j // per) for j in range(n)],
     )  # fmt: skip
+
+
+def _segment_prefix(k: int) -> str:
+    """Names of segment ``k``'s elements once nested (:meth:`RobotMJCF.compile`)."""
+    return "" if k == 0 else f"s{k}_"
 
 
 def _lies_on(table: Any, base: FloatArray, mods: Any) -> bool:

@@ -105,53 +105,65 @@ class MujocoEngine:
         """Compile the model with the chain's base at ``base`` and the hinges at ``theta``."""
         mj = self.mj
         self.base = np.asarray(base, dtype=float).copy()
-        self.spec = robot_mjcf(self.sc, self.base, theta)
-        self.model = mj.MjModel.from_xml_string(self.spec.xml)
+        self.spec = robot_mjcf(self.sc, self.base, theta, segments=True)
+        self.model = self.spec.compile(mj)
         self.data = mj.MjData(self.model)
         m = self.model
-        self._qadr = np.array(
-            [m.jnt_qposadr[m.joint(nm).id] for hs in self.spec.joints for nm in hs], dtype=np.int64
-        )
-        self._dadr = np.array(
-            [m.jnt_dofadr[m.joint(nm).id] for hs in self.spec.joints for nm in hs], dtype=np.int64
-        )
+        sp = self.spec
         self._jid = np.array(
-            [m.joint(nm).id for hs in self.spec.joints for nm in hs], dtype=np.int64
+            [m.joint(sp.name(j, nm)).id for j, hs in enumerate(sp.joints) for nm in hs],
+            dtype=np.int64,
         )
+        self._qadr = np.asarray(m.jnt_qposadr[self._jid], dtype=np.int64)
+        self._dadr = np.asarray(m.jnt_dofadr[self._jid], dtype=np.int64)
         self._ten = np.array(
-            [[[m.tendon(t).id for t in ps] for ps in hs] for hs in self.spec.tendons],
+            [
+                [[m.tendon(sp.name(j, t)).id for t in ps] for ps in hs]
+                for j, hs in enumerate(sp.tendons)
+            ],
             dtype=np.int64,
         )
         self._act = np.array(
-            [[[m.actuator(t).id for t in ps] for ps in hs] for hs in self.spec.tendons],
+            [
+                [[m.actuator(sp.name(j, t)).id for t in ps] for ps in hs]
+                for j, hs in enumerate(sp.tendons)
+            ],
             dtype=np.int64,
         )
         self._geom_owner: dict[int, tuple[Any, Any]] = {
-            m.geom(nm).id: who for nm, who in self.spec.geoms.items()
+            m.geom(nm if isinstance(who[0], str) else sp.name(int(who[0]), nm)).id: who
+            for nm, who in sp.geoms.items()
         }
         self._touch: list[dict[int, list[int]]] = [
             {
-                side: [int(m.sensor_adr[m.sensor(f"{s}_touch").id]) for s in sites]
+                side: [int(m.sensor_adr[m.sensor(sp.name(j, f"{s}_touch")).id]) for s in sites]
                 for side, sites in sides.items()
             }
-            for sides in self.spec.touch
+            for j, sides in enumerate(sp.touch)
         ]
-        self._payload = -1 if self.spec.payload_body is None else m.body(self.spec.payload_body).id
+        self._payload = (
+            -1 if sp.payload_body is None else m.body(sp.name(self.n - 1, sp.payload_body)).id
+        )
         # ideal actuators: the joint equality of each hinge and its commanded angle (rad)
         self._drive = np.array(
-            [[m.equality(nm).id for nm in hs] if hs else [-1] * self.H for hs in self.spec.drives],
+            [
+                [m.equality(sp.name(j, nm)).id for nm in hs] if hs else [-1] * self.H
+                for j, hs in enumerate(sp.drives)
+            ],
             dtype=np.int64,
         ).reshape(self.n, self.H)
         self._goal = np.asarray(theta, dtype=float).reshape(self.n, self.H).copy()
         self._ideal_ten = np.broadcast_to(self._ideal[:, None, None], (self.n, self.H, 2)).ravel()
         # the chain's mass (and the payload's): the kinetic-energy bound of a settled chain
         self._mass = float(np.sum(m.body_mass))
-        self._basal = np.array([m.body(f"m{j}_basal").id for j in range(self.n)], dtype=np.int64)
+        self._basal = np.array(
+            [m.body(sp.name(j, f"m{j}_basal")).id for j in range(self.n)], dtype=np.int64
+        )
         # what the switches sense: the supports and obstacles (not the table, not the chain)
         self._shape_geoms = [gid for gid, who in self._geom_owner.items() if who[0] == "support"]
         self._sensing = [
-            [m.geom(f"m{j}_basal").id]
-            + ([m.geom(f"m{j}_upper").id] if md.sensors.span == "body" else [])
+            [m.geom(sp.name(j, f"m{j}_basal")).id]
+            + ([m.geom(sp.name(j, f"m{j}_upper")).id] if md.sensors.span == "body" else [])
             for j, md in enumerate(self.sc.robot.modules)
         ]
         self._thr = np.array([float(md.sensors.threshold) for md in self.sc.robot.modules])
