@@ -232,7 +232,8 @@ def test_a_chain_longer_than_the_xml_reader_takes_is_nested_in_segments() -> Non
     theta = np.full((n, 1), 0.001)
     st = eng.start(0.0, np.eye(4), theta)
     m = eng.model
-    assert m.nbody == 1 + 2 * n and m.njnt == n
+    assert m.nbody == 1 + 2 * n and m.njnt == n and m.ntendon == 2 * n and m.nsensor == 2 * n
+    assert m.npair == 2 * n - 1  # every link but the welded first one, with the post
     first = m.body(eng.spec.name(240, "m240_basal")).id
     assert m.body_parentid[first] == m.body("m239_upper").id
     mods = sc.robot.modules
