@@ -243,3 +243,22 @@ def test_a_chain_longer_than_the_xml_reader_takes_is_nested_in_segments() -> Non
     ids = [m.body(eng.spec.name(j, f"m{j}_basal")).id for j in range(n)]
     np.testing.assert_allclose(eng.data.xpos[ids], frames[0 : 2 * n : 2, :3, 3], atol=1e-12)
     np.testing.assert_allclose(st.theta, theta, atol=1e-15)
+
+
+def test_a_run_ends_with_a_verdict_once_the_chain_has_settled() -> None:
+    # one module under a sideways 1 g, heated for 40 s: with the default pin damping (the file
+    # gives none) it settles and the run ends tail = 1 s after the heating, with a verdict; an
+    # undamped hinge swings for ever (MuJoCo keeps its energy) and the run ends unfinished
+    from tendrilsim.export._robot_mjcf import PIN_DAMPING
+    from tendrilsim.robot.engines.mujoco import SETTLE_SPEED
+
+    assert PIN_DAMPING == 0.01 and SETTLE_SPEED == 1e-3
+    ends = {}
+    for damping in (None, "0 N*m*s/rad"):
+        data = _free(**({} if damping is None else {"hinge_damping": damping}))
+        data["world"] = {"gravity": ["9.80665 m/s^2", "0 m/s^2", "0 m/s^2"]}
+        data["robot"]["duration"] = "60 s"
+        r = _run(data)
+        ends[damping] = (r.summary["outcome"], float(r.time[-1] - r.summary["search_end"]))
+    assert ends[None][0] not in ("unfinished", "") and ends[None][1] == pytest.approx(41.0)
+    assert ends["0 N*m*s/rad"] == ("unfinished", pytest.approx(60.0))
