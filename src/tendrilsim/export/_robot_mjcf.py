@@ -440,6 +440,7 @@ def robot_mjcf(
     touch: list[dict[int, list[str]]] = []
     lie = table is not None and _lies_on(table, B, mods)
     link_geoms: list[tuple[str, float, int]] = []  # (name, the module's friction, module)
+    chain_geoms: list[tuple[str, float, int]] = []  # (name, friction, its rigid body)
     parent = world
     offset = B.copy()
     qpos: list[float] = []
@@ -490,6 +491,8 @@ def robot_mjcf(
             attrs = {"name": gname, "class": "link", "size": fmt(r), "friction": _friction(mu_link)}
             if not (j == 0 and elem == "basal"):  # the first basal element is welded to the world
                 link_geoms.append((gname, mu_link, j))
+            # the rigid body it moves with: 0 the world, w the upper element of module w - 1
+            chain_geoms.append((gname, mu_link, j if elem == "basal" else j + 1))
             if ln > 0:
                 attrs["fromto"] = fmt_vec([0.0, 0.0, 0.0, 0.0, 0.0, ln])
             else:
@@ -553,10 +556,15 @@ def robot_mjcf(
                 {"geom1": gname, "geom2": sname, "condim": "3", "friction": _pair_friction(mu),
                  "solref": CONTACT["solref"], "solimp": CONTACT["solimp"]},
             )  # fmt: skip
-    if len({mu for _, mu, _ in link_geoms}) > 1:  # modules of different friction meet
-        for a, (ga, mua, ja) in enumerate(link_geoms):
-            for gb, mub, jb in link_geoms[a + 1 :]:
-                if mua != mub and abs(ja - jb) > 1:
+    if len({mu for _, mu, _ in chain_geoms}) > 1:  # modules of different friction meet
+        # the pairs MuJoCo's filters let meet: rigid bodies neither the same nor parent and
+        # child (a child of the world is not filtered, but m0_basal and m0_upper are excluded)
+        for a, (ga, mua, wa) in enumerate(chain_geoms):
+            for gb, mub, wb in chain_geoms[a + 1 :]:
+                meet = abs(wa - wb) > 1 or (
+                    min(wa, wb) == 0 and max(wa, wb) == 1 and "m0_upper" not in (ga, gb)
+                )
+                if mua != mub and meet:  # fmt: skip
                     mu = float(combine_friction(mua, mub))
                     ET.SubElement(
                         contact, "pair",
