@@ -265,34 +265,36 @@ def test_a_run_ends_with_a_verdict_once_the_chain_has_settled() -> None:
 
 
 def test_modules_of_different_friction_meet_with_the_combined_coefficient() -> None:
-    # four modules of friction 0.2, 0.5, 0.8, 0.8 folded back onto themselves: module 0's basal
-    # element meets module 1's with 2 (0.2)(0.5) / 0.7 = 0.2857 (the explicit pair replaces
-    # MuJoCo's max, 0.5); links that MuJoCo's filters keep apart (one rigid body, or parent and
-    # child) get no pair
+    # five 30 mm modules of friction 0.2, 0.5, 0.8, 0.8, 0.8 curled back onto themselves: module
+    # 4 meets module 0 with 2 (0.2)(0.8) / 1.0 = 0.32 (explicit pairs, in place of MuJoCo's max,
+    # 0.8); links that MuJoCo's filters keep apart (one rigid body, or parent and child) get none
     import mujoco
 
     from tendrilsim.export._robot_mjcf import robot_mjcf
     from tendrilsim.mechanics import combine_friction
 
-    mods = [{"friction": mu, "limit_angle": "90 deg", "length": "40 mm", "hinge": "20 mm"}
-            for mu in (0.2, 0.5, 0.8, 0.8)]  # fmt: skip
+    mods = [{"friction": mu, "limit_angle": "90 deg", "length": "30 mm", "hinge": "15 mm"}
+            for mu in (0.2, 0.5, 0.8, 0.8, 0.8)]  # fmt: skip
     sc = robot_scenario_from_dict({
         "robot": {"module": mods, "control_period": "100 ms", "engine": "mujoco"},
         "circumnutation": {"mode": "2d", "cone_angle": "5 deg", "period": "60 s"},
         "world": {"gravity": "0 m/s^2"},
     })  # fmt: skip
-    spec = robot_mjcf(sc, np.eye(4), np.array([[0.0], [1.5], [1.5], [0.0]]))
+    spec = robot_mjcf(sc, np.eye(4), np.array([[0.0], [1.2], [1.2], [1.5], [0.0]]))
     m = mujoco.MjModel.from_xml_string(spec.xml)
     d = mujoco.MjData(m)
     mujoco.mj_resetDataKeyframe(m, d, 0)
     mujoco.mj_forward(m, d)
-    met = {frozenset((m.geom(int(c.geom1)).name, m.geom(int(c.geom2)).name)): float(
-        c.friction[0]) for c in (d.contact[i] for i in range(d.ncon))}  # fmt: skip
-    assert met == {frozenset(("m0_basal", "m1_basal")): pytest.approx(0.2 / 0.7)}
-    assert d.ncon == 2  # the pair's two capsule contacts, MuJoCo's own not added to them
+    met = [(frozenset((m.geom(int(c.geom1)).name, m.geom(int(c.geom2)).name)), float(c.friction[0]))
+           for c in (d.contact[i] for i in range(d.ncon))]  # fmt: skip
+    assert {k for k, _ in met} == {frozenset(("m0_basal", "m4_upper")),
+                                   frozenset(("m0_upper", "m4_upper"))}  # fmt: skip
+    assert all(mu == pytest.approx(0.32) for _, mu in met)
+    assert d.ncon <= 4  # at most two capsule contacts per pair: MuJoCo's own are not added
     pairs = {
         frozenset((m.geom(int(a)).name, m.geom(int(b)).name)): float(f[0])
         for a, b, f in zip(m.pair_geom1, m.pair_geom2, m.pair_friction, strict=True)
     }
     assert frozenset(("m0_upper", "m2_basal")) not in pairs  # one is the other's parent body
+    assert frozenset(("m0_basal", "m1_basal")) not in pairs  # excluded: they share a hinge
     assert pairs[frozenset(("m1_basal", "m3_upper"))] == pytest.approx(combine_friction(0.5, 0.8))

@@ -541,6 +541,8 @@ def robot_mjcf(
     # the first basal element is welded to the world, where MuJoCo's parent-child filter stops
     contact = ET.SubElement(root, "contact")
     ET.SubElement(contact, "exclude", {"body1": "m0_basal", "body2": "m0_upper"})
+    if n > 1:  # the next module's basal element moves with m0_upper: the same filter
+        ET.SubElement(contact, "exclude", {"body1": "m0_basal", "body2": "m1_basal"})
     shape_mu: list[tuple[str, float, bool]] = [
         (name, float(_attr(scenario.support[who[1]], ("friction",), DEFAULT_FRICTION)), False)
         for name, who in geoms.items()
@@ -558,13 +560,10 @@ def robot_mjcf(
             )  # fmt: skip
     if len({mu for _, mu, _ in chain_geoms}) > 1:  # modules of different friction meet
         # the pairs MuJoCo's filters let meet: rigid bodies neither the same nor parent and
-        # child (a child of the world is not filtered, but m0_basal and m0_upper are excluded)
+        # child (module 0's basal element, welded to the world, is excluded from the next body)
         for a, (ga, mua, wa) in enumerate(chain_geoms):
             for gb, mub, wb in chain_geoms[a + 1 :]:
-                meet = abs(wa - wb) > 1 or (
-                    min(wa, wb) == 0 and max(wa, wb) == 1 and "m0_upper" not in (ga, gb)
-                )
-                if mua != mub and meet:  # fmt: skip
+                if mua != mub and abs(wa - wb) > 1:
                     mu = float(combine_friction(mua, mub))
                     ET.SubElement(
                         contact, "pair",
