@@ -55,6 +55,10 @@ _LINEAR_RTOL = 1e-9
 #: a hinge counts as moved when it turns more than this in a control period, rad: MuJoCo's soft
 #: contacts creep under a static load (about 2e-5 rad/s on the pole example), which is rest
 _MOVE_TOL = 1e-4
+#: a stop may be overrun by this much in a period (rad, 0.25 deg) before the period is integrated
+#: again with shorter physics steps, at most STOP_REFINE times (4 times shorter each)
+STOP_TOL = math.radians(0.25)
+STOP_REFINE = 2
 #: the chain has settled when its kinetic energy is below ``M v^2 / 2`` for this speed ``v``
 #: (m/s), ``M`` the mass of the chain and the payload: on average slower than 1 mm/s
 SETTLE_SPEED = 1.0e-3
@@ -98,6 +102,7 @@ class MujocoEngine:
         self.spec: RobotMJCF | None = None
         self.base = np.eye(4)
         self.steps_total = 0
+        self.refined_periods = 0
         self.mode_steps = {"tendon": 0, "element": 0}
 
     # ---------------------------------------------------------------------------------------------
@@ -236,21 +241,45 @@ class MujocoEngine:
             d.ctrl[act] = 0.0
         else:
             m.tendon_stiffness[ten] = 0.0
-        if (linear is not None or springs.element is None) and not turning:
-            mj.mj_step(m, d, nstep=k)
-            self.mode_steps["tendon"] += k
-        else:
-            eqs = self._drive[self._ideal].ravel()
-            for _ in range(k):
-                if springs.element is not None and linear is None:
+        element = springs.element is not None and linear is None
+        eqs = self._drive[self._ideal].ravel()
+        stops = np.broadcast_to(self._stop[:, None], (self.n, self.H)).ravel()
+
+        def integrate(hh: float, kk: int) -> float:
+            """``kk`` steps of ``hh``; the largest overshoot of a stop on the way, rad."""
+            peak = -math.inf
+            for _ in range(kk):
+                if element:
                     F = np.where(self._ideal_ten, 0.0, springs.forces(self.theta()).ravel())
                     d.ctrl[act] = -F  # a tension shortens the tendon
                 if turning:
-                    self._goal = np.clip(self._goal + turn * h, -stop, stop)
+                    self._goal = np.clip(self._goal + turn * hh, -stop, stop)
                     m.eq_data[eqs, 0] = self._goal[self._ideal].ravel()
                 mj.mj_step(m, d)
-            self.mode_steps["element" if linear is None and springs.element is not None
-                            else "tendon"] += k  # fmt: skip
+                peak = max(peak, float(np.max(np.abs(d.qpos[self._qadr]) - stops)))
+            return peak
+
+        # a period in which a hinge runs more than STOP_TOL past its stop (an impact: the stop
+        # engages only once the hinge is past it) is integrated again from its start with
+        # physics steps 4 and 16 times shorter and the stops' time constant two of them
+        bits = int(mj.mjtState.mjSTATE_INTEGRATION)
+        saved = np.empty(mj.mj_stateSize(m, bits))
+        mj.mj_getState(m, d, saved, bits)
+        goal0, solref0 = self._goal.copy(), m.jnt_solref[self._jid].copy()
+        for level in range(STOP_REFINE + 1):
+            hh, kk = h / 4**level, k * 4**level
+            m.opt.timestep = hh
+            if level:
+                m.jnt_solref[self._jid, 0] = np.minimum(solref0[:, 0], 2.0 * hh)
+            if integrate(hh, kk) <= STOP_TOL or level == STOP_REFINE:
+                break
+            mj.mj_setState(m, d, saved, bits)
+            self._goal = goal0.copy()
+        m.jnt_solref[self._jid] = solref0
+        m.opt.timestep = h
+        k = kk
+        self.refined_periods += int(level > 0)
+        self.mode_steps["element" if element else "tendon"] += k
         self.steps_total += k
         self._forward()
         st = self._state(before, k)
@@ -484,6 +513,7 @@ class MujocoEngine:
             "steps_per_control_period": k,
             "physics_steps": self.steps_total,
             "spring_mode_steps": dict(self.mode_steps),
+            "refined_periods": self.refined_periods,
             "contact": {"cone": "elliptic", "impratio": 10.0},
         }
 
