@@ -29,7 +29,8 @@ from tendrilsim.robot.engines._contact_set import (
     find_contacts,
     gap_jacobian,
 )
-from tendrilsim.robot.engines.kinematic import StaticsHinge, _kkt_solve
+from tendrilsim.robot.engines.statics._legacy import ActiveSetHinge as StaticsHinge
+from tendrilsim.robot.engines.statics._legacy import _kkt_solve
 
 
 def _reference_frames(

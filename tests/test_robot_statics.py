@@ -558,10 +558,10 @@ def test_a_contact_solve_that_does_not_converge_is_reported_where_it_happens(
     # the same run without the balance with the statuses held and without giving up on a cycle
     # (the solve as it was before them): a few periods' solves do not close (measured
     # 2026-12-22: 6 in the first 12 s)
-    from tendrilsim.robot.engines import kinematic
+    from tendrilsim.robot.engines.statics import _legacy
 
-    monkeypatch.setattr(kinematic.StaticsHinge, "_polish", lambda self, *args: None)
-    monkeypatch.setattr(kinematic, "CONTACT_REVISITS", 10**9)
+    monkeypatch.setattr(_legacy.ActiveSetHinge, "_polish", lambda self, *args: None)
+    monkeypatch.setattr(_legacy, "CONTACT_REVISITS", 10**9)
     sc = _friction_pole()
     r = simulate_robot(sc)
     info = r.summary["engine_info"]

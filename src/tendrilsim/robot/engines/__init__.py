@@ -4,6 +4,8 @@ The seam, its data types and the registry :data:`ENGINES` are in
 :mod:`tendrilsim.robot.engines._protocol`; ``docs/architecture.md`` shows how to add an engine.
 """
 
+# registers the statics hinge models
+from tendrilsim.robot.engines import statics as _statics  # noqa: F401
 from tendrilsim.robot.engines._protocol import (
     ENGINES,
     TORQUE_TERMS,
