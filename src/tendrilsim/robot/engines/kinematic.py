@@ -158,11 +158,14 @@ class KinematicEngine:
         h = self.hinge
         if not getattr(h, "computes_torques", False):
             return {}
-        return {
+        info = {
             "contact_minimisations": int(getattr(h, "minimisations", 0)),
             "contact_solve_failures": int(getattr(h, "failures", 0)),
             "first_contact_solve_failure": self.failure_times[0] if self.failure_times else None,
         }
+        if hasattr(h, "summary_info"):
+            info.update(h.summary_info())
+        return info
 
     @property
     def computes_torques(self) -> bool:

@@ -7,7 +7,8 @@
 - :mod:`._legacy`: the earlier active-set statics (``statics-active-set``), the baseline.
 """
 
+from tendrilsim.robot.engines.statics._convex import StaticsHinge
 from tendrilsim.robot.engines.statics._hinge import HingeModel
 from tendrilsim.robot.engines.statics._legacy import ActiveSetHinge
 
-__all__ = ["ActiveSetHinge", "HingeModel"]
+__all__ = ["ActiveSetHinge", "HingeModel", "StaticsHinge"]

@@ -1498,4 +1498,3 @@ class ActiveSetHinge(HingeModel):
 
 
 HINGES.add("statics-active-set", ActiveSetHinge)
-HINGES.add("statics", ActiveSetHinge)
