@@ -29,7 +29,7 @@ from tendrilsim.robot.engines._contact_set import (
     find_contacts,
     gap_jacobian,
 )
-from tendrilsim.robot.engines.statics._legacy import ActiveSetHinge as StaticsHinge
+from tendrilsim.robot.engines.statics._legacy import ActiveSetHinge as StaticsHinge  # the default
 from tendrilsim.robot.engines.statics._legacy import _kkt_solve
 
 

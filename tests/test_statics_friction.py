@@ -128,7 +128,9 @@ def test_table_friction_on_the_moving_masses_turns_the_next_hinge() -> None:
 
     hand = math.degrees(brentq(balance, 0.0, 0.3))
     assert hand == pytest.approx(1.55, abs=0.01)  # the issue's "about +1.5 deg"
-    sc = robot_scenario_from_dict(_on_table(mu, modules=2), units_required=True)
+    data = _on_table(mu, modules=2)
+    data["robot"]["hinge"] = "statics-friction"
+    sc = robot_scenario_from_dict(data, units_required=True)
     r = simulate_robot(sc)
     check_balance(sc, r)
     th1 = np.degrees(r.angle[:, 1, 0])
@@ -141,7 +143,7 @@ def test_table_friction_on_the_moving_masses_turns_the_next_hinge() -> None:
 def _upright(modules: int, payload: str, lean_deg: float) -> tuple[Any, Any]:
     """The module(s) with gravity along the base's axis at the first contact, leaned by
     ``lean_deg`` in the bending plane (found from a microgravity run's base pose)."""
-    data = _free(modules=modules, payload=payload)
+    data = _free(modules=modules, payload=payload, hinge="statics-friction")
     probe = simulate_robot(robot_scenario_from_dict(data, units_required=True))
     k = int(np.searchsorted(probe.time, probe.summary["search_end"]))
     base = probe.base_transform[k]
@@ -164,7 +166,9 @@ def test_an_inverted_pendulum_below_its_buckling_load_stands_and_above_it_falls(
         k = int(np.searchsorted(r.time, r.summary["search_end"]))
         moment = M_UP * H_UP + 0.01 * L_UP
         e = math.radians(lean)
-        hand = brentq(lambda x: K_COLD * x - moment * G * math.sin(e + x), -1e-12, 0.3) if e else 0
+        hand = 0.0
+        if e:
+            hand = brentq(lambda x, mo=moment, e=e: K_COLD * x - mo * G * math.sin(e + x), 0, 0.3)
         assert abs(float(r.angle[k, 0, 0])) == pytest.approx(hand, abs=1e-9)
         check_balance(sc, r)
         assert r.summary["engine_info"]["unstable_balances"] == 0

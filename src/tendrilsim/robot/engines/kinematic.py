@@ -3,12 +3,11 @@
 Hinge models are registered in :data:`HINGES` (``[robot] hinge = ...``):
 
 ``statics`` (the default)
-    Every hinge in quasi-static balance each control period, with Coulomb friction at every
-    contact: one convex program per period (:mod:`tendrilsim.robot.engines.statics`).
-``statics-active-set``
-    The earlier statics without contact friction (an active-set Newton method), kept as the
-    speed baseline of ``benchmarks/bench_robot.py``
-    (:mod:`tendrilsim.robot.engines.statics._legacy`).
+    Every hinge in quasi-static torque balance each control period, frictionless contacts: an
+    active-set Newton method (:mod:`tendrilsim.robot.engines.statics._legacy`).
+``statics-friction``
+    The same balance with Coulomb friction at every contact and only stable balances: one
+    convex program per step, solved by Clarabel (:mod:`tendrilsim.robot.engines.statics._convex`).
 ``kinematic``
     The first robot model's geometry (:class:`KinematicHinge`): a hinge goes where the hot spring's
     recovered length puts it (stroke over lever arm), limited by the stop and by contact; the cold
@@ -177,7 +176,11 @@ class KinematicEngine:
         self.theta = np.array(theta, dtype=np.float64)
         self.frames = self.sim.chain.frames(self.base, self.theta)
         self.moved = False
-        return self._state(self.hinge.start(self))
+        failed = getattr(self.hinge, "failures", 0)
+        torques = self.hinge.start(self)
+        if getattr(self.hinge, "failures", 0) > failed:
+            self.failure_times.append(float(t))
+        return self._state(torques)
 
     def advance(self, t: float, dt: float, springs: SpringSet) -> EngineState:
         self.moved = False

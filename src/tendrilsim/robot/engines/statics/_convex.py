@@ -1,17 +1,21 @@
-"""The ``statics`` hinge model: quasi-static time stepping with Coulomb friction at every contact.
+"""The ``statics-friction`` hinge model: quasi-static steps with Coulomb friction at every contact.
 
-Every control period is one convex program in the hinge turns (:mod:`._problem`: the convex
-quasistatic scheme of Pang and Tedrake 2021, with Anitescu's relaxation of the Coulomb cone),
-solved by Clarabel (:mod:`._solver`). The program is linearised at the period's start and, while
-its optimum moves the chain, linearised again there and solved again (sequential convex
-programming: the springs' and gravity's torques and the contacts' geometry are nonlinear), until
-the turn falls below :data:`STEP_TOL`: the optimum then balances the nonlinear torques. A balance
-is taken only where it is stable (:meth:`StaticsHinge._unstable`: the potential's stiffness on
-the directions nothing holds); from an unstable one the chain is turned along its softest
-direction and the steps go on, so that it falls to the next stable state. Every period records
-Clarabel's status and the residuals (balance, complementarity, cone); a period that does not
-converge within :data:`MAX_STEPS` is counted (``contact_solve_failures``) and named in the
-summary's notes.
+Every control period solves the convex program of :mod:`._problem` (the convex quasistatic
+scheme of Pang and Tedrake 2021, with Anitescu's relaxation of the Coulomb cone) by Clarabel
+(:mod:`._solver`), linearised at the period's start; while its optimum moves the chain, it is
+linearised again there and solved again (sequential convex programming in a trust region: the
+springs' and gravity's torques and the contacts' geometry are nonlinear). A step is taken where
+the incremental potential (springs, gravity, damping, the hinges' and the table's friction
+work) with the overlap weighted above the largest normal force falls by at least a tenth of
+what the program predicts, or where it halves the overlap; otherwise the trust region shrinks.
+The steps end when no hinge turns by more than :data:`STEP_TOL`: the last optimum then balances
+the nonlinear torques, each contact that touches with its normal force and a friction force in
+its cone. A balance is taken only where it is stable (:meth:`FrictionStaticsHinge._unstable`:
+the potential's stiffness on the directions nothing holds); from an unstable one the chain is
+turned along its softest direction and the steps go on, so that it falls to the next stable
+state. Every period records Clarabel's status and the residuals (balance, complementarity,
+cone); a period that does not converge within :data:`MAX_STEPS` programs is counted
+(``contact_solve_failures``) and named in the summary's notes.
 """
 
 from __future__ import annotations
@@ -38,7 +42,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from tendrilsim.robot._sim import RobotSimulator
     from tendrilsim.robot.engines.kinematic import KinematicEngine
 
-__all__ = ["StaticsHinge"]
+__all__ = ["FrictionStaticsHinge"]
 
 FloatArray = NDArray[np.float64]
 
@@ -71,7 +75,7 @@ SNAP = 1e-10
 FORCE_TOL = 1e-12
 
 
-class StaticsHinge(HingeModel):
+class FrictionStaticsHinge(HingeModel):
     """Every hinge in quasi-static balance with friction at every contact (module docstring).
 
     Parameters
@@ -145,6 +149,8 @@ class StaticsHinge(HingeModel):
         converged = False
         built: tuple[Any, ...] | None = None
         sol: ConvexSolution | None = None
+        lim = self.stop
+        weight = 0.0
         for _ in range(MAX_STEPS):
             built = self._build(eng, springs, theta_p, dt, k_rate, free, joined, masses_p, trust)
             pb = built[0]
@@ -154,12 +160,13 @@ class StaticsHinge(HingeModel):
                 break
             new = eng.theta.copy().reshape(-1)
             new[free] += sol.step
-            new = new.reshape(n, H)
-            lim = self.stop
-            new = np.clip(new, -lim, lim)
+            new = np.clip(new.reshape(n, H), -lim, lim)
             near = np.abs(np.abs(new) - lim) <= SNAP
             new[near] = np.copysign(lim, new)[near]
-            if float(np.max(np.abs(new - eng.theta), initial=0.0)) <= STEP_TOL:
+            step = float(np.max(np.abs(new - eng.theta), initial=0.0))
+            if step <= STEP_TOL:
+                if trust <= 10.0 * STEP_TOL:
+                    break  # the trust region closed without a balance: not converged
                 v = self._unstable(built, sol, eng.theta, free)
                 if v is None or pushes >= MAX_PUSHES:
                     converged = v is None
@@ -169,9 +176,32 @@ class StaticsHinge(HingeModel):
                 new = eng.theta.copy().reshape(-1)
                 new[free] += PUSH * v
                 new = np.clip(new.reshape(n, H), -lim, lim)
+            else:
+                # the trust region's test: the incremental potential must fall by at least a
+                # tenth of what the convex model predicts
+                # (an l1 merit: the potential and the contacts' violation of their cones, weighted
+                # above the largest normal force, so that a step that restores them counts)
+                lam_top = float(np.max(sol.normal_force, initial=0.0))
+                weight = max(weight, 2.0 * lam_top + 1e-9)
+                frames = sim.chain.frames(eng.base, new)
+                before = self._violation(built)
+                after = self._violation((None, None, self._contacts(frames, REACH)))
+                pred_phi = self._model_drop(pb, sol.step)
+                drop_phi = self._drop(eng, frames, new, springs, theta_p, dt, masses_p)
+                pred = pred_phi + weight * before
+                actual = drop_phi + weight * (before - after)
+                # a filter beside the merit (Fletcher and Leyffer 2002): a step that halves the
+                # violation without losing more of the potential than the model said is taken
+                # too (the l1 merit alone rejects good steps near a balance: the Maratos effect)
+                restores = after <= 0.5 * before and drop_phi >= min(pred_phi, 0.0) - 1e-15
+                if pred > 0.0 and actual < 0.1 * pred and not restores:
+                    trust = 0.25 * step
+                    continue
+                if pred > 0.0 and actual > 0.75 * pred and step >= 0.99 * trust:
+                    trust = min(2.0 * trust, TRUST)
             frames = sim.chain.frames(eng.base, new)
             if self._passes_into(frames, built[1]):
-                trust *= 0.25
+                trust = 0.25 * max(step, PUSH)
                 continue
             eng.theta[:] = new
             eng.frames[:] = frames
@@ -186,6 +216,55 @@ class StaticsHinge(HingeModel):
         return self._finish(eng, springs, theta_p, dt, built, sol, theta_start, converged)
 
     # ------------------------------------------------------------------------------------------
+    @staticmethod
+    def _model_drop(pb: ContactProblem, d: FloatArray) -> float:
+        """How much the convex model's incremental potential falls over the turns ``d``, J."""
+        quad = 0.5 * float(d @ pb.stiffness @ d) - float(pb.force @ d)
+        fr = float(pb.hinge_friction @ (np.abs(pb.turned + d) - np.abs(pb.turned)))
+        tb = 0.0
+        if pb.table_bound.size:
+            moved = pb.table_slip + np.einsum("qkm,m->qk", pb.table_rows, d)
+            tb = float(pb.table_bound @ (np.linalg.norm(moved, axis=1)
+                                         - np.linalg.norm(pb.table_slip, axis=1)))  # fmt: skip
+        return -(quad + fr + tb)
+
+    def _potential(
+        self, frames: FloatArray, theta: FloatArray, theta_p: FloatArray, dt: float,
+        masses_p: FloatArray,
+    ) -> float:  # fmt: skip
+        """The incremental potential but for the springs' energy, J: gravity's (in the table's
+        plane), the damping's, the hinges' and the table's friction work since the period's
+        start."""
+        pts = self._table_points(frames)
+        m = np.concatenate([self.mass, [self.payload]])
+        v = -float(m @ (pts @ self.g))
+        dth = theta - theta_p
+        v += float(np.sum(0.5 * self.damp / dt * dth * dth) + np.sum(self.tau_c * np.abs(dth)))
+        if self.table is not None and self.mu_press > 0.0:
+            nt = np.asarray(self.table.unit_normal, dtype=np.float64)
+            u = pts - masses_p
+            u -= np.outer(u @ nt, nt)
+            v += float(self.mu_press * (m @ np.linalg.norm(u, axis=1)))
+        return v
+
+    def _drop(
+        self, eng: KinematicEngine, frames: FloatArray, new: FloatArray, springs: SpringSet,
+        theta_p: FloatArray, dt: float, masses_p: FloatArray,
+    ) -> float:  # fmt: skip
+        """How much the incremental potential falls from the engine's pose to ``new``, J: the
+        springs' energy by the trapezoid rule along each hinge's turn (each spring pair's torque
+        depends on its own hinge's angle), the rest exactly (:meth:`_potential`)."""
+        old = self._potential(eng.frames, eng.theta, theta_p, dt, masses_p)
+        now = self._potential(frames, new, theta_p, dt, masses_p)
+        ts = springs.torque(eng.theta) + springs.torque(new)
+        return old - now + float(np.sum(0.5 * ts * (new - eng.theta)))
+
+    @staticmethod
+    def _violation(built: tuple[Any, ...]) -> float:
+        """How far the chain passes into the shapes (and itself) at a pose, summed over the
+        contacts within reach, m."""
+        return float(np.sum(np.maximum(-built[2].gap, 0.0)))
+
     def _contacts(self, frames: FloatArray, within: float) -> ContactSet:
         sim = self.sim
         return find_contacts(
@@ -241,10 +320,12 @@ class StaticsHinge(HingeModel):
         cs = self._contacts(frames, REACH)
         gn, gt, tb, surf, other = contact_rows(cs, sim.chain.segment_radius, ax, hp)
         keys = cs.keys
-        on = np.array([k in joined for k in keys], dtype=bool)
+        # the contacts that touch get their cone, their slip counted from this iterate: at the
+        # period's balance (no turn left) the cone reads gap >= 0 and the friction force
+        # |f| <= mu lambda, Coulomb's; the relaxation's separation mu |slip| is that of the
+        # iterates on the way there
+        on = cs.gap <= TOUCH
         slip = np.zeros((len(cs), 2))
-        for i in np.nonzero(on)[0]:
-            slip[i] = gt[i] @ (theta - joined[keys[i]]).reshape(-1)
         mu = self._mu(cs)
         # the table's masses
         pts = self._table_points(frames)
@@ -447,4 +528,4 @@ class StaticsHinge(HingeModel):
         return out
 
 
-HINGES.add("statics", StaticsHinge)
+HINGES.add("statics-friction", FrictionStaticsHinge)

@@ -1,11 +1,12 @@
-"""The earlier statics: an active-set Newton method without contact friction.
+"""The ``statics`` hinge model (the default): active-set Newton, frictionless contacts.
 
-Kept as the speed baseline of ``benchmarks/bench_robot.py`` and selectable as
-``[robot] hinge = "statics-active-set"``: the hinges are swept base to tip, blocked hinges and
-contact normal forces solved by an active-set Newton method, an energy minimisation (SLSQP)
+``[robot] hinge = "statics"``, and the speed baseline of ``statics-friction``
+(:mod:`._convex`) in ``benchmarks/bench_robot.py``: the hinges are swept base to tip, blocked
+hinges and contact normal forces solved by an active-set Newton method, an energy minimisation
+(SLSQP)
 where no balance is near, and a linear program (HiGHS) with the statuses the minimum shows held.
 It has no friction at the contacts; the table's friction is a band per hinge. ``docs/robot.md``
-describes it ("The earlier statics").
+describes it ("The `statics` hinge").
 """
 
 from __future__ import annotations
@@ -1497,4 +1498,4 @@ class ActiveSetHinge(HingeModel):
         return True
 
 
-HINGES.add("statics-active-set", ActiveSetHinge)
+HINGES.add("statics", ActiveSetHinge)
