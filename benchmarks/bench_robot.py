@@ -10,11 +10,17 @@ Measures, on this machine and in the same run:
   control period, with the ``statics`` hinge (the default) and the ``kinematic`` one, run in
   turns; the time per module per control step of each and their ratio (issue 18: statics at
   most 1.5x kinematic), for the file (1 g) and in microgravity;
+- the statics with friction (hinge ``statics-friction``: one convex program per step, Clarabel)
+  against the frictionless statics (``statics``, the default, the baseline) on the same file,
+  in turns, over the first control periods after the first contact
+  (:func:`friction_vs_frictionless`; target at most 1.5x per control step), with the friction
+  statics' periods that did not converge;
 - the same file with the ``mujoco`` engine against the ``kinematic`` engine, in turns
   (:func:`mujoco_vs_kinematic`, issue 19: at most 2x): the physics timestep, MuJoCo's steps per
   control period, each run's control steps and outcome, the time per run and per control step.
 
-Run: ``python benchmarks/bench_robot.py [--quick]``. Prints medians (p10, p90) and the ratio;
+Run: ``python benchmarks/bench_robot.py [--quick] [--friction-only]``. Prints medians (p10, p90)
+and the ratio;
 always exits 0 (a report, not a test).
 """
 
@@ -24,6 +30,7 @@ import argparse
 import statistics
 import time
 from pathlib import Path
+from typing import Any
 
 from _common import Bench, fmt_time, run_round_robin, stats, table
 
@@ -51,7 +58,13 @@ POLE = Path(__file__).resolve().parents[1] / "examples" / "robot_pole.toml"
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--quick", action="store_true", help="fewer rounds and runs")
+    ap.add_argument(
+        "--friction-only", action="store_true", help="only the friction statics' comparison"
+    )
     args = ap.parse_args()
+    if args.friction_only:
+        friction_vs_frictionless(load_robot_scenario(POLE), 1 if args.quick else 3)
+        return
     wire = get_device("section-module").wire
     stepper = SMAStepper(wire)
     for _ in range(40):  # into the transformation range, where the model does the most work
@@ -122,7 +135,51 @@ def main() -> None:
             f"{mm['statics'] / mm['kinematic']:.2f}; the rest (the springs' thermal stepping, "
             "the loop) differs with the state the physics leads to (how many springs heat at once)"
         )
+    friction_vs_frictionless(base, 1 if args.quick else 3)
     mujoco_vs_kinematic(base, 1 if args.quick else 3)
+
+
+def friction_vs_frictionless(base: object, runs: int, duration: float = 1.0) -> None:
+    """``statics-friction`` against ``statics`` on the pole, in turns, over ``duration`` s
+    after the first contact: the time per control step (the start's settling included) and
+    the friction statics' unconverged periods and convex programs."""
+    sc0: Any = base
+    scs = {
+        h: sc0.model_copy(
+            update={"robot": sc0.robot.model_copy(update={"hinge": h, "duration": duration})}
+        )
+        for h in ("statics", "statics-friction")
+    }
+    per: dict[str, list[float]] = {h: [] for h in scs}
+    info: dict[str, tuple[int, str, dict[str, object]]] = {}
+    for sc in scs.values():
+        simulate_robot(sc)  # warm up
+    for _ in range(runs):
+        for h, sc in scs.items():
+            t0 = time.perf_counter()
+            r = simulate_robot(sc)
+            el = time.perf_counter() - t0
+            steps = int((r.time > r.summary["search_end"]).sum())
+            per[h].append(el / max(steps + 1, 1))  # the steps and the start's settling
+            info[h] = (steps, r.outcome, r.summary["engine_info"])
+    med = {h: statistics.median(v) for h, v in per.items()}
+    for h in scs:
+        steps, outcome, ei = info[h]
+        extra = ""
+        if h == "statics-friction":
+            extra = (
+                f"; {ei.get('contact_solve_failures')} of {steps + 1} periods unconverged, "
+                f"{ei.get('convex_programs')} convex programs"
+            )
+        print(
+            f"robot_pole.toml, first {duration:g} s after contact, hinge {h}: {steps} control "
+            f"steps ({outcome}), median {1e3 * med[h]:.2f} ms per control step "
+            f"({len(per[h])} runs{extra})"
+        )
+    print(
+        f"  statics-friction / statics per control step: "
+        f"{med['statics-friction'] / med['statics']:.2f} (target <= 1.5)"
+    )
 
 
 def mujoco_vs_kinematic(base: object, runs: int) -> None:

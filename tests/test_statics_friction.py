@@ -13,7 +13,6 @@ from scipy.optimize import brentq
 from tendrilsim.robot import robot_scenario_from_dict, simulate_robot
 from tendrilsim.robot.engines.statics._problem import (
     ContactProblem,
-    combine_mu,
     mass_rows,
     positive_definite,
     tangent_basis,
@@ -28,6 +27,7 @@ from test_robot_statics import (
     M_UP,
     _free,
     _on_table,
+    _pressing,
     check_balance,
 )
 
@@ -93,9 +93,6 @@ def test_the_table_friction_cone_of_one_mass_by_hand() -> None:
 
 
 def test_the_problem_helpers() -> None:
-    # Drake's rule: 2 mu_a mu_b / (mu_a + mu_b), 0 where both are 0
-    np.testing.assert_allclose(combine_mu(np.array([0.5, 0.2, 0.0]), np.array([0.5, 0.6, 0.0])),
-                               [0.5, 0.3, 0.0])  # fmt: skip
     rng = np.random.default_rng(7)
     n = rng.normal(size=(5, 3))
     n /= np.linalg.norm(n, axis=1)[:, None]
@@ -192,3 +189,40 @@ def test_two_upright_cold_modules_fall_over() -> None:
     for lean in (0.0, 0.001):
         _, r = _upright(2, "0 kg", lean)
         assert r.summary["outcome"] == "underpowered", r.summary["reason"]
+
+
+def _pressing_with(mu: float) -> dict[str, Any]:
+    data = _pressing("kinematic")
+    data["robot"]["hinge"] = "statics-friction"
+    data["robot"]["module"]["friction"] = mu
+    data["support"][0]["friction"] = mu
+    return data
+
+
+def test_without_friction_the_convex_statics_is_the_frictionless_statics() -> None:
+    # the same scene, mu = 0 on both bodies (Drake's rule gives 0): the active-set statics'
+    # balance (hinge 1 pressing on the pole, hinge 0 turned back by the push), to 1e-7 rad
+    ref = simulate_robot(robot_scenario_from_dict(_pressing("kinematic")))
+    sc = robot_scenario_from_dict(_pressing_with(0.0))
+    r = simulate_robot(sc)
+    check_balance(sc, r)
+    assert r.summary["engine_info"]["contact_solve_failures"] == 0
+    np.testing.assert_allclose(r.angle[-1], ref.angle[-1], rtol=0, atol=1e-7)
+    np.testing.assert_allclose(r.contact_force[-1], ref.contact_force[-1], rtol=1e-5, atol=1e-9)
+
+
+def test_contact_friction_balances_inside_its_cone_and_loads_the_hinges_before_it() -> None:
+    # mu = 0.5 on both bodies (the default, combined 0.5): the recorded contact torques are
+    # those of the recorded forces, friction included (check_balance recomputes them), every
+    # friction force inside mu times its normal force, and the cold pair of module 0 holds the
+    # contacts' torque about it as a linear spring, theta_0 = tau_contact,0 / (2 a^2 k_M)
+    sc = robot_scenario_from_dict(_pressing_with(0.5))
+    r = simulate_robot(sc)
+    check_balance(sc, r)
+    info = r.summary["engine_info"]
+    assert info["contact_solve_failures"] == 0 and info["worst_cone_residual"] <= 1e-12
+    rows = np.isfinite(r.torques["contact"][:, 0, 0])
+    assert np.all(r.contact_friction[rows] <= 0.5 * r.contact_force[rows] + 1e-12)
+    assert float(np.max(r.contact_friction[rows])) > 0.0  # friction carries
+    tau0 = float(r.torques["contact"][-1, 0, 0])
+    assert float(r.angle[-1, 0, 0]) == pytest.approx(tau0 / K_COLD, rel=1e-6)

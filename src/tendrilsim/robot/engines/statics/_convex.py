@@ -25,13 +25,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from tendrilsim.mechanics import combine_friction
 from tendrilsim.robot.engines._contact_set import ContactSet, find_contacts
 from tendrilsim.robot.engines._protocol import ContactForce, SpringSet
 from tendrilsim.robot.engines.kinematic import HINGES
 from tendrilsim.robot.engines.statics._hinge import MOVED_TOL, HingeModel
 from tendrilsim.robot.engines.statics._problem import (
     ContactProblem,
-    combine_mu,
     contact_rows,
     mass_rows,
     positive_definite,
@@ -46,8 +46,6 @@ __all__ = ["FrictionStaticsHinge"]
 
 FloatArray = NDArray[np.float64]
 
-#: the default Coulomb coefficient of a module's and a shape's surface (``docs/robot.md``)
-DEFAULT_MU = 0.5
 #: a contact this close touches (its friction cone applies), m
 TOUCH = 1e-6
 #: contacts this close enter the program as non-penetration constraints, m
@@ -87,10 +85,10 @@ class FrictionStaticsHinge(HingeModel):
     def __init__(self, sim: RobotSimulator) -> None:
         super().__init__(sim)
         mods = sim.mods
-        self.mu_link = np.repeat([float(getattr(m, "friction", DEFAULT_MU)) for m in mods], 2)
-        self.mu_shape = np.array(
-            [float(getattr(s, "friction", DEFAULT_MU)) for s in sim.sc.support] or [0.0]
-        )
+        #: each link's and each shape's Coulomb coefficient (``[robot.module] friction``,
+        #: ``[[support]] friction``)
+        self.mu_link = np.repeat([float(m.friction) for m in mods], 2)
+        self.mu_shape = np.array([float(s.friction) for s in sim.sc.support] or [0.0])
         #: convex programs solved, over the run
         self.programs = 0
         #: balances found unstable (each left along its softest direction)
@@ -277,12 +275,12 @@ class FrictionStaticsHinge(HingeModel):
         return np.vstack([self._mass_points(frames), frames[-1, :3, 3][None, :]])
 
     def _mu(self, cs: ContactSet) -> FloatArray:
-        """Each contact's coefficient, by :func:`~._problem.combine_mu`."""
+        """Each contact's coefficient, by :func:`tendrilsim.mechanics.combine_friction`."""
         mu_a = self.mu_link[cs.segment]
         own = cs.other >= 0
         mu_b = np.where(own, self.mu_link[np.maximum(cs.other, 0)],
                         self.mu_shape[np.maximum(cs.support, 0)])  # fmt: skip
-        return combine_mu(mu_a, mu_b)
+        return np.asarray(combine_friction(mu_a, mu_b), dtype=np.float64).reshape(-1)
 
     def _build(
         self,

@@ -35,7 +35,6 @@ from tendrilsim.robot.engines._contact_set import ContactSet, _cross, gap_jacobi
 
 __all__ = [
     "ContactProblem",
-    "combine_mu",
     "contact_rows",
     "mass_rows",
     "positive_definite",
@@ -101,25 +100,6 @@ class ContactProblem:
     def size(self) -> int:
         """The number of free hinges, ``m``."""
         return int(self.force.shape[0])
-
-
-def combine_mu(mu_a: FloatArray, mu_b: FloatArray) -> FloatArray:
-    """A contact's Coulomb coefficient from its two bodies': ``2 mu_a mu_b / (mu_a + mu_b)``,
-    0 where both are 0 (Drake's rule, the one the MuJoCo model uses).
-
-    Parameters
-    ----------
-    mu_a, mu_b : ndarray, shape (c,)
-        The bodies' coefficients, >= 0.
-
-    Returns
-    -------
-    ndarray, shape (c,)
-    """
-    a = np.asarray(mu_a, dtype=np.float64)
-    b = np.asarray(mu_b, dtype=np.float64)
-    s = a + b
-    return np.asarray(np.where(s > 0.0, 2.0 * a * b / np.where(s > 0.0, s, 1.0), 0.0))
 
 
 def tangent_basis(normal: FloatArray) -> FloatArray:
