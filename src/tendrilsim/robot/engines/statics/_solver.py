@@ -90,9 +90,9 @@ class ConvexSolution:
 def _clarabel() -> object:
     try:
         import clarabel
-    except ImportError as exc:  # pragma: no cover - a dependency of the package
+    except ImportError as exc:  # pragma: no cover - the optional extra "friction"
         raise ImportError(
-            "the statics needs Clarabel: pip install 'clarabel>=0.9' (a dependency of tendrilsim)"
+            "hinge 'statics-friction' needs Clarabel: pip install 'tendrilsim[friction]'"
         ) from exc
     return clarabel
 
