@@ -46,7 +46,7 @@ __all__ = ["FrictionStaticsHinge"]
 
 FloatArray = NDArray[np.float64]
 
-#: a contact this close touches (its friction cone applies), m
+#: a contact this close gets its friction cone (farther ones only keep apart), m
 TOUCH = 1e-6
 #: contacts this close enter the program as non-penetration constraints, m
 REACH = 5e-3
@@ -210,6 +210,10 @@ class FrictionStaticsHinge(HingeModel):
         self.contact_converged = converged
         if not converged:
             self.failures += 1
+            # the record is the pose the steps left: its terms from a program built there
+            built = self._build(eng, springs, theta_p, dt, k_rate, free, joined, masses_p, 0.0)
+            sol = solve(built[0])
+            self.programs += 1
         assert built is not None and sol is not None
         return self._finish(eng, springs, theta_p, dt, built, sol, theta_start, converged)
 
