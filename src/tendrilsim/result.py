@@ -98,8 +98,10 @@ OUTCOMES: dict[str, str] = {
     "turns about its axis; then the free-coiling pull (if enabled)",
     "short_wrap": "coiling ended with fewer turns about the support's axis than min_turns: "
     "the wrap is too short to hold",
-    "self_contact": "the coil passes through itself (chords half a turn apart closer than the "
-    "tendril's diameter; the touch law does not prevent it, the geodesic and tight laws do)",
+    "self_contact": "the tendril met its own body: while it coiled, the section bending or the "
+    "straight rest it turns came within a tendril diameter of the stem or of the part coiled "
+    "already, and the coiling stopped there (or the finished coil's turns lie closer than a "
+    "diameter)",
     "slipped": "the support is wider than D_max: the tendril touched it and stopped",
     "no_grip": "elastic law: the rest curvature is below the arrival helix's "
     "(kappa0 <= sin^2(alpha_0) / a), so the tendril's own curve encloses the support without "

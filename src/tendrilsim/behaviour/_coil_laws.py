@@ -80,6 +80,7 @@ from tendrilsim.behaviour.coiling import (
     LAW_GEODESIC,
     LAW_TIGHT,
     _record,
+    body_stop,
     first_touch_of_bend,
     locate_touch,
     set_bend,
@@ -582,7 +583,14 @@ def bend_planned(
     bend_end: np.ndarray,
     touches: np.ndarray,
     m0: int,
-) -> tuple[bool, int, float]:  # pragma: no cover - compiled
+    body_P: np.ndarray,
+    body_S: np.ndarray,
+    body_cnt: np.ndarray,
+    body_lo: np.ndarray,
+    body_hi: np.ndarray,
+    body: np.ndarray,
+    hit_out: np.ndarray,
+) -> tuple[int, int, float]:  # pragma: no cover - compiled
     """Bend the planned sections ``b0 + j0 .. b0 + j1 - 1`` one after the other, in time.
 
     Section ``b0 + j`` bends from straight to its planned arc (``kp[j]``, ``pp[j]``) at ``rate``
@@ -592,9 +600,14 @@ def bend_planned(
     a touch stops the coiling there. ``F``, the frame at the base of section ``b0 + j0``, is
     advanced section by section. Each coiled section writes a row of ``touches`` from row ``m0``
     (columns ``time, section, shape, point (3), normal (3), arclength``: the chord's point
-    nearest the support once it has bent); the obstructing touch writes the last row.
+    nearest the support once it has bent); the obstructing touch writes the last row. The
+    tendril's body (``body_*``, ``body``, ``hit_out``:
+    :func:`tendrilsim.behaviour.coiling.body_stop`): where the bending section or the rest it
+    turns would pass through the still part (the stem and the sections coiled so far), the
+    section stops short of it.
 
-    Returns ``(obstructed, rows written in all, time)``.
+    Returns ``(status, rows written in all, time)``: status 0 (bent as planned), 1 (obstructed
+    by another shape) or 2 (stopped by its own body, ``hit_out`` says where).
     """
     A = np.empty((4, 4))
     F1 = np.empty((4, 4))
@@ -619,6 +632,15 @@ def bend_planned(
             )
         if not math.isnan(hit):
             theta = hit
+        x = body_stop(
+            F, b, n, ls, ph, theta, body_P, body_S, body_cnt, body_lo, body_hi, body, hit_out
+        )
+        if not math.isnan(x):
+            t = set_bend(F, b, x, ph, ls, rate, t, k, phi, bend_start, bend_end, A, F1)
+            for r in range(3):
+                for c in range(4):
+                    F[r, c] = F1[r, c]
+            return 2, m, t
         t = set_bend(F, b, theta, ph, ls, rate, t, k, phi, bend_start, bend_end, A, F1)
         if not math.isnan(hit):
             # the obstructing touch, on the chord or on the rest
@@ -630,7 +652,7 @@ def bend_planned(
             for r in range(3):
                 for c in range(4):
                     F[r, c] = F1[r, c]
-            return True, m, t
+            return 1, m, t
         # the section now lies on the support: its contact
         for r in range(3):
             p0[r] = F[r, 3]
@@ -641,4 +663,4 @@ def bend_planned(
         for r in range(3):
             for c in range(4):
                 F[r, c] = F1[r, c]
-    return False, m, t
+    return 0, m, t

@@ -37,6 +37,7 @@ import numpy as np
 
 from tendrilsim._jit import njit
 from tendrilsim._registry import Registry
+from tendrilsim.behaviour._body import body_add, body_first_touch
 from tendrilsim.behaviour._dispatch import segment_contact_all
 from tendrilsim.behaviour._pieces import CHORD, REST, bend_pieces
 from tendrilsim.behaviour._roots import first_root, split_first_root, xtol_for
@@ -53,10 +54,12 @@ __all__ = [
     "LIMIT_REACHED",
     "OBSTRUCTED",
     "PAUSED",
+    "SELF_CONTACT",
     "TOUCHED",
     "TOUCH_COLUMNS",
     "apply_law",
     "bend_until_touch",
+    "body_stop",
     "coil_loop",
     "coil_section",
     "locate_touch",
@@ -64,7 +67,7 @@ __all__ = [
 ]
 
 #: statuses of :func:`coil_section` and :func:`coil_loop`
-GRASPED, LIMIT_REACHED, OBSTRUCTED, PAUSED, TOUCHED = 0, 1, 2, 3, 4
+GRASPED, LIMIT_REACHED, OBSTRUCTED, PAUSED, TOUCHED, SELF_CONTACT = 0, 1, 2, 3, 4, 5
 #: columns of the touch table written by :func:`coil_section`
 TOUCH_COLUMNS = ("time", "section", "shape", "px", "py", "pz", "nx", "ny", "nz", "arclength")
 
@@ -313,6 +316,37 @@ def apply_law(
     raise ValueError("unknown coiling law")
 
 
+@_jit
+def body_stop(
+    F: np.ndarray, b: int, n: int, ls: float, ph: float, upper: float, body_P: np.ndarray,
+    body_S: np.ndarray, body_cnt: np.ndarray, body_lo: np.ndarray, body_hi: np.ndarray,
+    body: np.ndarray, hit: np.ndarray,
+) -> float:  # pragma: no cover - compiled  # fmt: skip
+    """The tendril's body (:mod:`tendrilsim.behaviour._body`): the angle in ``[0, upper]`` at
+    which section ``b`` (from frame ``F``, bending toward ``ph``) must stop short of passing
+    through the still part, or NaN if it can bend to ``upper``.
+
+    ``body`` holds ``(thr, min_sep, res)`` (m; ``thr <= 0``: no body, nothing is checked); the
+    node at the section's start is added to the still part first. On a touch ``hit`` gets
+    ``(section, arc length of the moving point, arc length of the still chord's start and end)``.
+    """
+    if body[0] <= 0.0:
+        return math.nan
+    s_b = b * ls
+    body_add(body_P, body_S, body_cnt, body_lo, body_hi, F[:3, 3].copy(), s_b)
+    rest = (n - b - 1) * ls
+    x, ci, u = body_first_touch(
+        F, ph, upper, ls, rest, s_b, body_P, body_S, body_cnt, body_lo, body_hi, body[0],
+        body[1], body[2],
+    )  # fmt: skip
+    if not math.isnan(x):
+        hit[0] = b
+        hit[1] = s_b + u
+        hit[2] = body_S[ci] if ci >= 0 else math.nan
+        hit[3] = body_S[ci + 1] if ci >= 0 else math.nan
+    return x
+
+
 # --------------------------------------------------------------------------------------------------
 # 2. one section
 
@@ -341,6 +375,13 @@ def coil_section(
     bend_end: np.ndarray,
     touches: np.ndarray,
     m: int,
+    body_P: np.ndarray,
+    body_S: np.ndarray,
+    body_cnt: np.ndarray,
+    body_lo: np.ndarray,
+    body_hi: np.ndarray,
+    body: np.ndarray,
+    hit: np.ndarray,
 ) -> tuple[int, int, float, int]:  # pragma: no cover - compiled
     """Section ``b``'s turn: it touches already, or the coiling law bends it.
 
@@ -353,12 +394,16 @@ def coil_section(
 
     Writes ``k[b]``, ``phi[b]``, ``bend_start[b]``, ``bend_end[b]`` (the section bends at ``rate``
     from ``t``) and the touch as row ``m`` of ``touches`` (columns :data:`TOUCH_COLUMNS`).
+    The tendril's body (``body_*``, ``body``, ``hit``: :func:`body_stop`): where the bending
+    section or the rest it turns would pass through the still part, the section stops short of
+    it (``SELF_CONTACT``, ``hit`` says where).
 
     Returns
     -------
     status : int
-        ``TOUCHED`` (go on), ``OBSTRUCTED``, or, when the law reached the limit without touching,
-        ``GRASPED`` if ``b`` is the last section and ``LIMIT_REACHED`` otherwise.
+        ``TOUCHED`` (go on), ``OBSTRUCTED``, ``SELF_CONTACT``, or, when the law reached the limit
+        without touching, ``GRASPED`` if ``b`` is the last section and ``LIMIT_REACHED``
+        otherwise.
     m : int
         Touch rows written so far.
     t : float
@@ -391,6 +436,13 @@ def coil_section(
     )
     done = math.isnan(theta)
     th = limit if done else theta
+    x = body_stop(F, b, n, ls, ph, th, body_P, body_S, body_cnt, body_lo, body_hi, body, hit)
+    if not math.isnan(x):
+        t = set_bend(F, b, x, ph, ls, rate, t, k, phi, bend_start, bend_end, A, F1)
+        for r in range(4):
+            for c4 in range(4):
+                F[r, c4] = F1[r, c4]
+        return SELF_CONTACT, m, t, b
     t = set_bend(F, b, th, ph, ls, rate, t, k, phi, bend_start, bend_end, A, F1)
     if done:
         for r in range(4):
@@ -442,11 +494,18 @@ def coil_loop(
     touches: np.ndarray,
     m0: int,
     b_pause: int,
+    body_P: np.ndarray,
+    body_S: np.ndarray,
+    body_cnt: np.ndarray,
+    body_lo: np.ndarray,
+    body_hi: np.ndarray,
+    body: np.ndarray,
+    hit: np.ndarray,
 ) -> tuple[int, int, float, int]:  # pragma: no cover - compiled
     """The reflex (paper Fig. 3) from a touch on section ``touched_in``: a touch on section ``i``
     bends section ``i + 1``, until the tip (``GRASPED``), a section reaching the limit without
-    touching (``LIMIT_REACHED``; ``GRASPED`` if it is the last one) or a touch on something else
-    (``OBSTRUCTED``).
+    touching (``LIMIT_REACHED``; ``GRASPED`` if it is the last one), a touch on something else
+    (``OBSTRUCTED``) or on itself (``SELF_CONTACT``, :func:`body_stop`).
 
     ``F`` is the frame at the start of the section after the touched one and ``normal`` the
     outward surface normal at the touch (both updated in place, see :func:`coil_section`).
@@ -466,7 +525,8 @@ def coil_loop(
             return PAUSED, m, t, touched
         status, m, t, now = coil_section(
             F, normal, b, support, n, ls, limit, target, tol, shapes, stepping, dtheta, planar,
-            rate, law, t, k, phi, bend_start, bend_end, touches, m,
+            rate, law, t, k, phi, bend_start, bend_end, touches, m, body_P, body_S, body_cnt,
+            body_lo, body_hi, body, hit,
         )  # fmt: skip
         if status != TOUCHED:
             return status, m, t, touched if now < 0 else now

@@ -28,6 +28,7 @@ from numpy.typing import NDArray
 from tendrilsim import mechanics as mech
 from tendrilsim.behaviour import _coil_laws as CL
 from tendrilsim.behaviour import coiling as C
+from tendrilsim.behaviour._body import RESOLUTION, body_reset, new_body
 from tendrilsim.behaviour._dispatch import frames_and_clearance
 from tendrilsim.behaviour._touch import Touch, Touches
 from tendrilsim.behaviour.control import CONTROLLERS, Bend, Contact, ControllerBase, Reflex, Stop
@@ -100,6 +101,7 @@ class _Run:
     law: str = "none"  # the coiling law that ran (set by the COILING state)
     law_bend: F64 = field(default_factory=lambda: np.zeros(0))  # the law's bending per section
     self_distance: float = math.inf  # of the coil, m (inf: nothing within reach)
+    body_hit: F64 = field(default_factory=lambda: np.full(4, np.nan))  # where it met itself
 
 
 class Simulator:
@@ -254,8 +256,13 @@ class Simulator:
             self._event(t_end, "stop", section=run.touches[-1].section)
             return State.DONE
         run.outcome = {
-            C.GRASPED: "grasped", C.LIMIT_REACHED: "limit_reached", C.OBSTRUCTED: "obstructed"
+            C.GRASPED: "grasped", C.LIMIT_REACHED: "limit_reached", C.OBSTRUCTED: "obstructed",
+            C.SELF_CONTACT: "self_contact",
         }[status]  # fmt: skip
+        if status == C.SELF_CONTACT:
+            run.stop_reason = self._body_reason(run)
+            self._event(t_end, "self_contact", section=int(run.body_hit[0]))
+            return State.DONE
         if run.outcome != "grasped":
             return State.DONE
         # the grasp criterion: no self-contact, and at least min_turns about the support's axis
@@ -263,6 +270,10 @@ class Simulator:
         run.self_distance = self._coil_self_distance(run)
         if run.self_distance < 2.0 * self.sc.tendril.radius * (1.0 - 1e-6):
             run.outcome = "self_contact"
+            run.stop_reason = (
+                f"the finished coil's turns lie {run.self_distance * 1e3:.4g} mm apart, closer "
+                f"than the tendril's diameter {2e3 * self.sc.tendril.radius:.4g} mm"
+            )
             self._event(t_end, "self_contact", run.touches[-1])
             return State.DONE
         if turns < self.sc.coiling.min_turns:
@@ -325,6 +336,36 @@ class Simulator:
             co.method == "stepping", co.angle_step, self.law.planar, co.rate, C.LAW_TOUCH,
         )  # fmt: skip
 
+    def _body(self, first: Touch, run: _Run) -> tuple[Any, ...]:
+        """The tendril's body while it coils (:mod:`tendrilsim.behaviour._body`): the still part
+        starts as the straight stem from the base to the section after the first touch; with
+        radius 0 (the paper's idealisation) nothing is checked."""
+        r, tol = self.sc.tendril.radius, self.sc.coiling.contact_tolerance
+        P, S, cnt, lo, hi = new_body(self.n)
+        start = self._start_frame(first, run)[:3, 3].copy()
+        body_reset(P, S, cnt, lo, hi, run.base[:3, 3].copy(), start, (first.section + 1) * self.ls)
+        thr = 2.0 * r - max(tol, 2e-6 * r) if r > 0.0 else 0.0
+        params = np.array([thr, 2.0 * self.ls + 2.0 * r, RESOLUTION * r])
+        return P, S, cnt, lo, hi, params, run.body_hit
+
+    def _body_reason(self, run: _Run) -> str:
+        """Where the tendril met itself, in words (from ``run.body_hit``)."""
+        b, s_move, s0, s1 = (float(v) for v in run.body_hit)
+        ls, mm = self.ls, 1e3
+        first = run.touches[0].section
+        if s0 == 0.0:
+            what = f"its own stem (sections 0-{first}, from the base to the first contact)"
+        else:
+            i0, i1 = round(s0 / ls), max(round(s1 / ls) - 1, round(s0 / ls))
+            what = f"its own coiled part (section{'s' if i1 > i0 else ''} {i0}" + (
+                f"-{i1})" if i1 > i0 else ")"
+            )
+        moving = "bending" if s_move < (b + 1) * ls else "straight rest beyond it"
+        return (
+            f"section {int(b)} stopped bending: its {moving} (from {s_move * mm:.4g} mm of arc "
+            f"length) met {what}"
+        )
+
     def _start_frame(self, first: Touch, run: _Run) -> F64:
         """Frame at the start of the section after the first touch (the tendril is straight)."""
         F = run.base.copy()
@@ -340,11 +381,12 @@ class Simulator:
         touched, t, m = first.section, first.time, 0
         chunk = max(1000, n // 50) if n <= 100_000 else 1000  # back to Python often (Ctrl-C)
         n_, ls, limit, target, tol, shapes, stepping, dtheta, planar, rate, law = self._coil_args()
+        body = self._body(first, run)
         while True:
             status, m, t, touched = C.coil_loop(
                 F, normal, touched, first.shape, n_, ls, limit, target, tol, shapes, stepping,
                 dtheta, planar, rate, law, t, run.k, run.phi, run.bend_start, run.bend_end,
-                table, m, touched + 1 + chunk,
+                table, m, touched + 1 + chunk, *body,
             )  # fmt: skip
             if status != C.PAUSED:
                 return status, table, m, t
@@ -364,6 +406,7 @@ class Simulator:
         controller.reset(n)
         contact = _contact_of(first)
         last_bent = first.section
+        body = self._body(first, run)
         for _ in range(n + 1):  # every Bend moves on by one section at least
             cmd = self._command(controller, name, contact, touched, last_bent)
             if isinstance(cmd, str):
@@ -376,6 +419,7 @@ class Simulator:
             status, m, t, now = C.coil_section(
                 F, normal, u, first.shape, n, ls, limit, target, tol, shapes, stepping, dtheta,
                 planar, rate, law, t, run.k, run.phi, run.bend_start, run.bend_end, table, m,
+                *body,
             )  # fmt: skip
             last_bent = max(u, now)
             if status != C.TOUCHED:
@@ -479,15 +523,17 @@ class Simulator:
         status, planned, kp, pp = self._plan(run, F, first.point, first.shape, b0)
         stepping = co.method == "stepping"
         m, t = 0, first.time
+        body = self._body(first, run)
 
-        def bend(j0: int, j1: int) -> bool:
+        def bend(j0: int, j1: int) -> int:
+            """0: bent as planned; otherwise the status that ends the coiling."""
             nonlocal m, t
             hit, m, t = CL.bend_planned(
                 j0, j1, kp, pp, F, row, first.shape, others, others_index, b0, n, ls, stepping,
                 co.angle_step, co.contact_tolerance, self.target, co.rate, t, run.k, run.phi,
-                run.bend_start, run.bend_end, table, m,
+                run.bend_start, run.bend_end, table, m, *body,
             )  # fmt: skip
-            return bool(hit)
+            return (0, C.OBSTRUCTED, C.SELF_CONTACT)[hit]
 
         def finish(j: int) -> tuple[int, F64, int, float]:
             if status == CL.LIMIT_REACHED and j >= planned:
@@ -499,8 +545,8 @@ class Simulator:
         if driver is None:
             chunk = 1000  # back to Python now and then: progress, and Ctrl-C is answered
             for j in range(0, planned, chunk):
-                if bend(j, min(planned, j + chunk)):
-                    return C.OBSTRUCTED, table, m, t
+                if stop := bend(j, min(planned, j + chunk)):
+                    return stop, table, m, t
                 self._progress("coiling", 0.25 + 0.5 * (b0 + min(planned, j + chunk)) / n)
             return finish(planned)
         controller, name = driver
@@ -520,8 +566,8 @@ class Simulator:
                 status, planned, kp, pp = self._plan(run, F, F[:3, 3].copy(), first.shape, b0)
             if j >= planned:
                 return finish(j)
-            if bend(j, j + 1):
-                return C.OBSTRUCTED, table, m, t
+            if stop := bend(j, j + 1):
+                return stop, table, m, t
             touched, j = b0 + j, j + 1
             contact = _contact_of_row(table[m - 1])
             self._progress("coiling", 0.25 + 0.5 * (touched + 1) / n)
@@ -613,8 +659,8 @@ class Simulator:
         self._sample(result, run.t_search, run.t_end, run.touches)
         self._progress("done", 1.0)
         result.summary = self._summary(result, run)
-        if run.outcome == "stopped":
-            result.summary["outcome_meaning"] = f"{OUTCOMES['stopped']}: {run.stop_reason}"
+        if run.outcome in ("stopped", "self_contact") and run.stop_reason:
+            result.summary["outcome_meaning"] = f"{OUTCOMES[run.outcome]}: {run.stop_reason}"
         return result
 
     def _sample(self, r: Result, t_search: float, t_end: float, touches: Touches) -> None:

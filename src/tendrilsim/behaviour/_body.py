@@ -1,0 +1,276 @@
+"""The tendril's body while it coils: the moving part must not pass through the still part.
+
+While section ``b`` bends, its chord and the straight rest after it turn about the coiling front;
+everything before (the straight stem from the base to the first contact, and the sections coiled
+so far) stays where it is. This module keeps the still part as a polyline (its nodes and their arc
+lengths, with a bounding box per block of chords) and finds the first bending angle at which the
+moving part comes closer to it than a tendril diameter: the geometric rule of the modular robot
+(``tendrilsim.robot``, its self gap), so that a thick tendril and ideal robot links stop at the
+same place.
+
+The rule
+    Two chords count only if they are at least ``min_sep`` apart along the tendril (from the end of
+    the earlier to the start of the later; the robot's ``2 pitch + width``, here ``2 l + 2 r``):
+    nearer chords cannot meet at the bending angles a section takes. A pair passes through itself
+    when its centre lines are closer than ``thr`` (``2 r`` less the contact tolerance).
+
+The search
+    The moving part is the bending chord and the rest split into pieces of doubling length
+    (``[0, l], [l, 3 l], [3 l, 7 l], ...`` from the chord's end): a point ``u`` from the chord's
+    end moves at most ``l + u`` per radian of bending, so each piece's distance to the still part
+    is Lipschitz in the angle with a constant of its own, small for the pieces near the front.
+    :func:`body_first_touch` bisects ``[0, upper]`` left first and discards an interval where the
+    Lipschitz bound keeps the distance above ``thr - res / 2`` (``res``, the resolution, is
+    :data:`RESOLUTION` of the tendril radius): no configuration between the angles it evaluated
+    comes closer than ``thr - res / 2``, and the angle it returns is one at which the distance
+    was evaluated above ``thr`` (the configuration where the coiling stops is clear of itself).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from tendrilsim._jit import njit
+from tendrilsim.geometry._self import _seg_seg
+from tendrilsim.kinematics._kernels import section_into
+
+__all__ = [
+    "BLOCK",
+    "RESOLUTION",
+    "body_add",
+    "body_first_touch",
+    "body_reset",
+    "new_body",
+]
+
+_jit = njit(cache=True, error_model="numpy")
+
+#: chords per bounding box of the still part
+BLOCK = 32
+#: the search's resolution, a fraction of the tendril radius (see the module doc)
+RESOLUTION = 0.01
+
+
+def new_body(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Arrays for the still part of a tendril of ``n`` sections: nodes (n + 2, 3), their arc
+    lengths (n + 2,), the node count (1,), and the blocks' box corners (nb, 3) twice."""
+    nb = (n + 2) // BLOCK + 1
+    return (
+        np.zeros((n + 2, 3)),
+        np.zeros(n + 2),
+        np.zeros(1, dtype=np.int64),
+        np.full((nb, 3), np.inf),
+        np.full((nb, 3), -np.inf),
+    )
+
+
+@_jit
+def _grow_box(lo: np.ndarray, hi: np.ndarray, i: int, p: np.ndarray) -> None:  # pragma: no cover
+    blk = i // BLOCK
+    for r in range(3):
+        lo[blk, r] = min(lo[blk, r], p[r])
+        hi[blk, r] = max(hi[blk, r], p[r])
+
+
+@_jit
+def body_reset(
+    P: np.ndarray, S: np.ndarray, cnt: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+    base: np.ndarray, start: np.ndarray, s_start: float,
+) -> None:  # pragma: no cover - compiled  # fmt: skip
+    """The still part is the straight stem from ``base`` to ``start`` (arc ``s_start``, m)."""
+    lo[:] = np.inf
+    hi[:] = -np.inf
+    for r in range(3):
+        P[0, r] = base[r]
+        P[1, r] = start[r]
+    S[0] = 0.0
+    S[1] = s_start
+    cnt[0] = 2
+    _grow_box(lo, hi, 0, P[0])
+    _grow_box(lo, hi, 0, P[1])
+
+
+@_jit
+def body_add(
+    P: np.ndarray, S: np.ndarray, cnt: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+    p: np.ndarray, s: float,
+) -> None:  # pragma: no cover - compiled  # fmt: skip
+    """Append the node ``p`` at arc length ``s`` (m) unless the last node is there already."""
+    c = cnt[0]
+    if c > 0 and s <= S[c - 1] + 1e-12 * max(s, 1e-300):
+        return
+    for r in range(3):
+        P[c, r] = p[r]
+    S[c] = s
+    cnt[0] = c + 1
+    # chord c - 1 runs from node c - 1 to node c
+    _grow_box(lo, hi, c - 1, P[c - 1])
+    _grow_box(lo, hi, c - 1, P[c])
+
+
+@_jit
+def _piece_at(
+    x: float, F: np.ndarray, ph: float, ls: float, u0: float, u1: float, chord: bool,
+    A: np.ndarray, e0: np.ndarray, e1: np.ndarray,
+) -> None:  # pragma: no cover - compiled  # fmt: skip
+    """The moving piece at bending angle ``x``: the chord, or the rest's span ``[u0, u1]``."""
+    section_into(x / ls, ls, ph, A)
+    for r in range(3):
+        end = F[r, 3] + F[r, 0] * A[0, 3] + F[r, 1] * A[1, 3] + F[r, 2] * A[2, 3]
+        if chord:
+            e0[r] = F[r, 3]
+            e1[r] = end
+        else:
+            tz = F[r, 0] * A[0, 2] + F[r, 1] * A[1, 2] + F[r, 2] * A[2, 2]
+            e0[r] = end + u0 * tz
+            e1[r] = end + u1 * tz
+
+
+@_jit
+def _seg_point(e0: np.ndarray, e1: np.ndarray, c0: float, c1: float, c2: float) -> float:
+    """Distance from the point ``c`` to the segment ``e0 e1``."""  # pragma: no cover
+    d0, d1, d2 = e1[0] - e0[0], e1[1] - e0[1], e1[2] - e0[2]
+    w0, w1, w2 = c0 - e0[0], c1 - e0[1], c2 - e0[2]
+    dd = d0 * d0 + d1 * d1 + d2 * d2
+    t = 0.0 if dd <= 1e-300 else min(max((w0 * d0 + w1 * d1 + w2 * d2) / dd, 0.0), 1.0)
+    q0, q1, q2 = w0 - t * d0, w1 - t * d1, w2 - t * d2
+    return math.sqrt(q0 * q0 + q1 * q1 + q2 * q2)
+
+
+@_jit
+def _distance(
+    e0: np.ndarray, e1: np.ndarray, P: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+    last: int, cap: float,
+) -> tuple[float, int]:  # pragma: no cover - compiled  # fmt: skip
+    """Smallest distance from the segment ``e0 e1`` to chords ``0 .. last - 1`` of the still
+    part, capped at ``cap``; and the nearest chord (-1 if none is nearer than ``cap``)."""
+    best = cap
+    bi = -1
+    nblk = (last + BLOCK - 1) // BLOCK
+    for blk in range(nblk):
+        c0 = 0.5 * (lo[blk, 0] + hi[blk, 0])
+        c1 = 0.5 * (lo[blk, 1] + hi[blk, 1])
+        c2 = 0.5 * (lo[blk, 2] + hi[blk, 2])
+        h0 = hi[blk, 0] - c0
+        h1 = hi[blk, 1] - c1
+        h2 = hi[blk, 2] - c2
+        rad = math.sqrt(h0 * h0 + h1 * h1 + h2 * h2)
+        if _seg_point(e0, e1, c0, c1, c2) - rad >= best:
+            continue
+        i1 = min(last, (blk + 1) * BLOCK)
+        for i in range(blk * BLOCK, i1):
+            d = _seg_seg(e0, e1, P[i], P[i + 1])
+            if d < best:
+                best = d
+                bi = i
+    return best, bi
+
+
+@_jit
+def _last_chord(S: np.ndarray, cnt: int, s_start: float, min_sep: float) -> int:
+    """Chords ``0 .. k - 1`` end at least ``min_sep`` before ``s_start``: returns ``k``."""
+    k = cnt - 1
+    while k > 0 and s_start - S[k] < min_sep:
+        k -= 1
+    return k
+
+
+@_jit
+def body_first_touch(
+    F: np.ndarray,
+    ph: float,
+    upper: float,
+    ls: float,
+    rest: float,
+    s_b: float,
+    P: np.ndarray,
+    S: np.ndarray,
+    cnt: np.ndarray,
+    lo: np.ndarray,
+    hi: np.ndarray,
+    thr: float,
+    min_sep: float,
+    res: float,
+) -> tuple[float, int, float]:  # pragma: no cover - compiled
+    """The first bending angle in ``[0, upper]`` at which the section starting at frame ``F``
+    (arc length ``s_b`` from the base, m), bending toward ``ph``, or its straight ``rest`` comes
+    within ``thr`` of the still part (see the module doc).
+
+    Returns ``(theta, chord, u)``: the last angle found clear before the touch (NaN if nothing
+    comes within ``thr`` up to ``upper``), the still chord it meets, and where on the moving
+    part (m of arc length from the start of the section).
+    """
+    A = np.empty((4, 4))
+    e0 = np.empty(3)
+    e1 = np.empty(3)
+    c = cnt[0]
+    best_x = math.nan
+    best_i = -1
+    best_u = 0.0
+    bound = upper
+    stack_a = np.empty(80)
+    stack_b = np.empty(80)
+    stack_ga = np.empty(80)
+    stack_gb = np.empty(80)
+    q = -1
+    u0 = 0.0
+    u1 = 0.0
+    while u0 < rest or q < 0:
+        if q < 0:
+            chord = True
+            s0 = s_b
+            lip = ls
+            span0 = 0.0
+        else:
+            chord = False
+            u1 = min(rest, 2.0 * u0 + ls)
+            s0 = s_b + ls + u0
+            lip = ls + u1
+            span0 = ls + u0
+        q += 1
+        last = _last_chord(S, c, s0, min_sep)
+        if last > 0 and bound > 0.0:
+            cap = thr + lip * bound + res + 1e-300
+            _piece_at(0.0, F, ph, ls, u0, u1, chord, A, e0, e1)
+            g0 = _distance(e0, e1, P, lo, hi, last, cap)[0] - thr
+            _piece_at(bound, F, ph, ls, u0, u1, chord, A, e0, e1)
+            g1 = _distance(e0, e1, P, lo, hi, last, cap)[0] - thr
+            if g0 <= 0.0:
+                # already within thr where it starts: it may not bend at all
+                best_x, bound = 0.0, 0.0
+                _piece_at(0.0, F, ph, ls, u0, u1, chord, A, e0, e1)
+                best_i = _distance(e0, e1, P, lo, hi, last, cap)[1]
+                best_u = span0
+            else:
+                top = 0
+                stack_a[0], stack_b[0], stack_ga[0], stack_gb[0] = 0.0, bound, g0, g1
+                while top >= 0:
+                    a, b, ga, gb = stack_a[top], stack_b[top], stack_ga[top], stack_gb[top]
+                    top -= 1
+                    if a >= bound:
+                        continue
+                    if gb > 0.0 and ga + gb > lip * (b - a) - res:
+                        continue  # clear over [a, b] to within res / 2
+                    if lip * (b - a) <= res or top >= 76:
+                        # a touch in (a, b] (or, at the stack's depth, one not ruled out: stop
+                        # early rather than pass through): a is the last angle found clear
+                        best_x, bound = a, a
+                        _piece_at(b, F, ph, ls, u0, u1, chord, A, e0, e1)
+                        best_i = _distance(e0, e1, P, lo, hi, last, cap)[1]
+                        best_u = span0
+                        continue
+                    m = 0.5 * (a + b)
+                    _piece_at(m, F, ph, ls, u0, u1, chord, A, e0, e1)
+                    gm = _distance(e0, e1, P, lo, hi, last, cap)[0] - thr
+                    # the right half below, the left half on top: left first
+                    top += 1
+                    stack_a[top], stack_b[top], stack_ga[top], stack_gb[top] = m, b, gm, gb
+                    top += 1
+                    stack_a[top], stack_b[top], stack_ga[top], stack_gb[top] = a, m, ga, gm
+        if not chord:
+            u0 = u1
+            if u1 >= rest:
+                break
+    return best_x, best_i, best_u
