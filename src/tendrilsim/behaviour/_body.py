@@ -10,9 +10,12 @@ same place.
 
 The rule
     Two chords count only if they are at least ``min_sep`` apart along the tendril (from the end of
-    the earlier to the start of the later; the robot's ``2 pitch + width``, here ``2 l + 2 r``):
-    nearer chords cannot meet at the bending angles a section takes. A pair passes through itself
-    when its centre lines are closer than ``thr`` (``2 r`` less the contact tolerance).
+    the earlier to the start of the later; the robot's ``2 pitch + width``, here ``2 l + pi r``):
+    nearer chords cannot meet at the bending angles a section takes, and a tube of radius ``r``
+    bent to a centre-line radius ``a >= r`` has points ``s`` apart along it at ``2 a sin(s / 2 a)``,
+    at least ``2 r`` from ``s = pi r`` on (``2 a asin(r / a)`` is largest, ``pi r``, at
+    ``a = r``), so a tight bend is not taken for a touch. A pair passes through itself when its
+    centre lines are closer than ``thr`` (``2 r`` less the contact tolerance).
 
 The search
     The moving part is the bending chord and the rest split into pieces of doubling length

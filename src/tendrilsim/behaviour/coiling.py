@@ -457,6 +457,8 @@ def coil_section(
     normal[0] = ax
     normal[1] = ay
     normal[2] = az
+    if body[0] > 0.0:  # the bent section's end: a node of the still part from now on
+        body_add(body_P, body_S, body_cnt, body_lo, body_hi, F1[:3, 3].copy(), (b + 1) * ls)
     for r in range(4):
         for c4 in range(4):
             F[r, c4] = F1[r, c4]

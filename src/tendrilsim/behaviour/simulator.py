@@ -345,7 +345,7 @@ class Simulator:
         start = self._start_frame(first, run)[:3, 3].copy()
         body_reset(P, S, cnt, lo, hi, run.base[:3, 3].copy(), start, (first.section + 1) * self.ls)
         thr = 2.0 * r - max(tol, 2e-6 * r) if r > 0.0 else 0.0
-        params = np.array([thr, 2.0 * self.ls + 2.0 * r, RESOLUTION * r])
+        params = np.array([thr, 2.0 * self.ls + math.pi * r, RESOLUTION * r])
         return P, S, cnt, lo, hi, params, run.body_hit
 
     def _body_reason(self, run: _Run) -> str:
