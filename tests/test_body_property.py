@@ -1,4 +1,4 @@
-"""The tendril's body over many scenes: no recorded configuration passes through itself or a support.
+"""The tendril's body over many scenes: no recorded frame passes through itself or a support.
 
 At least 300 seeded random scenarios from the sweep machinery (a random design over case 1:
 supports of any axis, size and position; thick and thin tendrils; every coiling law, both coiling
@@ -104,7 +104,8 @@ range = ["5 mm", "35 mm"]
 def _scenarios(folder: Path) -> list[Any]:
     # case 1 with a rest curvature (the elastic law needs one; the others do not read it)
     base = folder / "base.toml"
-    base.write_text(CASE1.read_text().replace("[coiling]\n", '[coiling]\nrest_curvature = "700 1/m"\n'))
+    text = CASE1.read_text().replace("[coiling]\n", '[coiling]\nrest_curvature = "700 1/m"\n')
+    base.write_text(text)
     data = tomllib.loads(f'scenario = "{base.as_posix()}"\n' + SWEEP)
     sw = sweep_from_dict(data, "property.toml", folder)
     design = Design(sw)
