@@ -31,7 +31,7 @@ from tendrilsim.result import Result
 from tendrilsim.scenario import scenario_from_dict
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
-CASE1 = tomllib.loads((EXAMPLES / "paper_case1.toml").read_text())
+CASE1 = tomllib.loads((EXAMPLES / "paper_case1_ideal.toml").read_text())
 
 
 def run(controller: str = "reflex", **tables: dict[str, Any]) -> Result:

@@ -13,7 +13,7 @@ import pytest
 from tendrilsim.cli import main
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
-CASE1 = (EXAMPLES / "paper_case1.toml").read_text()
+CASE1 = (EXAMPLES / "paper_case1_ideal.toml").read_text()
 
 
 def write(tmp_path: Path, text: str, name: str = "s.toml") -> Path:
@@ -26,7 +26,7 @@ def test_run_case1_prints_summary_and_writes_result(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     out = tmp_path / "case1"
-    assert main(["run", str(EXAMPLES / "paper_case1.toml"), "-o", str(out)]) == 0
+    assert main(["run", str(EXAMPLES / "paper_case1_ideal.toml"), "-o", str(out)]) == 0
     text = capsys.readouterr().out
     assert "grasped" in text and "mm" in text and "coils" in text and "l1 =" in text
     summary = json.loads((out / "summary.json").read_text())
@@ -89,10 +89,10 @@ def test_not_toml_and_missing_file(tmp_path: Path, capsys: pytest.CaptureFixture
 
 
 def test_validate_ok(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["validate", str(EXAMPLES / "paper_case1.toml")]) == 0
+    assert main(["validate", str(EXAMPLES / "paper_case1_ideal.toml")]) == 0
     out = capsys.readouterr().out
-    assert out.strip().endswith("paper_case1.toml: valid")  # quiet: no scenario dump
-    assert main(["validate", "--show", str(EXAMPLES / "paper_case1.toml")]) == 0
+    assert out.strip().endswith("paper_case1_ideal.toml: valid")  # quiet: no scenario dump
+    assert main(["validate", "--show", str(EXAMPLES / "paper_case1_ideal.toml")]) == 0
     out = capsys.readouterr().out
     assert '"min_free_length": 0.015' in out  # 30 % of 50 mm, in SI
 

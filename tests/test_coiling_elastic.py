@@ -28,7 +28,7 @@ from tendrilsim.result import OUTCOMES, Result
 from tendrilsim.scenario import scenario_from_dict
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
-CASE1 = tomllib.loads((EXAMPLES / "paper_case1.toml").read_text())
+CASE1 = tomllib.loads((EXAMPLES / "paper_case1_ideal.toml").read_text())
 A = 1e-3  # case 1: offset radius (support 1 mm, thin tendril)
 ALPHA0 = math.radians(35.0)  # case 1's arrival heading (DESIGN.md)
 KAPPA_GRIP = math.sin(ALPHA0) ** 2 / A  # 328.99 1/m: below it the tendril cannot press

@@ -23,7 +23,7 @@ from tendrilsim.result import Result
 from tendrilsim.scenario import scenario_from_dict
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
-CASE1 = tomllib.loads((EXAMPLES / "paper_case1.toml").read_text())
+CASE1 = tomllib.loads((EXAMPLES / "paper_case1_ideal.toml").read_text())
 L, R = 50e-3, 1e-3  # case 1: tendril length, support radius
 
 
@@ -222,10 +222,15 @@ def test_planar_coil_stacks_turn_on_turn() -> None:
 
     d, _, _ = chain_self_distance(P, math.pi * 2.3e-3, 2e-3)
     assert d >= 0.6e-3 * (1 - 1e-6)
-    # ... but must cross the tendril's own incoming part: a thick planar tendril cannot wrap more
-    # than about a turn, and the outcome says so
+    # ... but its straight rest, turned by the coiling front, meets the tendril's own incoming
+    # stem after about half a turn (docs/robot.md: the robot's links stop there too); the coiling
+    # stops there, short of passing through, and the outcome says where
     assert res.outcome == "self_contact"
-    assert res.summary["coils"] > 1.0
+    assert 0.4 < res.summary["coils"] < 1.0
+    assert "met its own stem" in res.summary["outcome_meaning"]
+    nodes = res.frames_at(res.summary["duration"])[:, :3, 3]
+    d, _, _ = chain_self_distance(nodes, 2 * 0.5e-3 + math.pi * 0.3e-3, 2e-3)
+    assert d >= 0.6e-3 - 1e-9
     thin = run({**mod, "tendril.radius": "0 mm"}, center=["15 mm", "0 mm", "20 mm"],
                axis=[0, 1, 0], radius="2 mm")  # fmt: skip
     assert thin.outcome == "grasped"
@@ -347,11 +352,17 @@ def test_a_soft_spring_stays_linear() -> None:
     assert fc["pull_force"] == pytest.approx(fc["pull_force_linear"], rel=1e-12)
 
 
-def test_the_touch_law_passes_through_itself_and_says_so() -> None:
-    # the finding: radius 0.3 mm, the first simulator's chords 83 and 99 0.056 mm apart
+def test_the_touch_law_stops_short_of_itself_and_says_so() -> None:
+    # the first simulator's finding: radius 0.3 mm, its chords 83 and 99 0.056 mm apart at the
+    # end; now the coiling stops where the body would first pass through itself
     res = run({"tendril.radius": "0.3 mm", "coiling.law": "touch"})
     assert res.outcome == "self_contact"
-    assert res.summary["self_distance"] < 0.6e-3
+    assert "stopped bending" in res.summary["outcome_meaning"]
+    from tendrilsim.geometry import chain_self_distance
+
+    nodes = res.frames_at(res.summary["duration"])[:, :3, 3]
+    d, _, _ = chain_self_distance(nodes, 2 * 0.5e-3 + math.pi * 0.3e-3, 2e-3)
+    assert d >= 0.6e-3 - 1e-9
     for law in ("geodesic", "tight"):
         ok = run({"tendril.radius": "0.3 mm", "coiling.law": law})
         assert ok.outcome == "grasped"

@@ -1,7 +1,7 @@
 """A corpus of malformed inputs: scenario files, CLI flags and damaged result folders.
 
 Each case must exit 2 with a message that has the case's key words, no traceback, and write
-nothing. The scenario files are case 1 (``examples/paper_case1.toml``) with one change each; the
+nothing. The scenario files are case 1 (``examples/paper_case1_ideal.toml``) with one change each; the
 damaged result folders are a good result with one file broken.
 """
 
@@ -19,7 +19,7 @@ import pytest
 from tendrilsim.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
-CASE1_TEXT = (ROOT / "examples" / "paper_case1.toml").read_text(encoding="utf-8")
+CASE1_TEXT = (ROOT / "examples" / "paper_case1_ideal.toml").read_text(encoding="utf-8")
 CORPUS = Path(__file__).resolve().parent / "corpus"
 
 
@@ -205,10 +205,6 @@ SCENARIOS: dict[str, tuple[bytes, list[str]]] = {
         ["shear_modulus", "no unit", '"30 MPa"'],
     ),
     "number-name": (sub('name = "paper case 1"', "name = 5"), ["name", "text in quotes"]),
-    "auto-without-radius": (
-        sub('max_support_diameter = "17.5 mm"', 'max_support_diameter = "auto"'),
-        ["auto", "radius > 0"],
-    ),
     "unknown-table": (add("[foo]\nbar = 1\n"), ["foo", "unknown field"]),
     "negative-packing": (
         sub("packing = 1.0", "packing = -1"),
@@ -224,7 +220,7 @@ SCENARIOS: dict[str, tuple[bytes, list[str]]] = {
 @pytest.fixture(scope="module")
 def good_result(tmp_path_factory: pytest.TempPathFactory) -> Path:
     d = tmp_path_factory.mktemp("good") / "r"
-    assert main(["run", str(ROOT / "examples" / "paper_case1.toml"), "-o", str(d), "--quiet"]) == 0
+    assert main(["run", str(ROOT / "examples" / "paper_case1_ideal.toml"), "-o", str(d), "--quiet"]) == 0
     return d
 
 

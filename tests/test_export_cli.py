@@ -14,7 +14,7 @@ from tendrilsim._io import MANIFEST
 from tendrilsim.cli import main
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
-CASE1 = EXAMPLES / "paper_case1.toml"
+CASE1 = EXAMPLES / "paper_case1_ideal.toml"
 
 
 @pytest.fixture(scope="module")

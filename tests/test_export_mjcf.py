@@ -21,7 +21,7 @@ from tendrilsim.scenario import scenario_from_dict
 mujoco = pytest.importorskip("mujoco")
 
 ROOT = Path(__file__).resolve().parents[1]
-CASE1 = ROOT / "examples" / "paper_case1.toml"
+CASE1 = ROOT / "examples" / "paper_case1_ideal.toml"
 LIMIT = math.radians(60)
 TOL_POS = 1e-9  # m
 TOL_ROT = 1e-9  # rad

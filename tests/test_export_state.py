@@ -23,7 +23,7 @@ from tendrilsim.export._chain import (
 from tendrilsim.kinematics import dh_from_arc, dh_table, dh_transform, section_transform
 
 ROOT = Path(__file__).resolve().parents[1]
-CASE1 = ROOT / "examples" / "paper_case1.toml"
+CASE1 = ROOT / "examples" / "paper_case1_ideal.toml"
 
 
 @pytest.fixture(scope="module")
@@ -235,7 +235,7 @@ class TestExportState:
 def test_result_folder_records_radius_and_limit(tmp_path: Path) -> None:
     # a result folder carries the tendril's radius and limit angle into the export's defaults
     sc = tendrilsim.load_scenario(
-        Path(__file__).resolve().parents[1] / "examples" / "paper_case1.toml"
+        Path(__file__).resolve().parents[1] / "examples" / "paper_case1_ideal.toml"
     )
     sc = sc.model_copy(update={"tendril": sc.tendril.model_copy(update={"radius": 1e-4})})
     out = tendrilsim.simulate(sc).save(tmp_path / "thick")

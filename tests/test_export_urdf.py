@@ -19,7 +19,7 @@ from tendrilsim.export import ExportState, export_state, joints_path, to_urdf
 yourdfpy = pytest.importorskip("yourdfpy")
 
 ROOT = Path(__file__).resolve().parents[1]
-CASE1 = ROOT / "examples" / "paper_case1.toml"
+CASE1 = ROOT / "examples" / "paper_case1_ideal.toml"
 LIMIT = math.radians(60)
 TOL_POS = 1e-9  # m
 TOL_ROT = 1e-9  # rad

@@ -201,7 +201,7 @@ def _case1(**changes: dict[str, object]) -> object:
 
     from tendrilsim.scenario import scenario_from_dict
 
-    case = Path(__file__).resolve().parents[1] / "examples" / "paper_case1.toml"
+    case = Path(__file__).resolve().parents[1] / "examples" / "paper_case1_ideal.toml"
     d = copy.deepcopy(tomllib.loads(case.read_text()))
     for table, fields in changes.items():
         d.setdefault(table, {}).update(fields)

@@ -72,7 +72,7 @@ def test_ctrl_c_during_a_sweep_keeps_the_chunks_and_resumes(tmp_path: Path) -> N
     pd = pytest.importorskip("pandas")
     sweep = tmp_path / "s.toml"
     sweep.write_text(
-        f'scenario = "{(ROOT / "examples" / "paper_case1.toml").as_posix()}"\n'
+        f'scenario = "{(ROOT / "examples" / "paper_case1_ideal.toml").as_posix()}"\n'
         '[[axis]]\nfield = "support.0.radius"\nlinspace = ["0.5 mm", "3 mm", 60]\n'
         '[[axis]]\nfield = "support.0.center.0"\nlinspace = ["6 mm", "14 mm", 60]\n',
         encoding="utf-8",

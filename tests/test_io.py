@@ -17,7 +17,7 @@ from tendrilsim import _io, load_result
 from tendrilsim.errors import InputError
 
 ROOT = Path(__file__).resolve().parents[1]
-CASE1 = ROOT / "examples" / "paper_case1.toml"
+CASE1 = ROOT / "examples" / "paper_case1_ideal.toml"
 CASE2 = ROOT / "examples" / "paper_case2.toml"
 SRC = str(ROOT / "src")
 

@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-CASE1 = ROOT / "examples" / "paper_case1.toml"
+CASE1 = ROOT / "examples" / "paper_case1_ideal.toml"
 
 # (name, scenario edits) -- every coiling law, both methods, both paper cases, a thick tendril,
 # 2d circumnutation, an obstacle sphere and a plane beside the support

@@ -33,7 +33,7 @@ def test_bending_demand_by_hand() -> None:
 
 
 def _case1(allowed: str = "4 %", **tendril: object) -> dict:
-    d = read_toml(EXAMPLES / "paper_case1.toml")
+    d = read_toml(EXAMPLES / "paper_case1_ideal.toml")
     d["tendril"].update({"radius": "0.05 mm", "friction": 0.3, **tendril})
     d["tendril"]["material"] = {"young_modulus": "75 GPa", "allowed_strain": allowed}
     d["free_coiling"]["shear_modulus"] = "28 GPa"
@@ -87,5 +87,5 @@ def test_material_needs_a_radius_and_valid_values() -> None:
     with pytest.raises(InputError, match="allowed_strain"):
         scenario_from_dict(bad)
     # without the table the summary keeps its keys (no demand entry)
-    plain = tendrilsim.simulate(tendrilsim.load_scenario(EXAMPLES / "paper_case1.toml"))
+    plain = tendrilsim.simulate(tendrilsim.load_scenario(EXAMPLES / "paper_case1_ideal.toml"))
     assert "demand" not in plain.summary

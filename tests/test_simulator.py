@@ -19,7 +19,7 @@ from tendrilsim.result import Result
 from tendrilsim.scenario import scenario_from_dict
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
-CASE1 = tomllib.loads((EXAMPLES / "paper_case1.toml").read_text())
+CASE1 = tomllib.loads((EXAMPLES / "paper_case1_ideal.toml").read_text())
 
 
 def scenario(mod: dict[str, Any] | None = None, support: list[dict[str, Any]] | None = None) -> Any:
@@ -57,7 +57,7 @@ def assert_no_penetration(r: Result, radius: float = 0.0) -> None:
 
 @pytest.fixture(scope="module")
 def case1() -> Result:
-    return tendrilsim.simulate(tendrilsim.load_scenario(EXAMPLES / "paper_case1.toml"))
+    return tendrilsim.simulate(tendrilsim.load_scenario(EXAMPLES / "paper_case1_ideal.toml"))
 
 
 # -------------------------------------------------------------------------------------------------
@@ -366,7 +366,7 @@ def test_save_load_round_trip(case1: Result, tmp_path: Path) -> None:
     data = np.load(out / "result.npz")
     assert int(data["format_version"]) == 2
     assert "curvature" in data["units"].item()
-    # the circumnutation law by name (examples/paper_case1.toml: 3d, 35 deg, 60 s, ccw)
+    # the circumnutation law by name (examples/paper_case1_ideal.toml: 3d, 35 deg, 60 s, ccw)
     law = json.loads(data["search_law"].item())
     assert law["mode"] == "3d" and law["direction"] == 1.0
     assert law["cone_angle"] == pytest.approx(math.radians(35)) and law["period"] == 60.0

@@ -34,7 +34,7 @@ UNITS_0_1 = {
 
 
 def test_summary_json_keeps_its_keys_and_units() -> None:
-    r = tendrilsim.simulate(tendrilsim.load_scenario(EXAMPLES / "paper_case1.toml"))
+    r = tendrilsim.simulate(tendrilsim.load_scenario(EXAMPLES / "paper_case1_ideal.toml"))
     assert list(r.summary) == KEYS_0_1
     for k, u in UNITS_0_1.items():
         assert r.summary["units"][k] == u

@@ -26,7 +26,7 @@ import tendrilsim  # noqa: E402
 from tendrilsim.scenario import scenario_from_dict  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
-CASE1 = ROOT / "examples" / "paper_case1.toml"
+CASE1 = ROOT / "examples" / "paper_case1_ideal.toml"
 ENV = {**os.environ, "PYTHONPATH": str(ROOT / "src"), "MPLBACKEND": "Agg"}
 RESULTS = ["outcome", "coils", "first_contact_arclength", "wrapped_length", "pull_distance"]
 

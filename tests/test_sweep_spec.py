@@ -18,7 +18,7 @@ from tendrilsim.sweep._expr import Expression
 from tendrilsim.sweep._spec import set_path
 
 ROOT = Path(__file__).resolve().parents[1]
-CASE1 = (ROOT / "examples" / "paper_case1.toml").as_posix()
+CASE1 = (ROOT / "examples" / "paper_case1_ideal.toml").as_posix()
 
 
 def write(tmp_path: Path, body: str, name: str = "s.toml") -> Path:

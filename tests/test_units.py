@@ -119,7 +119,7 @@ def test_case1_needs_no_pint() -> None:
     import sys
     from pathlib import Path
 
-    case = Path(__file__).resolve().parents[1] / "examples" / "paper_case1.toml"
+    case = Path(__file__).resolve().parents[1] / "examples" / "paper_case1_ideal.toml"
     code = (
         "import sys, tendrilsim; tendrilsim.load_scenario(sys.argv[1]); "
         "print('pint' in sys.modules)"

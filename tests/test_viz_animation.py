@@ -21,7 +21,7 @@ SIZE = (320, 240)
 
 @pytest.fixture(scope="module")
 def case1() -> Result:
-    return tendrilsim.simulate(tendrilsim.load_scenario(EXAMPLES / "paper_case1.toml"))
+    return tendrilsim.simulate(tendrilsim.load_scenario(EXAMPLES / "paper_case1_ideal.toml"))
 
 
 def _read(path: Path) -> tuple[list[np.ndarray], tuple[int, int]]:

@@ -18,7 +18,7 @@ EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
 @pytest.fixture(scope="module")
 def case1() -> Result:
-    return tendrilsim.simulate(tendrilsim.load_scenario(EXAMPLES / "paper_case1.toml"))
+    return tendrilsim.simulate(tendrilsim.load_scenario(EXAMPLES / "paper_case1_ideal.toml"))
 
 
 @pytest.fixture(scope="module")

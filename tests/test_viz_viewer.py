@@ -40,7 +40,7 @@ FLAGS = [
 
 @pytest.fixture(scope="module")
 def case1() -> Result:
-    return tendrilsim.simulate(tendrilsim.load_scenario(EXAMPLES / "paper_case1.toml"))
+    return tendrilsim.simulate(tendrilsim.load_scenario(EXAMPLES / "paper_case1_ideal.toml"))
 
 
 @pytest.fixture(scope="module")

@@ -269,9 +269,15 @@ class Tendril(_Model):
     max_support_diameter: ShapeSize | None = Field(
         default=None, description="D_max, m; None: no slip limit"
     )
-    radius: SmallLength = Field(default=0.0, description="tendril radius used for contact, m")
+    radius: SmallLength = Field(
+        default=0.0,
+        description="the tendril's radius (its body: contact, self-contact, the free coil's "
+        "wire), m; 0 is the paper's idealisation (turns may overlap)",
+    )
     slip_ratio: PositiveRatio = Field(
-        default=3.5, description="Goriely-Neukirch ratio for max_support_diameter = 'auto'"
+        default=3.5,
+        description="Goriely-Neukirch ratio for max_support_diameter = 'auto' (D_max = 2 x "
+        "slip_ratio x the natural radius)",
     )
     growth_rate: Velocity = Field(
         default=0.0, description="growth of the length while it searches, m/s"
@@ -313,11 +319,12 @@ class Tendril(_Model):
                 data["min_free_length"] = 0.0  # the length (or the %) gets its own message
         dmax = data.get("max_support_diameter")
         if isinstance(dmax, str) and dmax.strip() == "auto":
-            radius, ratio = si("radius", "length", 0.0), si("slip_ratio", "dimensionless", 3.5)
-            if radius is not None and radius <= 0:
-                raise ValueError("max_support_diameter = 'auto' needs tendril.radius > 0")
-            if radius is not None and ratio is not None:
-                data["max_support_diameter"] = f"{2.0 * ratio * radius!r} m"
+            # resolved by the scenario, which knows the natural radius (Scenario._natural_dmax)
+            raise ValueError(
+                "max_support_diameter = 'auto' is 2 x slip_ratio x the tendril's natural radius, "
+                "which a scenario gives ([coiling] rest_curvature or trained_diameter, or "
+                "[free_coiling] coil_diameter); give a diameter here (e.g. \"17.5 mm\")"
+            )
         return data
 
     @model_validator(mode="after")
@@ -352,7 +359,10 @@ class Tendril(_Model):
 class FreeCoiling(_Model):
     """The free-coiling (FC) spring of Eq. (10) and the pull it drives."""
 
-    wire_diameter: WireSize = Field(description="d_t, m")
+    wire_diameter: WireSize = Field(
+        description="d_t, m: the free coil is made of the tendril, so the default is "
+        "2 x tendril.radius (required when the radius is 0)"
+    )
     coil_diameter: WireSize = Field(description="mean coil diameter D, m")
     packing: PositiveRatio = Field(default=1.0, description="spring-packing coefficient c1")
     duration: Time = Field(default=20.0, description="time the pull takes, s")
@@ -639,6 +649,47 @@ class Scenario(_Model):
             except (InputError, TypeError, ValueError, ZeroDivisionError):
                 return data  # the field validators report what is wrong
             data = {**data, "coiling": {**co, "report_tolerance": f"{frac * ls!r} m"}}
+        return data
+
+    @model_validator(mode="before")
+    @classmethod
+    def _one_tendril(cls, data: Any) -> Any:
+        """The free coil's wire is the tendril: ``free_coiling.wire_diameter`` defaults to
+        ``2 x tendril.radius``; ``tendril.max_support_diameter = "auto"`` is ``2 x slip_ratio x``
+        the natural radius: ``1 / kappa0`` of ``[coiling]`` (rest_curvature or trained_diameter)
+        where given, else the free coil's radius ``coil_diameter / 2`` (paper section 3.4 and
+        Table 2: ``D_max = 17.5 mm = 2 x 3.5 x 2.5 mm``)."""
+        if not isinstance(data, dict):
+            return data
+        td, fc, co = data.get("tendril"), data.get("free_coiling"), data.get("coiling")
+        if not isinstance(td, dict):
+            return data
+        co = co if isinstance(co, dict) else {}
+
+        def si(table: dict[str, Any], key: str, dimension: str) -> float | None:
+            try:
+                return to_si(table.get(key), dimension, "") if key in table else None
+            except InputError:
+                return None
+
+        if isinstance(fc, dict) and "wire_diameter" not in fc:
+            r = si(td, "radius", "length")
+            if r is not None and r > 0:
+                data = {**data, "free_coiling": {**fc, "wire_diameter": f"{2.0 * r!r} m"}}
+        dmax = td.get("max_support_diameter")
+        if isinstance(dmax, str) and dmax.strip() == "auto":
+            ratio = si(td, "slip_ratio", "dimensionless") if "slip_ratio" in td else 3.5
+            natural = None
+            k0, dt = si(co, "rest_curvature", "curvature"), si(co, "trained_diameter", "length")
+            if k0 is not None and k0 > 0:
+                natural = 1.0 / k0
+            elif dt is not None and dt > 0:
+                natural = 0.5 * dt
+            elif isinstance(fc, dict):
+                dc = si(fc, "coil_diameter", "length")
+                natural = 0.5 * dc if dc is not None and dc > 0 else None
+            if natural is not None and ratio is not None:
+                data = {**data, "tendril": {**td, "max_support_diameter": f"{2 * ratio * natural!r} m"}}
         return data
 
     name: str = "scenario"

@@ -209,11 +209,18 @@ def format_summary(summary: dict[str, Any]) -> str:
             f"({len(summary['contact_sections'])} sections)"
         )
     if summary.get("coils") is not None:
+        lines.append(f"turns         {summary['coils']:.3f} about the support axis")
         lines.append(
-            f"coils         {summary['coils']:.3f} turns about the support axis; wrapped length "
-            f"{summary['wrapped_length'] * mm:.3f} mm = {summary['wrapped_circumferences']:.3f} "
-            "support circumferences"
+            f"wrapped       {summary['wrapped_length'] * mm:.3f} mm = "
+            f"{summary['wrapped_circumferences']:.3f} support circumferences (the paper's count "
+            "of coils)"
         )
+        td = summary.get("tendril") or {}
+        if td.get("radius") == 0.0:
+            lines.append(
+                "              tendril radius 0 (the paper's idealisation): the turns may lie on "
+                "one another"
+            )
     f = summary.get("free_coiling")
     if f:
         lines.append(
