@@ -36,7 +36,9 @@ def run_example(heading: str, monkeypatch: pytest.MonkeyPatch) -> dict[str, Any]
 
 @pytest.fixture(scope="module")
 def case1() -> tendrilsim.result.Result:
-    return tendrilsim.simulate(tendrilsim.load_scenario(ROOT / "examples" / "paper_case1_ideal.toml"))
+    return tendrilsim.simulate(
+        tendrilsim.load_scenario(ROOT / "examples" / "paper_case1_ideal.toml")
+    )
 
 
 def test_how_to_add_a_shape(monkeypatch: pytest.MonkeyPatch, case1: Any, tmp_path: Path) -> None:

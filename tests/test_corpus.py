@@ -1,8 +1,8 @@
 """A corpus of malformed inputs: scenario files, CLI flags and damaged result folders.
 
 Each case must exit 2 with a message that has the case's key words, no traceback, and write
-nothing. The scenario files are case 1 (``examples/paper_case1_ideal.toml``) with one change each; the
-damaged result folders are a good result with one file broken.
+nothing. The scenario files are case 1 (``examples/paper_case1_ideal.toml``) with one change
+each; the damaged result folders are a good result with one file broken.
 """
 
 from __future__ import annotations
@@ -220,7 +220,10 @@ SCENARIOS: dict[str, tuple[bytes, list[str]]] = {
 @pytest.fixture(scope="module")
 def good_result(tmp_path_factory: pytest.TempPathFactory) -> Path:
     d = tmp_path_factory.mktemp("good") / "r"
-    assert main(["run", str(ROOT / "examples" / "paper_case1_ideal.toml"), "-o", str(d), "--quiet"]) == 0
+    assert (
+        main(["run", str(ROOT / "examples" / "paper_case1_ideal.toml"), "-o", str(d), "--quiet"])
+        == 0
+    )
     return d
 
 

@@ -323,7 +323,7 @@ class Tendril(_Model):
             raise ValueError(
                 "max_support_diameter = 'auto' is 2 x slip_ratio x the tendril's natural radius, "
                 "which a scenario gives ([coiling] rest_curvature or trained_diameter, or "
-                "[free_coiling] coil_diameter); give a diameter here (e.g. \"17.5 mm\")"
+                '[free_coiling] coil_diameter); give a diameter here (e.g. "17.5 mm")'
             )
         return data
 
@@ -689,7 +689,8 @@ class Scenario(_Model):
                 dc = si(fc, "coil_diameter", "length")
                 natural = 0.5 * dc if dc is not None and dc > 0 else None
             if natural is not None and ratio is not None:
-                data = {**data, "tendril": {**td, "max_support_diameter": f"{2 * ratio * natural!r} m"}}
+                dmax_si = f"{2 * ratio * natural!r} m"
+                data = {**data, "tendril": {**td, "max_support_diameter": dmax_si}}
         return data
 
     name: str = "scenario"
