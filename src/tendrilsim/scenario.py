@@ -432,7 +432,8 @@ class Coiling(_Model):
     )
     law: Literal["geodesic", "tight", "elastic", "touch"] = Field(
         default="tight",
-        description="how each coiling section chooses its arc on a cylinder (docs/scenario.md)",
+        description="how each coiling section chooses its arc on a cylinder (docs/scenario.md); "
+        "the default is elastic where rest_curvature or trained_diameter is given",
     )
     rest_curvature: Annotated[float, _quantity("curvature", *_K, low_open=True)] | None = Field(
         default=None,
@@ -468,6 +469,16 @@ class Coiling(_Model):
     controller: str = Field(
         default="reflex", description="a registered controller (tendrilsim.behaviour.control)"
     )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _elastic_where_the_curvature_is_known(cls, data: Any) -> Any:
+        """No ``law`` given: ``elastic`` where the rest curvature is known (the law that follows
+        the Cosserat rod on every row that settles, docs/scenario.md), else ``tight``."""
+        if isinstance(data, dict) and "law" not in data:
+            if data.get("rest_curvature") is not None or data.get("trained_diameter") is not None:
+                data = {**data, "law": "elastic"}
+        return data
 
     @model_validator(mode="after")
     def _elastic_needs_a_curvature(self) -> Coiling:
