@@ -199,3 +199,19 @@ def test_the_body_check_is_invariant_under_rotation_and_mirroring() -> None:
         p0 = ref.frames_at(s0["duration"])[:, :3, 3]
         p1 = other.frames_at(s1["duration"])[:, :3, 3]
         np.testing.assert_allclose(p1, p0 @ M.T, atol=1e-8)
+
+
+def test_the_body_checks_segment_distance_is_the_geometry_floors() -> None:
+    from tendrilsim.behaviour._body import _seg_seg
+    from tendrilsim.geometry import segment_segment_distance
+
+    rng = np.random.default_rng(27)
+    for _ in range(300):
+        p0, p1, q0, q1 = rng.normal(size=(4, 3))
+        if rng.random() < 0.2:
+            q1 = q0 + (p1 - p0) * rng.normal()  # parallel
+        if rng.random() < 0.1:
+            p1 = p0.copy()  # a point
+        assert _seg_seg(p0, p1, q0, q1) == pytest.approx(
+            segment_segment_distance(p0, p1, q0, q1), rel=1e-12, abs=1e-14
+        )

@@ -3,7 +3,7 @@
 While section ``b`` bends, its chord and the straight rest after it turn about the coiling front;
 everything before (the straight stem from the base to the first contact, and the sections coiled
 so far) stays where it is. This module keeps the still part as a polyline (its nodes and their arc
-lengths, with a bounding box per block of chords) and finds the first bending angle at which the
+lengths, with a bounding chord per block of chords) and finds the first bending angle at which the
 moving part comes closer to it than a tendril diameter: the geometric rule of the modular robot
 (``tendrilsim.robot``, its self gap), so that a thick tendril and ideal robot links stop at the
 same place.
@@ -36,7 +36,6 @@ import math
 import numpy as np
 
 from tendrilsim._jit import njit
-from tendrilsim.geometry._self import _seg_seg
 from tendrilsim.kinematics._kernels import section_into
 
 __all__ = [
@@ -50,56 +49,113 @@ __all__ = [
 
 _jit = njit(cache=True, error_model="numpy")
 
-#: chords per bounding box of the still part
+#: chords per block of the still part (one bounding chord each)
 BLOCK = 32
 #: the search's resolution, a fraction of the tendril radius (see the module doc)
-RESOLUTION = 0.01
+RESOLUTION = 0.05
 
 
-def new_body(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def new_body(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Arrays for the still part of a tendril of ``n`` sections: nodes (n + 2, 3), their arc
-    lengths (n + 2,), the node count (1,), and the blocks' box corners (nb, 3) twice."""
+    lengths (n + 2,), the node count (1,), and each block's deviation from its chord (nb,)."""
     nb = (n + 2) // BLOCK + 1
-    return (
-        np.zeros((n + 2, 3)),
-        np.zeros(n + 2),
-        np.zeros(1, dtype=np.int64),
-        np.full((nb, 3), np.inf),
-        np.full((nb, 3), -np.inf),
-    )
+    return np.zeros((n + 2, 3)), np.zeros(n + 2), np.zeros(1, dtype=np.int64), np.zeros(nb)
 
 
 @_jit
-def _grow_box(lo: np.ndarray, hi: np.ndarray, i: int, p: np.ndarray) -> None:  # pragma: no cover
-    blk = i // BLOCK
+def _seg_seg_rows(
+    p0: np.ndarray, p1: np.ndarray, Q: np.ndarray, i: int, j: int
+) -> float:  # pragma: no cover - compiled
+    """Closest distance between the segment ``p0 p1`` and ``Q[i] Q[j]`` (Ericson, Real-Time
+    Collision Detection, 5.1.9), in scalars: no temporary arrays or views
+    (``tendrilsim.geometry.segment_segment_distance`` is the reference, tested against it)."""
+    d10, d11, d12 = p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]
+    d20, d21, d22 = Q[j, 0] - Q[i, 0], Q[j, 1] - Q[i, 1], Q[j, 2] - Q[i, 2]
+    r0, r1, r2 = p0[0] - Q[i, 0], p0[1] - Q[i, 1], p0[2] - Q[i, 2]
+    a = d10 * d10 + d11 * d11 + d12 * d12
+    e = d20 * d20 + d21 * d21 + d22 * d22
+    f = d20 * r0 + d21 * r1 + d22 * r2
+    if a <= 1e-300 and e <= 1e-300:
+        s = 0.0
+        t = 0.0
+    elif a <= 1e-300:
+        s = 0.0
+        t = min(max(f / e, 0.0), 1.0)
+    else:
+        c = d10 * r0 + d11 * r1 + d12 * r2
+        if e <= 1e-300:
+            t = 0.0
+            s = min(max(-c / a, 0.0), 1.0)
+        else:
+            b = d10 * d20 + d11 * d21 + d12 * d22
+            den = a * e - b * b
+            s = min(max((b * f - c * e) / den, 0.0), 1.0) if den > 1e-300 * a * e else 0.0
+            t = (b * s + f) / e
+            if t < 0.0:
+                t = 0.0
+                s = min(max(-c / a, 0.0), 1.0)
+            elif t > 1.0:
+                t = 1.0
+                s = min(max((b - c) / a, 0.0), 1.0)
+    x0 = r0 + s * d10 - t * d20
+    x1 = r1 + s * d11 - t * d21
+    x2 = r2 + s * d12 - t * d22
+    return math.sqrt(x0 * x0 + x1 * x1 + x2 * x2)
+
+
+@_jit
+def _seg_seg(p0: np.ndarray, p1: np.ndarray, q0: np.ndarray, q1: np.ndarray) -> float:
+    """Closest distance between two segments (:func:`_seg_seg_rows`)."""  # pragma: no cover
+    Q = np.empty((2, 3))
     for r in range(3):
-        lo[blk, r] = min(lo[blk, r], p[r])
-        hi[blk, r] = max(hi[blk, r], p[r])
+        Q[0, r] = q0[r]
+        Q[1, r] = q1[r]
+    return _seg_seg_rows(p0, p1, Q, 0, 1)
+
+
+@_jit
+def _seg_point(e0: np.ndarray, e1: np.ndarray, c0: float, c1: float, c2: float) -> float:
+    """Distance from the point ``c`` to the segment ``e0 e1``."""  # pragma: no cover
+    d0, d1, d2 = e1[0] - e0[0], e1[1] - e0[1], e1[2] - e0[2]
+    w0, w1, w2 = c0 - e0[0], c1 - e0[1], c2 - e0[2]
+    dd = d0 * d0 + d1 * d1 + d2 * d2
+    t = 0.0 if dd <= 1e-300 else min(max((w0 * d0 + w1 * d1 + w2 * d2) / dd, 0.0), 1.0)
+    q0, q1, q2 = w0 - t * d0, w1 - t * d1, w2 - t * d2
+    return math.sqrt(q0 * q0 + q1 * q1 + q2 * q2)
+
+
+@_jit
+def _block_deviation(P: np.ndarray, cnt: int, blk: int, dev: np.ndarray) -> None:
+    """Largest distance of block ``blk``'s nodes from the chord of its first and last nodes:
+    every chord of the block lies within it of that chord (the distance to a segment is
+    convex)."""  # pragma: no cover
+    i0 = blk * BLOCK
+    i1 = min((blk + 1) * BLOCK, cnt - 1)
+    worst = 0.0
+    for i in range(i0 + 1, i1):
+        worst = max(worst, _seg_point(P[i0], P[i1], P[i, 0], P[i, 1], P[i, 2]))
+    dev[blk] = worst
 
 
 @_jit
 def body_reset(
-    P: np.ndarray, S: np.ndarray, cnt: np.ndarray, lo: np.ndarray, hi: np.ndarray,
-    base: np.ndarray, start: np.ndarray, s_start: float,
+    P: np.ndarray, S: np.ndarray, cnt: np.ndarray, dev: np.ndarray, base: np.ndarray,
+    start: np.ndarray, s_start: float,
 ) -> None:  # pragma: no cover - compiled  # fmt: skip
     """The still part is the straight stem from ``base`` to ``start`` (arc ``s_start``, m)."""
-    lo[:] = np.inf
-    hi[:] = -np.inf
+    dev[:] = 0.0
     for r in range(3):
         P[0, r] = base[r]
         P[1, r] = start[r]
     S[0] = 0.0
     S[1] = s_start
     cnt[0] = 2
-    _grow_box(lo, hi, 0, P[0])
-    _grow_box(lo, hi, 0, P[1])
 
 
 @_jit
 def body_add(
-    P: np.ndarray, S: np.ndarray, cnt: np.ndarray, lo: np.ndarray, hi: np.ndarray,
-    p: np.ndarray, s: float,
-) -> None:  # pragma: no cover - compiled  # fmt: skip
+    P: np.ndarray, S: np.ndarray, cnt: np.ndarray, dev: np.ndarray, p: np.ndarray, s: float
+) -> None:  # pragma: no cover - compiled
     """Append the node ``p`` at arc length ``s`` (m) unless the last node is there already."""
     c = cnt[0]
     if c > 0 and s <= S[c - 1] + 1e-12 * max(s, 1e-300):
@@ -108,9 +164,8 @@ def body_add(
         P[c, r] = p[r]
     S[c] = s
     cnt[0] = c + 1
-    # chord c - 1 runs from node c - 1 to node c
-    _grow_box(lo, hi, c - 1, P[c - 1])
-    _grow_box(lo, hi, c - 1, P[c])
+    # chord c - 1 (node c - 1 to node c) is in block (c - 1) // BLOCK, whose chord now ends at c
+    _block_deviation(P, c + 1, (c - 1) // BLOCK, dev)
 
 
 @_jit
@@ -132,39 +187,36 @@ def _piece_at(
 
 
 @_jit
-def _seg_point(e0: np.ndarray, e1: np.ndarray, c0: float, c1: float, c2: float) -> float:
-    """Distance from the point ``c`` to the segment ``e0 e1``."""  # pragma: no cover
-    d0, d1, d2 = e1[0] - e0[0], e1[1] - e0[1], e1[2] - e0[2]
-    w0, w1, w2 = c0 - e0[0], c1 - e0[1], c2 - e0[2]
-    dd = d0 * d0 + d1 * d1 + d2 * d2
-    t = 0.0 if dd <= 1e-300 else min(max((w0 * d0 + w1 * d1 + w2 * d2) / dd, 0.0), 1.0)
-    q0, q1, q2 = w0 - t * d0, w1 - t * d1, w2 - t * d2
-    return math.sqrt(q0 * q0 + q1 * q1 + q2 * q2)
-
-
-@_jit
 def _distance(
-    e0: np.ndarray, e1: np.ndarray, P: np.ndarray, lo: np.ndarray, hi: np.ndarray,
-    last: int, cap: float,
+    e0: np.ndarray, e1: np.ndarray, P: np.ndarray, cnt: int, dev: np.ndarray, last: int,
+    cap: float, lb: np.ndarray,
 ) -> tuple[float, int]:  # pragma: no cover - compiled  # fmt: skip
     """Smallest distance from the segment ``e0 e1`` to chords ``0 .. last - 1`` of the still
-    part, capped at ``cap``; and the nearest chord (-1 if none is nearer than ``cap``)."""
+    part, capped at ``cap``; and the nearest chord (-1 if none is nearer than ``cap``).
+
+    A block's chord less its deviation bounds every chord of the block from below (``lb``,
+    scratch): the block nearest by that bound is searched first, then only the blocks whose
+    bound is below the distance found."""
     best = cap
     bi = -1
     nblk = (last + BLOCK - 1) // BLOCK
+    first = -1
+    low = math.inf
     for blk in range(nblk):
-        c0 = 0.5 * (lo[blk, 0] + hi[blk, 0])
-        c1 = 0.5 * (lo[blk, 1] + hi[blk, 1])
-        c2 = 0.5 * (lo[blk, 2] + hi[blk, 2])
-        h0 = hi[blk, 0] - c0
-        h1 = hi[blk, 1] - c1
-        h2 = hi[blk, 2] - c2
-        rad = math.sqrt(h0 * h0 + h1 * h1 + h2 * h2)
-        if _seg_point(e0, e1, c0, c1, c2) - rad >= best:
+        i1 = min((blk + 1) * BLOCK, cnt - 1)
+        v = _seg_seg_rows(e0, e1, P, blk * BLOCK, i1) - dev[blk]
+        lb[blk] = v
+        if v < low:
+            low = v
+            first = blk
+    if first < 0 or low >= best:
+        return best, bi
+    for k in range(-1, nblk):
+        blk = first if k < 0 else k
+        if (k >= 0 and blk == first) or lb[blk] >= best:
             continue
-        i1 = min(last, (blk + 1) * BLOCK)
-        for i in range(blk * BLOCK, i1):
-            d = _seg_seg(e0, e1, P[i], P[i + 1])
+        for i in range(blk * BLOCK, min(last, (blk + 1) * BLOCK)):
+            d = _seg_seg_rows(e0, e1, P, i, i + 1)
             if d < best:
                 best = d
                 bi = i
@@ -191,8 +243,7 @@ def body_first_touch(
     P: np.ndarray,
     S: np.ndarray,
     cnt: np.ndarray,
-    lo: np.ndarray,
-    hi: np.ndarray,
+    dev: np.ndarray,
     thr: float,
     min_sep: float,
     res: float,
@@ -213,6 +264,7 @@ def body_first_touch(
     best_i = -1
     best_u = 0.0
     bound = upper
+    lb = np.empty(dev.shape[0])
     stack_a = np.empty(80)
     stack_b = np.empty(80)
     stack_ga = np.empty(80)
@@ -237,14 +289,14 @@ def body_first_touch(
         if last > 0 and bound > 0.0:
             cap = thr + lip * bound + res + 1e-300
             _piece_at(0.0, F, ph, ls, u0, u1, chord, A, e0, e1)
-            g0 = _distance(e0, e1, P, lo, hi, last, cap)[0] - thr
+            g0 = _distance(e0, e1, P, c, dev, last, cap, lb)[0] - thr
             _piece_at(bound, F, ph, ls, u0, u1, chord, A, e0, e1)
-            g1 = _distance(e0, e1, P, lo, hi, last, cap)[0] - thr
+            g1 = _distance(e0, e1, P, c, dev, last, cap, lb)[0] - thr
             if g0 <= 0.0:
                 # already within thr where it starts: it may not bend at all
                 best_x, bound = 0.0, 0.0
                 _piece_at(0.0, F, ph, ls, u0, u1, chord, A, e0, e1)
-                best_i = _distance(e0, e1, P, lo, hi, last, cap)[1]
+                best_i = _distance(e0, e1, P, c, dev, last, cap, lb)[1]
                 best_u = span0
             else:
                 top = 0
@@ -261,12 +313,12 @@ def body_first_touch(
                         # early rather than pass through): a is the last angle found clear
                         best_x, bound = a, a
                         _piece_at(b, F, ph, ls, u0, u1, chord, A, e0, e1)
-                        best_i = _distance(e0, e1, P, lo, hi, last, cap)[1]
+                        best_i = _distance(e0, e1, P, c, dev, last, cap, lb)[1]
                         best_u = span0
                         continue
                     m = 0.5 * (a + b)
                     _piece_at(m, F, ph, ls, u0, u1, chord, A, e0, e1)
-                    gm = _distance(e0, e1, P, lo, hi, last, cap)[0] - thr
+                    gm = _distance(e0, e1, P, c, dev, last, cap, lb)[0] - thr
                     # the right half below, the left half on top: left first
                     top += 1
                     stack_a[top], stack_b[top], stack_ga[top], stack_gb[top] = m, b, gm, gb

@@ -586,8 +586,7 @@ def bend_planned(
     body_P: np.ndarray,
     body_S: np.ndarray,
     body_cnt: np.ndarray,
-    body_lo: np.ndarray,
-    body_hi: np.ndarray,
+    body_dev: np.ndarray,
     body: np.ndarray,
     hit_out: np.ndarray,
 ) -> tuple[int, int, float]:  # pragma: no cover - compiled
@@ -632,9 +631,7 @@ def bend_planned(
             )
         if not math.isnan(hit):
             theta = hit
-        x = body_stop(
-            F, b, n, ls, ph, theta, body_P, body_S, body_cnt, body_lo, body_hi, body, hit_out
-        )
+        x = body_stop(F, b, n, ls, ph, theta, body_P, body_S, body_cnt, body_dev, body, hit_out)
         if not math.isnan(x):
             t = set_bend(F, b, x, ph, ls, rate, t, k, phi, bend_start, bend_end, A, F1)
             for r in range(3):

@@ -319,7 +319,7 @@ def apply_law(
 @_jit
 def body_stop(
     F: np.ndarray, b: int, n: int, ls: float, ph: float, upper: float, body_P: np.ndarray,
-    body_S: np.ndarray, body_cnt: np.ndarray, body_lo: np.ndarray, body_hi: np.ndarray,
+    body_S: np.ndarray, body_cnt: np.ndarray, body_dev: np.ndarray,
     body: np.ndarray, hit: np.ndarray,
 ) -> float:  # pragma: no cover - compiled  # fmt: skip
     """The tendril's body (:mod:`tendrilsim.behaviour._body`): the angle in ``[0, upper]`` at
@@ -333,10 +333,10 @@ def body_stop(
     if body[0] <= 0.0:
         return math.nan
     s_b = b * ls
-    body_add(body_P, body_S, body_cnt, body_lo, body_hi, F[:3, 3].copy(), s_b)
+    body_add(body_P, body_S, body_cnt, body_dev, F[:3, 3].copy(), s_b)
     rest = (n - b - 1) * ls
     x, ci, u = body_first_touch(
-        F, ph, upper, ls, rest, s_b, body_P, body_S, body_cnt, body_lo, body_hi, body[0],
+        F, ph, upper, ls, rest, s_b, body_P, body_S, body_cnt, body_dev, body[0],
         body[1], body[2],
     )  # fmt: skip
     if not math.isnan(x):
@@ -378,8 +378,7 @@ def coil_section(
     body_P: np.ndarray,
     body_S: np.ndarray,
     body_cnt: np.ndarray,
-    body_lo: np.ndarray,
-    body_hi: np.ndarray,
+    body_dev: np.ndarray,
     body: np.ndarray,
     hit: np.ndarray,
 ) -> tuple[int, int, float, int]:  # pragma: no cover - compiled
@@ -436,7 +435,7 @@ def coil_section(
     )
     done = math.isnan(theta)
     th = limit if done else theta
-    x = body_stop(F, b, n, ls, ph, th, body_P, body_S, body_cnt, body_lo, body_hi, body, hit)
+    x = body_stop(F, b, n, ls, ph, th, body_P, body_S, body_cnt, body_dev, body, hit)
     if not math.isnan(x):
         t = set_bend(F, b, x, ph, ls, rate, t, k, phi, bend_start, bend_end, A, F1)
         for r in range(4):
@@ -458,7 +457,7 @@ def coil_section(
     normal[1] = ay
     normal[2] = az
     if body[0] > 0.0:  # the bent section's end: a node of the still part from now on
-        body_add(body_P, body_S, body_cnt, body_lo, body_hi, F1[:3, 3].copy(), (b + 1) * ls)
+        body_add(body_P, body_S, body_cnt, body_dev, F1[:3, 3].copy(), (b + 1) * ls)
     for r in range(4):
         for c4 in range(4):
             F[r, c4] = F1[r, c4]
@@ -499,8 +498,7 @@ def coil_loop(
     body_P: np.ndarray,
     body_S: np.ndarray,
     body_cnt: np.ndarray,
-    body_lo: np.ndarray,
-    body_hi: np.ndarray,
+    body_dev: np.ndarray,
     body: np.ndarray,
     hit: np.ndarray,
 ) -> tuple[int, int, float, int]:  # pragma: no cover - compiled
@@ -528,7 +526,7 @@ def coil_loop(
         status, m, t, now = coil_section(
             F, normal, b, support, n, ls, limit, target, tol, shapes, stepping, dtheta, planar,
             rate, law, t, k, phi, bend_start, bend_end, touches, m, body_P, body_S, body_cnt,
-            body_lo, body_hi, body, hit,
+            body_dev, body, hit,
         )  # fmt: skip
         if status != TOUCHED:
             return status, m, t, touched if now < 0 else now

@@ -341,12 +341,12 @@ class Simulator:
         starts as the straight stem from the base to the section after the first touch; with
         radius 0 (the paper's idealisation) nothing is checked."""
         r, tol = self.sc.tendril.radius, self.sc.coiling.contact_tolerance
-        P, S, cnt, lo, hi = new_body(self.n)
+        P, S, cnt, dev = new_body(self.n)
         start = self._start_frame(first, run)[:3, 3].copy()
-        body_reset(P, S, cnt, lo, hi, run.base[:3, 3].copy(), start, (first.section + 1) * self.ls)
+        body_reset(P, S, cnt, dev, run.base[:3, 3].copy(), start, (first.section + 1) * self.ls)
         thr = 2.0 * r - max(tol, 2e-6 * r) if r > 0.0 else 0.0
         params = np.array([thr, 2.0 * self.ls + math.pi * r, RESOLUTION * r])
-        return P, S, cnt, lo, hi, params, run.body_hit
+        return P, S, cnt, dev, params, run.body_hit
 
     def _body_reason(self, run: _Run) -> str:
         """Where the tendril met itself, in words (from ``run.body_hit``)."""
