@@ -52,7 +52,7 @@ _jit = njit(cache=True, error_model="numpy")
 #: chords per block of the still part (one bounding chord each)
 BLOCK = 32
 #: the search's resolution, a fraction of the tendril radius (see the module doc)
-RESOLUTION = 0.05
+RESOLUTION = 0.01
 
 
 def new_body(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
