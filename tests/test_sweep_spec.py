@@ -326,7 +326,9 @@ def test_scenario_from_edit_is_scenario_from_dict(edit: list[Any]) -> None:
     if fast is not None and not edit:
         assert fast.tendril is base.tendril and fast.support[0] is base.support[0]
     if fast is not None and edit and edit[0][0][0] == "free_coiling":
-        assert fast.tendril is base.tendril and fast.support[1] is base.support[1]
+        # [free_coiling] is read with [tendril] and [coiling] (the wire, D_max = "auto"): those
+        # are validated again; the supports are not
+        assert fast.support[1] is base.support[1]
 
 
 def test_read_together_names_every_scenario_level_validator() -> None:
@@ -335,9 +337,10 @@ def test_read_together_names_every_scenario_level_validator() -> None:
     from tendrilsim.scenario import READ_TOGETHER, Scenario
 
     decorators = Scenario.__pydantic_decorators__
-    assert set(decorators.model_validators) == {"_percent_of_section"}
+    assert set(decorators.model_validators) == {"_percent_of_section", "_one_tendril"}
     assert not decorators.field_validators
     assert frozenset({"tendril", "coiling"}) in READ_TOGETHER
+    assert frozenset({"tendril", "free_coiling", "coiling"}) in READ_TOGETHER
 
 
 def test_batches_cover_every_scenario_once_and_shrink_at_the_end() -> None:

@@ -1011,10 +1011,15 @@ def scenario_from_dict(
     return sc
 
 
-#: top-level tables that :class:`Scenario`'s own validator reads together (``coiling.
-#: report_tolerance = "5 %"`` is of ``tendril.length / tendril.sections``): when one of them
-#: changes, :func:`scenario_from_edit` validates all of them again
-READ_TOGETHER: tuple[frozenset[str], ...] = (frozenset({"tendril", "coiling"}),)
+#: top-level tables that :class:`Scenario`'s own validators read together (``coiling.
+#: report_tolerance = "5 %"`` is of ``tendril.length / tendril.sections``; the free coil's wire
+#: defaults to the tendril's diameter, and ``max_support_diameter = "auto"`` reads the natural
+#: radius from ``[coiling]`` or ``[free_coiling]``): when one of them changes,
+#: :func:`scenario_from_edit` validates all of them again
+READ_TOGETHER: tuple[frozenset[str], ...] = (
+    frozenset({"tendril", "coiling"}),
+    frozenset({"tendril", "free_coiling", "coiling"}),
+)
 
 
 def _reuse(new: Any, old: Any, validated: Any) -> Any:
