@@ -5,6 +5,11 @@ Targets: case 1 with ``exact`` <= 20 ms per run after warm-up; with ``stepping``
 case 1 <= 0.3x ``simulate`` of case 1 (both timed in turn, medians; after a first load, as every
 load after the first in a process: pint, if a unit needs it, is loaded once).
 
+The rows of the targets run case 1 as the paper idealises it (``examples/paper_case1_ideal.toml``,
+radius 0: the numbers of benchmarks/README.md); then case 1 with its body
+(``examples/paper_case1.toml``, radius 0.75 mm, the self-contact check of every bend) is timed
+against it at n = 100 and 3,200, the two interleaved, per run and per coiling section.
+
 Run: ``python benchmarks/bench_simulator.py [--quick] [--json FILE]``. Prints medians over
 repeated runs (the machine has 2 noisy cores) and the ratios; always exits 0 (a report, not a test).
 """
@@ -20,14 +25,17 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 import tendrilsim
 from tendrilsim.scenario import scenario_from_dict
 
-CASE1 = Path(__file__).resolve().parents[1] / "examples" / "paper_case1.toml"
+CASE1 = Path(__file__).resolve().parents[1] / "examples" / "paper_case1_ideal.toml"
+CASE1_BODY = CASE1.with_name("paper_case1.toml")
 
 
-def scenario(method: str, n: int, step: str = "0.1 deg") -> Any:
-    d = copy.deepcopy(tomllib.loads(CASE1.read_text()))
+def scenario(method: str, n: int, step: str = "0.1 deg", file: Path = CASE1) -> Any:
+    d = copy.deepcopy(tomllib.loads(file.read_text()))
     d["tendril"]["sections"] = n
     d["coiling"]["method"] = method
     d["coiling"]["angle_step"] = step
@@ -122,6 +130,29 @@ def main() -> None:
         "simulate_case1_ms": sim * 1e3,
         "load_over_simulate": load / sim,
     }
+    print()
+    print("case 1 with its body (radius 0.75 mm) against radius 0, interleaved; medians")
+    body_rows = []
+    for n, r in ((100, rep), (3200, max(3, rep // 5))):
+        pair = {"ideal": scenario("exact", n), "body": scenario("exact", n, file=CASE1_BODY)}
+        res = {k: tendrilsim.simulate(v) for k, v in pair.items()}  # warm-up
+        coiled = {k: int((~np.isnan(v.bend_end)).sum()) for k, v in res.items()}
+        times: dict[str, list[float]] = {k: [] for k in pair}
+        for _ in range(r):
+            for k, sc in pair.items():
+                t = time.perf_counter()
+                tendrilsim.simulate(sc)
+                times[k].append(time.perf_counter() - t)
+        med = {k: statistics.median(v) for k, v in times.items()}
+        for k in pair:
+            print(
+                f"  n = {n:>5} {k:>5}: {med[k] * 1e3:9.2f} ms per run, "
+                f"{med[k] / max(coiled[k], 1) * 1e6:8.2f} us per coiled section "
+                f"({coiled[k]} sections), {res[k].outcome}"
+            )
+        print(f"  n = {n:>5} body / ideal: {med['body'] / med['ideal']:.2f}x per run")
+        body_rows.append({"n": n, "median_s": med, "coiled_sections": coiled})
+    out["body"] = body_rows
     if args.json:
         Path(args.json).write_text(json.dumps(out, indent=2))
 
