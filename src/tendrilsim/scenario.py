@@ -14,7 +14,7 @@ from __future__ import annotations
 import functools
 import math
 from pathlib import Path
-from typing import Annotated, Any, Literal, Union
+from typing import Annotated, Any, Literal, Union, get_args
 
 from pydantic import (
     BaseModel,
@@ -702,6 +702,10 @@ def _allowed_keys(data: Any, parts: list[str]) -> list[str]:
     i = 0
     while i < len(parts):
         p = parts[i]
+        if i == 0 and p == "world":  # robot and climber files' table (not a tendril field)
+            model = World
+            i += 1
+            continue
         if p == "support":
             i += 1  # the index
             node = data.get("support") if isinstance(data, dict) else None
@@ -718,8 +722,10 @@ def _allowed_keys(data: Any, parts: list[str]) -> list[str]:
             continue
         field = getattr(model, "model_fields", {}).get(p)
         ann = getattr(field, "annotation", None)
-        if isinstance(ann, type) and issubclass(ann, BaseModel):
-            model = ann
+        for a in (ann, *get_args(ann)):  # `Table | None`: the model inside
+            if isinstance(a, type) and issubclass(a, BaseModel):
+                model = a
+                break
         i += 1
     return list(getattr(model, "model_fields", {}))
 

@@ -50,7 +50,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Protocol, runtime_checkable
+from typing import ClassVar, Protocol, runtime_checkable
 
 from tendrilsim._registry import Registry
 
@@ -228,6 +228,9 @@ class Reflex(ControllerBase):
     The tendril simulator runs this controller in a compiled loop (it recognises it); any other
     controller is called from Python once per contact.
     """
+
+    #: what it drives: a tendril's sections (a robot scenario refuses it by this)
+    DRIVES: ClassVar[str] = "tendril"
 
     units: int = field(default=0)
 

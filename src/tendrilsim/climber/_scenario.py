@@ -389,6 +389,8 @@ def climber_scenario_from_dict(
         bars = [b for t in top.climber.trellis for b in t.cylinders(top.climber.base)]
         if bars:
             supports += list(_Shared.model_validate({"support": bars}).support)
+    if top is not None:
+        problems += _through_stem(top.climber, supports, data, source)
     if tendril is not None and supports:
         from tendrilsim.scenario import consistency_problems
 
@@ -428,6 +430,52 @@ def climber_scenario_from_dict(
         name=top.name, climber=top.climber, gravity=gravity, tendril=tendril,
         overrides=overrides, support=tuple(supports), raw=copy.deepcopy(data),
     )  # fmt: skip
+
+
+def _through_stem(
+    c: ClimberSpec, supports: list[Any], data: dict[str, Any], source: str
+) -> list[str]:
+    """Supports that the straight stem starts inside of: a bar of a trellis nearer the stem's axis
+    than the two radii (the stem is thicker than the gap; every bar it grows to is inside it),
+    or a ``[[support]]`` cylinder or sphere through the stem at its base (the stem from ``base``
+    up ``initial_length``, as a column of the stem's radius)."""
+    from tendrilsim.geometry import segment_segment_distance
+
+    out = []
+    r = c.stem.radius
+    raw = data.get("climber", {})
+    raw_trellis = raw.get("trellis", []) if isinstance(raw, dict) else []
+    for i, t in enumerate(c.trellis):
+        if t.distance <= r + t.radius:
+            written = raw_trellis[i].get("distance") if i < len(raw_trellis) else None
+            out.append(
+                f"{source}: climber.trellis[{i}].distance: the bars (radius "
+                f"{t.radius * 1e3:.6g} mm) at {written!r} from the stem's axis go through the stem "
+                f"(radius {r * 1e3:.6g} mm): the stem is thicker than the gap; the distance must "
+                f"be > {(r + t.radius) * 1e3:.6g} mm (the two radii)"
+            )
+    base = [float(x) for x in c.base]
+    top = [base[0], base[1], base[2] + c.initial_length]
+    n_user = len(supports) - sum(t.count for t in c.trellis)
+    for i, spec in enumerate(supports[:n_user]):
+        if spec.kind == "cylinder":
+            n = math.sqrt(sum(x * x for x in spec.axis))
+            half = 0.5 * spec.length if spec.length is not None else 1.0e4
+            a = [spec.center[k] - half * spec.axis[k] / n for k in range(3)]
+            b = [spec.center[k] + half * spec.axis[k] / n for k in range(3)]
+        elif spec.kind == "sphere":
+            a = b = [float(x) for x in spec.center]
+        else:
+            continue
+        d = segment_segment_distance(base, top, a, b)
+        if d < r + spec.radius:
+            out.append(
+                f"{source}: support[{i}]: the {spec.kind} goes through the stem's base (its "
+                f"{'axis' if spec.kind == 'cylinder' else 'centre'} is {d * 1e3:.6g} mm from the "
+                f"stem's, less than the stem's radius and its own, {(r + spec.radius) * 1e3:.6g} "
+                "mm); move it or the stem (climber.base)"
+            )
+    return out
 
 
 def is_climber_scenario(path: str | Path) -> bool:

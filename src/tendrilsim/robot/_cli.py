@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from tendrilsim.errors import InputError
-from tendrilsim.robot._scenario import RobotScenario, load_robot_scenario
+from tendrilsim.robot._scenario import RobotScenario, engine_problems, load_robot_scenario
 
 __all__ = ["format_robot_summary", "load_checked"]
 
@@ -41,6 +41,11 @@ def load_checked(
         update[flag[2:]] = value
     if update:
         sc = sc.model_copy(update={"robot": sc.robot.model_copy(update=update)})
+        rb = sc.robot
+        problems = engine_problems(rb.modules, rb.engine, rb.hinge, rb.payload, sc.source)
+        if problems:
+            flags = " ".join(f"--{k} {v}" for k, v in update.items())
+            raise InputError([f"{path}: {where} (with {flags}): {msg}" for where, msg in problems])
     RobotSimulator(sc)  # refuses a chain that starts inside a support
     return sc
 

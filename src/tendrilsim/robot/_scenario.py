@@ -51,6 +51,16 @@ __all__ = [
 _C0 = 273.15
 _REQUIRED = object()
 
+#: the heaviest module a scenario may give, kg: the paper's weighs 0.08 kg; a chain of 100 kg
+#: modules is a crane, not a tendril, and the statics of far heavier ones never settle
+MAX_MODULE_MASS = 100.0
+#: the fastest ideal actuator, rad/s (3600 deg/s): the stop of 90 deg within 25 ms, faster than
+#: any control period; a higher rate only makes the hinge's step a jump
+MAX_IDEAL_RATE = math.radians(3600.0)
+#: the most modules a chain may have, in either form of [robot] (``modules = N`` or a
+#: ``[[robot.module]]`` list)
+MAX_MODULES = 1000
+
 
 class _Frozen(BaseModel):
     model_config = ConfigDict(frozen=True, arbitrary_types_allowed=True)
@@ -423,7 +433,10 @@ def _actuator(r: _Reader, raw: dict[str, Any], path: str) -> ActuatorSpec | None
             temps[key] = r.quantity(raw, key, path, "temperature", "degC", gt=0.0)
     cur_default = dev.current if dev is not None else 2.0
     current = r.quantity(raw, "current", path, "current", "A", cur_default, gt=0.0, le=MAX_CURRENT)
-    rate = r.quantity(raw, "rate", path, "angular_velocity", "deg/s", math.radians(20.0), gt=0.0)
+    rate = r.quantity(
+        raw, "rate", path, "angular_velocity", "deg/s", math.radians(20.0), gt=0.0,
+        le=MAX_IDEAL_RATE,
+    )  # fmt: skip
     h = r.quantity(raw, "h", path, "heat_transfer_coefficient", "", None, ge=0.0)
     eps = r.quantity(raw, "emissivity", path, "dimensionless", "", 0.0, ge=0.0, le=1.0)
     if r.problems:
@@ -476,7 +489,7 @@ def _module(r: _Reader, raw: Any, path: str) -> ModuleSpec | None:
             f", got {raw.get('hinge')!r}",
         )
     width = r.quantity(raw, "width", path, "length", "mm", 24.0e-3, gt=0.0, le=1.0)
-    mass = r.quantity(raw, "mass", path, "mass", "kg", 0.08, ge=0.0)
+    mass = r.quantity(raw, "mass", path, "mass", "kg", 0.08, ge=0.0, le=MAX_MODULE_MASS)
     center = r.quantity(raw, "mass_center", path, "length", "mm", math.nan, ge=0.0)
     if math.isfinite(center) and math.isfinite(length) and math.isfinite(hinge):
         lo, hi = 0.5 * hinge, 0.5 * (hinge + length)
@@ -519,6 +532,7 @@ def _controller(
 ) -> tuple[str, dict[str, Any]]:
     from tendrilsim.robot import _controllers  # noqa: F401  (registers timer and angle)
 
+    n0 = len(r.problems)
     if raw is None:
         raw = "timer"
     if isinstance(raw, str):
@@ -534,6 +548,14 @@ def _controller(
         )
         return str(name), {}
     cls = CONTROLLERS[name]
+    if getattr(cls, "DRIVES", "robot") != "robot":
+        robots = [k for k, c in CONTROLLERS.items() if getattr(c, "DRIVES", "robot") == "robot"]
+        r.fail(
+            "robot.controller.name",
+            f"{name!r} drives a tendril's sections (its commands bend them), not a robot's "
+            f"modules; a robot's controllers: {robots}",
+        )
+        return str(name), {}
     units: dict[str, str] = getattr(cls, "UNITS", {})
     fields = set(units) or set(getattr(cls, "__dataclass_fields__", {}))
     params: dict[str, Any] = {}
@@ -555,6 +577,9 @@ def _controller(
                 params[k] = to_si(v, units[k], "")
             except InputError as exc:
                 r.fail(f"robot.controller.{k}", str(exc))
+                continue
+            if units[k] in ("current", "time") and not params[k] > 0.0:
+                r.fail(f"robot.controller.{k}", f"must be > 0 {unit or 's'}, got {v!r}")
         else:
             params[k] = v
     if "current" in fields and "current" not in params and modules:
@@ -566,6 +591,8 @@ def _controller(
             f"must be <= {MAX_CURRENT:g} A (the limit of tendrilsim design sma: a NiTi actuator "
             f"wire of the paper's sizes takes a few A), got {raw.get('current')!r}",
         )
+    if len(r.problems) > n0:
+        return str(name), params
     try:
         cls(**params)
     except (InputError, TypeError, ValueError) as exc:
@@ -607,10 +634,16 @@ def robot_scenario_from_dict(
     if count is not None and (isinstance(count, bool) or not isinstance(count, int)):
         r.fail("robot.modules", f"must be a whole number of modules (1 to 1000), got {count!r}")
         count = None
-    elif count is not None and not 1 <= count <= 1000:
-        r.fail("robot.modules", f"must be 1 to 1000, got {count!r}")
+    elif count is not None and not 1 <= count <= MAX_MODULES:
+        r.fail("robot.modules", f"must be 1 to {MAX_MODULES}, got {count!r}")
         count = None
     modules: list[ModuleSpec | None] = []
+    if isinstance(raw_mod, list) and len(raw_mod) > MAX_MODULES:
+        r.fail(
+            "robot.module",
+            f"{len(raw_mod)} [[robot.module]] tables; a chain has 1 to {MAX_MODULES} modules",
+        )
+        raise InputError(r.problems)  # not one check of 10,000 tables more
     if isinstance(raw_mod, list):
         if not raw_mod:
             r.fail("robot.module", "the list of modules is empty")
@@ -680,6 +713,9 @@ def robot_scenario_from_dict(
         )
     except ValidationError as err:
         r.problems += _format_errors(err, source)
+    if mods and not r.problems:
+        for where, msg in engine_problems(mods, engine, hinge_model, payload, data):
+            r.fail(where, msg)
     if r.problems:
         raise InputError(r.problems)
     spec = RobotSpec(
@@ -694,6 +730,80 @@ def robot_scenario_from_dict(
         support=tuple(shared.support), output=shared.output, world=shared.world,
         source=data,
     )  # fmt: skip
+
+
+def _written(data: dict[str, Any] | None, module: int | None, key: str, default: str) -> str:
+    """A field of ``[robot]`` (or of module ``module``) as the file wrote it, for messages."""
+    rob = (data or {}).get("robot", {})
+    table: Any = rob if isinstance(rob, dict) else {}
+    if module is not None:
+        raw = table.get("module", {})
+        table = raw[module] if isinstance(raw, list) and module < len(raw) else raw
+    value = table.get(key, default) if isinstance(table, dict) else default
+    return repr(value)
+
+
+def engine_problems(
+    modules: tuple[ModuleSpec, ...],
+    engine: str,
+    hinge: str,
+    payload: float,
+    data: dict[str, Any] | None = None,
+) -> list[tuple[str, str]]:
+    """What the chosen engine and hinge model cannot run: ``(field, message)`` pairs.
+
+    The checks a run would otherwise make only once it has started; ``tendrilsim validate`` and
+    ``tendrilsim run`` make the same ones, also after ``--engine`` or ``--hinge``:
+
+    - the ``mujoco`` engine applies the springs' forces: an ``ideal`` actuator has none, and a
+      massless module has no inertia for its integrator (the run never settles);
+    - the ``kinematic`` hinge has no forces at all: a payload would be ignored without a word.
+
+    Parameters
+    ----------
+    modules : tuple of ModuleSpec
+    engine, hinge : str
+        ``[robot] engine`` and ``[robot] hinge`` (or the flags that override them).
+    payload : float
+        ``[robot] payload``, kg.
+    data : dict, optional
+        The parsed file, to quote values as written.
+    """
+    out: list[tuple[str, str]] = []
+    listed = isinstance((data or {}).get("robot", {}).get("module"), list)
+    if engine == "mujoco":
+        ideal = [j for j, m in enumerate(modules) if m.actuator.model != "sma"]
+        if ideal:
+            out.append(
+                (
+                    f"robot.module[{ideal[0]}].actuator.model" if listed
+                    else "robot.module.actuator.model",
+                    "'ideal' has no force for the mujoco engine to apply; use model = 'sma' or "
+                    "engine = 'kinematic'",
+                )
+            )  # fmt: skip
+        massless = [j for j, m in enumerate(modules) if m.mass <= 0.0]
+        if massless:
+            j = massless[0]
+            out.append(
+                (
+                    f"robot.module[{j}].mass" if listed else "robot.module.mass",
+                    f"the mujoco engine integrates the chain's dynamics and needs every module's "
+                    f"mass > 0 kg (the paper's is 0.08 kg), got "
+                    f"{_written(data, j if listed else None, 'mass', '0 kg')}; or use engine = "
+                    "'kinematic'",
+                )
+            )
+    if engine == "kinematic" and hinge == "kinematic" and payload > 0.0:
+        out.append(
+            (
+                "robot.payload",
+                f"the kinematic hinge has no forces and would ignore it, got "
+                f"{_written(data, None, 'payload', '?')}; use hinge = 'statics' (or engine = "
+                "'mujoco') to carry a payload, or leave payload out",
+            )
+        )
+    return out
 
 
 def estimate_robot_work(modules: int, hinges: int, control_period: float, duration: float) -> float:

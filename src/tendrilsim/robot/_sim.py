@@ -139,6 +139,35 @@ class RobotSimulator:
                 f"{scenario.name}: the straight chain at t = 0 passes into a support or obstacle "
                 f"(by {-c0 * 1e3:.4g} mm): not a physical start; move the support or the chain"
             )
+        if scenario.world.table is not None:
+            self._check_table(scenario)
+
+    def _check_table(self, scenario: RobotScenario) -> None:
+        """Refuse a table the straight chain passes into: at t = 0, or anywhere in its search's
+        first period (the base's motion must keep the chain on the table's side).
+
+        The chain lies on the table: each segment's axis is at least its radius above the plane
+        (``world.table.point``, along ``world.table.normal``). A plane through the chain, or along
+        its axis (a body half sunk in the table), is not a physical start.
+        """
+        table = scenario.world.table
+        assert table is not None
+        n = np.asarray(table.unit_normal)
+        p = np.asarray(table.point, dtype=float)
+        r = self.chain.segment_radius
+        zero = np.zeros((self.n, self.H))
+        period = scenario.circumnutation.period
+        for t in np.linspace(0.0, period, 49):
+            p0, p1 = self.chain.segments(self.chain.frames(self.base(float(t)), zero))
+            depth = float(np.max(r - np.minimum((p0 - p) @ n, (p1 - p) @ n)))
+            if depth > _TOUCH_TOL:
+                when = "at t = 0" if t == 0.0 else f"during its search (t = {t:.4g} s)"
+                raise InputError(
+                    f"{scenario.name}: world.table: the straight chain {when} passes into the "
+                    f"table by {depth * 1e3:.4g} mm (the plane through point, along normal, must "
+                    "have every module on its side, its axis at least half the module's width "
+                    "above it); move world.table.point, or turn world.table.normal"
+                )
 
     # ---------------------------------------------------------------------------------------------
     def base(self, t: float) -> NDArray[np.float64]:
