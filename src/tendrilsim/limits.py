@@ -17,6 +17,7 @@ __all__ = [
     "MEMORY_BUDGET",
     "RANGES",
     "ROBOT_WORK_BUDGET",
+    "SWEEP_ROBOT_WORK_BUDGET",
     "WORK_BUDGET",
     "check_budget",
     "estimate",
@@ -34,6 +35,9 @@ WORK_BUDGET = 2_000_000_000
 #: hinge updates of a robot run (modules x hinges x control steps x physics steps): the paper's
 #: pole (22 modules, 100 ms for 162 s) is about 1e5 and takes seconds; 1e8 is about an hour
 ROBOT_WORK_BUDGET = 100_000_000
+#: hinge updates of all the runs of a robot sweep (scenarios x the base scenario's estimate):
+#: a hundred runs at the budget of one, refused before any work whatever ``--yes`` says
+SWEEP_ROBOT_WORK_BUDGET = 10_000_000_000
 
 #: how a dimension is shown to people: (unit, factor from SI)
 DISPLAY: dict[str, tuple[str, float]] = {

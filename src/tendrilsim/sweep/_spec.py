@@ -37,6 +37,7 @@ import numpy as np
 
 from tendrilsim import _toml
 from tendrilsim.errors import InputError
+from tendrilsim.limits import SWEEP_ROBOT_WORK_BUDGET
 from tendrilsim.sweep._expr import Expression
 from tendrilsim.units import DIMENSIONS, dimension_of, to_si
 
@@ -394,6 +395,48 @@ def _check_alone(
         raise InputError(f"{where}: value {raw!r} is not accepted by the scenario: {msg}") from None
 
 
+def _check_units(base: dict[str, Any], parts: FieldPath, raw: Any, where: str) -> None:
+    """A bare number where the field takes a quantity is refused, as the scenario file refuses
+    it: ``base`` (the file's tables as written) with only this value, validated as a file."""
+    if isinstance(raw, bool) or not isinstance(raw, (int, float, str)):
+        return
+    trial: Any = copy.deepcopy(base)
+    node = trial
+    for p in parts[:-1]:
+        if isinstance(p, int):
+            if not isinstance(node, list) or p >= len(node):
+                return  # a list entry the base lacks: the rows say what is wrong
+            node = node[p]
+        else:
+            if not isinstance(node, dict):
+                return
+            node = node.setdefault(p, {})
+    last = parts[-1]
+    if isinstance(last, int):
+        if not isinstance(node, list) or last >= len(node):
+            return
+        node[last] = raw
+    elif isinstance(node, dict):
+        node[last] = raw
+    else:
+        return
+    try:
+        _validate(trial, "scenario", file=True)
+    except InputError as exc:
+        dotted = ".".join(str(p) for p in parts)
+        bracket = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in parts)[1:]
+        mine = [
+            p.removeprefix("scenario: ")
+            for p in exc.problems
+            if "has no unit" in p and (f"{dotted}:" in p or f"{bracket}:" in p)
+        ]
+        if mine:
+            raise InputError(
+                f"{where}: value {raw!r}: {'; '.join(mine)} (sweep values are written as in "
+                "the scenario file)"
+            ) from None
+
+
 def _axis(
     i: int,
     spec: Any,
@@ -473,6 +516,7 @@ def _axis(
                 if not isinstance(v, list):
                     raise InputError(f"{where}: value {v!r}: expected a list like the others")
                 _check_alone(base, prepared, parts or (), v, where)
+                _check_units(base, parts or (), v, where)
             labels = tuple("[" + ", ".join(str(x) for x in v) + "]" for v in arg)
             return Axis(
                 column=name or str(field_text), field=parts, name=name, kind=kind,
@@ -497,6 +541,9 @@ def _axis(
                 f"{where}: value {v!r}: expected a number or a quantity such as '5 mm'"
             )
     dim = _dims(list(ends), where)
+    if dim is None and parts is not None:
+        for v in dict.fromkeys(ends):
+            _check_units(base, parts, v, where)
     conv = dim or "dimensionless"
     si_ends = [to_si(v, conv, f"{where}: value") for v in ends]
     if probe is not None and parts is not None:
@@ -546,20 +593,21 @@ def _axis(
     )  # fmt: skip
 
 
-def _validate(raw: dict[str, Any], source: str) -> Any:
+def _validate(raw: dict[str, Any], source: str, *, file: bool = False) -> Any:
     """The scenario ``raw`` validated: a climber one if it has ``[climber]``, a robot one if it
-    has ``[robot]`` (plain numbers SI, as every row), else a tendril's."""
+    has ``[robot]`` (plain numbers SI, as every row; ``file``: units required, as a file), else
+    a tendril's."""
     if "climber" in raw:
         from tendrilsim.climber import climber_scenario_from_dict
 
-        return climber_scenario_from_dict(raw, source)
+        return climber_scenario_from_dict(raw, source, units_required=file)
     if "robot" in raw:
         from tendrilsim.sweep._robot import robot_validate
 
-        return robot_validate(raw, source)
+        return robot_validate(raw, source, file=file)
     from tendrilsim.scenario import scenario_from_dict
 
-    return scenario_from_dict(raw, source)
+    return scenario_from_dict(raw, source, units_required=file)
 
 
 def _dump(raw: dict[str, Any], source: str) -> dict[str, Any]:
@@ -688,6 +736,8 @@ def sweep_from_dict(data: dict[str, Any], source: str, base_dir: Path, text: str
         total = math.prod(len(a.values) for a in axes)
     if total > MAX_SCENARIOS:
         raise InputError(f"{source}: {total:,} scenarios; at most {MAX_SCENARIOS:,} are supported")
+    if robot:
+        _robot_sweep_work(source, prepared, total)
     name = data.get("name", Path(source).stem)
     if not isinstance(name, str):
         raise InputError(f"{source}: name: expected a string, got {name!r}")
@@ -736,8 +786,31 @@ def _read_toml(path: Path, where: str, what: str) -> tuple[str, dict[str, Any]]:
 def check_size(sweep: Sweep, yes: bool) -> None:
     """Refuse more than :data:`MAX_WITHOUT_YES` scenarios unless ``yes``."""
     if sweep.count > MAX_WITHOUT_YES and not yes:
-        hours = sweep.count * 2e-3 / 3600
         raise InputError(
-            f"{sweep.source}: {sweep.describe()}: more than {MAX_WITHOUT_YES:,}; at about 2 ms "
-            f"each that is {hours:,.0f} core-hours. Pass --yes (yes=True) to run it anyway"
+            f"{sweep.source}: {sweep.describe()}: more than {MAX_WITHOUT_YES:,}, each a full "
+            "simulation; run a smaller design first to time one (the sweep prints its run "
+            "time), then pass --yes (yes=True) to run it anyway"
+        )
+
+
+def _robot_sweep_work(sweep_source: str, prepared: dict[str, Any], count: int) -> None:
+    """Refuse a robot sweep whose runs together exceed :data:`SWEEP_ROBOT_WORK_BUDGET` hinge
+    updates (the base scenario's estimate, :func:`tendrilsim.robot.estimate_robot_work`, times
+    the number of scenarios), before any work and whatever ``--yes`` says."""
+    from tendrilsim.robot._scenario import estimate_robot_work
+
+    try:
+        sc = _validate(prepared, sweep_source)
+    except InputError:
+        return  # the rows report what is wrong with them
+    rb = sc.robot
+    per = estimate_robot_work(len(rb.modules), rb.modules[0].hinges, rb.control_period, rb.duration)
+    total = per * count
+    if total > SWEEP_ROBOT_WORK_BUDGET:
+        raise InputError(
+            f"{sweep_source}: {count:,} robot scenarios of about {per:.3g} hinge updates each "
+            f"(the base scenario's: {len(rb.modules)} modules, "
+            f"{rb.duration / rb.control_period:.3g} control steps) are about {total:.3g}, more "
+            f"than the sweep budget of {SWEEP_ROBOT_WORK_BUDGET:.0e} (tendrilsim.limits); "
+            "reduce design.count or the axes' values, or lengthen robot.control_period"
         )
