@@ -221,6 +221,214 @@ SCENARIOS: dict[str, tuple[bytes, list[str]]] = {
 }
 
 
+# -------------------------------------------------------------------------------------------------
+# the robot's, the climber's and the sweeps' fields: each file is an example with one change
+POLE_TEXT = (ROOT / "examples" / "robot_pole.toml").read_text(encoding="utf-8")
+TRELLIS_TEXT = (ROOT / "examples" / "climb_trellis.toml").read_text(encoding="utf-8")
+CLIMB_POLE_TEXT = (ROOT / "examples" / "climb_pole.toml").read_text(encoding="utf-8")
+
+
+def edit(text: str, *changes: tuple[str, str]) -> bytes:
+    for old, new in changes:
+        assert old in text, old
+        text = text.replace(old, new, 1)
+    return text.encode("utf-8")
+
+
+def robot_field(line: str) -> tuple[str, str]:
+    """A ``[robot]`` field added before ``control_period``."""
+    return ('control_period = "100 ms"', f'{line}\ncontrol_period = "100 ms"')
+
+
+IDEAL = ('preset = "section-module"', 'preset = "section-module"\nmodel = "ideal"')
+MASSLESS = ('mass = "0.08 kg"', 'mass = "0 kg"')
+MODULE_LIST = (
+    POLE_TEXT.split("[robot.module]")[0].replace("modules = 22\n", "")
+    + ('[[robot.module]]\nlength = "78 mm"\n' * 10_000)
+    + "[circumnutation]"
+    + POLE_TEXT.split("[circumnutation]")[1]
+)
+
+#: id -> (file contents, key words of the message); the files are robot and climber scenarios
+FIELD_SCENARIOS: dict[str, tuple[bytes, list[str]]] = {
+    # unbounded work
+    "robot-module-mass-1e30": (
+        edit(POLE_TEXT, ('mass = "0.08 kg"', 'mass = "1e30 kg"')),
+        ["robot.module.mass", "'1e30 kg'", "<= 100 kg"],
+    ),
+    "robot-mujoco-massless": (
+        edit(POLE_TEXT, MASSLESS, robot_field('engine = "mujoco"')),
+        ["robot.module.mass", "mujoco engine", "mass > 0 kg", "'0 kg'"],
+    ),
+    "robot-module-list-10000": (
+        MODULE_LIST.encode("utf-8"),
+        ["robot.module", "10000 [[robot.module]] tables", "1 to 1000 modules"],
+    ),
+    "climber-10000-tendrils": (
+        edit(TRELLIS_TEXT, ("max_nodes = 12", "max_nodes = 10000")),
+        ["10000 tendril results", "2 GB budget", "climber.max_nodes"],
+    ),
+    # impossible scenes
+    "robot-table-through-chain": (
+        edit(
+            POLE_TEXT,
+            (
+                "[circumnutation]",
+                '[world]\ntable = {normal = [0, 0, 1], point = ["0 mm", "0 mm", '
+                '"100 mm"], friction = 0.2}\n\n[circumnutation]',
+            ),
+        ),  # fmt: skip
+        # the chain stands on its base along +z: 100 mm of it below the plane, + its 12 mm radius
+        ["world.table", "passes into the table by 112 mm"],
+    ),
+    "robot-table-along-chain": (
+        edit(
+            POLE_TEXT,
+            (
+                "[circumnutation]",
+                '[world]\ntable = {normal = [0, 1, 0], point = ["0 mm", "0 mm", '
+                '"0 mm"], friction = 0.2}\n\n[circumnutation]',
+            ),
+        ),  # fmt: skip
+        # the plane holds the chain's axis: each 24 mm wide module is half (12 mm) in it
+        ["world.table", "passes into the table by 12 mm"],
+    ),
+    "climber-bar-through-stem": (
+        edit(TRELLIS_TEXT, ('distance = "15 mm"', 'distance = "2 mm"')),
+        # 4 mm stem + 1.5 mm bars: the axes must be more than 5.5 mm apart
+        ["climber.trellis[0].distance", "'2 mm'", "> 5.5 mm"],
+    ),
+    "climber-stem-thicker-than-gap": (
+        edit(TRELLIS_TEXT, ('radius = "4 mm"', 'radius = "40 mm"')),
+        ["climber.trellis[0].distance", "the stem is thicker than the gap", "> 41.5 mm"],
+    ),
+    "climber-pole-through-base": (
+        edit(
+            CLIMB_POLE_TEXT,
+            ('center = ["10 mm", "10 mm", "0 mm"]', 'center = ["1 mm", "1 mm", "0 mm"]'),
+        ),
+        # the pole's axis is hypot(1, 1) = 1.41421 mm from the stem's; 4 mm + 1 mm radii
+        ["support[0]", "through the stem's base", "1.41421 mm", "5 mm"],
+    ),  # fmt: skip
+    "robot-ideal-rate-1e30": (
+        edit(
+            POLE_TEXT,
+            IDEAL,
+            (
+                'current = "2 A"\n\n[robot.module.sensors]',
+                'current = "2 A"\nrate = "1e30 deg/s"\n\n[robot.module.sensors]',
+            ),
+        ),
+        ["robot.module.actuator.rate", "'1e30 deg/s'", "<= 3600 deg/s"],
+    ),  # fmt: skip
+    "robot-kinematic-hinge-payload": (
+        edit(POLE_TEXT, robot_field('payload = "10000 kg"\nhinge = "kinematic"')),
+        ["robot.payload", "'10000 kg'", "kinematic hinge", "ignore"],
+    ),
+    "robot-mujoco-ideal": (
+        edit(POLE_TEXT, IDEAL, robot_field('engine = "mujoco"')),
+        ["robot.module.actuator.model", "'ideal' has no force for the mujoco engine"],
+    ),
+    "robot-tendril-controller": (
+        edit(POLE_TEXT, ('name = "timer"\non_time = "10 s"\ncurrent = "2 A"', 'name = "reflex"')),
+        ["robot.controller.name", "'reflex' drives a tendril's sections", "'timer'"],
+    ),
+    # unclear messages: values as written, the table's own fields
+    "robot-negative-current": (
+        edit(
+            POLE_TEXT, ('on_time = "10 s"\ncurrent = "2 A"', 'on_time = "10 s"\ncurrent = "-2 A"')
+        ),
+        ["robot.controller.current", "must be > 0 A", "'-2 A'"],
+    ),
+    "robot-zero-on-time": (
+        edit(POLE_TEXT, ('on_time = "10 s"', 'on_time = "0 s"')),
+        ["robot.controller.on_time", "must be > 0 s", "'0 s'"],
+    ),
+    "robot-world-typo": (
+        edit(POLE_TEXT, ("[circumnutation]", '[world]\ngravty = "9.81 m/s^2"\n\n[circumnutation]')),
+        ["world.gravty", "did you mean 'gravity'", "allowed here: gravity, table"],
+    ),
+    "robot-world-table-typo": (
+        edit(
+            POLE_TEXT,
+            (
+                "[circumnutation]",
+                "[world]\ntable = {normal = [0, 1, 0], friction = 0.2, "
+                'hieght = "1 mm"}\n\n[circumnutation]',
+            ),
+        ),  # fmt: skip
+        ["world.table.hieght", "allowed here: point, normal, friction"],
+    ),
+    "climber-modulus-as-written": (
+        edit(TRELLIS_TEXT, ('young_modulus = "3 GPa"', 'young_modulus = "75e9 MPa"')),
+        ['"75e9 MPa"', "(0, 1e+07] MPa"],
+    ),
+    "robot-period-zero": (
+        edit(POLE_TEXT, ('control_period = "100 ms"', 'control_period = "0 s"')),
+        ["robot.control_period", "'0 s'", "> 0 ms"],
+    ),
+}
+
+
+@pytest.mark.parametrize("case", sorted(FIELD_SCENARIOS))
+def test_bad_field(case: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    data, words = FIELD_SCENARIOS[case]
+    f = tmp_path / f"{case}.toml"
+    f.write_bytes(data)
+    _check(capsys, ["validate", str(f)], words)
+    out = tmp_path / "out"
+    _check(capsys, ["run", str(f), "-o", str(out)], words)  # run refuses what validate refuses
+    assert sorted(p.name for p in tmp_path.iterdir()) == [f.name]  # nothing written
+
+
+@pytest.mark.parametrize(
+    ("flags", "words"),
+    [
+        (["--engine", "mujoco"], ["robot.module.mass", "(with --engine mujoco)", "'0 kg'"]),
+        (["--hinge", "kinematic"], ["robot.payload", "(with --hinge kinematic)", "'2 kg'"]),
+    ],
+)
+def test_an_engine_flag_is_checked_as_the_field(
+    flags: list[str], words: list[str], tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    f = tmp_path / "pole.toml"
+    f.write_bytes(edit(POLE_TEXT, MASSLESS, robot_field('payload = "2 kg"')))
+    out = tmp_path / "out"
+    _check(capsys, ["run", str(f), "-o", str(out), *flags], words)
+    assert sorted(p.name for p in tmp_path.iterdir()) == [f.name]
+
+
+#: id -> (sweep file over examples/robot_pole.toml, key words)
+SWEEPS: dict[str, tuple[str, list[str]]] = {
+    "sweep-gravity-bare-numbers": (
+        '[[axis]]\nfield = "world.gravity"\nvalues = [9.81, 0]\n',
+        ["axis 1 (world.gravity)", "9.81 has no unit", '"9.81 m/s^2"'],
+    ),
+    "sweep-lever-arm-bare-range": (
+        '[design]\nmethod = "lhs"\ncount = 10\nseed = 1\n'
+        '[[axis]]\nfield = "robot.module.lever_arm"\nrange = [0.01, "30 mm"]\n',
+        ["axis 1 (robot.module.lever_arm)", "0.01 has no unit", "'0.01 m'"],
+    ),
+    "sweep-robot-samples-explode": (
+        '[design]\nmethod = "random"\ncount = 10000000\nseed = 1\n'
+        '[[axis]]\nfield = "robot.module.lever_arm"\nrange = ["10 mm", "30 mm"]\n',
+        # 22 modules x 1 hinge x (600 s / 100 ms + 1) x 3 (estimate_robot_work) = 3.96e5 each
+        ["10,000,000 robot scenarios", "3.96e+05 hinge updates each", "sweep budget of 1e+10"],
+    ),
+}
+
+
+@pytest.mark.parametrize("case", sorted(SWEEPS))
+def test_bad_sweep(case: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    body, words = SWEEPS[case]
+    (tmp_path / "robot_pole.toml").write_text(POLE_TEXT, encoding="utf-8")
+    f = tmp_path / f"{case}.toml"
+    f.write_text('scenario = "robot_pole.toml"\n' + body, encoding="utf-8")
+    _check(capsys, ["validate", str(f)], words)
+    _check(capsys, ["sweep", str(f), "-o", str(tmp_path / "out"), "--yes"], words)
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted([f.name, "robot_pole.toml"])
+
+
 @pytest.fixture(scope="module")
 def good_result(tmp_path_factory: pytest.TempPathFactory) -> Path:
     d = tmp_path_factory.mktemp("good") / "r"
@@ -519,5 +727,6 @@ def test_damaged_result(
 
 
 def test_corpus_size() -> None:
-    n = len(SCENARIOS) + len(FLAGS) + len(DAMAGE) * len(COMMANDS)
+    n = len(SCENARIOS) + len(FIELD_SCENARIOS) + len(SWEEPS) + len(FLAGS)
+    n += len(DAMAGE) * len(COMMANDS)
     assert n >= 60, n
