@@ -277,7 +277,7 @@ FIELD_SCENARIOS: dict[str, tuple[bytes, list[str]]] = {
                 '[world]\ntable = {normal = [0, 0, 1], point = ["0 mm", "0 mm", '
                 '"100 mm"], friction = 0.2}\n\n[circumnutation]',
             ),
-        ),  # fmt: skip
+        ),
         # the chain stands on its base along +z: 100 mm of it below the plane, + its 12 mm radius
         ["world.table", "passes into the table by 112 mm"],
     ),
@@ -289,7 +289,7 @@ FIELD_SCENARIOS: dict[str, tuple[bytes, list[str]]] = {
                 '[world]\ntable = {normal = [0, 1, 0], point = ["0 mm", "0 mm", '
                 '"0 mm"], friction = 0.2}\n\n[circumnutation]',
             ),
-        ),  # fmt: skip
+        ),
         # the plane holds the chain's axis: each 24 mm wide module is half (12 mm) in it
         ["world.table", "passes into the table by 12 mm"],
     ),
@@ -309,7 +309,7 @@ FIELD_SCENARIOS: dict[str, tuple[bytes, list[str]]] = {
         ),
         # the pole's axis is hypot(1, 1) = 1.41421 mm from the stem's; 4 mm + 1 mm radii
         ["support[0]", "through the stem's base", "1.41421 mm", "5 mm"],
-    ),  # fmt: skip
+    ),
     "robot-ideal-rate-1e30": (
         edit(
             POLE_TEXT,
@@ -320,7 +320,7 @@ FIELD_SCENARIOS: dict[str, tuple[bytes, list[str]]] = {
             ),
         ),
         ["robot.module.actuator.rate", "'1e30 deg/s'", "<= 3600 deg/s"],
-    ),  # fmt: skip
+    ),
     "robot-kinematic-hinge-payload": (
         edit(POLE_TEXT, robot_field('payload = "10000 kg"\nhinge = "kinematic"')),
         ["robot.payload", "'10000 kg'", "kinematic hinge", "ignore"],
@@ -356,7 +356,7 @@ FIELD_SCENARIOS: dict[str, tuple[bytes, list[str]]] = {
                 "[world]\ntable = {normal = [0, 1, 0], friction = 0.2, "
                 'hieght = "1 mm"}\n\n[circumnutation]',
             ),
-        ),  # fmt: skip
+        ),
         ["world.table.hieght", "allowed here: point, normal, friction"],
     ),
     "climber-modulus-as-written": (

@@ -576,6 +576,9 @@ def _sma_preset(args: argparse.Namespace) -> int:
     from tendrilsim.errors import InputError
     from tendrilsim.mechanics.sma import evaluate_device, get_device
 
+    dev = get_device(args.preset)
+    spring = dev.coil_diameter is not None
+    loads = ("--dead-load", "--bias-rate", "--bias-preload", "--antagonist-length")
     extra = [
         f
         for f, v in (
@@ -593,14 +596,14 @@ def _sma_preset(args: argparse.Namespace) -> int:
             ("--mf", args.m_f),
             *_force_flags(args),
         )
-        if v
+        if v and not (spring and f in loads)
     ]
     if extra:
         raise InputError(
             f"--preset: cannot be combined with {', '.join(extra)}; with a preset only --current, "
             "--ambient, --h, --emissivity, --plot and --json apply"
+            + (f" (and a load for the spring: {', '.join(loads)})" if spring else "")
         )
-    dev = get_device(args.preset)
     rep = evaluate_device(
         dev,
         h=_q(args.h, "heat_transfer_coefficient", "--h"),
@@ -616,8 +619,9 @@ def _sma_preset(args: argparse.Namespace) -> int:
             args.plot,
             title=f"{dev.title}: {rep.hold.steps[0].current:g} A until finished, then cooling",
         )
+    forces = _preset_forces(args, dev, rep)
     if args.json:
-        _print_json(rep.to_dict())
+        _print_json(rep.to_dict() | ({} if forces is None else {"forces": forces}))
         return 0
     print(f"{dev.title} (paper section {dev.section})")
     print("  the paper says:")
@@ -651,7 +655,34 @@ def _sma_preset(args: argparse.Namespace) -> int:
     _sma_rows(f"  model, {dev.current:g} A held until finished:", rep.hold)
     if rep.current_for_paper_time is not None:
         print(f"  current to finish in {dev.paper_time:g} s: {rep.current_for_paper_time:.3g} A")
+    if forces is not None:
+        _sma_force_rows(forces)
     return 0
+
+
+def _preset_forces(args: argparse.Namespace, dev: Any, rep: Any) -> dict[str, Any] | None:
+    """A spring preset's forces, as ``design sma`` gives them for the same spring by its
+    geometry (``--wire-diameter``, ``--coil-diameter``, ``--trained-length``; the default load,
+    the current held until finished): None for a wire preset."""
+    if dev.coil_diameter is None or dev.trained_length is None:
+        return None
+    from tendrilsim.mechanics.sma import SMASpring
+
+    d, L0 = dev.wire_diameter, dev.trained_length
+    element = _library_errors(
+        lambda: SMASpring.from_geometry(d, dev.coil_diameter, L0 / d, L0, dev.material)
+    )
+    load = _sma_load(args, element)
+    ambient = _q(args.ambient, "temperature", "--ambient")
+    kw = {
+        "ambient": dev.ambient if ambient is None else ambient,
+        "h": _q(args.h, "heat_transfer_coefficient", "--h"),
+        "emissivity": args.emissivity,
+    }
+    forces = _sma_forces(args, element, load, rep.hold, kw)
+    forces.pop("_design")
+    forces.pop("_run")
+    return forces
 
 
 def _profile_text(steps: Any) -> str:

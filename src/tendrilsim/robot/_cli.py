@@ -54,6 +54,31 @@ def _deg(x: float) -> str:
     return f"{math.degrees(x):.4g} deg"
 
 
+def _ranges(items: list[int]) -> str:
+    """``[0, 1, 2, 3, 20, 21]`` -> ``"0-3, 20-21"``."""
+    out: list[str] = []
+    start = prev = items[0]
+    for k in [*items[1:], None]:
+        if k is not None and k == prev + 1:
+            prev = k
+            continue
+        out.append(str(start) if start == prev else f"{start}-{prev}")
+        if k is not None:
+            start = prev = k
+    return ", ".join(out)
+
+
+def _no_payload(summary: dict[str, Any], g: float) -> str:
+    """Why the summary has no holdable payload: the engine's hinges give no margin, or no
+    hinge carries a payload's weight."""
+    eng = summary.get("engine", "kinematic")
+    if eng != "kinematic" or summary.get("hinge") != "statics":
+        return f"not estimated (the {eng} engine has no quasi-static hinge margins)"
+    if g == 0.0:
+        return "any (no gravity: a payload weighs nothing)"
+    return "any (a payload at the tip loads no hinge: gravity lies along their axes)"
+
+
 def format_robot_summary(summary: dict[str, Any]) -> str:
     """A readable summary with units (mm, deg, degC, s, J, A)."""
     mm = 1e3
@@ -80,6 +105,11 @@ def format_robot_summary(summary: dict[str, Any]) -> str:
     if summary.get("wrap_angle") is not None:
         lines.append(f"wrap          {_deg(summary['wrap_angle'])} about the support axis")
     lines.append("module  touched  heating (s)  peak T    energy   final angle")
+    idle = [
+        int(m["module"])
+        for m in summary["per_module"]
+        if m["touched_at"] is None and m["heating_time"] == 0
+    ]
     for m in summary["per_module"]:
         if m["touched_at"] is None and m["heating_time"] == 0:
             continue
@@ -92,6 +122,13 @@ def format_robot_summary(summary: dict[str, Any]) -> str:
             f"{m['module']:>6}  {touched:>7}  {m['heating_time']:>11.2f}  {peak:>9}  "
             f"{m['energy']:>6.2f} J  {ang}{flag}"
         )
+    if idle:
+        what = (
+            "no module"
+            if len(idle) == len(summary["per_module"])
+            else f"module{'s' if len(idle) > 1 else ''} {_ranges(idle)}"
+        )
+        lines.append(f"  ({what}: never touched, never heated)")
     grasp = tot["time_to_grasp"]
     lines.append(
         f"totals        energy {tot['energy']:.4g} J, heating {tot['heating_time']:.4g} s, peak "
@@ -109,7 +146,7 @@ def format_robot_summary(summary: dict[str, Any]) -> str:
             + (f", table mu {w['table']['friction']:g}" if w.get("table") else "")
             + f"; largest torque demanded {tot['largest_torque_demanded']:.4g} N m (module "
             f"{tot['largest_torque_demanded_at']['module']}); payload it could hold "
-            + ("-" if hold is None else f"{hold:.4g} kg")
+            + (_no_payload(summary, g) if hold is None else f"{hold:.4g} kg")
         )
         peak = max(summary["per_module"], key=lambda m: m.get("peak_spring_stress", 0.0))
         if peak.get("allowed_stress"):
@@ -119,10 +156,18 @@ def format_robot_summary(summary: dict[str, Any]) -> str:
                 "allowed"
             )
     est = summary["estimates"]
-    lines.append(
-        f"estimates     support radius about {est['min_support_radius'] * mm:.4g} to "
-        f"{est['max_support_radius'] * mm:.4g} mm for this chain (polygon estimate)"
-    )
+    lo, hi = est["min_support_radius"], est["max_support_radius"]
+    if lo <= hi:
+        lines.append(
+            f"estimates     support radius about {lo * mm:.4g} to {hi * mm:.4g} mm for this "
+            "chain (polygon estimate)"
+        )
+    else:
+        lines.append(
+            f"estimates     no support radius fits this chain (polygon estimate): its stops curl "
+            f"it no tighter than about {lo * mm:.4g} mm, and the modules after the first contact "
+            f"wrap grasp_wrap only about a radius up to {hi * mm:.4g} mm"
+        )
     c = summary.get("contacts")
     if isinstance(c, dict) and c.get("peak_module") is not None:
         slip = (

@@ -329,12 +329,58 @@ def _shortfall(sim: RobotSimulator, st: _State, k: int, h: int) -> tuple[str, st
         else f"its stop ({math.degrees(m.limit_angle):.4g} deg; module {k + 1} would not touch "
         "even there)"
     )
-    return "underpowered", (
-        f"module {k} cannot turn its hinge to {where}: the load there ({parts}) needs "
-        f"{s * demand:.4g} N m toward it, its springs give at most {s * available:.4g} N m fully "
-        f"transformed (negative: they pull back): short by {abs(demand - available):.4g} N m "
-        f"(it stopped at {math.degrees(abs(st.theta[k, h])):.4g} deg)"
+    now = float(st.theta[k, h])
+    balance = _balance_angle(hinge, st, k, h, s, now, target)
+    give = s * available
+    pull = " (negative: they pull back)" if give < 0.0 else ""
+    free = m.free_angle
+    stroke = (
+        f"; a fully recovered spring turns the hinge by {math.degrees(free):.4g} deg (stroke / "
+        "lever arm)"
+        if free < abs(target)
+        else ""
     )
+    return "underpowered", (
+        f"module {k} cannot turn its hinge to {where}: fully transformed, its springs balance "
+        f"the load ({parts}) at {math.degrees(abs(balance)):.4g} deg{stroke}; at "
+        f"{math.degrees(abs(target)):.4g} deg the load needs {s * demand:.4g} N m toward it and "
+        f"the springs give {give:.4g} N m{pull}: short by {s * (demand - available):.4g} N m "
+        f"there (it stopped at {math.degrees(abs(now)):.4g} deg)"
+    )
+
+
+def _balance_angle(
+    hinge: Any, st: _State, k: int, h: int, s: float, start: float, target: float
+) -> float:
+    """The angle between ``start`` and ``target`` (rad) where hinge (k, h)'s fully transformed
+    springs stop carrying its load: the first where ``s (available - demand)`` turns negative
+    (scanned in 40 steps, then bisected to 1e-6 of the span); ``start`` if they do not carry it
+    there."""
+
+    def surplus(a: float) -> float:
+        demand, available, _ = hinge.demand(st, k, h, s, a)
+        return s * (available - demand)
+
+    grid = np.linspace(start, target, 41)
+    lo = start
+    if surplus(lo) < 0.0:
+        return start
+    for a in grid[1:]:
+        if surplus(float(a)) < 0.0:
+            hi = float(a)
+            break
+        lo = float(a)
+    else:
+        return target
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        if surplus(mid) < 0.0:
+            hi = mid
+        else:
+            lo = mid
+        if abs(hi - lo) <= 1e-6 * max(abs(target - start), 1e-12):
+            break
+    return 0.5 * (lo + hi)
 
 
 def _engine_summary(engine: Any) -> dict[str, Any]:
@@ -487,8 +533,16 @@ def build_result(
     summary_engine = _engine_summary(st.engine)
     if rb.supply_limit is not None and st.supply_peak > rb.supply_limit + 1e-12:
         notes.append(
-            f"peak supply current {st.supply_peak:.4g} A exceeds the supply limit "
-            f"{rb.supply_limit:.4g} A"
+            f"peak supply current {st.supply_peak:.4g} A exceeds the supply's "
+            f"{rb.supply_limit:.4g} A ([robot] supply_current): the run assumes every module got "
+            "its current; a real supply would have sagged"
+        )
+    elif rb.supply_limit is None and st.supply_peak > 1e-12 + max(
+        [m.actuator.current for m in sim.mods] + [float(rb.controller_params.get("current", 0))]
+    ):
+        notes.append(
+            f"peak supply current {st.supply_peak:.4g} A (several modules heated at once); give "
+            "[robot] supply_current to check it against the supply"
         )
     fails = int(summary_engine.get("contact_solve_failures", 0))
     if fails:

@@ -390,8 +390,8 @@ _ACTUATOR_KEYS = {
 }  # fmt: skip
 _ROBOT_KEYS = {
     "modules", "module", "controller", "control_period", "duration", "tail", "ambient",
-    "min_free_length", "max_support_diameter", "grasp_wrap", "supply_limit", "engine", "hinge",
-    "payload",
+    "min_free_length", "max_support_diameter", "grasp_wrap", "supply_current", "supply_limit",
+    "engine", "hinge", "payload",
 }  # fmt: skip
 
 
@@ -680,7 +680,15 @@ def robot_scenario_from_dict(
         rob, "max_support_diameter", "robot", "length", "mm", None, gt=0.0, none_ok=True
     )
     wrap = r.quantity(rob, "grasp_wrap", "robot", "angle", "deg", math.pi, gt=0.0, le=4.0 * math.pi)
-    supply = r.quantity(rob, "supply_limit", "robot", "current", "A", None, gt=0.0, none_ok=True)
+    # the supply's current: `supply_current` (its first name, `supply_limit`, still read)
+    supply_key = "supply_limit" if "supply_limit" in rob and "supply_current" not in rob else (
+        "supply_current"
+    )
+    if "supply_limit" in rob and "supply_current" in rob:
+        r.fail("robot.supply_limit", "the older name of supply_current: give one of the two")
+    supply = r.quantity(
+        rob, supply_key, "robot", "current", "A", None, gt=0.0, le=1e4, none_ok=True
+    )
     payload = r.quantity(rob, "payload", "robot", "mass", "kg", 0.0, ge=0.0, le=1e4)
     from tendrilsim.robot.engines import ENGINES, HINGES
 

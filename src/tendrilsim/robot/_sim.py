@@ -584,13 +584,23 @@ class RobotSimulator:
                 load = -(es.torques["gravity"][j, h] + es.torques["payload"][j, h])
                 held = es.torques["spring"][j, h] + es.torques["friction"][j, h] + es.torques[
                     "table"][j, h]  # fmt: skip
+                weight = (
+                    f"the weight of the distal modules"
+                    f"{' and the payload' if self.sc.robot.payload > 0 else ''}"
+                )
+                at = f"{math.degrees(abs(es.theta[j, h])):.4g} deg"
+                if abs(load) > abs(held):
+                    return j, (
+                        f"module {j}'s hinge cannot hold the chain off its stop: {weight} needs "
+                        f"{abs(load):.4g} N m about it at {at}, its springs and friction give "
+                        f"{abs(held):.4g} N m there (short by {abs(load) - abs(held):.4g} N m); "
+                        "the chain sags onto its stops before it can search"
+                    )
                 return j, (
-                    f"module {j}'s hinge cannot hold the chain off its stop: the weight of the "
-                    f"distal modules{' and the payload' if self.sc.robot.payload > 0 else ''} "
-                    f"needs {abs(load):.4g} N m about it at "
-                    f"{math.degrees(abs(es.theta[j, h])):.4g} deg, its springs and friction give "
-                    f"{abs(held):.4g} N m there (short by {abs(load) - abs(held):.4g} N m); the "
-                    "chain sags onto its stops before it can search"
+                    f"module {j}'s hinge rests on its stop ({at}) before the search: its cold "
+                    f"springs' balance with {weight} lies beyond the stop (there they give "
+                    f"{abs(held):.4g} N m against the {abs(load):.4g} N m the load needs, and "
+                    "the stop takes the rest); the chain starts bent onto its stops"
                 )
         return None
 

@@ -66,6 +66,10 @@ class SMADevice:
         What the paper says, quoted or paraphrased.
     assumptions : tuple of str
         What we had to choose.
+    coil_diameter : float or None
+        A spring's mean coil diameter, m (None: a straight wire).
+    trained_length : float or None
+        A spring's hot (zero-force) length, m: the length it is trained at, close-wound.
     """
 
     name: str
@@ -83,6 +87,8 @@ class SMADevice:
     claims: tuple[str, ...]
     assumptions: tuple[str, ...]
     ambient: float = DEFAULT_AMBIENT
+    coil_diameter: float | None = None
+    trained_length: float | None = None
 
     @property
     def wire(self) -> SMAWire:
@@ -155,6 +161,8 @@ def _devices() -> dict[str, SMADevice]:
                 "each spring is cooled like a straight horizontal wire (its coils shade each "
                 "other, so the real loss is somewhat lower)",
             ),
+            coil_diameter=D_s,
+            trained_length=l_s,
         ),
         "free-coiling": SMADevice(
             name="free-coiling",
