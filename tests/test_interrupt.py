@@ -1,13 +1,17 @@
 """Ctrl-C (SIGINT) in the middle of long commands: exit 130, one line, no traceback, no output.
 
-The processes are real (``python -m tendrilsim``); the signal is sent once the work is under way
-(a robot run, about half a minute long with its 10 ms control period; a sweep, once its first
-chunk is stored). Reference: the standard's "every long loop is bounded and answers Ctrl-C",
-and the CLI's documented exit status 130 (``tendrilsim.cli``).
+The processes are real (``python -m tendrilsim``); the signal is sent once the work is under way,
+judged by what the process has done rather than by the clock, so that a busy machine changes
+nothing but the waiting: a robot run, once it has used 4 s of CPU (past its imports and kernels'
+loading, about 1.5 s of CPU, in its co-simulation of about 30 s of CPU); a sweep, once its first
+chunk is stored; a compiled kernel, while it runs (it spins until the test lets it return).
+References: the standard's "every long loop is bounded and answers Ctrl-C" within 2 s, and the
+CLI's documented exit status 130 (``tendrilsim.cli``).
 """
 
 from __future__ import annotations
 
+import mmap
 import os
 import signal
 import subprocess
@@ -19,10 +23,24 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 ENV = {**os.environ, "PYTHONPATH": str(ROOT / "src"), "MPLBACKEND": "Agg"}
+#: how soon a run must answer a Ctrl-C, s (the project's standard)
+ANSWER = 2.0
 
 
-def _interrupt(cmd: list[str], ready: float | Path, cwd: Path) -> subprocess.CompletedProcess[str]:
-    """Start ``cmd``, send SIGINT when ``ready`` (seconds, or a folder that has a chunk), wait."""
+def _cpu_seconds(pid: int) -> float | None:
+    """CPU time (user + system) a live process has used, s; None where /proc cannot tell."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except (OSError, IndexError):
+        return None
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def _interrupt(
+    cmd: list[str], ready: float | Path, cwd: Path, within: float = ANSWER
+) -> subprocess.CompletedProcess[str]:
+    """Start ``cmd``, send SIGINT when ``ready`` (CPU seconds used, or a folder that has a
+    chunk), wait; the answer must come ``within`` seconds."""
     p = subprocess.Popen(
         [sys.executable, "-m", "tendrilsim", *cmd],
         cwd=cwd,
@@ -36,20 +54,29 @@ def _interrupt(cmd: list[str], ready: float | Path, cwd: Path) -> subprocess.Com
         if isinstance(ready, Path):
             while not list(ready.glob("part-*.parquet")):
                 assert p.poll() is None, p.communicate()
-                assert time.monotonic() - t0 < 120, "no chunk within 120 s"
+                assert time.monotonic() - t0 < 600, "no chunk within 600 s"
                 time.sleep(0.05)
         else:
-            time.sleep(ready)
+            while True:
+                used = _cpu_seconds(p.pid)
+                if used is None:  # no /proc: wall-clock time instead
+                    time.sleep(2.0 * ready)
+                    break
+                if used >= ready:
+                    break
+                assert p.poll() is None, p.communicate()
+                assert time.monotonic() - t0 < 600, f"{used:.1f} s of CPU within 600 s"
+                time.sleep(0.05)
         assert p.poll() is None, "the command ended before it could be interrupted"
         sent = time.monotonic()
         p.send_signal(signal.SIGINT)
-        out, err = p.communicate(timeout=60)
+        out, err = p.communicate(timeout=120)
     finally:
         if p.poll() is None:
             p.kill()
             p.communicate()
     answered = time.monotonic() - sent
-    assert answered < 10.0, f"Ctrl-C answered after {answered:.1f} s"
+    assert answered < within, f"Ctrl-C answered after {answered:.1f} s"
     return subprocess.CompletedProcess(p.args, p.returncode, out, err)
 
 
@@ -58,9 +85,9 @@ def test_ctrl_c_during_a_run_exits_130_and_writes_nothing(tmp_path: Path) -> Non
     text = (ROOT / "examples" / "robot_pole.toml").read_text(encoding="utf-8")
     scenario.write_text(text.replace('control_period = "100 ms"', 'control_period = "10 ms"'))
     out = tmp_path / "out"
-    # 8 s: past the imports and the kernels' compilation even on a loaded machine (the run lasts
-    # about 30 s quiet, longer loaded), so that the signal lands in the co-simulation itself
-    done = _interrupt(["run", str(scenario), "-o", str(out)], 8.0, tmp_path)
+    # 4 s of CPU: past the imports and the kernels' loading (the run takes about 30 s of CPU), so
+    # that the signal lands in the co-simulation itself, however busy the machine is
+    done = _interrupt(["run", str(scenario), "-o", str(out)], 4.0, tmp_path)
     assert done.returncode == 130, done.stderr
     assert "interrupted; no output written" in done.stderr
     assert "Traceback" not in done.stderr
@@ -79,7 +106,7 @@ def test_ctrl_c_during_a_sweep_keeps_the_chunks_and_resumes(tmp_path: Path) -> N
     )
     out = tmp_path / "out"
     cmd = ["sweep", str(sweep), "-o", str(out), "--workers", "1", "--batch", "40"]
-    done = _interrupt(cmd, out, tmp_path)
+    done = _interrupt(cmd, out, tmp_path, within=10.0)  # and the cluster's shutdown
     assert done.returncode == 130, done.stderr
     assert "Traceback" not in done.stderr
     assert "interrupted" in done.stderr
@@ -100,49 +127,89 @@ def test_ctrl_c_during_a_sweep_keeps_the_chunks_and_resumes(tmp_path: Path) -> N
 
 
 KERNEL_CTRL_C = """
-import os, signal, threading
+import mmap, sys
 import numpy as np
 from numba import njit
 from tendrilsim._jit import ctrl_c_as_interrupt, interrupted
 
+with open(sys.argv[1], "r+b") as f:
+    shared = mmap.mmap(f.fileno(), 8)
+flag = np.frombuffer(shared, dtype=np.int64)  # the test sets it to 1 to let the kernel return
+
 @njit(cache=False)
-def long(n):  # returns new arrays: numba boxes them (and fetches their dtype) on return
+def spin(flag, out):  # returns new arrays: numba boxes them (and fetches their dtype) on return
     s = 0.0
-    for i in range(n):
-        s += np.sin(i * 1e-3)
+    n = 0
+    while flag[0] == 0 and n < 4_000_000_000:  # out may alias flag: its load is not hoisted
+        s += np.sin(n * 1e-3)
+        out[n & 1] = s
+        n += 1
     return np.full(3, s), np.zeros(2)
 
-long(1)  # compiled before the clock starts
-def ctrl_c():
-    os.kill(os.getpid(), signal.SIGINT)
+out = np.zeros(2)
+spin(np.ones(1, dtype=np.int64), out)  # compiled before the test starts
 for guarded in (False, True):
-    threading.Timer(0.2, ctrl_c).start()
+    flag[0] = 0
+    print("spinning", flush=True)
     try:
         if guarded:
             with ctrl_c_as_interrupt():
-                long(10**8)
+                spin(flag, out)
         else:
-            long(10**8)
-        print("finished")
+            spin(flag, out)
+        print("finished", flush=True)
     except BaseException as exc:
-        print(guarded, type(exc).__name__, interrupted(exc))
+        print(guarded, type(exc).__name__, interrupted(exc), flush=True)
 """
 
 
 def test_a_ctrl_c_inside_a_compiled_kernel_is_an_interrupt(tmp_path: Path) -> None:
     # the failure seen in CI on 2026-12-22: the SIGINT landed inside the statics' compiled
     # Newton iterations, and the run exited 1 with numba's SystemError ("returned a result with
-    # an exception set", caused by the KeyboardInterrupt) instead of 130
-    done = subprocess.run(
-        [sys.executable, "-c", KERNEL_CTRL_C], cwd=tmp_path, env=ENV, capture_output=True,
-        text=True, timeout=120, check=False,
+    # an exception set", caused by the KeyboardInterrupt) instead of 130. The signal comes from
+    # outside (as a terminal's does) while the kernel spins, and the kernel returns only after
+    # it: no race with the clock, whatever the load
+    flag_file = tmp_path / "flag"
+    flag_file.write_bytes(bytes(8))
+    p = subprocess.Popen(
+        [sys.executable, "-c", KERNEL_CTRL_C, str(flag_file)], cwd=tmp_path, env=ENV,
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )  # fmt: skip
-    assert done.returncode == 0, done.stderr
-    raw, guarded = done.stdout.split("\n")[:2]
+    lines = []
+    try:
+        with flag_file.open("r+b") as f:
+            shared = mmap.mmap(f.fileno(), 8)
+            assert p.stdout is not None
+            for _ in range(2):
+                assert p.stdout.readline().strip() == "spinning", p.stderr
+                time.sleep(0.2)  # the kernel is under way (or the signal lands just before it)
+                p.send_signal(signal.SIGINT)
+                time.sleep(0.2)
+                shared[:8] = (1).to_bytes(8, sys.byteorder)  # let it return
+                lines.append(p.stdout.readline().strip())
+            shared.close()
+        p.wait(timeout=120)
+    finally:
+        if p.poll() is None:
+            p.kill()
+        p.communicate()
+    raw, guarded = lines
     # whatever numba raises (SystemError in 0.68, perhaps the KeyboardInterrupt itself later),
     # a Ctrl-C lies behind it, and the guard makes it a KeyboardInterrupt
-    assert raw.split()[0] == "False" and raw.endswith("True"), done.stdout
-    assert guarded == "True KeyboardInterrupt True", done.stdout
+    assert raw.split()[0] == "False" and raw.endswith("True"), lines
+    assert guarded == "True KeyboardInterrupt True", lines
+
+
+def test_ctrl_c_while_the_command_starts_has_no_traceback(tmp_path: Path) -> None:
+    # at once: the signal lands in the imports (of the parser, of the command's module) or in
+    # the scenario's reading; each is answered with the one line, exit 130
+    scenario = tmp_path / "pole.toml"
+    scenario.write_text((ROOT / "examples" / "robot_pole.toml").read_text(encoding="utf-8"))
+    done = _interrupt(["run", str(scenario), "-o", str(tmp_path / "out")], 0.3, tmp_path)
+    assert done.returncode == 130, done.stderr
+    assert "Traceback" not in done.stderr
+    assert done.stderr.strip().endswith("interrupted; no output written"), done.stderr
+    assert not (tmp_path / "out").exists()
 
 
 def test_the_cli_exits_130_where_a_ctrl_c_comes_back_as_numbas_system_error(

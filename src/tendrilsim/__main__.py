@@ -2,6 +2,10 @@
 
 import sys
 
-from tendrilsim.cli import main
+try:
+    from tendrilsim.cli import main
+except KeyboardInterrupt:  # a Ctrl-C in the first milliseconds: no traceback either
+    print("tendrilsim: interrupted; no output written", file=sys.stderr)
+    raise SystemExit(130) from None
 
 sys.exit(main())

@@ -76,8 +76,39 @@ def _command(argv: Sequence[str]) -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; return the exit code."""
+    """Run the command line; return the exit code.
+
+    Called as the process's entry (``argv`` None: the ``tendrilsim`` script, ``python -m
+    tendrilsim``), a Ctrl-C ends the process as soon as its message is printed
+    (:func:`exit_now`): every ``finally`` has run by then (staging folders removed), and the
+    interpreter's teardown of numba and the loaded libraries, a second or more on a busy
+    machine, is skipped.
+    """
     words = sys.argv[1:] if argv is None else list(argv)
+    try:
+        code = _main(words)
+    except KeyboardInterrupt:  # while the parser or the command's module was imported
+        print("tendrilsim: interrupted; no output written", file=sys.stderr)
+        code = 130
+    if argv is None and code == 130 and _command(words) not in ("sweep",):
+        exit_now(code)
+    return code
+
+
+def exit_now(code: int) -> None:
+    """End the process at once with ``code``, after flushing stdout and stderr (no interpreter
+    teardown: for a Ctrl-C, whose cleanup has run in the ``finally`` blocks)."""
+    import os
+
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # a closed pipe, a closed stream
+            pass
+    os._exit(code)
+
+
+def _main(words: list[str]) -> int:
     parser = build_parser(_command(words))
     args = parser.parse_args(words)
     args.argv_words = words  # what a command that restarts itself runs again
