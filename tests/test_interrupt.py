@@ -37,14 +37,18 @@ def _cpu_seconds(pid: int) -> float | None:
 
 
 def _interrupt(
-    cmd: list[str], ready: float | Path, cwd: Path, within: float = ANSWER
+    cmd: list[str],
+    ready: float | Path,
+    cwd: Path,
+    within: float = ANSWER,
+    env: dict[str, str] | None = None,
 ) -> subprocess.CompletedProcess[str]:
     """Start ``cmd``, send SIGINT when ``ready`` (CPU seconds used, or a folder that has a
     chunk), wait; the answer must come ``within`` seconds."""
     p = subprocess.Popen(
         [sys.executable, "-m", "tendrilsim", *cmd],
         cwd=cwd,
-        env=ENV,
+        env=ENV if env is None else env,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
@@ -80,14 +84,19 @@ def _interrupt(
     return subprocess.CompletedProcess(p.args, p.returncode, out, err)
 
 
-def test_ctrl_c_during_a_run_exits_130_and_writes_nothing(tmp_path: Path) -> None:
+@pytest.mark.parametrize("kernels", ["cached", "compiling"])
+def test_ctrl_c_during_a_run_exits_130_and_writes_nothing(kernels: str, tmp_path: Path) -> None:
     scenario = tmp_path / "pole.toml"
     text = (ROOT / "examples" / "robot_pole.toml").read_text(encoding="utf-8")
     scenario.write_text(text.replace('control_period = "100 ms"', 'control_period = "10 ms"'))
     out = tmp_path / "out"
+    env = dict(ENV)
+    if kernels == "compiling":  # an empty cache: numba compiles every kernel the run calls
+        env["NUMBA_CACHE_DIR"] = str(tmp_path / "numba-cache")
     # 4 s of CPU: past the imports and the kernels' loading (the run takes about 30 s of CPU), so
-    # that the signal lands in the co-simulation itself, however busy the machine is
-    done = _interrupt(["run", str(scenario), "-o", str(out)], 4.0, tmp_path)
+    # that the signal lands in the co-simulation itself, however busy the machine is; with an
+    # empty cache, in the kernels' compilation (some 20 s of CPU)
+    done = _interrupt(["run", str(scenario), "-o", str(out)], 4.0, tmp_path, env=env)
     assert done.returncode == 130, done.stderr
     assert "interrupted; no output written" in done.stderr
     assert "Traceback" not in done.stderr
