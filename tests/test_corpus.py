@@ -8,6 +8,7 @@ damaged result folders are a good result with one file broken.
 from __future__ import annotations
 
 import json
+import re
 import shutil
 import zipfile
 from collections.abc import Callable
@@ -363,6 +364,33 @@ FIELD_SCENARIOS: dict[str, tuple[bytes, list[str]]] = {
         edit(TRELLIS_TEXT, ('young_modulus = "3 GPa"', 'young_modulus = "75e9 MPa"')),
         ['"75e9 MPa"', "(0, 1e+07] MPa"],
     ),
+    "robot-table-friction-as-written": (
+        edit(
+            POLE_TEXT,
+            (
+                "[circumnutation]",
+                '[world]\ntable = {normal = [0, 1, 0], point = ["0 mm", "-12 mm", "0 mm"], '
+                "friction = 1e9}\n\n[circumnutation]",
+            ),
+        ),
+        ["world.table.friction", "1e9 is outside the allowed range [0, 10]"],
+    ),
+    "climber-max-nodes-as-written": (
+        edit(TRELLIS_TEXT, ("max_nodes = 12", "max_nodes = 1e9")),
+        ["climber.max_nodes", "<= 10000", "(got 1e9)"],
+    ),
+    "climber-bare-modulus": (
+        edit(TRELLIS_TEXT, ('young_modulus = "3 GPa"', "young_modulus = 75e9")),
+        ["climber.stem.young_modulus", "7.5e10 has no unit", '"7.5e10 MPa"'],
+    ),
+    "climber-free-length-either": (
+        edit(TRELLIS_TEXT, ('max_free_length = "150 mm"', 'max_free_length = "abc"')),
+        ["climber.stem.max_free_length: cannot read 'abc' as a length", 'or "auto"'],
+    ),
+    "climber-density-range-unit": (
+        edit(TRELLIS_TEXT, ('density = "1000 kg/m^3"', 'density = "1e9 kg/m^3"')),
+        ["climber.stem.density", '"1e9 kg/m^3"', "[0, 1e+05] kg/m^3"],
+    ),
     "robot-period-zero": (
         edit(POLE_TEXT, ('control_period = "100 ms"', 'control_period = "0 s"')),
         ["robot.control_period", "'0 s'", "> 0 ms"],
@@ -375,7 +403,10 @@ def test_bad_field(case: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
     data, words = FIELD_SCENARIOS[case]
     f = tmp_path / f"{case}.toml"
     f.write_bytes(data)
-    _check(capsys, ["validate", str(f)], words)
+    err = _check(capsys, ["validate", str(f)], words)
+    # the schema library's own names of its members, and floats in Python's long form
+    assert "function-before" not in err and "literal[" not in err, err
+    assert re.search(r"\d{7,}\.0\b", err) is None, err
     out = tmp_path / "out"
     _check(capsys, ["run", str(f), "-o", str(out)], words)  # run refuses what validate refuses
     assert sorted(p.name for p in tmp_path.iterdir()) == [f.name]  # nothing written

@@ -52,6 +52,7 @@ DISPLAY: dict[str, tuple[str, float]] = {
     "mass": ("kg", 1.0),
     "force": ("N", 1.0),
     "torque": ("N*m", 1.0),
+    "density": ("kg/m^3", 1.0),
     "dimensionless": ("", 1.0),
 }
 
@@ -163,4 +164,23 @@ def quoted(value: Any) -> str:
         return "[" + ", ".join(quoted(v) for v in value) + "]"
     if isinstance(value, dict):
         return "{" + ", ".join(f"{k} = {quoted(v)}" for k, v in value.items()) + "}"
+    if isinstance(value, float):
+        return _float_text(value)
     return repr(value)
+
+
+def _float_text(v: float) -> str:
+    """A float as a person writes it: ``1e9`` for 1000000000.0 (TOML keeps the value, not the
+    text), ``75e9`` as ``7.5e10``, ``0.5`` as ``0.5``; its shortest digits, so the value is the
+    same."""
+    text = repr(v)
+    if not math.isfinite(v) or v == 0.0 or 1e-4 <= abs(v) < 1e6:
+        return text
+    import decimal
+
+    sign, digits, exp = decimal.Decimal(text).normalize().as_tuple()
+    assert isinstance(exp, int)
+    mant = "".join(map(str, digits))
+    power = exp + len(mant) - 1
+    mant = mant[0] + ("." + mant[1:] if len(mant) > 1 else "")
+    return f"{'-' if sign else ''}{mant}e{power}"

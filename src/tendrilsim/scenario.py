@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import functools
 import math
+import re
 from pathlib import Path
 from typing import Annotated, Any, Literal, Union, get_args
 
@@ -106,7 +107,7 @@ def _no_unit_message(v: Any, dimension: str, unit: str, allowed: str = "") -> st
     The one wording of the rule, for tendril and robot scenario files: the value as written,
     what it would have been read as, the fix, and (``allowed``) the field's range.
     """
-    number = v if not isinstance(v, str) else v.strip()
+    number = quoted(v) if not isinstance(v, str) else v.strip()
     if dimension == "angle":
         read_as = "as radians"
     elif dimension == "temperature":
@@ -732,10 +733,13 @@ def _allowed_keys(data: Any, parts: list[str]) -> list[str]:
 
 def _format_errors(err: ValidationError, source: str, data: Any = None) -> list[str]:
     """pydantic's errors in the user's terms: field path, value as written, what is allowed."""
-    problems = []
+    problems: list[tuple[str, str]] = []
+    alternatives: dict[str, list[str]] = {}  # a union's literal choices, by field
     for e in err.errors():
         # tagged unions add the tag to the location: support.0.cylinder.radius -> support[0].radius
-        parts = [str(p) for p in e["loc"]]
+        # and other unions their member's schema ("function-before[convert(), float]",
+        # "literal['auto']"): the user's field is the path without them
+        parts = [str(p) for p in e["loc"] if not _SCHEMA_TAG.search(str(p))]
         pretty: list[str] = []
         for i, p in enumerate(parts):
             if p.isdigit() and pretty:
@@ -744,6 +748,11 @@ def _format_errors(err: ValidationError, source: str, data: Any = None) -> list[
                 continue
             else:
                 pretty.append(p)
+        if e["type"] == "literal_error" and len(parts) < len(e["loc"]):
+            # one member of a union (a quantity or "auto"): said with the other member's problem
+            expected = str((e.get("ctx") or {}).get("expected", "")).replace("'", '"')
+            alternatives.setdefault(".".join(pretty) or "(top level)", []).append(expected)
+            continue
         loc = ".".join(pretty) or "(top level)"
         kind = e["type"]
         value = e.get("input")
@@ -796,8 +805,19 @@ def _format_errors(err: ValidationError, source: str, data: Any = None) -> list[
             msg = f"must be {op} {bound}"
         else:
             msg = e["msg"].replace("Input should be", "must be")
-        problems.append(f"{source}: {loc}: {msg}{got}")
-    return problems
+        problems.append((loc, f"{source}: {loc}: {msg}{got}"))
+    out = []
+    for loc, text in problems:
+        if loc in alternatives:
+            text += f"; or {' or '.join(alternatives.pop(loc))}"
+        out.append(text)
+    for loc, choices in alternatives.items():  # a union whose only problem is its choice
+        out.append(f"{source}: {loc}: must be one of {', '.join(choices)}")
+    return out
+
+
+#: a pydantic schema's name in an error's location (a union's member), not a field
+_SCHEMA_TAG = re.compile(r"[\[\]()]|^(float|int|str|bool|none)$")
 
 
 @functools.lru_cache(maxsize=64)  # the models are frozen: a sweep's rows share theirs
