@@ -2,9 +2,9 @@
 
 The processes are real (``python -m tendrilsim``); the signal is sent once the work is under way,
 judged by what the process has done rather than by the clock, so that a busy machine changes
-nothing but the waiting: a robot run, once it has used 4 s of CPU (past its imports and kernels'
-loading, about 1.5 s of CPU, in its co-simulation of about 30 s of CPU); a sweep, once its first
-chunk is stored; a compiled kernel, while it runs (it spins until the test lets it return).
+nothing but the waiting: a robot run, once it has used 4 s of CPU (past its imports, in its
+co-simulation or, with an empty numba cache, in the kernels' compilation); a sweep, once its
+first chunk is stored; a compiled kernel, while it runs (it spins until the test lets it return).
 References: the standard's "every long loop is bounded and answers Ctrl-C" within 2 s, and the
 CLI's documented exit status 130 (``tendrilsim.cli``).
 """
@@ -93,9 +93,10 @@ def test_ctrl_c_during_a_run_exits_130_and_writes_nothing(kernels: str, tmp_path
     env = dict(ENV)
     if kernels == "compiling":  # an empty cache: numba compiles every kernel the run calls
         env["NUMBA_CACHE_DIR"] = str(tmp_path / "numba-cache")
-    # 4 s of CPU: past the imports and the kernels' loading (the run takes about 30 s of CPU), so
-    # that the signal lands in the co-simulation itself, however busy the machine is; with an
-    # empty cache, in the kernels' compilation (some 20 s of CPU)
+    # 4 s of CPU: past the imports and the kernels' loading (the pole example with its 100 ms
+    # period takes 4 s of CPU in all, this one with 10 ms several times that), so that the signal
+    # lands in the co-simulation itself, however busy the machine is; with an empty cache, in
+    # the kernels' compilation (about 50 s of CPU for the pole example, against 4 s cached)
     done = _interrupt(["run", str(scenario), "-o", str(out)], 4.0, tmp_path, env=env)
     assert done.returncode == 130, done.stderr
     assert "interrupted; no output written" in done.stderr

@@ -681,8 +681,10 @@ def robot_scenario_from_dict(
     )
     wrap = r.quantity(rob, "grasp_wrap", "robot", "angle", "deg", math.pi, gt=0.0, le=4.0 * math.pi)
     # the supply's current: `supply_current` (its first name, `supply_limit`, still read)
-    supply_key = "supply_limit" if "supply_limit" in rob and "supply_current" not in rob else (
-        "supply_current"
+    supply_key = (
+        "supply_limit"
+        if "supply_limit" in rob and "supply_current" not in rob
+        else ("supply_current")
     )
     if "supply_limit" in rob and "supply_current" in rob:
         r.fail("robot.supply_limit", "the older name of supply_current: give one of the two")
@@ -763,8 +765,9 @@ def engine_problems(
     The checks a run would otherwise make only once it has started; ``tendrilsim validate`` and
     ``tendrilsim run`` make the same ones, also after ``--engine`` or ``--hinge``:
 
-    - the ``mujoco`` engine applies the springs' forces: an ``ideal`` actuator has none, and a
-      massless module has no inertia for its integrator (the run never settles);
+    - the ``mujoco`` engine needs MuJoCo installed, and it applies the springs' forces: an
+      ``ideal`` actuator has none, and a massless module has no inertia for its integrator (the
+      run never settles);
     - the ``kinematic`` hinge has no forces at all: a payload would be ignored without a word.
 
     Parameters
@@ -780,6 +783,16 @@ def engine_problems(
     out: list[tuple[str, str]] = []
     listed = isinstance((data or {}).get("robot", {}).get("module"), list)
     if engine == "mujoco":
+        import importlib.util
+
+        if importlib.util.find_spec("mujoco") is None:
+            out.append(
+                (
+                    "robot.engine",
+                    "'mujoco' needs MuJoCo, an optional extra: pip install 'tendrilsim[physics]' "
+                    "(or choose engine = 'kinematic')",
+                )
+            )
         ideal = [j for j, m in enumerate(modules) if m.actuator.model != "sma"]
         if ideal:
             out.append(
