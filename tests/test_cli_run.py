@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -98,13 +97,18 @@ def test_validate_ok(capsys: pytest.CaptureFixture[str]) -> None:
 
 
 def test_help_is_fast_and_has_no_traceback() -> None:
-    t = time.perf_counter()
+    import resource
+
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     p = subprocess.run(
         [sys.executable, "-m", "tendrilsim", "--help"], capture_output=True, text=True
     )
-    elapsed = time.perf_counter() - t
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     assert p.returncode == 0 and "run" in p.stdout
-    assert elapsed < 5.0  # generous for a loaded CI machine; typically ~0.1 s
+    # the CPU the command used, not the clock (which a busy machine stretches): about 0.1 s;
+    # importing numpy alone takes more than 0.1 s, numba more than 0.5 s
+    assert cpu < 1.0, cpu
     code = (
         "import sys, tendrilsim.cli; heavy = ('numpy', 'scipy', 'numba', 'pint', 'matplotlib'); "
         "print(sorted(m for m in sys.modules if m.split('.')[0] in heavy))"
