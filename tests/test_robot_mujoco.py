@@ -298,10 +298,12 @@ def test_switch_contact_force_and_its_balance_on_a_cylinder() -> None:
 
 def test_the_engine_is_registered_and_says_which_extra_it_needs(monkeypatch: Any) -> None:
     assert ENGINES["mujoco"] is MujocoEngine
-    monkeypatch.setitem(sys.modules, "mujoco", None)  # as if not installed
     sc = scenario()
+    monkeypatch.setitem(sys.modules, "mujoco", None)  # as if not installed
     with pytest.raises(InputError, match=r"tendrilsim\[physics\]"):
         MujocoEngine(types.SimpleNamespace(sc=sc, n=1, H=1))
+    with pytest.raises(InputError, match=r"robot.engine: 'mujoco' needs MuJoCo.*\[physics\]"):
+        scenario()  # validate says so too, before any work
 
 
 # -------------------------------------------------------------------------------------------------

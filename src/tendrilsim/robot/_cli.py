@@ -71,9 +71,11 @@ def _ranges(items: list[int]) -> str:
 def _no_payload(summary: dict[str, Any], g: float) -> str:
     """Why the summary has no holdable payload: the engine's hinges give no margin, or no
     hinge carries a payload's weight."""
-    eng = summary.get("engine", "kinematic")
-    if eng != "kinematic" or summary.get("hinge") != "statics":
+    eng, hinge = summary.get("engine", "kinematic"), summary.get("hinge")
+    if eng != "kinematic":
         return f"not estimated (the {eng} engine has no quasi-static hinge margins)"
+    if hinge != "statics":
+        return f"not estimated (the {hinge} hinge has no forces)"
     if g == 0.0:
         return "any (no gravity: a payload weighs nothing)"
     return "any (a payload at the tip loads no hinge: gravity lies along their axes)"
