@@ -16,6 +16,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -42,9 +43,12 @@ def _interrupt(
     cwd: Path,
     within: float = ANSWER,
     env: dict[str, str] | None = None,
+    ends_within: float | None = None,
 ) -> subprocess.CompletedProcess[str]:
     """Start ``cmd``, send SIGINT when ``ready`` (CPU seconds used, or a folder that has a
-    chunk), wait; the answer must come ``within`` seconds."""
+    chunk), wait. Its answer (the line that says "interrupted") must come ``within`` seconds;
+    the process must end then too, or ``ends_within`` seconds (a sweep closes its cluster after
+    answering)."""
     p = subprocess.Popen(
         [sys.executable, "-m", "tendrilsim", *cmd],
         cwd=cwd,
@@ -53,11 +57,20 @@ def _interrupt(
         stderr=subprocess.PIPE,
         text=True,
     )
+    lines: list[tuple[float, str]] = []
+
+    def read_stderr() -> None:
+        assert p.stderr is not None
+        for line in p.stderr:
+            lines.append((time.monotonic(), line))
+
+    reader = threading.Thread(target=read_stderr, daemon=True)
+    reader.start()
     t0 = time.monotonic()
     try:
         if isinstance(ready, Path):
             while not list(ready.glob("part-*.parquet")):
-                assert p.poll() is None, p.communicate()
+                assert p.poll() is None, "".join(t for _, t in lines)
                 assert time.monotonic() - t0 < 600, "no chunk within 600 s"
                 time.sleep(0.05)
         else:
@@ -68,19 +81,26 @@ def _interrupt(
                     break
                 if used >= ready:
                     break
-                assert p.poll() is None, p.communicate()
+                assert p.poll() is None, "".join(t for _, t in lines)
                 assert time.monotonic() - t0 < 600, f"{used:.1f} s of CPU within 600 s"
                 time.sleep(0.05)
         assert p.poll() is None, "the command ended before it could be interrupted"
         sent = time.monotonic()
         p.send_signal(signal.SIGINT)
-        out, err = p.communicate(timeout=120)
+        assert p.stdout is not None
+        out = p.stdout.read()
+        p.wait(timeout=120)
+        ended = time.monotonic() - sent
+        reader.join(timeout=10)
     finally:
         if p.poll() is None:
             p.kill()
-            p.communicate()
-    answered = time.monotonic() - sent
+            p.wait()
+    err = "".join(t for _, t in lines)
+    told = [t for t, line in lines if "interrupted" in line]
+    answered = (told[0] if told else sent + ended) - sent
     assert answered < within, f"Ctrl-C answered after {answered:.1f} s"
+    assert ended < (within if ends_within is None else ends_within), f"ended after {ended:.1f} s"
     return subprocess.CompletedProcess(p.args, p.returncode, out, err)
 
 
@@ -116,7 +136,7 @@ def test_ctrl_c_during_a_sweep_keeps_the_chunks_and_resumes(tmp_path: Path) -> N
     )
     out = tmp_path / "out"
     cmd = ["sweep", str(sweep), "-o", str(out), "--workers", "1", "--batch", "40"]
-    done = _interrupt(cmd, out, tmp_path, within=10.0)  # and the cluster's shutdown
+    done = _interrupt(cmd, out, tmp_path, ends_within=60.0)  # answered, then the cluster closes
     assert done.returncode == 130, done.stderr
     assert "Traceback" not in done.stderr
     assert "interrupted" in done.stderr

@@ -179,17 +179,26 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.output) if args.output else Path("results") / Path(args.sweep).stem
     bar = ProgressBar("sweep", not args.quiet, unit="scenarios")
     t0 = time.perf_counter()
-    try:
-        df = run_sweep(
-            sw, out, workers=args.workers, scheduler=args.scheduler, batch=args.batch,
-            yes=args.yes, progress=bar,
-        )  # fmt: skip
-    except KeyboardInterrupt:
+    told: list[bool] = []
+
+    def tell() -> None:  # at once: the cluster's shutdown that follows takes seconds
+        if told:
+            return
+        told.append(True)
         print(
             f"\ntendrilsim sweep: interrupted; {_stored(out):,} of {sw.count:,} scenarios are "
             f"stored in {out}/ (run the same command again to finish)",
             file=sys.stderr,
+            flush=True,
         )
+
+    try:
+        df = run_sweep(
+            sw, out, workers=args.workers, scheduler=args.scheduler, batch=args.batch,
+            yes=args.yes, progress=bar, on_interrupt=tell,
+        )  # fmt: skip
+    except KeyboardInterrupt:
+        tell()
         return 130
     except SweepError as exc:
         print(f"tendrilsim sweep: error: {exc}", file=sys.stderr)

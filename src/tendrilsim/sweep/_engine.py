@@ -156,12 +156,12 @@ def start_fork_server() -> str:
     return "forkserver"
 
 
-def _close(client: Any, cluster: Any, own_client: bool) -> None:
+def _close(client: Any, cluster: Any, own_client: bool, timeout: float = 10.0) -> None:
     try:
         if own_client:
-            client.close(timeout=10)
+            client.close(timeout=timeout)
         if cluster is not None:
-            cluster.close(timeout=10)
+            cluster.close(timeout=timeout)
     except Exception:  # pragma: no cover - closing after a failure is best effort
         pass
 
@@ -219,6 +219,7 @@ def run_sweep(
     batch: int | None = None,
     yes: bool = False,
     progress: Callable[[int, int], None] | None = None,
+    on_interrupt: Callable[[], None] | None = None,
 ) -> Any:
     """Run every scenario of a sweep on Dask; return the table (a :class:`pandas.DataFrame`).
 
@@ -243,6 +244,9 @@ def run_sweep(
         Allow more than a million scenarios.
     progress : callable, optional
         ``progress(done, total)`` after every stored batch (and once at the start).
+    on_interrupt : callable, optional
+        Called at once on Ctrl-C, before the cluster is closed (which takes seconds): where the
+        command line answers the user.
 
     Returns
     -------
@@ -258,7 +262,8 @@ def run_sweep(
     SweepError
         The cluster failed during the run (chunks already stored are kept).
     KeyboardInterrupt
-        On Ctrl-C, after the cluster is closed (chunks already stored are kept).
+        On Ctrl-C, after the cluster is closed (chunks already stored are kept; a local
+        cluster is given 2 s to close instead of 10).
     """
     if workers is not None and not (isinstance(workers, int) and 1 <= workers <= 1024):
         raise InputError(f"--workers: must be a whole number in 1..1024, got {workers!r}")
@@ -291,6 +296,7 @@ def run_sweep(
             return read_sweep(store.root) if store is not None else None
         t0 = time.perf_counter()
         cl, cluster, threads = _start(workers, scheduler, client)
+        stopped = False
         try:
             t1 = time.perf_counter()
             info = _warm(cl, sw)
@@ -312,8 +318,13 @@ def run_sweep(
                 report["cpu_workers"] = sum(after[w] - info[w]["cpu"] for w in after if w in info)
             except Exception:  # pragma: no cover - a report, not a result
                 pass
+        except KeyboardInterrupt:
+            stopped = True
+            if on_interrupt is not None:
+                on_interrupt()
+            raise
         finally:
-            _close(cl, cluster, own_client=client is None)
+            _close(cl, cluster, own_client=client is None, timeout=2.0 if stopped else 10.0)
     finally:
         if store is not None:
             store.close()
