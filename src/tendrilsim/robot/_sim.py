@@ -139,6 +139,35 @@ class RobotSimulator:
                 f"{scenario.name}: the straight chain at t = 0 passes into a support or obstacle "
                 f"(by {-c0 * 1e3:.4g} mm): not a physical start; move the support or the chain"
             )
+        if scenario.world.table is not None:
+            self._check_table(scenario)
+
+    def _check_table(self, scenario: RobotScenario) -> None:
+        """Refuse a table the straight chain passes into: at t = 0, or anywhere in its search's
+        first period (the base's motion must keep the chain on the table's side).
+
+        The chain lies on the table: each segment's axis is at least its radius above the plane
+        (``world.table.point``, along ``world.table.normal``). A plane through the chain, or along
+        its axis (a body half sunk in the table), is not a physical start.
+        """
+        table = scenario.world.table
+        assert table is not None
+        n = np.asarray(table.unit_normal)
+        p = np.asarray(table.point, dtype=float)
+        r = self.chain.segment_radius
+        zero = np.zeros((self.n, self.H))
+        period = scenario.circumnutation.period
+        for t in np.linspace(0.0, period, 49):
+            p0, p1 = self.chain.segments(self.chain.frames(self.base(float(t)), zero))
+            depth = float(np.max(r - np.minimum((p0 - p) @ n, (p1 - p) @ n)))
+            if depth > _TOUCH_TOL:
+                when = "at t = 0" if t == 0.0 else f"during its search (t = {t:.4g} s)"
+                raise InputError(
+                    f"{scenario.name}: world.table: the straight chain {when} passes into the "
+                    f"table by {depth * 1e3:.4g} mm (the plane through point, along normal, must "
+                    "have every module on its side, its axis at least half the module's width "
+                    "above it); move world.table.point, or turn world.table.normal"
+                )
 
     # ---------------------------------------------------------------------------------------------
     def base(self, t: float) -> NDArray[np.float64]:
@@ -556,13 +585,23 @@ class RobotSimulator:
                 load = -(es.torques["gravity"][j, h] + es.torques["payload"][j, h])
                 held = es.torques["spring"][j, h] + es.torques["friction"][j, h] + es.torques[
                     "table"][j, h]  # fmt: skip
+                weight = (
+                    f"the weight of the distal modules"
+                    f"{' and the payload' if self.sc.robot.payload > 0 else ''}"
+                )
+                at = f"{math.degrees(abs(es.theta[j, h])):.4g} deg"
+                if abs(load) > abs(held):
+                    return j, (
+                        f"module {j}'s hinge cannot hold the chain off its stop: {weight} needs "
+                        f"{abs(load):.4g} N m about it at {at}, its springs and friction give "
+                        f"{abs(held):.4g} N m there (short by {abs(load) - abs(held):.4g} N m); "
+                        "the chain sags onto its stops before it can search"
+                    )
                 return j, (
-                    f"module {j}'s hinge cannot hold the chain off its stop: the weight of the "
-                    f"distal modules{' and the payload' if self.sc.robot.payload > 0 else ''} "
-                    f"needs {abs(load):.4g} N m about it at "
-                    f"{math.degrees(abs(es.theta[j, h])):.4g} deg, its springs and friction give "
-                    f"{abs(held):.4g} N m there (short by {abs(load) - abs(held):.4g} N m); the "
-                    "chain sags onto its stops before it can search"
+                    f"module {j}'s hinge rests on its stop ({at}) before the search: its cold "
+                    f"springs' balance with {weight} lies beyond the stop (there they give "
+                    f"{abs(held):.4g} N m against the {abs(load):.4g} N m the load needs, and "
+                    "the stop takes the rest); the chain starts bent onto its stops"
                 )
         return None
 
