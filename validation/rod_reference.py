@@ -62,6 +62,7 @@ from __future__ import annotations
 
 import math
 import time as _time
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
@@ -583,8 +584,11 @@ def energy_scale(case: RodCase) -> float:
     return 0.5 * EI * case.kappa0**2 * (case.L - case.s_c)
 
 
-def run_rod(case: RodCase, verbose: bool = False) -> RodResult:
-    """Run one case to a static shape (or ``max_time``) and measure it."""
+def run_rod(
+    case: RodCase, verbose: bool = False, progress: Callable[[str, float], None] | None = None
+) -> RodResult:
+    """Run one case to a static shape (or ``max_time``) and measure it; ``progress(phase,
+    fraction)`` after every check window (the fraction of ``max_time`` simulated)."""
     wall0 = _time.perf_counter()
     sim, rod, reflex, ea = _build(case)
     stepper = ea.PositionVerlet()
@@ -598,6 +602,8 @@ def run_rod(case: RodCase, verbose: bool = False) -> RodResult:
     while t < case.max_time:
         for _ in range(window):
             t = float(stepper.step(sim, np.float64(t), np.float64(dt)))
+        if progress is not None:
+            progress("rod", min(1.0, t / case.max_time))
         pos = rod.position_collection
         if not np.all(np.isfinite(pos)):
             raise FloatingPointError(f"the rod diverged at t = {t:.4g} s ({case})")
@@ -799,7 +805,10 @@ def main() -> None:  # pragma: no cover - a script
     case = RodCase(R=o.R, alpha0=math.radians(o.alpha0), kappa0=o.kappa0, frame=o.frame,
                    mu=o.mu, n_elements=o.n, dt=o.dt, max_time=o.max_time,
                    filter_order=o.filter_order, reflex_time=o.reflex_time)  # fmt: skip
-    res = run_rod(case, verbose=o.v)
+    from tendrilsim._cli._progress import ProgressBar
+
+    with ProgressBar("rod", not o.v, delay=0.5) as bar:  # on a terminal only
+        res = run_rod(case, verbose=o.v, progress=bar.fraction)
     for k, v in res.row().items():
         if k != "case":
             print(f"{k:18s} {v}")

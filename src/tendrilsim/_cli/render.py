@@ -152,13 +152,13 @@ def run(args: argparse.Namespace) -> int:
     if args.animate:
         from tendrilsim._cli._progress import ProgressBar
 
-        bar = ProgressBar("encoding", not args.quiet, unit="frames")
         t0 = time.perf_counter()
         try:
-            path = viz.animate(
-                result, args.animate, fps=args.fps, duration=args.duration, size=size,
-                progress=bar,
-            )  # fmt: skip
+            with ProgressBar("encoding", not args.quiet, unit="frames") as bar:
+                path = viz.animate(
+                    result, args.animate, fps=args.fps, duration=args.duration, size=size,
+                    progress=bar,
+                )  # fmt: skip
         except ImportError as exc:  # pragma: no cover - depends on the environment
             raise InputError(str(exc)) from None
         n = max(1, round(args.fps * args.duration))
@@ -202,8 +202,15 @@ def _render_climber(args: argparse.Namespace) -> int:
         for p in render_climber(result, figures_out, fmt=args.format, dpi=args.dpi):
             say(f"wrote {p}")
     if args.animate:
+        from tendrilsim._cli._progress import ProgressBar
+
         fps = max(1, round(args.fps))
-        path = animate_climb(result, args.animate, fps=fps, duration=duration)
+        size = _size(args.size)
+        with ProgressBar("encoding", not args.quiet, unit="frames") as bar:
+            path = animate_climb(
+                result, args.animate, fps=fps, duration=duration, size=size, dpi=100,
+                progress=bar,
+            )  # fmt: skip
         say(f"wrote {path}: a {duration:.1f} s video of {result.time[-1]:.1f} s of the climb")
     return 0
 
@@ -245,8 +252,15 @@ def _robot(args: argparse.Namespace) -> int:
         for p in viz_robot.render_robot(result, out, dpi=args.dpi):
             say(f"wrote {p}")
     if args.animate:
+        from tendrilsim._cli._progress import ProgressBar
+
         t0 = time.perf_counter()
-        path = viz_robot.animate_robot(result, args.animate, fps=round(args.fps), duration=duration)
+        size = _size(args.size)
+        with ProgressBar("encoding", not args.quiet, unit="frames") as bar:
+            path = viz_robot.animate_robot(
+                result, args.animate, fps=max(1, round(args.fps)), duration=duration,
+                size=size, dpi=100, progress=bar,
+            )  # fmt: skip
         say(
             f"wrote {path}: a {duration:.1f} s animation of {result.time[-1]:.1f} s of the run; "
             f"encoded in {time.perf_counter() - t0:.1f} s"
@@ -267,3 +281,4 @@ def _check_animation(args: Any, duration: float) -> None:
         raise InputError(f"--fps: must be in (0, 240], got {args.fps:g}")
     if not (math.isfinite(duration) and 0 < duration <= 3600):
         raise InputError(f"--duration: must be in (0, 3600] s, got {duration:g}")
+    _size(args.size)

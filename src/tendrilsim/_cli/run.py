@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-import time
 
 TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing (fast --help)
 if TYPE_CHECKING:
@@ -330,17 +329,11 @@ def _simulate_and_save(
         _io.check_output_folder(
             out / "figures", [f"{n}.png" for n in figures or FIGURE_NAMES], flag="--render: "
         )
-    show = sys.stderr.isatty() and not args.quiet
-    t0 = time.perf_counter()
+    from tendrilsim._cli._progress import ProgressBar
 
-    def progress(phase: str, fraction: float) -> None:
-        if show and time.perf_counter() - t0 > bar_after:
-            bar = "#" * int(30 * fraction)
-            print(f"\r{phase:>12} [{bar:<30}] {100 * fraction:5.1f} %", end="", file=sys.stderr)
-
-    result = simulate(scenario, progress=progress)
-    if show and time.perf_counter() - t0 > bar_after:
-        print(file=sys.stderr)
+    # a tqdm bar on a terminal (after bar_after seconds: a short run prints none)
+    with ProgressBar("run", not args.quiet, delay=bar_after) as bar:
+        result = simulate(scenario, progress=bar.fraction)
     result.save(out)
     stale = [n for n in ("figures", "viewer.html") if (out / n).exists()]
     if stale and not args.quiet and not (args.render and stale == ["figures"]):

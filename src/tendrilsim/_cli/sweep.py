@@ -180,10 +180,11 @@ def run(args: argparse.Namespace) -> int:
     bar = ProgressBar("sweep", not args.quiet, unit="scenarios")
     t0 = time.perf_counter()
     try:
-        df = run_sweep(
-            sw, out, workers=args.workers, scheduler=args.scheduler, batch=args.batch,
-            yes=args.yes, progress=bar,
-        )  # fmt: skip
+        with bar:
+            df = run_sweep(
+                sw, out, workers=args.workers, scheduler=args.scheduler, batch=args.batch,
+                yes=args.yes, progress=bar,
+            )  # fmt: skip
     except KeyboardInterrupt:
         print(
             f"\ntendrilsim sweep: interrupted; {_stored(out):,} of {sw.count:,} scenarios are "

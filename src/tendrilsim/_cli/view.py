@@ -18,14 +18,23 @@ def register(sub: Any) -> None:
     p = sub.add_parser(
         "view",
         help=HELP,
-        description="Write one self-contained HTML file (works offline, from disk) with the run "
-        "in 3D: rotate and zoom, a time slider and a play button, the phase, the events and the "
-        "summary. Exit 2 for a folder that is not a result.",
+        description="Write one HTML file (works offline, from disk) with the run in 3D: rotate "
+        "and zoom, a time slider and a play button, the phase, the events and the summary; for "
+        "a tendril, a robot or a climber result. plotly.js is inlined unless --plotly-js beside. "
+        "Exit 2 for a folder that is not a result.",
     )
     p.add_argument("result", help="result folder (result.npz and summary.json)")
     p.add_argument("-o", "--output", help="HTML file (default: RESULT/viewer.html)")
     p.add_argument(
         "--frames", type=int, default=150, help="time steps of the slider (150, plus events)"
+    )
+    p.add_argument(
+        "--plotly-js",
+        choices=["inline", "beside"],
+        default="inline",
+        help="plotly.js inside the page (inline: the file works alone) or written once beside it "
+        "as plotly-VERSION.min.js (beside: pages in one folder share it, each is 4.6 MB smaller "
+        "and opens faster)",
     )
     p.add_argument("--open", action="store_true", help="open it in the web browser")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
@@ -61,6 +70,11 @@ def run(args: argparse.Namespace) -> int:
     from tendrilsim import _io
 
     _io.check_output_file(out, flag="-o: ")
+    if args.plotly_js == "beside":  # a plotly.js there already is used if it is the same
+        from tendrilsim.viz._viewer_core import beside_is_current, plotly_js_name
+
+        if not beside_is_current(out.parent):
+            _io.check_output_file(out.parent / plotly_js_name(), flag="--plotly-js beside: ")
     try:
         from tendrilsim.viz import write_viewer
         from tendrilsim.viz.climber import write_climber_viewer
@@ -72,12 +86,17 @@ def run(args: argparse.Namespace) -> int:
         from tendrilsim.viz.robot import write_robot_viewer
 
         write_viewer = write_robot_viewer  # type: ignore[assignment]
+    from tendrilsim._cli._progress import ProgressBar
+
     try:
-        path = write_viewer(result, out, frames=args.frames)
+        with ProgressBar("viewer", not args.quiet, unit="frames", delay=0.5) as bar:
+            path = write_viewer(result, out, frames=args.frames, plotly_js=args.plotly_js,
+                                progress=bar)  # fmt: skip
     except ImportError as exc:  # pragma: no cover - depends on the environment
         raise InputError(str(exc)) from None
     if not args.quiet:
-        print(f"wrote {path} ({path.stat().st_size / 1e6:.1f} MB, self-contained)")
+        how = "self-contained" if args.plotly_js == "inline" else "plotly.js beside it"
+        print(f"wrote {path} ({path.stat().st_size / 1e6:.1f} MB, {how})")
     if args.open:
         import webbrowser
 

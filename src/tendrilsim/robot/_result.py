@@ -55,6 +55,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from tendrilsim._json import jsonable
 from tendrilsim.errors import InputError
 from tendrilsim.result import write_result_folder
 from tendrilsim.robot._contacts import contact_summary
@@ -217,8 +218,24 @@ class RobotResult:
         return {k: getattr(self, k) for k in CONTACT_ARRAYS if getattr(self, k) is not None}
 
     def save(self, directory: str | os.PathLike[str]) -> Path:
-        """Write ``result.npz`` and ``summary.json`` into ``directory``, atomically."""
-        return write_result_folder(directory, self.arrays(), self.summary)
+        """Write ``result.npz`` and ``summary.json`` into ``directory``, atomically.
+
+        A run with more than 100 events keeps them in ``result.npz`` (``events_json``: the
+        list as JSON text) and ``summary.json`` holds a pointer; :func:`load_robot_result`
+        puts them back.
+        """
+        from tendrilsim.result import _JSON_LIST_MAX
+
+        arrays, summary = self.arrays(), self.summary
+        events = summary.get("events")
+        if isinstance(events, list) and len(events) > _JSON_LIST_MAX:
+            arrays["events_json"] = np.str_(json.dumps(jsonable(events)))
+            summary = {
+                **summary,
+                "events": {"stored_in": "result.npz", "array": "events_json",
+                           "count": len(events)},
+            }  # fmt: skip
+        return write_result_folder(directory, arrays, summary)
 
 
 def load_robot_result(directory: str | os.PathLike[str]) -> RobotResult:
@@ -244,6 +261,9 @@ def load_robot_result(directory: str | os.PathLike[str]) -> RobotResult:
         k: data[k] for k in ("memory", "contact_force", *CONTACT_ARRAYS) if k in data
     }
     torques = {k: data[f"torque_{k}"] for k in TORQUE_TERMS if f"torque_{k}" in data}
+    events = summary.get("events")
+    if isinstance(events, dict) and events.get("array") == "events_json" and "events_json" in data:
+        summary["events"] = json.loads(str(data["events_json"]))
     return RobotResult(**{k: data[k] for k in keys}, summary=summary, torques=torques, **extra)
 
 

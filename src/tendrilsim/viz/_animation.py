@@ -292,22 +292,27 @@ def _fit(img: NDArray[np.uint8], size: tuple[int, int]) -> NDArray[np.uint8]:
     return out
 
 
-def save_animation(anim: Any, out: Path, fps: int) -> Path:
+def save_animation(anim: Any, out: Path, fps: int, progress: FrameProgress | None = None) -> Path:
     """Write a matplotlib ``FuncAnimation`` to ``out`` (.gif by Pillow, .mp4 by the ffmpeg that
     imageio-ffmpeg ships), staged by :mod:`tendrilsim._io`: the file appears whole or not at all.
-    The robot's and the climber's animations use it."""
+    The robot's and the climber's animations use it; ``progress(done, total)`` after each frame.
+    """
     from matplotlib import animation
 
     from tendrilsim import _io
 
+    def step(i: int, n: int) -> None:
+        if progress is not None:
+            progress(i + 1, n)
+
     def write(tmp: Path) -> None:
         if out.suffix.lower() == ".gif":
-            anim.save(tmp, writer=animation.PillowWriter(fps=fps))
+            anim.save(tmp, writer=animation.PillowWriter(fps=fps), progress_callback=step)
         else:
             import imageio_ffmpeg
             import matplotlib as mpl
 
             mpl.rcParams["animation.ffmpeg_path"] = imageio_ffmpeg.get_ffmpeg_exe()
-            anim.save(tmp, writer=animation.FFMpegWriter(fps=fps))
+            anim.save(tmp, writer=animation.FFMpegWriter(fps=fps), progress_callback=step)
 
     return _io.write_with(out, write)

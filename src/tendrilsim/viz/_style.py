@@ -6,6 +6,8 @@ __all__ = [
     "CONE",
     "CONTACT",
     "FIRST_TOUCH",
+    "FORCE",
+    "HEAT",
     "MM",
     "OBSTACLE",
     "PHASE_COLORS",
@@ -34,3 +36,8 @@ STEM = "#5e3c99"  # stem and its path
 TIP = "#2b83ba"  # tip trajectory
 #: one colour per phase: search, coiling, free coiling, stopped
 PHASE_COLORS = ("#2b83ba", "#1a9641", "#d98c1f", "#7f7f7f")
+FORCE = "#009e73"  # contact force arrows (bluish green)
+#: a spring's temperature, cold to hot: blue, violet, crimson (plotly colour-scale stops). Far
+#: from the supports' wood, the obstacles' grey and the contacts' orange (CIE76 colour difference
+#: above 40 along the whole scale; tests/test_viewer_core.py checks it).
+HEAT = [[0.0, "#3f7fcf"], [0.5, "#9a4fc0"], [1.0, "#e0105a"]]

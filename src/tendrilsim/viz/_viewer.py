@@ -3,14 +3,14 @@
 The page holds the tendril and the supports in a 3D scene that rotates and zooms (plotly's
 WebGL ``scatter3d``/``surface``), a time slider and play/pause buttons (plotly animation frames:
 the tendril, the FC spring, the tip's trail and the contacts at each time), a clock with the
-phase, the list of events (a click jumps there) and the summary's numbers. plotly.js is inlined,
-so the file needs no network.
+phase, the list of events (a click jumps there) and the summary's numbers. The page's frame is
+:mod:`tendrilsim.viz._viewer_core` (shared with the robot and climber viewers); plotly.js is
+inlined (the file needs no network) or written once beside the pages.
 """
 
 from __future__ import annotations
 
 import html
-import json
 import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -20,11 +20,12 @@ from numpy.typing import NDArray
 
 from tendrilsim.viz import _scene as S
 from tendrilsim.viz import _style as C
+from tendrilsim.viz import _viewer_core as core
 
 if TYPE_CHECKING:
     from tendrilsim.result import Result
 
-__all__ = ["viewer_html", "write_viewer"]
+__all__ = ["viewer_html", "viewer_page", "write_viewer"]
 
 F64 = NDArray[np.float64]
 
@@ -55,7 +56,7 @@ def _plotly() -> Any:
 
 
 def _xyz(P: F64) -> dict[str, list[float]]:
-    Q = np.round(np.asarray(P, dtype=np.float64).reshape(-1, 3) * C.MM, 4)
+    Q = np.round(np.asarray(P, dtype=np.float64).reshape(-1, 3) * C.MM, 3)
     return {"x": Q[:, 0].tolist(), "y": Q[:, 1].tolist(), "z": Q[:, 2].tolist()}
 
 
@@ -101,7 +102,9 @@ def _dynamic(result: Result, t: float, supports: list[S.SupportGeometry], tips: 
     ]
 
 
-def _figure(result: Result, frames: int) -> tuple[Any, F64]:
+def _figure(
+    result: Result, frames: int, progress: core.FrameProgress | None = None
+) -> tuple[Any, F64]:
     go = _plotly()
     from tendrilsim.viz._figures import _tip_path
 
@@ -193,27 +196,11 @@ def _figure(result: Result, frames: int) -> tuple[Any, F64]:
                 layout={"title": {"text": _title(result, float(t), ph)}},
             )
         )
-    steps = [
-        {
-            "label": f"{t:.1f}",
-            "method": "animate",
-            "args": [
-                [str(k)],
-                {
-                    "mode": "immediate",
-                    "frame": {"duration": 0, "redraw": True},
-                    "transition": {"duration": 0},
-                },
-            ],
-        }
-        for k, t in enumerate(times)
-    ]
-    span = (hi - lo) * C.MM
-    ratio = span / float(np.max(span))
+        if progress is not None:
+            progress(k + 1, len(times))
     from tendrilsim.viz._figures import Scene3D
 
     v = S.view_direction(20.0, Scene3D(result, supports)._default_azim())
-    eye = 1.5 * v
     layout = {
         "title": {
             "text": _title(result, float(times[0]), phases[0]),
@@ -223,74 +210,8 @@ def _figure(result: Result, frames: int) -> tuple[Any, F64]:
         "margin": {"l": 0, "r": 0, "t": 40, "b": 0},
         "paper_bgcolor": "white",
         "legend": {"x": 0.01, "y": 0.92, "bgcolor": "rgba(255,255,255,0.7)", "font": {"size": 11}},
-        "scene": {
-            "aspectmode": "manual",
-            "aspectratio": {"x": ratio[0], "y": ratio[1], "z": ratio[2]},
-            "xaxis": {"title": {"text": "x (mm)"}, "range": [lo[0] * C.MM, hi[0] * C.MM]},
-            "yaxis": {"title": {"text": "y (mm)"}, "range": [lo[1] * C.MM, hi[1] * C.MM]},
-            "zaxis": {"title": {"text": "z (mm)"}, "range": [lo[2] * C.MM, hi[2] * C.MM]},
-            "camera": {
-                "eye": {"x": eye[0], "y": eye[1], "z": eye[2]},
-                "projection": {"type": "orthographic"},
-            },
-        },
-        "sliders": [
-            {
-                "active": 0,
-                "steps": steps,
-                "x": 0.16,
-                "len": 0.82,
-                "y": 0.0,
-                "yanchor": "bottom",
-                "currentvalue": {
-                    "prefix": "t = ",
-                    "suffix": " s",
-                    "font": {"size": 13, "color": "#333"},
-                },
-                "font": {"color": "rgba(0,0,0,0)", "size": 8},
-                "ticklen": 3,
-                "pad": {"t": 0, "b": 10},
-            }
-        ],
-        "updatemenus": [
-            {
-                "type": "buttons",
-                "direction": "left",
-                "x": 0.01,
-                "y": 0.0,
-                "xanchor": "left",
-                "yanchor": "bottom",
-                "pad": {"t": 0, "b": 14},
-                "showactive": False,
-                "buttons": [
-                    {
-                        "label": "▶ play",
-                        "method": "animate",
-                        "args": [
-                            None,
-                            {
-                                "frame": {"duration": 50, "redraw": True},
-                                "fromcurrent": True,
-                                "transition": {"duration": 0},
-                                "mode": "immediate",
-                            },
-                        ],
-                    },
-                    {
-                        "label": "❚❚",
-                        "method": "animate",
-                        "args": [
-                            [None],
-                            {
-                                "frame": {"duration": 0, "redraw": False},
-                                "mode": "immediate",
-                                "transition": {"duration": 0},
-                            },
-                        ],
-                    },
-                ],
-            }
-        ],
+        "scene": core.scene_layout(lo * C.MM, hi * C.MM, 1.5 * v),
+        **core.time_controls(times),
     }
     fig = go.Figure(data=data, frames=fr, layout=layout)
     return fig, np.column_stack([times, phases])
@@ -303,143 +224,58 @@ def _title(result: Result, t: float, phase: int) -> str:
     )
 
 
-_CSS = """
-body { margin: 0; font-family: system-ui, -apple-system, "Segoe UI", sans-serif; color: #222; }
-header { padding: 8px 16px; background: #1a7f37; color: white; display: flex;
-         align-items: baseline; gap: 24px; }
-header h1 { font-size: 18px; margin: 0; }
-#clock { font-variant-numeric: tabular-nums; font-size: 15px; }
-main { display: flex; height: calc(100vh - 44px); }
-#plot { flex: 1 1 auto; min-width: 0; }
-#plot > div { height: 100%; }
-aside { order: 2; flex: 0 0 320px; overflow-y: auto; padding: 8px 14px; border-left: 1px solid #ddd;
-        background: #fafafa; font-size: 13px; }
-aside h2 { font-size: 14px; margin: 14px 0 6px; }
-table { border-collapse: collapse; width: 100%; }
-td { padding: 3px 4px; border-bottom: 1px solid #eee; vertical-align: top; }
-td:first-child { color: #555; white-space: nowrap; }
-ol { padding-left: 18px; margin: 0; }
-li { padding: 2px 4px; cursor: pointer; border-radius: 3px; }
-li:hover { background: #e8f3ea; }
-li.current { background: #d4ecd9; font-weight: 600; }
-.phase { display: inline-block; width: 10px; height: 10px; border-radius: 2px;
-         margin-right: 6px; vertical-align: middle; }
-.note { color: #666; font-size: 12px; }
-"""
-
-_JS = """
-(function () {
-  const gd = document.getElementById("tendril-view");
-  const FRAMES = %(frames)s;  // [time, phase] per frame
-  const PHASES = %(phases)s;
-  const COLORS = %(colors)s;
-  const clock = document.getElementById("clock");
-  const items = Array.from(document.querySelectorAll("#events li"));
-  function show(k) {
-    k = Math.max(0, Math.min(FRAMES.length - 1, k | 0));
-    const t = FRAMES[k][0], p = FRAMES[k][1];
-    clock.textContent = "t = " + t.toFixed(2) + " s  ·  " + PHASES[p];
-    clock.style.color = "white";
-    clock.dataset.frame = String(k);
-    document.body.dataset.phase = PHASES[p];
-    let cur = null;
-    items.forEach(function (li) {
-      li.classList.remove("current");
-      if (parseFloat(li.dataset.time) <= t + 1e-6 * Math.max(1, Math.abs(t))) { cur = li; }
-    });
-    if (cur) { cur.classList.add("current"); }
-  }
-  function go(k) {
-    Plotly.animate(gd, [String(k)], {mode: "immediate", frame: {duration: 0, redraw: true},
-                                     transition: {duration: 0}});
-    show(k);
-  }
-  gd.on("plotly_sliderchange", function (e) { show(parseInt(e.step.args[0][0], 10)); });
-  gd.on("plotly_animatingframe", function (e) { show(parseInt(e.name, 10)); });
-  items.forEach(function (li) {
-    li.addEventListener("click", function () { go(parseInt(li.dataset.frame, 10)); });
-  });
-  show(0);
-  Plotly.Plots.resize(gd);
-  window.addEventListener("resize", function () { Plotly.Plots.resize(gd); });
-  window.tendrilViewer = {go: go, frames: FRAMES.length};
-})();
-"""
-
-
-def viewer_html(result: Result, *, frames: int = 150) -> str:
-    """The viewer page as a string (see :func:`write_viewer`)."""
-    fig, table = _figure(result, frames)
-    import plotly.io as pio
-
-    div = pio.to_html(
-        fig, full_html=False, include_plotlyjs=True, div_id="tendril-view", auto_play=False,
-        config={"displaylogo": False, "responsive": True, "scrollZoom": True},
-        default_height="100%", default_width="100%",
-    )  # fmt: skip
-    times = table[:, 0]
+def viewer_page(
+    result: Result, *, frames: int = 150, progress: core.FrameProgress | None = None
+) -> core.ViewerPage:
+    """The viewer's scene and panels (:class:`~tendrilsim.viz._viewer_core.ViewerPage`)."""
+    fig, table = _figure(result, frames, progress)
     summary = result.summary
-    rows = "\n".join(
-        f"<tr><td>{html.escape(k)}</td><td>{html.escape(v)}</td></tr>"
-        for k, v in S.summary_rows(summary)
-    )
-    events = []
-    n_coil = 0
-    for e in result.events:
-        if e.kind == "coil_contact":
-            n_coil += 1
-            continue
-        k = int(np.argmin(np.abs(times - e.time)))
-        sec = f", section {e.section}" if e.section >= 0 else ""
-        label = _EVENT_LABELS.get(e.kind, e.kind)
-        events.append(
-            f'<li data-time="{e.time:.9g}" data-frame="{k}">'
-            f"<b>{e.time:.2f} s</b> {html.escape(label)}{sec}</li>"
-        )
+    n_coil = sum(1 for e in result.events if e.kind == "coil_contact")
+    events, left_out = core.group_events(
+        ((e.time, _EVENT_LABELS.get(e.kind, e.kind), e.section) for e in result.events
+         if e.kind != "coil_contact"),
+        noun="section",
+    )  # fmt: skip
     phase_list = "".join(
         f'<div><span class="phase" style="background:{C.PHASE_COLORS[p]}"></span>'
         f"{S.PHASE_LABELS[p]}</div>"
         for p in sorted(set(int(v) for v in result.phase))
     )
-    script = _JS % {
-        "frames": json.dumps([[round(float(t), 6), int(p)] for t, p in table]),
-        "phases": json.dumps(list(S.PHASE_LABELS)),
-        "colors": json.dumps(list(C.PHASE_COLORS)),
-    }
-    title = html.escape(str(summary.get("scenario", "tendrilsim result")))
-    return f"""<!DOCTYPE html>
-<html lang="en">
-<head>
-<meta charset="utf-8">
-<meta name="viewport" content="width=device-width, initial-scale=1">
-<meta name="generator" content="tendrilsim">
-<title>tendrilsim: {title}</title>
-<style>{_CSS}</style>
-</head>
-<body>
-<header><h1>tendrilsim · {title}</h1><span id="clock">t = 0.00 s</span></header>
-<main>
-<aside>
-<h2>Summary</h2>
-<table>{rows}</table>
-<h2>Events</h2>
-<ol id="events">{"".join(events)}</ol>
-<p class="note">{n_coil} coil contacts (orange dots). Click an event to go there.</p>
-<h2>Phases</h2>
-{phase_list}
-<p class="note">Drag to rotate, scroll to zoom, double-click to reset. Lengths in mm;
-equal scales on the three axes.</p>
-</aside>
-<div id="plot">{div}</div>
-</main>
-<script>{script}</script>
-</body>
-</html>
-"""
+    return core.ViewerPage(
+        figure=fig, div_id="tendril-view", api="tendrilViewer",
+        title=str(summary.get("scenario", "tendrilsim result")),
+        subtitle=str(summary.get("outcome", "")),
+        times=table[:, 0], status=[int(p) for p in table[:, 1]],
+        status_labels=list(S.PHASE_LABELS), summary=S.summary_rows(summary),
+        events=events, left_out=left_out,
+        panels=f'<p class="note">{n_coil} coil contacts (orange dots).</p>'
+        f"<h2>Phases</h2>{phase_list}",
+        note="Tendril drawn at its width along the centreline; the FC spring is the free-coiled "
+        "part during the pull.",
+    )  # fmt: skip
 
 
-def write_viewer(result: Result, path: str | os.PathLike[str], *, frames: int = 150) -> Path:
-    """Write the interactive viewer of a result as one self-contained HTML file.
+def viewer_html(
+    result: Result,
+    *,
+    frames: int = 150,
+    plotly_js: str = "inline",
+    progress: core.FrameProgress | None = None,
+) -> str:
+    """The viewer page as a string (see :func:`write_viewer`)."""
+    page = viewer_page(result, frames=frames, progress=progress)
+    return core.page_html(page, plotly_js=plotly_js)
+
+
+def write_viewer(
+    result: Result,
+    path: str | os.PathLike[str],
+    *,
+    frames: int = 150,
+    plotly_js: str = "inline",
+    progress: core.FrameProgress | None = None,
+) -> Path:
+    """Write the interactive viewer of a result as one HTML file.
 
     Parameters
     ----------
@@ -448,12 +284,15 @@ def write_viewer(result: Result, path: str | os.PathLike[str], *, frames: int = 
         Output ``.html`` file (written atomically: a temporary file, then renamed).
     frames : int
         Time steps of the slider (evenly spaced, plus every event's time).
+    plotly_js : {"inline", "beside"}
+        plotly.js inside the page (it works alone, offline), or written once beside it as
+        ``plotly-VERSION.min.js`` (several pages share it; each page is smaller and opens faster).
+    progress : callable, optional
+        ``progress(done, total)`` as the frames are built.
 
     Returns
     -------
     Path
     """
-    from tendrilsim import _io
-
-    out = Path(path)
-    return _io.write_text(out, viewer_html(result, frames=frames))
+    text = viewer_html(result, frames=frames, plotly_js=plotly_js, progress=progress)
+    return core.write_page(text, path, plotly_js=plotly_js)

@@ -13,6 +13,7 @@ matplotlib and plotly are imported when a view is drawn.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, cast
 
@@ -29,6 +30,7 @@ __all__ = [
     "CLIMBER_FIGURES",
     "animate_climb",
     "climber_viewer_html",
+    "climber_viewer_page",
     "figure_climb_history",
     "figure_climb_pose",
     "render_climber",
@@ -156,10 +158,18 @@ def figure_climb_pose(r: ClimberResult, k: int = -1) -> Figure:
 
 
 def animate_climb(
-    r: ClimberResult, path: str | Path, *, fps: int = 15, duration: float = 8.0, dpi: int = 80
+    r: ClimberResult,
+    path: str | Path,
+    *,
+    fps: int = 15,
+    duration: float = 8.0,
+    dpi: int = 80,
+    size: tuple[int, int] | None = None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> Path:
     """Write the climb as an animation (``.gif`` with Pillow, ``.mp4`` with imageio-ffmpeg);
-    ``duration`` seconds of video cover the whole climb."""
+    ``duration`` seconds of video cover the whole climb. ``size`` is (width, height) in pixels
+    (default: 9 x 7 inches at ``dpi``); ``progress(done, total)`` after each frame."""
     from matplotlib import animation
     from matplotlib.figure import Figure
 
@@ -172,7 +182,9 @@ def animate_climb(
     times = np.linspace(r.time[0], r.time[-1], frames)
     idx = np.clip(np.searchsorted(r.time, times), 0, r.time.shape[0] - 1)
     lo, hi = _bounds(r)
-    fig = Figure(figsize=(9, 7), dpi=dpi, layout="constrained")
+    from tendrilsim.viz.robot import _figsize
+
+    fig = Figure(figsize=_figsize(size, dpi, (9.0, 7.0), out), dpi=dpi, layout="constrained")
     axes = fig.subplots(1, 2)
     for ax, plane in zip(axes, _PLANES, strict=True):
         _setup(ax, r, plane, lo, hi)
@@ -191,44 +203,90 @@ def animate_climb(
     anim = animation.FuncAnimation(fig, update, frames=frames, blit=False)
     from tendrilsim.viz._animation import save_animation
 
-    return save_animation(anim, out, fps)
+    return save_animation(anim, out, fps, progress)
 
 
-def climber_viewer_html(r: ClimberResult, *, frames: int = 120) -> str:
-    """The viewer page (see :func:`write_climber_viewer`) as a string."""
+def _climber_rows(s: dict[str, Any]) -> list[tuple[str, str]]:
+    """The climb's summary as (label, value with unit) rows, mm and s."""
+    mm = 1e3
+    st = s.get("stem", {})
+    lim = st.get("free_length_limit")
+    rows = [("scenario", str(s.get("scenario", ""))), ("outcome", str(s.get("outcome", "")))]
+    if s.get("reason"):
+        rows.append(("reason", str(s["reason"])))
+    rows += [
+        ("top of the stem", f"{s.get('top_height', 0.0) * mm:.4g} mm"),
+        ("highest anchor", f"{s.get('anchor_height', 0.0) * mm:.4g} mm"),
+        ("mean speed", "-" if s.get("mean_speed") is None else f"{s['mean_speed'] * mm:.3g} mm/s"),
+        ("growth", f"{s.get('growth_rate', 0.0) * mm:.3g} mm/s, a node every "
+                   f"{s.get('node_spacing', 0.0) * mm:.3g} mm"),
+        ("stem", f"radius {st.get('radius', 0.0) * mm:.3g} mm, free-length limit "
+                 + ("none" if lim is None else f"{lim * mm:.4g} mm")),
+        ("tendrils", f"{s.get('tendrils', 0)}: {len(s.get('anchors', []))} anchored, "
+                     f"{len(s.get('lost', []))} lost"),
+    ]  # fmt: skip
+    by = s.get("lost_by_reason") or {}
+    if by:
+        rows.append(("lost by", ", ".join(f"{k} {v}" for k, v in by.items())))
+    rows.append(("duration", f"{s.get('duration', 0.0):.1f} s"))
+    return rows
+
+
+def climber_viewer_page(
+    r: ClimberResult, *, frames: int = 120, progress: Callable[[int, int], None] | None = None
+) -> Any:
+    """The climber viewer's scene and panels (a :class:`~tendrilsim.viz._viewer_core.ViewerPage`).
+
+    The stem is a tube at its radius, the tendrils lines (dark green: they anchor, light: they
+    are lost), the anchors so far diamonds, the supports surfaces; the axes hold the whole
+    climb, so every time is framed.
+    """
     import plotly.graph_objects as go
-    import plotly.io as pio
 
     from tendrilsim.shapes import SHAPES
     from tendrilsim.viz import _scene as S
+    from tendrilsim.viz import _viewer_core as core
 
+    s = r.summary
     n_f = max(2, int(frames))
-    idx = np.unique(
-        np.clip(
-            np.searchsorted(r.time, np.linspace(r.time[0], r.time[-1], n_f)), 0, r.time.size - 1
-        )
-    )
+    keys = [float(a["time"]) for a in s.get("anchors", [])]
+    keys += [float(x["time"]) for x in s.get("lost", [])]
+    want = np.concatenate([np.linspace(r.time[0], r.time[-1], n_f), keys])
+    idx = np.unique(np.clip(np.searchsorted(r.time, want - 1e-9), 0, r.time.size - 1))
     lo, hi = _bounds(r)
-    n_t = r.tendril_points.shape[1]
+    radius = float(s.get("stem", {}).get("radius", 2e-3))
+    anchored = np.array([str(v) == "anchored" for v in r.cycle_status], dtype=bool)
+    anchors = s.get("anchors", [])
+    A_t = np.array([float(a["time"]) for a in anchors])
+    A_p = np.array([a["point"] for a in anchors], dtype=float).reshape(-1, 3) * C.MM
 
-    def line(p: Any, color: str, width: int, name: str, markers: bool = False) -> Any:
-        good = np.all(np.isfinite(p), axis=1)
-        q = p[good] * C.MM
-        return go.Scatter3d(
-            x=q[:, 0], y=q[:, 1], z=q[:, 2], mode="lines+markers" if markers else "lines",
-            line={"color": color, "width": width}, marker={"size": 3, "color": color},
-            showlegend=False, name=name, hoverinfo="name",
-        )  # fmt: skip
+    def joined(P: Any) -> dict[str, Any]:
+        """Polylines (c, p, 3), m, as one line trace's x, y, z (NaN between them), mm."""
+        parts = []
+        for p in P:
+            good = np.all(np.isfinite(p), axis=1)
+            if good.sum() >= 2:
+                parts += [p[good] * C.MM, np.full((1, 3), np.nan)]
+        Q = np.concatenate(parts) if parts else np.zeros((0, 3))
+        return {"x": Q[:, 0], "y": Q[:, 1], "z": Q[:, 2]}
 
-    def scene(k: int) -> list[Any]:
-        out = [line(r.stem_points[k], C.STEM, 8, "stem", markers=True)]
-        for c in range(n_t):
-            status = str(r.cycle_status[c])
-            color = C.TENDRIL if status == "anchored" else C.TENDRIL_LIGHT
-            out.append(
-                line(r.tendril_points[k, c], color, 4, f"node {int(r.cycle_node[c])}: {status}")
-            )
-        return out
+    def dynamic(k: int) -> list[dict[str, Any]]:
+        sp = r.stem_points[k]
+        sp = sp[np.all(np.isfinite(sp), axis=1)]
+        if sp.shape[0] >= 2:
+            X, Y, Z = (v * C.MM for v in S.tube_mesh(sp, radius, 10))
+        else:
+            X = Y = Z = np.full((2, 2), np.nan)
+        nodes = sp[1:-1] * C.MM
+        T = r.tendril_points[k]
+        shown = A_t <= r.time[k] + 1e-9
+        return [
+            {"x": X, "y": Y, "z": Z, "surfacecolor": np.zeros_like(X)},
+            {"x": nodes[:, 0], "y": nodes[:, 1], "z": nodes[:, 2]},
+            joined(T[anchored]),
+            joined(T[~anchored]),
+            {"x": A_p[shown, 0], "y": A_p[shown, 1], "z": A_p[shown, 2]},
+        ]
 
     static = []
     for sg in S.supports_of(cast(Any, r)):
@@ -236,58 +294,104 @@ def climber_viewer_html(r: ClimberResult, *, frames: int = 120) -> str:
         if mesh is None:
             continue
         X, Y, Z = mesh
+        col = C.SUPPORT if sg.role == "support" else C.OBSTACLE
         static.append(
             go.Surface(
-                x=X * C.MM,
-                y=Y * C.MM,
-                z=Z * C.MM,
-                surfacecolor=np.zeros_like(X),
-                colorscale=[[0, C.SUPPORT], [1, C.SUPPORT]],
-                showscale=False,
-                opacity=0.5,
-                name=sg.label,
-                hoverinfo="name",
+                x=X * C.MM, y=Y * C.MM, z=Z * C.MM, surfacecolor=np.zeros_like(X),
+                colorscale=[[0, col], [1, col]], showscale=False, opacity=0.5, name=sg.label,
+                hoverinfo="name", showlegend=True,
+            )
+        )  # fmt: skip
+    d0 = dynamic(int(idx[0]))
+    kinds = ("surface", "scatter3d", "scatter3d", "scatter3d", "scatter3d")
+    styles: list[dict[str, Any]] = [
+        {"colorscale": [[0, C.STEM], [1, C.STEM]], "showscale": False, "cmin": 0, "cmax": 1,
+         "name": f"stem (at its radius, {radius * C.MM:.3g} mm)", "showlegend": True,
+         "hoverinfo": "name", "lighting": {"ambient": 0.6, "diffuse": 0.7, "specular": 0.1}},
+        {"mode": "markers", "marker": {"size": 3, "color": "black"}, "name": "nodes",
+         "hoverinfo": "name"},
+        {"mode": "lines", "line": {"width": 4, "color": C.TENDRIL},
+         "name": "tendrils that anchor", "hoverinfo": "name"},
+        {"mode": "lines", "line": {"width": 3, "color": C.TENDRIL_LIGHT},
+         "name": "tendrils that are lost", "hoverinfo": "name"},
+        {"mode": "markers", "marker": {"size": 6, "color": C.FIRST_TOUCH, "symbol": "diamond"},
+         "name": "anchors so far", "hoverinfo": "name"},
+    ]  # fmt: skip
+
+    def trace(kind: str, d: dict[str, Any], style: dict[str, Any] | None = None) -> Any:
+        cls = go.Surface if kind == "surface" else go.Scatter3d
+        return cls(**d, **(style or {}))
+
+    traces = [trace(k, d, st) for k, d, st in zip(kinds, d0, styles, strict=True)]
+    dyn = list(range(len(static), len(static) + len(traces)))
+    fr = []
+    for q, k in enumerate(idx):
+        data = dynamic(int(k)) if q else d0
+        fr.append(
+            go.Frame(
+                name=str(q),
+                data=[trace(kd, d) for kd, d in zip(kinds, data, strict=True)],
+                traces=dyn,
             )
         )
-    fig = go.Figure(
-        data=[*static, *scene(int(idx[0]))],
-        frames=[
-            go.Frame(
-                data=scene(int(k)),
-                traces=list(range(len(static), len(static) + 1 + n_t)),
-                name=str(q),
-            )
-            for q, k in enumerate(idx)
-        ],
-    )
-    steps = [
-        {"args": [[str(q)], {"frame": {"duration": 0, "redraw": True}, "mode": "immediate"}],
-         "label": f"{r.time[k]:.0f} s", "method": "animate"}
-        for q, k in enumerate(idx)
-    ]  # fmt: skip
-    s = r.summary
+        if progress is not None:
+            progress(q + 1, idx.size)
+    fig = go.Figure(data=[*static, *traces], frames=fr)
     fig.update_layout(
-        title=f"{s.get('scenario', 'climber')}: {s.get('outcome', '')} (top "
-        f"{s['top_height'] * C.MM:.0f} mm, {len(s['anchors'])} anchors, {len(s['lost'])} lost)",
-        scene={"aspectmode": "data", "xaxis_title": "x (mm)", "yaxis_title": "y (mm)",
-               "zaxis_title": "z (mm)"},
-        sliders=[{"steps": steps, "currentvalue": {"prefix": "t = "}}],
-        updatemenus=[{"type": "buttons", "buttons": [
-            {"label": "play", "method": "animate",
-             "args": [None, {"frame": {"duration": 80, "redraw": True}, "fromcurrent": True}]},
-            {"label": "pause", "method": "animate",
-             "args": [[None], {"frame": {"duration": 0}, "mode": "immediate"}]},
-        ]}],
+        margin={"l": 0, "r": 0, "t": 10, "b": 0}, paper_bgcolor="white",
+        legend={"x": 0.01, "y": 0.97, "bgcolor": "rgba(255,255,255,0.7)", "font": {"size": 11}},
+        scene=core.scene_layout(lo * C.MM, hi * C.MM, (1.25, -1.25, 0.55), fill=1.3),
+        **core.time_controls(r.time[idx], play_ms=80),
     )  # fmt: skip
-    return str(pio.to_html(fig, full_html=True, include_plotlyjs=True, auto_play=False))
+    names = {i: str(sp.get("name") or f"support {i}") for i, sp in
+             enumerate(s.get("supports", []))}  # fmt: skip
+    ev: list[tuple[float, str, int]] = []
+    for i in range(r.cycle_node.shape[0]):
+        ev.append((float(r.cycle_start[i]), "tendril starts its search", int(r.cycle_node[i])))
+    for a in anchors:
+        where = a.get("support_name") or names.get(int(a.get("support", -1)), "a support")
+        ev.append((float(a["time"]), f"anchored on {where}", int(a["node"])))
+    for x in s.get("lost", []):
+        ev.append((float(x["time"]), f"lost: {x.get('reason', '')}", int(x["node"])))
+    events, left_out = core.group_events(ev, noun="node")
+    return core.ViewerPage(
+        figure=fig, div_id="climber-view", api="climberViewer",
+        title=str(s.get("scenario", "climber")), subtitle=str(s.get("outcome", "")),
+        times=r.time[idx], summary=_climber_rows(s), events=events, left_out=left_out,
+        note="Stem at its radius (purple), its nodes black; tendrils dark green where they "
+        "anchor, light green where they are lost; red diamonds: the anchors so far.",
+    )  # fmt: skip
 
 
-def write_climber_viewer(r: ClimberResult, path: str | Path, *, frames: int = 120) -> Path:
+def climber_viewer_html(
+    r: ClimberResult,
+    *,
+    frames: int = 120,
+    plotly_js: str = "inline",
+    progress: Callable[[int, int], None] | None = None,
+) -> str:
+    """The viewer page (see :func:`write_climber_viewer`) as a string."""
+    from tendrilsim.viz import _viewer_core as core
+
+    page = climber_viewer_page(r, frames=frames, progress=progress)
+    return core.page_html(page, plotly_js=plotly_js)
+
+
+def write_climber_viewer(
+    r: ClimberResult,
+    path: str | Path,
+    *,
+    frames: int = 120,
+    plotly_js: str = "inline",
+    progress: Callable[[int, int], None] | None = None,
+) -> Path:
     """Write the interactive 3D viewer of a climb (the stem, every tendril, the supports, a time
-    slider) as one self-contained HTML file, atomically."""
-    from tendrilsim import _io
+    slider, the summary and the events) as one HTML file, atomically; ``plotly_js`` as in
+    :func:`tendrilsim.viz.write_viewer`."""
+    from tendrilsim.viz import _viewer_core as core
 
-    return _io.write_text(Path(path), climber_viewer_html(r, frames=frames))
+    text = climber_viewer_html(r, frames=frames, plotly_js=plotly_js, progress=progress)
+    return core.write_page(text, path, plotly_js=plotly_js)
 
 
 def render_climber(

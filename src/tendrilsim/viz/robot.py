@@ -17,6 +17,7 @@ matplotlib is imported when a view is drawn.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -34,7 +35,9 @@ __all__ = [
     "figure_robot_history",
     "figure_robot_pose",
     "render_robot",
+    "robot_events",
     "robot_viewer_html",
+    "robot_viewer_page",
     "write_robot_viewer",
 ]
 
@@ -216,13 +219,34 @@ def _fit(
     ax.set_ylim(min(vs) - pad, max(vs) + pad)
 
 
+def _figsize(
+    size: tuple[int, int] | None, dpi: float, default: tuple[float, float], out: Path
+) -> tuple[float, float]:
+    """The figure size (inches) that gives ``size`` pixels at ``dpi`` (even for an MP4)."""
+    if size is None:
+        return default
+    w, h = (int(v) for v in size)
+    if out.suffix.lower() == ".mp4":
+        w, h = w + w % 2, h + h % 2
+    return w / dpi, h / dpi
+
+
 def animate_robot(
-    r: RobotResult, path: str | Path, *, fps: int = 15, duration: float = 8.0, dpi: int = 80
+    r: RobotResult,
+    path: str | Path,
+    *,
+    fps: int = 15,
+    duration: float = 8.0,
+    dpi: int = 80,
+    size: tuple[int, int] | None = None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> Path:
     """Write the run as an animation (``.gif`` with Pillow, ``.mp4`` with imageio-ffmpeg).
 
     The chain is drawn as in :func:`figure_robot_pose`, each module coloured by its hottest
     spring; ``duration`` seconds of video cover the whole run (samples picked evenly in time).
+    ``size`` is (width, height) in pixels (default: the figure's own, at ``dpi``; an MP4's is
+    rounded up to even numbers); ``progress(done, total)`` after each frame.
     """
     from matplotlib import animation
     from matplotlib.cm import ScalarMappable
@@ -237,7 +261,8 @@ def animate_robot(
     times = np.linspace(r.time[0], r.time[-1], frames)
     idx = np.clip(np.searchsorted(r.time, times), 0, r.time.shape[0] - 1)
     planes = _planes(r)
-    fig = Figure(figsize=(5.0 * len(planes) + 1.0, 5.5), dpi=dpi, layout="constrained")
+    fig = Figure(figsize=_figsize(size, dpi, (5.0 * len(planes) + 1.0, 5.5), out), dpi=dpi,
+                 layout="constrained")  # fmt: skip
     axes = np.atleast_1d(fig.subplots(1, len(planes)))
     norm, cmap = _temperature_norm(r)
     for ax, plane in zip(axes, planes, strict=True):
@@ -258,11 +283,8 @@ def animate_robot(
     anim = animation.FuncAnimation(fig, update, frames=frames, blit=False)
     from tendrilsim.viz._animation import save_animation
 
-    return save_animation(anim, out, fps)
+    return save_animation(anim, out, fps, progress)
 
-
-#: module colours from cold (ambient: a light steel blue, visible) to hot (red)
-_HEAT = [[0.0, "#7a9cc6"], [0.35, "#c9b27c"], [0.65, "#f08a24"], [1.0, "#c0142c"]]
 
 #: events listed in the robot viewer, with their labels
 _ROBOT_EVENTS = {
@@ -369,21 +391,51 @@ def _robot_rows(summary: dict[str, Any]) -> list[tuple[str, str]]:
     return rows
 
 
-def robot_viewer_html(r: RobotResult, *, frames: int = 120) -> str:
-    """The viewer page (see :func:`write_robot_viewer`) as a string."""
-    import html
+def robot_events(r: RobotResult) -> list[dict[str, Any]]:
+    """The run's events as dicts (time, kind, module...), wherever the result keeps them.
+
+    A result whose ``summary["events"]`` is a pointer to ``result.npz`` (a run with many
+    events) has them put back by :func:`~tendrilsim.robot.load_robot_result`; a pointer to
+    arrays the file does not hold (written by an older tendrilsim) gives no events.
+    """
+    ev = r.summary.get("events", [])
+    if not isinstance(ev, list):
+        return []
+    return [e for e in ev if isinstance(e, dict) and "time" in e]
+
+
+def _event_groups(r: RobotResult) -> tuple[list[Any], dict[str, int]]:
+    from tendrilsim.viz import _viewer_core as core
+
+    def label(e: dict[str, Any]) -> str:
+        kind = str(e.get("kind", ""))
+        text = _ROBOT_EVENTS.get(kind, kind.replace("_", " "))
+        side = e.get("side")
+        if isinstance(side, int) and side and kind in ("switch", "heat", "heat_off", "overheated"):
+            text += f" (side {side:+d})"
+        return text
+
+    return core.group_events(
+        (float(e["time"]), label(e), int(e.get("module", -1))) for e in robot_events(r)
+    )
+
+
+def robot_viewer_page(
+    r: RobotResult, *, frames: int = 120, progress: Callable[[int, int], None] | None = None
+) -> Any:
+    """The robot viewer's scene and panels (a :class:`tendrilsim.viz._viewer_core.ViewerPage`)."""
     import json
     from typing import cast
 
     import plotly.graph_objects as go
-    import plotly.io as pio
 
     from tendrilsim.shapes import SHAPES
     from tendrilsim.viz import _scene as S
+    from tendrilsim.viz import _viewer_core as core
 
     norm, _ = _temperature_norm(r)
     n_f = max(2, int(frames))
-    ev = r.summary.get("events", [])
+    ev = robot_events(r)
     times = np.concatenate(
         [np.linspace(r.time[0], r.time[-1], n_f), [float(e["time"]) for e in ev]]
     )
@@ -429,212 +481,121 @@ def robot_viewer_html(r: RobotResult, *, frames: int = 120) -> str:
         if mesh is None:
             continue
         X, Y, Z = mesh
+        col = C.SUPPORT if sg.role == "support" else C.OBSTACLE
         static.append(
             go.Surface(
                 x=X * C.MM, y=Y * C.MM, z=Z * C.MM, surfacecolor=np.zeros_like(X),
-                colorscale=[[0, C.SUPPORT], [1, C.SUPPORT]], showscale=False, opacity=0.55,
+                colorscale=[[0, col], [1, col]], showscale=False, opacity=0.55,
                 name=sg.label, hoverinfo="name", showlegend=True,
             )
         )  # fmt: skip
     d0 = dynamic(int(idx[0]))
     traces = [
         go.Mesh3d(
-            **d0[0], colorscale=_HEAT, cmin=norm.vmin, cmax=norm.vmax, flatshading=True,
-            colorbar={"title": {"text": "module<br>degC"}, "len": 0.6, "x": 0.98},
-            name="modules (colour: hottest spring)", hoverinfo="name", showlegend=True,
-            lighting={"ambient": 0.6, "diffuse": 0.7, "specular": 0.1},
+            **d0[0], colorscale=C.HEAT, cmin=norm.vmin, cmax=norm.vmax, flatshading=True,
+            colorbar={"title": {"text": "hottest<br>spring<br>(degC)"}, "len": 0.6, "x": 0.98},
+            name="modules at their width (colour: hottest spring)", hoverinfo="name",
+            showlegend=True, lighting={"ambient": 0.6, "diffuse": 0.7, "specular": 0.1},
         ),
         go.Scatter3d(**d0[1], mode="markers", marker={"size": 2.5, "color": "black"},
                      name="hinges", hoverinfo="name"),
         go.Scatter3d(**d0[2], mode="markers", marker={"size": 6, "color": C.CONTACT,
-                     "symbol": "square"}, name="switch pressed", hoverinfo="name"),
-        go.Scatter3d(**d0[3], mode="lines", line={"width": 6, "color": "#2b83ba"},
+                     "symbol": "square"}, name="switch pressed (orange square)",
+                     hoverinfo="name"),
+        go.Scatter3d(**d0[3], mode="lines", line={"width": 6, "color": C.FORCE},
                      name=f"contact force ({fref:.3g} N per {reach:.0f} mm; peak {fmax:.3g} N)",
                      hoverinfo="name"),
     ]  # fmt: skip
     first = len(static)
     dyn = list(range(first, first + len(traces)))
     kinds = ("mesh3d", "scatter3d", "scatter3d", "scatter3d")
-    fr = [
-        go.Frame(
-            name=str(q),
-            data=[
-                go.Mesh3d(**d) if kind == "mesh3d" else go.Scatter3d(**d)
-                for kind, d in zip(kinds, dynamic(int(k)) if q else d0, strict=True)
-            ],
-            traces=dyn,
+    fr = []
+    for q, k in enumerate(idx):
+        data = dynamic(int(k)) if q else d0
+        fr.append(
+            go.Frame(
+                name=str(q),
+                data=[
+                    go.Mesh3d(**d) if kind == "mesh3d" else go.Scatter3d(**d)
+                    for kind, d in zip(kinds, data, strict=True)
+                ],
+                traces=dyn,
+            )
         )
-        for q, k in enumerate(idx)
-    ]
-    steps = [
-        {"args": [[str(q)], {"frame": {"duration": 0, "redraw": True}, "mode": "immediate",
-                             "transition": {"duration": 0}}],
-         "label": f"{r.time[k]:.1f}", "method": "animate"}
-        for q, k in enumerate(idx)
-    ]  # fmt: skip
-    span = (hi - lo) * C.MM
-    ratio = 1.6 * span / float(np.max(span))  # 1.6: the scene fills the plot (orthographic)
-    planar = bool(np.ptp(np.concatenate([r.points_at(int(k)) for k in idx[:: max(1, idx.size
-                                                                            // 20)]])[:, 1])
-                  < 1e-6)  # fmt: skip
+        if progress is not None:
+            progress(q + 1, idx.size)
+    sample = idx[:: max(1, idx.size // 20)]
+    planar = bool(np.ptp(np.concatenate([r.points_at(int(k)) for k in sample])[:, 1]) < 1e-6)
     # a planar chain from a little off its plane (a cylinder seen along its axis is a ring)
-    eye = {"x": 0.4, "y": -1.45, "z": 0.25} if planar else {"x": 1.0, "y": -1.0, "z": 0.6}
+    eye = (0.4, -1.45, 0.25) if planar else (1.0, -1.0, 0.6)
     fig = go.Figure(data=[*static, *traces], frames=fr)
     fig.update_layout(
         margin={"l": 0, "r": 0, "t": 10, "b": 0}, paper_bgcolor="white",
         legend={"x": 0.01, "y": 0.97, "bgcolor": "rgba(255,255,255,0.7)", "font": {"size": 11}},
-        scene={
-            "aspectmode": "manual",
-            "aspectratio": {"x": ratio[0], "y": ratio[1], "z": ratio[2]},
-            "xaxis": {"title": {"text": "x (mm)"}, "range": [lo[0] * C.MM, hi[0] * C.MM]},
-            "yaxis": {"title": {"text": "y (mm)"}, "range": [lo[1] * C.MM, hi[1] * C.MM]},
-            "zaxis": {"title": {"text": "z (mm)"}, "range": [lo[2] * C.MM, hi[2] * C.MM]},
-            "camera": {"eye": eye, "up": {"x": 0, "y": 0, "z": 1},
-                       "projection": {"type": "orthographic"}},
-        },
-        sliders=[{"active": 0, "steps": steps, "x": 0.16, "len": 0.82, "y": 0.0,
-                  "yanchor": "bottom", "currentvalue": {"prefix": "t = ", "suffix": " s"},
-                  "font": {"color": "rgba(0,0,0,0)", "size": 8}, "pad": {"t": 0, "b": 10}}],
-        updatemenus=[{"type": "buttons", "direction": "left", "x": 0.01, "y": 0.0,
-                      "xanchor": "left", "yanchor": "bottom", "pad": {"t": 0, "b": 14},
-                      "showactive": False, "buttons": [
-            {"label": "▶ play", "method": "animate",
-             "args": [None, {"frame": {"duration": 60, "redraw": True}, "fromcurrent": True,
-                             "transition": {"duration": 0}, "mode": "immediate"}]},
-            {"label": "❚❚", "method": "animate",
-             "args": [[None], {"frame": {"duration": 0, "redraw": False},
-                               "mode": "immediate", "transition": {"duration": 0}}]},
-        ]}],
+        # 1.6: the scene fills the plot (orthographic)
+        scene=core.scene_layout(lo * C.MM, hi * C.MM, eye, fill=1.6),
+        **core.time_controls(r.time[idx], play_ms=60),
     )  # fmt: skip
-    div = pio.to_html(
-        fig, full_html=False, include_plotlyjs=True, div_id="robot-view", auto_play=False,
-        config={"displaylogo": False, "responsive": True, "scrollZoom": True},
-        default_height="100%", default_width="100%",
-    )  # fmt: skip
-    t_idx = r.time[idx]
-    rows = "\n".join(
-        f"<tr><td>{html.escape(k)}</td><td>{html.escape(v)}</td></tr>"
-        for k, v in _robot_rows(r.summary)
+    events, left_out = _event_groups(r)
+    lost = (
+        '<p class="note">This result was written without its events (an older tendrilsim '
+        "stored a pointer to arrays it did not write); run it again to list them.</p>"
+        if r.summary.get("events") and not ev
+        else ""
     )
-    items = []
-    n_heat = 0
-    for e in ev:
-        kind = str(e.get("kind", ""))
-        if kind in ("heat", "heat_off", "signal"):
-            n_heat += 1
-            if n_heat > 60:
-                continue
-        q = int(np.argmin(np.abs(t_idx - float(e["time"]))))
-        mod = int(e.get("module", -1))
-        where = f", module {mod}" if mod >= 0 else ""
-        extra = f", side {e['side']:+d}" if isinstance(e.get("side"), int) and e["side"] else ""
-        label = _ROBOT_EVENTS.get(kind, kind.replace("_", " "))
-        items.append(
-            f'<li data-time="{float(e["time"]):.9g}" data-frame="{q}"><b>{float(e["time"]):.2f}'
-            f" s</b> {html.escape(label)}{where}{extra}</li>"
-        )
     temps = [
         f"<tr><td>module {j}:</td><td id='T{j}'>{Tm[int(idx[0]), j]:.1f} degC</td></tr>"
         for j in range(r.n_modules)
     ]
-    script = _ROBOT_JS % {
-        "times": json.dumps([round(float(t), 6) for t in t_idx]),
-        "temps": json.dumps(np.round(Tm[idx], 1).tolist()),
-    }
-    title = html.escape(str(r.summary.get("scenario", "robot")))
-    outcome = html.escape(str(r.summary.get("outcome", "")))
-    from tendrilsim.viz._viewer import _CSS
-
-    return f"""<!DOCTYPE html>
-<html lang="en">
-<head>
-<meta charset="utf-8">
-<meta name="viewport" content="width=device-width, initial-scale=1">
-<meta name="generator" content="tendrilsim">
-<title>tendrilsim: {title}</title>
-<style>{_CSS}</style>
-</head>
-<body>
-<header><h1>tendrilsim · {title} · {outcome}</h1><span id="clock">t = 0.00 s</span></header>
-<main>
-<aside>
-<h2>Summary</h2>
-<table>{rows}</table>
-<h2>Events</h2>
-<ol id="events">{"".join(items)}</ol>
-<p class="note">Click an event to go there.</p>
-<h2>Temperatures (hottest spring)</h2>
-<table>{"".join(temps)}</table>
-<p class="note">Modules are drawn as bodies of their width; colour: the hottest spring.
-Orange squares: a pressed switch. Blue lines: contact forces. Drag to rotate, scroll to zoom,
-double-click to reset. Lengths in mm, equal scales.</p>
-</aside>
-<div id="plot">{div}</div>
-</main>
-<script>{script}</script>
-</body>
-</html>
-"""
+    frame_js = (
+        f"const TEMPS = {json.dumps(np.round(Tm[idx], 1).tolist())}; "
+        'TEMPS[k].forEach(function (v, j) { const c = document.getElementById("T" + j); '
+        'if (c) { c.textContent = v.toFixed(1) + " degC"; } });'
+    )
+    return core.ViewerPage(
+        figure=fig, div_id="robot-view", api="robotViewer",
+        title=str(r.summary.get("scenario", "robot")), subtitle=str(r.summary.get("outcome", "")),
+        times=r.time[idx], summary=_robot_rows(r.summary), events=events, left_out=left_out,
+        panels=f"{lost}<h2>Temperatures (hottest spring)</h2><table>{''.join(temps)}</table>",
+        note="Modules are drawn as bodies of their width; colour: the hottest spring (blue cold, "
+        "crimson hot). Orange squares: a pressed switch. Green lines: contact forces.",
+        frame_js=frame_js,
+    )  # fmt: skip
 
 
-_ROBOT_JS = """
-(function () {
-  const gd = document.getElementById("robot-view");
-  const TIMES = %(times)s;
-  const TEMPS = %(temps)s;
-  const clock = document.getElementById("clock");
-  const items = Array.from(document.querySelectorAll("#events li"));
-  function show(k) {
-    k = Math.max(0, Math.min(TIMES.length - 1, k | 0));
-    const t = TIMES[k];
-    clock.textContent = "t = " + t.toFixed(2) + " s";
-    clock.dataset.frame = String(k);
-    TEMPS[k].forEach(function (v, j) {
-      const c = document.getElementById("T" + j);
-      if (c) { c.textContent = v.toFixed(1) + " degC"; }
-    });
-    let cur = null;
-    items.forEach(function (li) {
-      li.classList.remove("current");
-      if (parseFloat(li.dataset.time) <= t + 1e-6 * Math.max(1, Math.abs(t))) { cur = li; }
-    });
-    if (cur) { cur.classList.add("current"); }
-  }
-  function go(k) {
-    Plotly.animate(gd, [String(k)], {mode: "immediate", frame: {duration: 0, redraw: true},
-                                     transition: {duration: 0}});
-    show(k);
-  }
-  gd.on("plotly_sliderchange", function (e) { show(parseInt(e.step.args[0][0], 10)); });
-  gd.on("plotly_animatingframe", function (e) { show(parseInt(e.name, 10)); });
-  items.forEach(function (li) {
-    li.addEventListener("click", function () { go(parseInt(li.dataset.frame, 10)); });
-  });
-  show(0);
-  Plotly.Plots.resize(gd);
-  window.addEventListener("resize", function () { Plotly.Plots.resize(gd); });
-  // viewer.html#t=12.5 opens at that time
-  const m = /t=([0-9.eE+-]+)/.exec(window.location.hash);
-  if (m) {
-    const t = parseFloat(m[1]);
-    let k = 0;
-    TIMES.forEach(function (v, q) { if (v <= t + 1e-9) { k = q; } });
-    go(k);
-  }
-  window.robotViewer = {go: go, frames: TIMES.length};
-})();
-"""
+def robot_viewer_html(
+    r: RobotResult,
+    *,
+    frames: int = 120,
+    plotly_js: str = "inline",
+    progress: Callable[[int, int], None] | None = None,
+) -> str:
+    """The viewer page (see :func:`write_robot_viewer`) as a string."""
+    from tendrilsim.viz import _viewer_core as core
+
+    page = robot_viewer_page(r, frames=frames, progress=progress)
+    return core.page_html(page, plotly_js=plotly_js)
 
 
-def write_robot_viewer(r: RobotResult, path: str | Path, *, frames: int = 120) -> Path:
-    """Write the interactive 3D viewer of a robot run as one self-contained HTML file.
+def write_robot_viewer(
+    r: RobotResult,
+    path: str | Path,
+    *,
+    frames: int = 120,
+    plotly_js: str = "inline",
+    progress: Callable[[int, int], None] | None = None,
+) -> Path:
+    """Write the interactive 3D viewer of a robot run as one HTML file, atomically.
 
-    Each module is drawn as its two links, coloured by its hottest spring at the slider's time;
-    supports and spheres as surfaces. Written atomically.
+    Each module is drawn as its two links at their width, coloured by its hottest spring at the
+    slider's time; supports and spheres as surfaces. ``plotly_js``: ``"inline"`` (the page works
+    alone) or ``"beside"`` (one ``plotly-VERSION.min.js`` next to the pages);
+    ``progress(done, total)`` is called as the frames are built.
     """
-    from tendrilsim import _io
+    from tendrilsim.viz import _viewer_core as core
 
-    return _io.write_text(Path(path), robot_viewer_html(r, frames=frames))
+    text = robot_viewer_html(r, frames=frames, plotly_js=plotly_js, progress=progress)
+    return core.write_page(text, path, plotly_js=plotly_js)
 
 
 def render_robot(
