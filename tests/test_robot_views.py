@@ -171,7 +171,8 @@ def test_contact_arrays_sum_per_module_and_go_through_save_figure_and_viewer(
     back = load_robot_result(tmp_path / "with_contacts")
     assert np.array_equal(back.contact_force, r.contact_force)  # type: ignore[arg-type]
     fig = figure_robot_history(back)
-    assert len(fig.axes) == 3 and "contact force" in fig.axes[2].get_ylabel()
+    plots = [a for a in fig.axes if a.get_label() != "<colorbar>"]  # (the modules' key)
+    assert len(plots) == 3 and "contact force" in plots[2].get_ylabel()
     page = robot_viewer_html(back, frames=5)
     assert "contact force (3.03 N per" in page and "peak 3.03 N" in page  # |(-3, 0, 0.4)| N
 

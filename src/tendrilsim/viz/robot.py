@@ -44,24 +44,52 @@ __all__ = [
 _C0 = 273.15
 
 
+#: a run whose springs never warm by more than this (K) is drawn in one colour, without a scale
+COLD_SPAN = 1.0
+
+#: the modules' colour when every spring is cold
+_COLD = "#5b7fa8"
+
+
+def _heat_cmap() -> Any:
+    """:data:`tendrilsim.viz._style.HEAT` as a matplotlib colour map (the viewer's scale)."""
+    from matplotlib.colors import LinearSegmentedColormap
+
+    return LinearSegmentedColormap.from_list("tendrilsim-heat", [(p, c) for p, c in C.HEAT])
+
+
 def _temperature_norm(r: RobotResult) -> tuple[Any, Any]:
-    from matplotlib import colormaps
     from matplotlib.colors import Normalize
 
     T = r.module_temperature() - _C0
     lo = float(np.min(T))
     hi = max(float(np.max(T)), lo + 30.0)
-    return Normalize(lo, hi), colormaps["inferno"]
+    return Normalize(lo, hi), _heat_cmap()
+
+
+def _cold(r: RobotResult, k: int | None = None) -> bool:
+    """Whether every spring is cold at sample ``k`` (or over the whole run): all martensite (no
+    austenite, so no spring pulls), or within :data:`COLD_SPAN` of the run's coldest."""
+    T = r.module_temperature()
+    seen = T if k is None else T[k]
+    M = r.martensite if k is None else r.martensite[k]
+    return bool(np.all(M >= 1.0 - 1e-3)) or float(np.max(seen) - np.min(T)) < COLD_SPAN
 
 
 def figure_robot_history(r: RobotResult) -> Figure:
     """Hinge angles (deg), hottest-spring temperatures (degC) and, when the engine computed them
     (``mujoco``), the contact normal and friction forces (N) of every module against time;
-    slipping contacts are marked."""
+    slipping contacts are marked. A colour bar is the key of the modules (by number, 0 at the
+    base); the dotted lines are the hinge stops; shading marks the heating."""
+    from matplotlib import colormaps
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.colors import Normalize
     from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
 
     forces = r.contact_force is not None and r.contact_friction is not None
-    fig = Figure(figsize=(9, 8.5 if forces else 6.5), layout="constrained")
+    fig = Figure(figsize=(9.5, 8.5 if forces else 6.5), layout="constrained")
     axes = fig.subplots(3 if forces else 2, 1, sharex=True)
     ax1, ax2 = axes[0], axes[1]
     t = r.time
@@ -70,48 +98,81 @@ def figure_robot_history(r: RobotResult) -> Figure:
     ]
     if not moving:
         moving = list(range(min(r.n_modules, 5)))
-    from matplotlib import colormaps
-
     cmap = colormaps["viridis"]
+    mod_norm = Normalize(0, max(r.n_modules - 1, 1))
+
+    def color(j: int) -> Any:
+        return cmap(mod_norm(j))
+
     Tm = r.module_temperature() - _C0
-    for q, j in enumerate(moving):
-        col = cmap(q / max(len(moving) - 1, 1))
+    for j in moving:
+        col = color(j)
         for h in range(r.angle.shape[2]):
             ls = "-" if h == 0 else "--"
-            ax1.plot(t, np.degrees(r.angle[:, j, h]), ls, color=col, label=f"module {j}")
-        ax2.plot(t, Tm[:, j], color=col)
-        on = np.any(r.current[:, j] > 0, axis=(1, 2))
-        if np.any(on):
-            ax2.fill_between(
-                t, Tm[:, j].min(), Tm[:, j], where=on, color=col, alpha=0.12, step="post"
-            )
+            ax1.plot(t, np.degrees(r.angle[:, j, h]), ls, color=col, lw=1.1)
+        ax2.plot(t, Tm[:, j], color=col, lw=1.1)
+    on = np.any(r.current > 0, axis=tuple(range(1, r.current.ndim)))
+    heated = bool(np.any(on))
+    if heated:  # while any spring is heated (one band, not one per module)
+        ax2.fill_between(t, 0, 1, where=on, transform=ax2.get_xaxis_transform(), color="0.5",
+                         alpha=0.15, step="post", lw=0)  # fmt: skip
     if forces:
         ax3 = axes[2]
         assert r.contact_force is not None and r.contact_friction is not None
         touched = [j for j in range(r.n_modules) if np.any(r.contact_force[:, j] > 0)]
-        for q, j in enumerate(touched):
-            col = cmap(q / max(len(touched) - 1, 1))
+        for j in touched:
+            col = color(j)
             ax3.plot(t, r.contact_force[:, j], color=col, lw=1.2)
             ax3.plot(t, r.contact_friction[:, j], "--", color=col, lw=0.9)
             if r.contact_slipping is not None and np.any(r.contact_slipping[:, j]):
                 sl = r.contact_slipping[:, j]
                 ax3.plot(t[sl], r.contact_friction[sl, j], "x", color=col, ms=4)
-        ax3.set_ylabel("contact force (N)\nnormal -, friction --, slip x")
+        ax3.set_ylabel("contact force (N)")
         ax3.set_xlabel("time (s)")
+        ax3.legend(
+            handles=[
+                Line2D([], [], color="0.3", lw=1.2, label="normal"),
+                Line2D([], [], color="0.3", lw=0.9, ls="--", label="friction"),
+                Line2D([], [], color="0.3", ls="", marker="x", ms=4, label="slipping"),
+            ],
+            fontsize=7, loc="upper right", ncols=3,
+        )  # fmt: skip
+    keys = []
     per_module = r.summary.get("per_module", [])
     if per_module:
         lim = math.degrees(per_module[0]["limit_angle"])
         for y in (lim, -lim):
-            ax1.axhline(y, color="0.6", lw=0.6, ls=":")
+            ax1.axhline(y, color="0.45", lw=0.8, ls=":")
+        keys.append(
+            Line2D([], [], color="0.45", lw=0.8, ls=":", label=f"hinge stop ±{lim:.3g} deg")
+        )
+    if r.angle.shape[2] > 1:
+        keys.append(Line2D([], [], color="0.3", ls="--", label="second hinge (2 DOF)"))
+    if keys:
+        ax1.legend(handles=keys, fontsize=7, loc="upper right")
+    if heated:
+        ax2.legend(
+            handles=[Patch(color="0.5", alpha=0.25, label="a spring is heated (shaded)")],
+            fontsize=7, loc="upper right",
+        )  # fmt: skip
     ax1.set_ylabel("hinge angle (deg)")
-    ax2.set_ylabel("spring temperature (degC)")
+    ax2.set_ylabel("hottest spring (degC)")
+    for ax in axes:
+        ax.grid(alpha=0.3)
     if not forces:
         ax2.set_xlabel("time (s)")
-    if len(moving) <= 12:
-        ax1.legend(fontsize=7, ncol=2, loc="best")
+    fig.colorbar(
+        ScalarMappable(mod_norm, cmap), ax=list(axes), label="module (0: at the base)",
+        shrink=0.6, ticks=_module_ticks(r.n_modules),
+    )  # fmt: skip
     s = r.summary
     fig.suptitle(f"{s.get('scenario', 'robot')}: {s.get('outcome', '')}")
     return fig
+
+
+def _module_ticks(n: int) -> list[int]:
+    step = max(1, math.ceil((n - 1) / 8))
+    return list(range(0, n, step))
 
 
 #: projection planes: (horizontal axis, vertical axis, axis along the view, name)
@@ -126,97 +187,206 @@ def _planes(r: RobotResult) -> list[tuple[int, int, int, str]]:
     return [_SIDE] if np.ptp(P[:, 1]) < 1e-6 else [_TOP, _SIDE]
 
 
+def _support_outline(sp: dict[str, Any], plane: tuple[int, int, int, str]) -> Any:
+    """A support's silhouette in a view (mm): ``("circle", centre, radius)`` or
+    ``("band", centre, direction, half_length, radius)`` (a cylinder seen from the side: its
+    axis projected, infinite if the cylinder is); None for what the view cannot show."""
+    i, j, k, _ = plane
+    c = np.asarray(sp.get("center", (0.0, 0.0, 0.0)), dtype=float) * C.MM
+    R = float(sp.get("radius", 0.0)) * C.MM
+    if sp.get("kind") == "sphere":
+        return ("circle", c[[i, j]], R)
+    if sp.get("kind") != "cylinder":
+        return None
+    a = np.asarray(sp["axis"], dtype=float)
+    a = a / np.linalg.norm(a)
+    d = a[[i, j]]
+    if abs(a[k]) > 0.99:  # seen along its axis: its cross-section
+        return ("circle", c[[i, j]], R)
+    L = sp.get("length")
+    h = 1e6 if L is None or not math.isfinite(L) else 0.5 * float(L) * C.MM
+    return ("band", c[[i, j]], d, h, R)
+
+
+def _band_polygon(c: Any, d: Any, h: float, R: float) -> Any:
+    """The four corners of a band (mm)."""
+    u = d / max(float(np.linalg.norm(d)), 1e-12)
+    n = np.array([-u[1], u[0]])
+    return np.array([c - d * h + n * R, c + d * h + n * R, c + d * h - n * R, c - d * h - n * R])
+
+
 def _support_patches(
     ax: Any, supports: list[dict[str, Any]], plane: tuple[int, int, int, str]
 ) -> None:
-    """Cylinders seen along their axis, as their cross-section; spheres as circles."""
-    from matplotlib.patches import Circle
+    """Every support as its silhouette: cylinders seen along their axis and spheres as circles,
+    cylinders seen from the side as bands (a post standing beside the chain)."""
+    from matplotlib.patches import Circle, Polygon
 
-    i, j, k, _ = plane
     for sp in supports:
-        c = np.asarray(sp.get("center", (0.0, 0.0, 0.0))) * C.MM
         col = C.SUPPORT if sp.get("role", "support") == "support" else C.OBSTACLE
-        if sp.get("kind") == "cylinder" and abs(sp["axis"][k]) > 0.99:
-            ax.add_patch(Circle((c[i], c[j]), sp["radius"] * C.MM, color=col, alpha=0.5))
-        elif sp.get("kind") == "sphere":
-            ax.add_patch(Circle((c[i], c[j]), sp["radius"] * C.MM, color=col, alpha=0.5))
+        o = _support_outline(sp, plane)
+        if o is None:
+            continue
+        if o[0] == "circle":
+            ax.add_patch(Circle(tuple(o[1]), o[2], color=col, alpha=0.5, lw=0))
+        else:
+            ax.add_patch(Polygon(_band_polygon(*o[1:]), closed=True, color=col, alpha=0.5, lw=0))
 
 
-def _setup(
-    ax: Any, r: RobotResult, plane: tuple[int, int, int, str], samples: tuple[int, ...] = (0, -1)
-) -> None:
-    supports = r.summary.get("supports", [])
-    i, j, _, name = plane
-    _support_patches(ax, supports, plane)
-    ax.set_aspect("equal")
-    ax.set_xlabel(f"{_AXES[i]} (mm)")
-    ax.set_ylabel(f"{_AXES[j]} (mm)")
-    ax.set_title(name, fontsize=9)
-    _fit(ax, r, supports, plane, samples)
+def _limits(
+    r: RobotResult, plane: tuple[int, int, int, str], samples: Any
+) -> tuple[float, float, float, float]:
+    """The view's limits (mm): the chain at ``samples`` with its width, and the supports near it
+    (a post beside the chain is shown across its width, not along its whole length)."""
+    i, j, _, _ = plane
+    P = np.concatenate([r.points_at(int(q)) for q in samples]) * C.MM
+    w = 0.5 * float(np.max(r.module_width)) * C.MM
+    u0, u1 = float(P[:, i].min()) - w, float(P[:, i].max()) + w
+    v0, v1 = float(P[:, j].min()) - w, float(P[:, j].max()) + w
+    us, vs = [u0, u1], [v0, v1]
+    reach = max(u1 - u0, v1 - v0, 1.0)
+    for sp in r.summary.get("supports", []):
+        o = _support_outline(sp, plane)
+        if o is None:
+            continue
+        if o[0] == "circle":
+            c, R = o[1], o[2]
+            us += [c[0] - R, c[0] + R]
+            vs += [c[1] - R, c[1] + R]
+            continue
+        c, d, h, R = o[1:]
+        # the band's centre line where it passes by the chain (within a chain's size of it)
+        s = np.linspace(-h, h, 4001) if h < 1e5 else np.linspace(-4 * reach, 4 * reach, 4001)
+        s = s + float(np.dot(np.array([0.5 * (u0 + u1), 0.5 * (v0 + v1)]) - c, d)) / max(
+            float(np.dot(d, d)), 1e-12
+        )
+        s = np.clip(s, -h, h)
+        Q = c + s[:, None] * d
+        near = (Q[:, 0] > u0 - reach) & (Q[:, 0] < u1 + reach)
+        near &= (Q[:, 1] > v0 - reach) & (Q[:, 1] < v1 + reach)
+        if not near.any():
+            continue
+        B = np.concatenate([_band_polygon(q, d, 0.0, R) for q in Q[near][::50]])
+        # a band reaches across the view: only its width widens the limits
+        u = d / max(float(np.linalg.norm(d)), 1e-12)
+        if abs(u[1]) > 0.9:  # upright in the view
+            us += [float(B[:, 0].min()), float(B[:, 0].max())]
+        elif abs(u[0]) > 0.9:  # lying along the view's horizontal
+            vs += [float(B[:, 1].min()), float(B[:, 1].max())]
+        else:
+            us += [float(np.clip(B[:, 0].min(), u0 - reach, None)),
+                   float(np.clip(B[:, 0].max(), None, u1 + reach))]  # fmt: skip
+            vs += [float(np.clip(B[:, 1].min(), v0 - reach, None)),
+                   float(np.clip(B[:, 1].max(), None, v1 + reach))]  # fmt: skip
+    pad = 0.05 * max(max(us) - min(us), max(vs) - min(vs), 1.0)
+    return min(us) - pad, max(us) + pad, min(vs) - pad, max(vs) + pad
+
+
+def _axes(
+    fig: Any, r: RobotResult, planes: list[tuple[int, int, int, str]], samples: Any
+) -> list[Any]:
+    """One axes per view, their widths in proportion to what each shows (equal scales)."""
+    lims = [_limits(r, p, samples) for p in planes]
+    ratios = [float(np.clip((u1 - u0) / (v1 - v0), 0.25, 4.0)) for u0, u1, v0, v1 in lims]
+    axes = np.atleast_1d(fig.subplots(1, len(planes), width_ratios=ratios))
+    for ax, plane, (u0, u1, v0, v1) in zip(axes, planes, lims, strict=True):
+        i, j, _, name = plane
+        _support_patches(ax, r.summary.get("supports", []), plane)
+        ax.set_xlim(u0, u1)
+        ax.set_ylim(v0, v1)
+        ax.set_aspect("equal", adjustable="box")
+        ax.set_xlabel(f"{_AXES[i]} (mm)")
+        ax.set_ylabel(f"{_AXES[j]} (mm)")
+        ax.set_title(name, fontsize=9)
+        ax.grid(alpha=0.25)
+    return list(axes)
+
+
+def _key(fig: Any, r: RobotResult, cold: bool, T_cold: float) -> None:
+    """The figure's key: modules, hinges, pressed switches, supports."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    body = (
+        f"module at its width (springs cold: martensite, at most {T_cold:.0f} degC)"
+        if cold
+        else "module at its width (colour: hottest spring)"
+    )
+    handles = [
+        Patch(facecolor=_COLD if cold else C.HEAT[1][1], edgecolor="0.15", label=body),
+        Line2D([], [], color="k", ls="", marker="o", ms=3, label="hinge"),
+        Line2D(
+            [],
+            [],
+            color=C.CONTACT,
+            ls="",
+            marker="s",
+            ms=5,
+            label="switch pressed (touching a support)",
+        ),
+    ]
+    roles = {sp.get("role", "support") for sp in r.summary.get("supports", [])}
+    if "support" in roles:
+        handles.append(Patch(color=C.SUPPORT, alpha=0.5, label="support"))
+    if roles - {"support"}:
+        handles.append(Patch(color=C.OBSTACLE, alpha=0.5, label="obstacle"))
+    fig.legend(handles=handles, loc="outside lower center", ncols=min(len(handles), 3),
+               fontsize=8, frameon=False)  # fmt: skip
 
 
 def figure_robot_pose(r: RobotResult, k: int = -1) -> Figure:
-    """The chain at sample ``k``, each module coloured by its hottest spring.
+    """The chain at sample ``k``, each module a body at its width coloured by its hottest spring
+    (one colour, and no scale, when every spring is cold).
 
     A chain that stays in the x-z plane is drawn from the side; a 3D one from the top and the
-    side. Cylinders seen along their axis and spheres are drawn (``summary["supports"]``).
+    side. Every support is drawn in every view (``summary["supports"]``): cylinders seen along
+    their axis and spheres as circles, cylinders seen from the side as bands.
     """
     from matplotlib.cm import ScalarMappable
     from matplotlib.figure import Figure
 
     planes = _planes(r)
-    fig = Figure(figsize=(6.0 * len(planes) + 1.0, 6.5), layout="constrained")
-    axes = np.atleast_1d(fig.subplots(1, len(planes)))
+    k = int(k) % r.time.shape[0]
+    fig = Figure(figsize=(5.5 * len(planes) + 1.5, 6.5), layout="constrained")
+    axes = _axes(fig, r, planes, (k,))
     norm, cmap = _temperature_norm(r)
+    cold = _cold(r, k)
     for ax, plane in zip(axes, planes, strict=True):
-        _setup(ax, r, plane, (k,))
-        _draw_chain(ax, r, k, norm, cmap, plane)
-    fig.colorbar(
-        ScalarMappable(norm, cmap), ax=list(axes), label="hottest spring of the module (degC)"
-    )
+        _draw_chain(ax, r, k, norm, cmap, plane, cold)
+    if not cold:
+        fig.colorbar(ScalarMappable(norm, cmap), ax=axes, label="hottest spring (degC)",
+                     shrink=0.8)  # fmt: skip
+    _key(fig, r, cold, float(r.module_temperature()[k].max() - _C0))
     fig.suptitle(f"{r.summary.get('scenario', 'robot')}, t = {r.time[k]:.2f} s")
     return fig
 
 
 def _draw_chain(
-    ax: Any, r: RobotResult, k: int, norm: Any, cmap: Any, plane: tuple[int, int, int, str]
-) -> list[Any]:
+    ax: Any, r: RobotResult, k: int, norm: Any, cmap: Any, plane: tuple[int, int, int, str],
+    cold: bool = False,
+) -> list[Any]:  # fmt: skip
+    """The chain at sample ``k``: every link a body at its width (the silhouette of its box),
+    hinges as dots, the base of a module whose switch is pressed as an orange square."""
+    from matplotlib.collections import PolyCollection
+    from scipy.spatial import ConvexHull
+
     i, j, _, _ = plane
-    pts = r.points_at(k) * C.MM
+    V, _, owner = _links(r, k)
     Tm = r.module_temperature()[k] - _C0
-    lines = []
-    for m in range(r.n_modules):
-        seg = pts[2 * m : 2 * m + 3]
-        lw = max(2.0, 0.5 * r.module_width[m] * C.MM)
-        (ln,) = ax.plot(seg[:, i], seg[:, j], color=cmap(norm(Tm[m])), lw=lw, solid_capstyle="butt")
-        lines.append(ln)
-        lines.append(ax.plot(seg[1, i], seg[1, j], "o", color="k", ms=2.5)[0])
-        if r.touching[k, m]:
-            lines.append(ax.plot(seg[0, i], seg[0, j], "s", color=C.CONTACT, ms=4)[0])
-    return lines
-
-
-def _fit(
-    ax: Any,
-    r: RobotResult,
-    supports: list[dict[str, Any]],
-    plane: tuple[int, int, int, str],
-    samples: tuple[int, ...],
-) -> None:
-    i, j, k, _ = plane
-    P = np.concatenate([r.points_at(q) for q in samples]) * C.MM
-    us, vs = list(P[:, i]), list(P[:, j])
-    for sp in supports:
-        seen = sp.get("kind") == "sphere" or (
-            sp.get("kind") == "cylinder" and abs(sp["axis"][k]) > 0.99
-        )
-        if seen:
-            c, R = np.asarray(sp["center"]) * C.MM, sp["radius"] * C.MM
-            us += [c[i] - R, c[i] + R]
-            vs += [c[j] - R, c[j] + R]
-    pad = 0.05 * max(max(us) - min(us), max(vs) - min(vs), 1.0)
-    ax.set_xlim(min(us) - pad, max(us) + pad)
-    ax.set_ylim(min(vs) - pad, max(vs) + pad)
+    polys, colors = [], []
+    for q in range(V.shape[0] // 8):
+        P = V[8 * q : 8 * q + 8][:, [i, j]]
+        polys.append(P[ConvexHull(P).vertices])
+        m = int(owner[8 * q])
+        colors.append(_COLD if cold else cmap(norm(Tm[m])))
+    pc = PolyCollection(polys, facecolors=colors, edgecolors="0.15", linewidths=0.4, zorder=3)
+    out = [ax.add_collection(pc)]
+    pts = r.points_at(k) * C.MM
+    out += ax.plot(pts[1::2, i], pts[1::2, j], "o", color="k", ms=2.5, zorder=4)
+    base = pts[0:-1:2][np.asarray(r.touching[k], dtype=bool)]
+    if base.size:
+        out += ax.plot(base[:, i], base[:, j], "s", color=C.CONTACT, ms=5, zorder=5)
+    return out
 
 
 def _figsize(
@@ -263,11 +433,14 @@ def animate_robot(
     planes = _planes(r)
     fig = Figure(figsize=_figsize(size, dpi, (5.0 * len(planes) + 1.0, 5.5), out), dpi=dpi,
                  layout="constrained")  # fmt: skip
-    axes = np.atleast_1d(fig.subplots(1, len(planes)))
+    every = np.unique(np.linspace(0, r.time.size - 1, min(r.time.size, 60)).astype(int))
+    axes = _axes(fig, r, planes, every)  # limits that hold the whole run
     norm, cmap = _temperature_norm(r)
-    for ax, plane in zip(axes, planes, strict=True):
-        _setup(ax, r, plane)
-    fig.colorbar(ScalarMappable(norm, cmap), ax=list(axes), label="module temperature (degC)")
+    cold = _cold(r)
+    if not cold:
+        fig.colorbar(ScalarMappable(norm, cmap), ax=axes, label="hottest spring (degC)",
+                     shrink=0.8)  # fmt: skip
+    _key(fig, r, cold, float(r.module_temperature().max() - _C0))
     drawn: list[Any] = []
 
     def update(q: int) -> list[Any]:
@@ -276,8 +449,8 @@ def animate_robot(
             a.remove()
         drawn = []
         for ax, plane in zip(axes, planes, strict=True):
-            drawn += _draw_chain(ax, r, int(idx[q]), norm, cmap, plane)
-        fig.suptitle(f"t = {r.time[idx[q]]:6.2f} s")
+            drawn += _draw_chain(ax, r, int(idx[q]), norm, cmap, plane, cold)
+        fig.suptitle(f"{r.summary.get('scenario', 'robot')}, t = {r.time[idx[q]]:6.2f} s")
         return drawn
 
     anim = animation.FuncAnimation(fig, update, frames=frames, blit=False)
