@@ -30,6 +30,7 @@ __all__ = [
     "group_events",
     "plotly_js_name",
     "scene_layout",
+    "support_traces",
     "time_controls",
     "write_page",
 ]
@@ -160,10 +161,12 @@ def scene_layout(
     span = np.maximum(hi_ - lo_, 1e-9)
     ratio = fill * span / float(np.max(span))
     e, u = np.asarray(eye, dtype=float), np.asarray(up, dtype=float)
+    # fewer ticks on a short axis, so that its labels do not run into each other
     axes = {
-        f"{a}axis": {"title": {"text": f"{a} (mm)"}, "range": [float(lo_[i]), float(hi_[i])]}
+        f"{a}axis": {"title": {"text": f"{a} (mm)"}, "range": [float(lo_[i]), float(hi_[i])],
+                     "nticks": int(np.clip(round(8 * ratio[i] / fill), 3, 8))}
         for i, a in enumerate("xyz")
-    }
+    }  # fmt: skip
     return {
         "aspectmode": "manual",
         "aspectratio": {"x": ratio[0], "y": ratio[1], "z": ratio[2]},
@@ -174,6 +177,44 @@ def scene_layout(
             "projection": {"type": "orthographic"},
         },
     }
+
+
+def support_traces(
+    supports: Sequence[Any], lo: ArrayLike, hi: ArrayLike, *, opacity: float = 0.55, n: int = 48
+) -> list[Any]:
+    """The supports and obstacles as plotly surfaces clipped to the box ``[lo, hi]`` (m), in mm.
+
+    Wood for supports, grey for obstacles (never a colour of a heat scale); more than four of
+    one role share one legend entry ("20 supports (bar 1, D = 3 mm, ...)").
+    """
+    import plotly.graph_objects as go
+
+    from tendrilsim.shapes import SHAPES
+    from tendrilsim.viz import _style as C
+
+    out: list[Any] = []
+    shown: dict[str, int] = {}
+    count = {r: sum(1 for s in supports if s.role == r) for r in {s.role for s in supports}}
+    for sg in supports:
+        mesh = SHAPES[sg.kind].surface(sg, lo, hi, n)  # each kind draws itself
+        if mesh is None:
+            continue
+        X, Y, Z = (np.round(np.asarray(v) * C.MM, 3) for v in mesh)
+        col = C.SUPPORT if sg.role == "support" else C.OBSTACLE
+        many = count[sg.role] > 4
+        first = shown.get(sg.role, 0) == 0
+        shown[sg.role] = shown.get(sg.role, 0) + 1
+        one = str(sg.label).split(": ", 1)[-1]
+        name = f"{count[sg.role]} {sg.role}s ({one}, ...)" if many else sg.label
+        out.append(
+            go.Surface(
+                x=X, y=Y, z=Z, surfacecolor=np.zeros_like(X), colorscale=[[0, col], [1, col]],
+                cmin=0, cmax=1, showscale=False, opacity=opacity, name=name, hoverinfo="name",
+                showlegend=first or not many, legendgroup=sg.role if many else None,
+                lighting={"ambient": 0.55, "diffuse": 0.7, "specular": 0.15, "roughness": 0.6},
+            )
+        )  # fmt: skip
+    return out
 
 
 def time_controls(times: ArrayLike, *, play_ms: int = 50) -> dict[str, Any]:

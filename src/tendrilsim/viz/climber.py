@@ -50,8 +50,9 @@ def figure_climb_history(r: ClimberResult) -> Figure:
     t, s = r.time, r.summary
     ax1.plot(t, r.top[:, 2] * C.MM, color=C.STEM, label="top of the stem")
     ax1.plot(t, r.anchor_height * C.MM, color=C.TENDRIL, label="highest anchor")
-    for a in s["anchors"]:
-        ax1.plot(a["time"], a["point"][2] * C.MM, "o", color=C.TENDRIL, ms=4)
+    for q, a in enumerate(s["anchors"]):
+        ax1.plot(a["time"], a["point"][2] * C.MM, "o", color=C.TENDRIL, ms=4,
+                 label="an anchor (its node's height)" if q == 0 else None)  # fmt: skip
     if s.get("target_height") is not None:
         ax1.axhline(s["target_height"] * C.MM, color="0.4", ls="--", lw=0.8, label="target")
     lim = s["stem"]["free_length_limit"]
@@ -90,18 +91,13 @@ def figure_climb_history(r: ClimberResult) -> Figure:
 
 
 def _supports_2d(ax: Any, r: ClimberResult, plane: tuple[int, int], lo: Any, hi: Any) -> None:
-    from tendrilsim.shapes import SHAPES
-    from tendrilsim.viz import _scene as S
+    """Every support's silhouette in the view (a bar seen end-on is a circle, from the side a
+    band), as the robot's figures draw them."""
+    from tendrilsim.viz.robot import _support_patches
 
-    for sg in S.supports_of(cast(Any, r)):
-        mesh = SHAPES[sg.kind].surface(sg, lo, hi, 24)
-        if mesh is None:
-            continue
-        X, Y, Z = (np.asarray(m) * C.MM for m in mesh)
-        P = (X, Y, Z)
-        color = C.SUPPORT if sg.role == "support" else C.OBSTACLE
-        ax.scatter(P[plane[0]].ravel(), P[plane[1]].ravel(), s=0.3, color=color, alpha=0.25,
-                   rasterized=True)  # fmt: skip
+    a, b = plane
+    k = 3 - a - b  # the axis along the view
+    _support_patches(ax, r.summary.get("supports", []), (a, b, k, ""))
 
 
 def _bounds(r: ClimberResult) -> tuple[Any, Any]:
@@ -117,8 +113,15 @@ def _draw(ax: Any, r: ClimberResult, k: int, plane: tuple[int, int]) -> list[Any
     out = []
     sp = r.stem_points[k]
     ok = np.all(np.isfinite(sp), axis=1)
-    out += ax.plot(sp[ok, a] * C.MM, sp[ok, b] * C.MM, color=C.STEM, lw=2.5)
-    out += ax.plot(sp[ok, a][1:-1] * C.MM, sp[ok, b][1:-1] * C.MM, "o", color=C.STEM, ms=3)
+    radius = float(r.summary.get("stem", {}).get("radius", 0.0)) * C.MM
+    P = sp[ok][:, [a, b]] * C.MM
+    if P.shape[0] >= 2 and radius > 0:  # the stem at its width
+        from matplotlib.patches import Polygon
+
+        out.append(ax.add_patch(Polygon(_thick(P, radius), closed=True, color=C.STEM, lw=0)))
+    elif P.shape[0] >= 2:
+        out += ax.plot(P[:, 0], P[:, 1], color=C.STEM, lw=2.5)
+    out += ax.plot(P[1:-1, 0], P[1:-1, 1], "o", color="k", ms=2.5, zorder=4)
     for c in range(r.tendril_points.shape[1]):
         p = r.tendril_points[k, c]
         good = np.all(np.isfinite(p), axis=1)
@@ -127,6 +130,53 @@ def _draw(ax: Any, r: ClimberResult, k: int, plane: tuple[int, int]) -> list[Any
         color = C.TENDRIL if str(r.cycle_status[c]) == "anchored" else C.TENDRIL_LIGHT
         out += ax.plot(p[good, a] * C.MM, p[good, b] * C.MM, color=color, lw=1.2)
     return out
+
+
+def _thick(P: Any, radius: float) -> Any:
+    """The outline (m + m, 2) of a polyline ``P`` (m, 2) widened to ``radius`` on each side."""
+    T = np.gradient(P, axis=0)
+    T /= np.maximum(np.linalg.norm(T, axis=1, keepdims=True), 1e-12)
+    N = np.stack([-T[:, 1], T[:, 0]], axis=1) * radius
+    return np.concatenate([P + N, (P - N)[::-1]])
+
+
+def _key(fig: Any, r: ClimberResult) -> None:
+    """The key of the pose figure and the animation."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    radius = float(r.summary.get("stem", {}).get("radius", 0.0)) * C.MM
+    handles = [
+        Patch(color=C.STEM, label=f"stem (at its radius, {radius:.3g} mm)"),
+        Line2D([], [], color="k", ls="", marker="o", ms=3, label="node"),
+        Line2D([], [], color=C.TENDRIL, lw=1.2, label="tendril that anchors"),
+        Line2D([], [], color=C.TENDRIL_LIGHT, lw=1.2, label="tendril that is lost"),
+    ]
+    roles = {sp.get("role", "support") for sp in r.summary.get("supports", [])}
+    if "support" in roles:
+        handles.append(Patch(color=C.SUPPORT, alpha=0.5, label="support"))
+    if roles - {"support"}:
+        handles.append(Patch(color=C.OBSTACLE, alpha=0.5, label="obstacle"))
+    fig.legend(handles=handles, loc="outside lower center", ncols=3, fontsize=8, frameon=False)
+
+
+def _ratios(lo: Any, hi: Any) -> list[float]:
+    return [float(np.clip((hi[a] - lo[a]) / (hi[b] - lo[b]), 0.15, 4.0)) for a, b in _PLANES]
+
+
+def _pose_size(lo: Any, hi: Any) -> tuple[float, float]:
+    """A figure size (inches) that the two views fill: 6 in tall views, the key below."""
+    return (float(np.clip(6.0 * sum(_ratios(lo, hi)) + 2.5, 6.0, 16.0)), 7.0)
+
+
+def _pose_axes(fig: Any, r: ClimberResult, lo: Any, hi: Any) -> list[Any]:
+    """The two side views, their widths in proportion to what each shows (equal scales)."""
+    ratios = _ratios(lo, hi)
+    axes = list(np.atleast_1d(fig.subplots(1, 2, width_ratios=ratios)))
+    for ax, plane, name in zip(axes, _PLANES, ("front (x-z)", "side (y-z)"), strict=True):
+        _setup(ax, r, plane, lo, hi)
+        ax.set_title(name, fontsize=9)
+    return axes
 
 
 def _setup(ax: Any, r: ClimberResult, plane: tuple[int, int], lo: Any, hi: Any) -> None:
@@ -144,15 +194,16 @@ _PLANES = ((0, 2), (1, 2))
 
 
 def figure_climb_pose(r: ClimberResult, k: int = -1) -> Figure:
-    """The stem (nodes marked) and every tendril at sample ``k``: x-z and y-z views."""
+    """The stem at its width (nodes marked) and every tendril at sample ``k``, the supports as
+    their silhouettes, with a key: front (x-z) and side (y-z) views."""
     from matplotlib.figure import Figure
 
     lo, hi = _bounds(r)
-    fig = Figure(figsize=(9, 7), layout="constrained")
-    axes = fig.subplots(1, 2)
+    fig = Figure(figsize=_pose_size(lo, hi), layout="constrained")
+    axes = _pose_axes(fig, r, lo, hi)
     for ax, plane in zip(axes, _PLANES, strict=True):
-        _setup(ax, r, plane, lo, hi)
         _draw(ax, r, k, plane)
+    _key(fig, r)
     fig.suptitle(f"{r.summary.get('scenario', 'climber')}, t = {r.time[k]:.1f} s")
     return fig
 
@@ -169,7 +220,7 @@ def animate_climb(
 ) -> Path:
     """Write the climb as an animation (``.gif`` with Pillow, ``.mp4`` with imageio-ffmpeg);
     ``duration`` seconds of video cover the whole climb. ``size`` is (width, height) in pixels
-    (default: 9 x 7 inches at ``dpi``); ``progress(done, total)`` after each frame."""
+    (default: the pose figure's size at ``dpi``); ``progress(done, total)`` after each frame."""
     from matplotlib import animation
     from matplotlib.figure import Figure
 
@@ -184,10 +235,10 @@ def animate_climb(
     lo, hi = _bounds(r)
     from tendrilsim.viz.robot import _figsize
 
-    fig = Figure(figsize=_figsize(size, dpi, (9.0, 7.0), out), dpi=dpi, layout="constrained")
-    axes = fig.subplots(1, 2)
-    for ax, plane in zip(axes, _PLANES, strict=True):
-        _setup(ax, r, plane, lo, hi)
+    fig = Figure(figsize=_figsize(size, dpi, _pose_size(lo, hi), out), dpi=dpi,
+                 layout="constrained")  # fmt: skip
+    axes = _pose_axes(fig, r, lo, hi)
+    _key(fig, r)
     drawn: list[Any] = []
 
     def update(q: int) -> list[Any]:
@@ -197,7 +248,7 @@ def animate_climb(
         drawn = []
         for ax, plane in zip(axes, _PLANES, strict=True):
             drawn += _draw(ax, r, int(idx[q]), plane)
-        fig.suptitle(f"t = {r.time[idx[q]]:7.1f} s")
+        fig.suptitle(f"{r.summary.get('scenario', 'climber')}, t = {r.time[idx[q]]:7.1f} s")
         return drawn
 
     anim = animation.FuncAnimation(fig, update, frames=frames, blit=False)
@@ -243,7 +294,6 @@ def climber_viewer_page(
     """
     import plotly.graph_objects as go
 
-    from tendrilsim.shapes import SHAPES
     from tendrilsim.viz import _scene as S
     from tendrilsim.viz import _viewer_core as core
 
@@ -288,20 +338,7 @@ def climber_viewer_page(
             {"x": A_p[shown, 0], "y": A_p[shown, 1], "z": A_p[shown, 2]},
         ]
 
-    static = []
-    for sg in S.supports_of(cast(Any, r)):
-        mesh = SHAPES[sg.kind].surface(sg, lo, hi, 48)
-        if mesh is None:
-            continue
-        X, Y, Z = mesh
-        col = C.SUPPORT if sg.role == "support" else C.OBSTACLE
-        static.append(
-            go.Surface(
-                x=X * C.MM, y=Y * C.MM, z=Z * C.MM, surfacecolor=np.zeros_like(X),
-                colorscale=[[0, col], [1, col]], showscale=False, opacity=0.5, name=sg.label,
-                hoverinfo="name", showlegend=True,
-            )
-        )  # fmt: skip
+    static = core.support_traces(S.supports_of(cast(Any, r)), lo, hi, opacity=0.5)
     d0 = dynamic(int(idx[0]))
     kinds = ("surface", "scatter3d", "scatter3d", "scatter3d", "scatter3d")
     styles: list[dict[str, Any]] = [

@@ -602,7 +602,6 @@ def robot_viewer_page(
 
     import plotly.graph_objects as go
 
-    from tendrilsim.shapes import SHAPES
     from tendrilsim.viz import _scene as S
     from tendrilsim.viz import _viewer_core as core
 
@@ -648,20 +647,7 @@ def robot_viewer_page(
         out.append({"x": A[:, 0], "y": A[:, 1], "z": A[:, 2]})
         return out
 
-    static = []
-    for sg in S.supports_of(cast(Any, r)):
-        mesh = SHAPES[sg.kind].surface(sg, lo, hi, 48)  # each kind draws itself
-        if mesh is None:
-            continue
-        X, Y, Z = mesh
-        col = C.SUPPORT if sg.role == "support" else C.OBSTACLE
-        static.append(
-            go.Surface(
-                x=X * C.MM, y=Y * C.MM, z=Z * C.MM, surfacecolor=np.zeros_like(X),
-                colorscale=[[0, col], [1, col]], showscale=False, opacity=0.55,
-                name=sg.label, hoverinfo="name", showlegend=True,
-            )
-        )  # fmt: skip
+    static = core.support_traces(S.supports_of(cast(Any, r)), lo, hi, opacity=0.55)
     d0 = dynamic(int(idx[0]))
     traces = [
         go.Mesh3d(
