@@ -306,6 +306,7 @@ def climber_viewer_page(
     lo, hi = _bounds(r)
     radius = float(s.get("stem", {}).get("radius", 2e-3))
     anchored = np.array([str(v) == "anchored" for v in r.cycle_status], dtype=bool)
+    n_t = r.tendril_points.shape[1]
     anchors = s.get("anchors", [])
     A_t = np.array([float(a["time"]) for a in anchors])
     A_p = np.array([a["point"] for a in anchors], dtype=float).reshape(-1, 3) * C.MM
@@ -333,24 +334,35 @@ def climber_viewer_page(
         return [
             {"x": X, "y": Y, "z": Z, "surfacecolor": np.zeros_like(X)},
             {"x": nodes[:, 0], "y": nodes[:, 1], "z": nodes[:, 2]},
-            joined(T[anchored]),
-            joined(T[~anchored]),
+            *(joined(T[c : c + 1]) for c in range(n_t)),
             {"x": A_p[shown, 0], "y": A_p[shown, 1], "z": A_p[shown, 2]},
         ]
 
     static = core.support_traces(S.supports_of(cast(Any, r)), lo, hi, opacity=0.5)
     d0 = dynamic(int(idx[0]))
-    kinds = ("surface", "scatter3d", "scatter3d", "scatter3d", "scatter3d")
+    kinds = ("surface", "scatter3d", *("scatter3d",) * n_t, "scatter3d")
+    # one trace per tendril (its hover names its node), one legend entry per fate
+    tendril_styles = []
+    first_of: dict[bool, int] = {}
+    for c in range(n_t):
+        ok = bool(anchored[c])
+        first_of.setdefault(ok, c)
+        tendril_styles.append(
+            {"mode": "lines", "line": {"width": 4 if ok else 3,
+                                       "color": C.TENDRIL if ok else C.TENDRIL_LIGHT},
+             "name": f"node {int(r.cycle_node[c])}: {r.cycle_status[c]}",
+             "legendgroup": "anchor" if ok else "lost", "showlegend": first_of[ok] == c,
+             "legendgrouptitle": {"text": "tendrils that anchor" if ok else
+                                  "tendrils that are lost"},
+             "hoverinfo": "name"}
+        )  # fmt: skip
     styles: list[dict[str, Any]] = [
         {"colorscale": [[0, C.STEM], [1, C.STEM]], "showscale": False, "cmin": 0, "cmax": 1,
          "name": f"stem (at its radius, {radius * C.MM:.3g} mm)", "showlegend": True,
          "hoverinfo": "name", "lighting": {"ambient": 0.6, "diffuse": 0.7, "specular": 0.1}},
         {"mode": "markers", "marker": {"size": 3, "color": "black"}, "name": "nodes",
          "hoverinfo": "name"},
-        {"mode": "lines", "line": {"width": 4, "color": C.TENDRIL},
-         "name": "tendrils that anchor", "hoverinfo": "name"},
-        {"mode": "lines", "line": {"width": 3, "color": C.TENDRIL_LIGHT},
-         "name": "tendrils that are lost", "hoverinfo": "name"},
+        *tendril_styles,
         {"mode": "markers", "marker": {"size": 6, "color": C.FIRST_TOUCH, "symbol": "diamond"},
          "name": "anchors so far", "hoverinfo": "name"},
     ]  # fmt: skip
