@@ -252,6 +252,22 @@ def _shape_geom(world: ET.Element, i: int, spec: Any, reach: float, center: Floa
     return name
 
 
+def _chain_view(mods: Any, H: int, B: Any, th: Any) -> tuple[FloatArray, float, float]:
+    """The free camera's target (m), extent (m: the chain's largest span in the pose, so that
+    MuJoCo's 1.5 x extent distance shows all of it) and azimuth (deg: looking along the base's
+    y axis, the normal of a planar chain's bending plane)."""
+    from tendrilsim.robot._chain import ModuleChain
+
+    chain = ModuleChain([m.length for m in mods], [m.hinge for m in mods],
+                        [0.5 * m.width for m in mods], H)  # fmt: skip
+    P = chain.frames(B, th)[:, :3, 3]
+    w = max(float(m.width) for m in mods)
+    lo, hi = P.min(axis=0) - w, P.max(axis=0) + w
+    y = np.asarray(B[:3, 1], dtype=float)
+    azimuth = math.degrees(math.atan2(y[1], y[0])) if math.hypot(y[0], y[1]) > 1e-9 else 90.0
+    return 0.5 * (lo + hi), float(np.max(hi - lo)), azimuth
+
+
 def robot_mjcf(
     scenario: Any,
     base: FloatArray | None = None,
@@ -314,10 +330,13 @@ def robot_mjcf(
     }
     ET.SubElement(root, "option", opt)
     ET.SubElement(root, "size", {"memory": f"{max(4, 2 * n)}M"})
-    ET.SubElement(
-        root, "statistic", {"center": fmt_vec(B[:3, 3] + 0.5 * reach * B[:3, 2]),
-                            "extent": fmt(reach)}
-    )  # fmt: skip
+    # the default (free) camera frames the chain in the written pose, seen square to the
+    # chain's bending plane from a little above: not the supports (an infinite pole is a capsule
+    # several chain lengths long, which framed on its own fills the view)
+    look, extent, azimuth = _chain_view(mods, H, B, th)
+    ET.SubElement(root, "statistic", {"center": fmt_vec(look), "extent": fmt(extent)})
+    ET.SubElement(ET.SubElement(root, "visual"), "global",
+                  {"azimuth": fmt(azimuth), "elevation": "-20"})  # fmt: skip
     default = ET.SubElement(root, "default")
     ET.SubElement(default, "geom", {"solref": CONTACT["solref"], "solimp": CONTACT["solimp"]})
     ET.SubElement(
