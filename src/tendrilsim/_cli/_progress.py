@@ -85,9 +85,13 @@ class ProgressBar:
     def _open(self, **kw: Any) -> Any:
         from tqdm import tqdm
 
+        # follow the terminal's size; one that reports none (a pseudo-terminal a CI runner
+        # opens is 0 x 0, where tqdm would hide the bar) gets 100 columns and 24 rows
+        sized = _columns(sys.stderr) > 0
+        fixed = {} if sized else {"ncols": 100, "nrows": 24}
         return tqdm(
             desc=kw.pop("desc", self.label), file=sys.stderr, delay=self.delay,
-            dynamic_ncols=True, leave=True, mininterval=0.2, **kw,
+            dynamic_ncols=sized, leave=True, mininterval=0.2, **fixed, **kw,
         )  # fmt: skip
 
     def close(self) -> None:
@@ -106,6 +110,15 @@ class ProgressBar:
         tb: TracebackType | None,
     ) -> None:
         self.close()
+
+
+def _columns(stream: Any) -> int:
+    import os
+
+    try:
+        return os.get_terminal_size(stream.fileno()).columns
+    except (AttributeError, ValueError, OSError):
+        return 0
 
 
 def _is_terminal(stream: Any) -> bool:
