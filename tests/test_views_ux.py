@@ -140,7 +140,8 @@ def test_plotly_js_beside_is_written_once_and_a_foreign_file_is_refused(robot_ru
     assert js.stat().st_mtime_ns == first  # the same plotly.js: not written again
     for page in (a, b):
         text = page.read_text(encoding="utf-8")
-        assert f'<script src="{plotly_js_name()}"' in text and "plotly.js v" not in text
+        assert re.search(rf'<script[^>]* src="{re.escape(plotly_js_name())}"', text)
+        assert "plotly.js v" not in text
     inline = tmp_path / "inline.html"
     assert main(["view", str(robot_run), "--frames", "4", "-o", str(inline), "--quiet"]) == 0
     assert inline.stat().st_size > a.stat().st_size + 3_000_000  # plotly.js is 4.7 MB
@@ -237,14 +238,19 @@ def test_robot_pose_draws_the_post_in_every_view_and_modules_at_their_width(tmp_
     assert (xs.min(), xs.max()) == pytest.approx((c[0] - R, c[0] + R))
     lo, hi = side.get_xlim()
     assert lo <= c[0] - R and c[0] + R <= hi  # and the view shows it
-    # at t = 0 the chain is straight up: each link is a box of the module's width, seen from
-    # the side as a rectangle as wide as the module (not a line of a few points)
+    # each link is a box of square cross-section w x w (THICKNESS_RATIO 1): seen from any side
+    # its silhouette is at least w and at most w sqrt(2) across (not a line of a few points)
+    w = r.module_width[0] * 1e3
     (links,) = [k for k in side.collections if isinstance(k, PolyCollection)]
+    angles = np.radians(np.arange(0.0, 180.0, 0.25))
+    dirs = np.stack([np.cos(angles), np.sin(angles)], axis=1)
     for P in links.get_paths():
-        v = P.vertices
-        assert np.ptp(v[:, 0]) == pytest.approx(r.module_width[0] * 1e3, rel=1e-9)
-    # every label is inside the canvas
-    fig.canvas.draw()
+        across = float(np.min(np.ptp(P.vertices @ dirs.T, axis=0)))
+        assert w * (1 - 1e-3) <= across <= w * math.sqrt(2) * (1 + 1e-3)
+    # every label is inside the canvas (laid out and drawn as savefig does)
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    FigureCanvasAgg(fig).draw()
     W, H = fig.canvas.get_width_height()
     for ax in (top, side):
         for label in (ax.xaxis.label, ax.yaxis.label, ax.title):
@@ -257,9 +263,14 @@ def test_cold_springs_are_one_colour_without_a_scale_and_keys_explain_the_marks(
     from tendrilsim.viz.robot import _cold, figure_robot_history, figure_robot_pose
 
     r = load_robot_result(robot_run)
+    # the second half of the run with a spring heated 30 K and half transformed (austenite)
+    half = r.time.size // 2
+    r.temperature[half:, 0] += 30.0
+    r.martensite[half:, 0] = 0.5
+    r.current[half:, 0] = 2.0
     cold = [k for k in range(r.time.size) if _cold(r, k)]
     hot = [k for k in range(r.time.size) if not _cold(r, k)]
-    assert cold and hot  # the timer heats a spring, which cools in the tail
+    assert cold == list(range(half)) and hot == list(range(half, r.time.size))
 
     def colorbars(fig):
         return [a for a in fig.axes if a.get_label() == "<colorbar>"]
