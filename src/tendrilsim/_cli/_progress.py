@@ -56,7 +56,12 @@ class ProgressBar:
         if not self.enabled:
             return
         if self._bar is None:
-            self._bar = self._open(total=int(total), initial=int(done), unit=self.unit)
+            self._bar = self._open(
+                total=int(total), initial=int(done), unit=self.unit,
+                bar_format="{desc}: {percentage:3.0f}%|{bar}| {n_fmt}/{total_fmt} "
+                + self.unit + ", {rate_fmt}, {elapsed}, eta {remaining}",
+                mininterval=0.0,  # a call per frame or stored batch: each one is shown
+            )  # fmt: skip
         bar = self._bar
         if bar.total != total:
             bar.total = int(total)
@@ -91,7 +96,7 @@ class ProgressBar:
         fixed = {} if sized else {"ncols": 100, "nrows": 24}
         return tqdm(
             desc=kw.pop("desc", self.label), file=sys.stderr, delay=self.delay,
-            dynamic_ncols=sized, leave=True, mininterval=0.2, **fixed, **kw,
+            dynamic_ncols=sized, leave=True, **{"mininterval": 0.2, **fixed, **kw},
         )  # fmt: skip
 
     def close(self) -> None:
