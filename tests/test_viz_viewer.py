@@ -122,3 +122,69 @@ def test_in_a_real_browser(page1: Path):
     assert clock0 != clock1 and "coiling" in (clock1 or "")
     changed = np.linalg.norm(after - before, axis=2) > 30
     assert changed.mean() > 0.002, "moving the slider did not change the picture"
+
+
+def _ready_ms(browser, page_path: Path, ready: str) -> float:
+    """Milliseconds from navigation until ``ready`` (a JavaScript expression) is a number."""
+    page = browser.new_page(viewport={"width": 1200, "height": 800})
+    errors: list[str] = []
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    try:
+        page.goto(page_path.resolve().as_uri(), wait_until="commit", timeout=180_000)
+        probe = f"try {{ return typeof ({ready}) === 'number'; }} catch (e) {{ return false; }}"
+        page.wait_for_function(f"() => {{ {probe} }}", timeout=180_000, polling=20)
+        ms = float(page.evaluate(ready))
+    finally:
+        page.close()
+    assert errors == []
+    return ms
+
+
+def test_the_case1_page_is_interactive_within_5_s(
+    case1: Result, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Time from navigation until the page is interactive (its first picture drawn, every time
+    step loaded, the slider wired: ``window.tendrilViewer.readyMs``), for the case 1 page with
+    plotly.js inline and beside, against an empty plotly.js page measured in the same browser
+    (its 3D canvas created): the baseline a viewer cannot beat. Where that baseline alone takes
+    over 2 s the machine is too busy for a time to mean anything, and the test says so (skip,
+    with the times measured)."""
+    if CHROMIUM is None:
+        pytest.skip("chromium is not installed (scripts/ci_browser_deps.sh installs it)")
+    sync = pytest.importorskip(
+        "playwright.sync_api", reason="the playwright Python package is not installed"
+    )
+    import plotly.graph_objects as go
+
+    inline = viz.write_viewer(case1, tmp_path / "inline" / "viewer.html")
+    beside = viz.write_viewer(case1, tmp_path / "beside" / "viewer.html", plotly_js="beside")
+    empty = tmp_path / "empty.html"
+    go.Figure(go.Scatter3d(x=[0, 1], y=[0, 1], z=[0, 1])).write_html(empty, include_plotlyjs=True)
+    empty.write_text(
+        empty.read_text().replace(
+            "</body>",
+            "<script>requestAnimationFrame(function () { requestAnimationFrame(function () {"
+            " window.emptyReady = performance.now(); }); });</script></body>",
+        )
+    )
+    with sync.sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=FLAGS, headless=True)
+        try:
+            _ready_ms(browser, empty, "window.emptyReady")  # warm the browser's caches once
+            base = _ready_ms(browser, empty, "window.emptyReady")
+            t_inline = _ready_ms(browser, inline, "window.tendrilViewer.readyMs")
+            t_beside = _ready_ms(browser, beside, "window.tendrilViewer.readyMs")
+        finally:
+            browser.close()
+    with capsys.disabled():
+        print(
+            f"\ncase 1 viewer interactive after {t_inline:.0f} ms (plotly.js inline), "
+            f"{t_beside:.0f} ms (beside); an empty plotly page {base:.0f} ms"
+        )
+    if base > 2000.0:  # an empty plotly page alone takes > 2 s: the CPU is shared, not ours
+        pytest.skip(
+            f"machine too busy to time the viewer: an empty plotly page took {base:.0f} ms "
+            f"(the case 1 page {t_inline:.0f} ms inline, {t_beside:.0f} ms beside)"
+        )
+    for t in (t_inline, t_beside):
+        assert t < 5000.0, (t, base)
