@@ -40,4 +40,4 @@ FORCE = "#009e73"  # contact force arrows (bluish green)
 #: a spring's temperature, cold to hot: blue, violet, crimson (plotly colour-scale stops). Far
 #: from the supports' wood, the obstacles' grey and the contacts' orange (CIE76 colour difference
 #: above 40 along the whole scale; tests/test_viewer_core.py checks it).
-HEAT = [[0.0, "#3f7fcf"], [0.5, "#9a4fc0"], [1.0, "#e0105a"]]
+HEAT: list[tuple[float, str]] = [(0.0, "#3f7fcf"), (0.5, "#9a4fc0"), (1.0, "#e0105a")]

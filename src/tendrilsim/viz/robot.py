@@ -55,7 +55,7 @@ def _heat_cmap() -> Any:
     """:data:`tendrilsim.viz._style.HEAT` as a matplotlib colour map (the viewer's scale)."""
     from matplotlib.colors import LinearSegmentedColormap
 
-    return LinearSegmentedColormap.from_list("tendrilsim-heat", [(p, c) for p, c in C.HEAT])
+    return LinearSegmentedColormap.from_list("tendrilsim-heat", list(C.HEAT))
 
 
 def _temperature_norm(r: RobotResult) -> tuple[Any, Any]:
