@@ -256,11 +256,16 @@ def _chain_view(mods: Any, H: int, B: Any, th: Any) -> tuple[FloatArray, float, 
     """The free camera's target (m), extent (m: the chain's largest span in the pose, so that
     MuJoCo's 1.5 x extent distance shows all of it) and azimuth (deg: looking along the base's
     y axis, the normal of a planar chain's bending plane)."""
-    from tendrilsim.robot._chain import ModuleChain
+    from tendrilsim.kinematics._kernels import hinge_chain_into  # the robot chain's frames
 
-    chain = ModuleChain([m.length for m in mods], [m.hinge for m in mods],
-                        [0.5 * m.width for m in mods], H)  # fmt: skip
-    P = chain.frames(B, th)[:, :3, 3]
+    n = len(mods)
+    hinge = np.array([float(m.hinge) for m in mods])
+    upper = np.array([float(m.length) for m in mods]) - hinge
+    F = np.empty((2 * n + 1, 4, 4))
+    F[0] = np.asarray(B, dtype=float)
+    angles = np.ascontiguousarray(np.asarray(th, dtype=np.float64).reshape(n, H))
+    hinge_chain_into(F, 0, angles, hinge, upper)
+    P = F[:, :3, 3]
     w = max(float(m.width) for m in mods)
     lo, hi = P.min(axis=0) - w, P.max(axis=0) + w
     y = np.asarray(B[:3, 1], dtype=float)
