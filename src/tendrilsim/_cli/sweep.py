@@ -193,10 +193,11 @@ def run(args: argparse.Namespace) -> int:
         )
 
     try:
-        df = run_sweep(
-            sw, out, workers=args.workers, scheduler=args.scheduler, batch=args.batch,
-            yes=args.yes, progress=bar, on_interrupt=tell,
-        )  # fmt: skip
+        with bar:
+            df = run_sweep(
+                sw, out, workers=args.workers, scheduler=args.scheduler, batch=args.batch,
+                yes=args.yes, progress=bar, on_interrupt=tell,
+            )  # fmt: skip
     except KeyboardInterrupt:
         tell()
         return 130

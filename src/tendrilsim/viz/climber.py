@@ -13,6 +13,7 @@ matplotlib and plotly are imported when a view is drawn.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, cast
 
@@ -29,6 +30,7 @@ __all__ = [
     "CLIMBER_FIGURES",
     "animate_climb",
     "climber_viewer_html",
+    "climber_viewer_page",
     "figure_climb_history",
     "figure_climb_pose",
     "render_climber",
@@ -48,8 +50,9 @@ def figure_climb_history(r: ClimberResult) -> Figure:
     t, s = r.time, r.summary
     ax1.plot(t, r.top[:, 2] * C.MM, color=C.STEM, label="top of the stem")
     ax1.plot(t, r.anchor_height * C.MM, color=C.TENDRIL, label="highest anchor")
-    for a in s["anchors"]:
-        ax1.plot(a["time"], a["point"][2] * C.MM, "o", color=C.TENDRIL, ms=4)
+    for q, a in enumerate(s["anchors"]):
+        ax1.plot(a["time"], a["point"][2] * C.MM, "o", color=C.TENDRIL, ms=4,
+                 label="an anchor (its node's height)" if q == 0 else None)  # fmt: skip
     if s.get("target_height") is not None:
         ax1.axhline(s["target_height"] * C.MM, color="0.4", ls="--", lw=0.8, label="target")
     lim = s["stem"]["free_length_limit"]
@@ -88,18 +91,13 @@ def figure_climb_history(r: ClimberResult) -> Figure:
 
 
 def _supports_2d(ax: Any, r: ClimberResult, plane: tuple[int, int], lo: Any, hi: Any) -> None:
-    from tendrilsim.shapes import SHAPES
-    from tendrilsim.viz import _scene as S
+    """Every support's silhouette in the view (a bar seen end-on is a circle, from the side a
+    band), as the robot's figures draw them."""
+    from tendrilsim.viz.robot import _support_patches
 
-    for sg in S.supports_of(cast(Any, r)):
-        mesh = SHAPES[sg.kind].surface(sg, lo, hi, 24)
-        if mesh is None:
-            continue
-        X, Y, Z = (np.asarray(m) * C.MM for m in mesh)
-        P = (X, Y, Z)
-        color = C.SUPPORT if sg.role == "support" else C.OBSTACLE
-        ax.scatter(P[plane[0]].ravel(), P[plane[1]].ravel(), s=0.3, color=color, alpha=0.25,
-                   rasterized=True)  # fmt: skip
+    a, b = plane
+    k = 3 - a - b  # the axis along the view
+    _support_patches(ax, r.summary.get("supports", []), (a, b, k, ""))
 
 
 def _bounds(r: ClimberResult) -> tuple[Any, Any]:
@@ -115,8 +113,15 @@ def _draw(ax: Any, r: ClimberResult, k: int, plane: tuple[int, int]) -> list[Any
     out = []
     sp = r.stem_points[k]
     ok = np.all(np.isfinite(sp), axis=1)
-    out += ax.plot(sp[ok, a] * C.MM, sp[ok, b] * C.MM, color=C.STEM, lw=2.5)
-    out += ax.plot(sp[ok, a][1:-1] * C.MM, sp[ok, b][1:-1] * C.MM, "o", color=C.STEM, ms=3)
+    radius = float(r.summary.get("stem", {}).get("radius", 0.0)) * C.MM
+    P = sp[ok][:, [a, b]] * C.MM
+    if P.shape[0] >= 2 and radius > 0:  # the stem at its width
+        from matplotlib.patches import Polygon
+
+        out.append(ax.add_patch(Polygon(_thick(P, radius), closed=True, color=C.STEM, lw=0)))
+    elif P.shape[0] >= 2:
+        out += ax.plot(P[:, 0], P[:, 1], color=C.STEM, lw=2.5)
+    out += ax.plot(P[1:-1, 0], P[1:-1, 1], "o", color="k", ms=2.5, zorder=4)
     for c in range(r.tendril_points.shape[1]):
         p = r.tendril_points[k, c]
         good = np.all(np.isfinite(p), axis=1)
@@ -125,6 +130,53 @@ def _draw(ax: Any, r: ClimberResult, k: int, plane: tuple[int, int]) -> list[Any
         color = C.TENDRIL if str(r.cycle_status[c]) == "anchored" else C.TENDRIL_LIGHT
         out += ax.plot(p[good, a] * C.MM, p[good, b] * C.MM, color=color, lw=1.2)
     return out
+
+
+def _thick(P: Any, radius: float) -> Any:
+    """The outline (m + m, 2) of a polyline ``P`` (m, 2) widened to ``radius`` on each side."""
+    T = np.gradient(P, axis=0)
+    T /= np.maximum(np.linalg.norm(T, axis=1, keepdims=True), 1e-12)
+    N = np.stack([-T[:, 1], T[:, 0]], axis=1) * radius
+    return np.concatenate([P + N, (P - N)[::-1]])
+
+
+def _key(fig: Any, r: ClimberResult) -> None:
+    """The key of the pose figure and the animation."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    radius = float(r.summary.get("stem", {}).get("radius", 0.0)) * C.MM
+    handles = [
+        Patch(color=C.STEM, label=f"stem (at its radius, {radius:.3g} mm)"),
+        Line2D([], [], color="k", ls="", marker="o", ms=3, label="node"),
+        Line2D([], [], color=C.TENDRIL, lw=1.2, label="tendril that anchors"),
+        Line2D([], [], color=C.TENDRIL_LIGHT, lw=1.2, label="tendril that is lost"),
+    ]
+    roles = {sp.get("role", "support") for sp in r.summary.get("supports", [])}
+    if "support" in roles:
+        handles.append(Patch(color=C.SUPPORT, alpha=0.5, label="support"))
+    if roles - {"support"}:
+        handles.append(Patch(color=C.OBSTACLE, alpha=0.5, label="obstacle"))
+    fig.legend(handles=handles, loc="outside lower center", ncols=3, fontsize=8, frameon=False)
+
+
+def _ratios(lo: Any, hi: Any) -> list[float]:
+    return [float(np.clip((hi[a] - lo[a]) / (hi[b] - lo[b]), 0.15, 4.0)) for a, b in _PLANES]
+
+
+def _pose_size(lo: Any, hi: Any) -> tuple[float, float]:
+    """A figure size (inches) that the two views fill: 6 in tall views, the key below."""
+    return (float(np.clip(6.0 * sum(_ratios(lo, hi)) + 2.5, 6.0, 16.0)), 7.0)
+
+
+def _pose_axes(fig: Any, r: ClimberResult, lo: Any, hi: Any) -> list[Any]:
+    """The two side views, their widths in proportion to what each shows (equal scales)."""
+    ratios = _ratios(lo, hi)
+    axes = list(np.atleast_1d(fig.subplots(1, 2, width_ratios=ratios)))
+    for ax, plane, name in zip(axes, _PLANES, ("front (x-z)", "side (y-z)"), strict=True):
+        _setup(ax, r, plane, lo, hi)
+        ax.set_title(name, fontsize=9)
+    return axes
 
 
 def _setup(ax: Any, r: ClimberResult, plane: tuple[int, int], lo: Any, hi: Any) -> None:
@@ -142,24 +194,33 @@ _PLANES = ((0, 2), (1, 2))
 
 
 def figure_climb_pose(r: ClimberResult, k: int = -1) -> Figure:
-    """The stem (nodes marked) and every tendril at sample ``k``: x-z and y-z views."""
+    """The stem at its width (nodes marked) and every tendril at sample ``k``, the supports as
+    their silhouettes, with a key: front (x-z) and side (y-z) views."""
     from matplotlib.figure import Figure
 
     lo, hi = _bounds(r)
-    fig = Figure(figsize=(9, 7), layout="constrained")
-    axes = fig.subplots(1, 2)
+    fig = Figure(figsize=_pose_size(lo, hi), layout="constrained")
+    axes = _pose_axes(fig, r, lo, hi)
     for ax, plane in zip(axes, _PLANES, strict=True):
-        _setup(ax, r, plane, lo, hi)
         _draw(ax, r, k, plane)
+    _key(fig, r)
     fig.suptitle(f"{r.summary.get('scenario', 'climber')}, t = {r.time[k]:.1f} s")
     return fig
 
 
 def animate_climb(
-    r: ClimberResult, path: str | Path, *, fps: int = 15, duration: float = 8.0, dpi: int = 80
+    r: ClimberResult,
+    path: str | Path,
+    *,
+    fps: int = 15,
+    duration: float = 8.0,
+    dpi: int = 80,
+    size: tuple[int, int] | None = None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> Path:
     """Write the climb as an animation (``.gif`` with Pillow, ``.mp4`` with imageio-ffmpeg);
-    ``duration`` seconds of video cover the whole climb."""
+    ``duration`` seconds of video cover the whole climb. ``size`` is (width, height) in pixels
+    (default: the pose figure's size at ``dpi``); ``progress(done, total)`` after each frame."""
     from matplotlib import animation
     from matplotlib.figure import Figure
 
@@ -172,10 +233,12 @@ def animate_climb(
     times = np.linspace(r.time[0], r.time[-1], frames)
     idx = np.clip(np.searchsorted(r.time, times), 0, r.time.shape[0] - 1)
     lo, hi = _bounds(r)
-    fig = Figure(figsize=(9, 7), dpi=dpi, layout="constrained")
-    axes = fig.subplots(1, 2)
-    for ax, plane in zip(axes, _PLANES, strict=True):
-        _setup(ax, r, plane, lo, hi)
+    from tendrilsim.viz.robot import _figsize
+
+    fig = Figure(figsize=_figsize(size, dpi, _pose_size(lo, hi), out), dpi=dpi,
+                 layout="constrained")  # fmt: skip
+    axes = _pose_axes(fig, r, lo, hi)
+    _key(fig, r)
     drawn: list[Any] = []
 
     def update(q: int) -> list[Any]:
@@ -185,109 +248,199 @@ def animate_climb(
         drawn = []
         for ax, plane in zip(axes, _PLANES, strict=True):
             drawn += _draw(ax, r, int(idx[q]), plane)
-        fig.suptitle(f"t = {r.time[idx[q]]:7.1f} s")
+        fig.suptitle(f"{r.summary.get('scenario', 'climber')}, t = {r.time[idx[q]]:7.1f} s")
         return drawn
 
     anim = animation.FuncAnimation(fig, update, frames=frames, blit=False)
     from tendrilsim.viz._animation import save_animation
 
-    return save_animation(anim, out, fps)
+    return save_animation(anim, out, fps, progress)
 
 
-def climber_viewer_html(r: ClimberResult, *, frames: int = 120) -> str:
-    """The viewer page (see :func:`write_climber_viewer`) as a string."""
-    import plotly.graph_objects as go
-    import plotly.io as pio
-
-    from tendrilsim.shapes import SHAPES
-    from tendrilsim.viz import _scene as S
-
-    n_f = max(2, int(frames))
-    idx = np.unique(
-        np.clip(
-            np.searchsorted(r.time, np.linspace(r.time[0], r.time[-1], n_f)), 0, r.time.size - 1
-        )
-    )
-    lo, hi = _bounds(r)
-    n_t = r.tendril_points.shape[1]
-
-    def line(p: Any, color: str, width: int, name: str, markers: bool = False) -> Any:
-        good = np.all(np.isfinite(p), axis=1)
-        q = p[good] * C.MM
-        return go.Scatter3d(
-            x=q[:, 0], y=q[:, 1], z=q[:, 2], mode="lines+markers" if markers else "lines",
-            line={"color": color, "width": width}, marker={"size": 3, "color": color},
-            showlegend=False, name=name, hoverinfo="name",
-        )  # fmt: skip
-
-    def scene(k: int) -> list[Any]:
-        out = [line(r.stem_points[k], C.STEM, 8, "stem", markers=True)]
-        for c in range(n_t):
-            status = str(r.cycle_status[c])
-            color = C.TENDRIL if status == "anchored" else C.TENDRIL_LIGHT
-            out.append(
-                line(r.tendril_points[k, c], color, 4, f"node {int(r.cycle_node[c])}: {status}")
-            )
-        return out
-
-    static = []
-    for sg in S.supports_of(cast(Any, r)):
-        mesh = SHAPES[sg.kind].surface(sg, lo, hi, 48)
-        if mesh is None:
-            continue
-        X, Y, Z = mesh
-        static.append(
-            go.Surface(
-                x=X * C.MM,
-                y=Y * C.MM,
-                z=Z * C.MM,
-                surfacecolor=np.zeros_like(X),
-                colorscale=[[0, C.SUPPORT], [1, C.SUPPORT]],
-                showscale=False,
-                opacity=0.5,
-                name=sg.label,
-                hoverinfo="name",
-            )
-        )
-    fig = go.Figure(
-        data=[*static, *scene(int(idx[0]))],
-        frames=[
-            go.Frame(
-                data=scene(int(k)),
-                traces=list(range(len(static), len(static) + 1 + n_t)),
-                name=str(q),
-            )
-            for q, k in enumerate(idx)
-        ],
-    )
-    steps = [
-        {"args": [[str(q)], {"frame": {"duration": 0, "redraw": True}, "mode": "immediate"}],
-         "label": f"{r.time[k]:.0f} s", "method": "animate"}
-        for q, k in enumerate(idx)
+def _climber_rows(s: dict[str, Any]) -> list[tuple[str, str]]:
+    """The climb's summary as (label, value with unit) rows, mm and s."""
+    mm = 1e3
+    st = s.get("stem", {})
+    lim = st.get("free_length_limit")
+    rows = [("scenario", str(s.get("scenario", ""))), ("outcome", str(s.get("outcome", "")))]
+    if s.get("reason"):
+        rows.append(("reason", str(s["reason"])))
+    rows += [
+        ("top of the stem", f"{s.get('top_height', 0.0) * mm:.4g} mm"),
+        ("highest anchor", f"{s.get('anchor_height', 0.0) * mm:.4g} mm"),
+        ("mean speed", "-" if s.get("mean_speed") is None else f"{s['mean_speed'] * mm:.3g} mm/s"),
+        ("growth", f"{s.get('growth_rate', 0.0) * mm:.3g} mm/s, a node every "
+                   f"{s.get('node_spacing', 0.0) * mm:.3g} mm"),
+        ("stem", f"radius {st.get('radius', 0.0) * mm:.3g} mm, free-length limit "
+                 + ("none" if lim is None else f"{lim * mm:.4g} mm")),
+        ("tendrils", f"{s.get('tendrils', 0)}: {len(s.get('anchors', []))} anchored, "
+                     f"{len(s.get('lost', []))} lost"),
     ]  # fmt: skip
+    by = s.get("lost_by_reason") or {}
+    if by:
+        rows.append(("lost by", ", ".join(f"{k} {v}" for k, v in by.items())))
+    rows.append(("duration", f"{s.get('duration', 0.0):.1f} s"))
+    return rows
+
+
+def climber_viewer_page(
+    r: ClimberResult, *, frames: int = 120, progress: Callable[[int, int], None] | None = None
+) -> Any:
+    """The climber viewer's scene and panels (a :class:`~tendrilsim.viz._viewer_core.ViewerPage`).
+
+    The stem is a tube at its radius, the tendrils lines (dark green: they anchor, light: they
+    are lost), the anchors so far diamonds, the supports surfaces; the axes hold the whole
+    climb, so every time is framed.
+    """
+    import plotly.graph_objects as go
+
+    from tendrilsim.viz import _scene as S
+    from tendrilsim.viz import _viewer_core as core
+
     s = r.summary
+    n_f = max(2, int(frames))
+    keys = [float(a["time"]) for a in s.get("anchors", [])]
+    keys += [float(x["time"]) for x in s.get("lost", [])]
+    want = np.concatenate([np.linspace(r.time[0], r.time[-1], n_f), keys])
+    idx = np.unique(np.clip(np.searchsorted(r.time, want - 1e-9), 0, r.time.size - 1))
+    lo, hi = _bounds(r)
+    radius = float(s.get("stem", {}).get("radius", 2e-3))
+    anchored = np.array([str(v) == "anchored" for v in r.cycle_status], dtype=bool)
+    n_t = r.tendril_points.shape[1]
+    anchors = s.get("anchors", [])
+    A_t = np.array([float(a["time"]) for a in anchors])
+    A_p = np.array([a["point"] for a in anchors], dtype=float).reshape(-1, 3) * C.MM
+
+    def joined(P: Any) -> dict[str, Any]:
+        """Polylines (c, p, 3), m, as one line trace's x, y, z (NaN between them), mm."""
+        parts = []
+        for p in P:
+            good = np.all(np.isfinite(p), axis=1)
+            if good.sum() >= 2:
+                parts += [p[good] * C.MM, np.full((1, 3), np.nan)]
+        Q = np.concatenate(parts) if parts else np.zeros((0, 3))
+        return {"x": Q[:, 0], "y": Q[:, 1], "z": Q[:, 2]}
+
+    def dynamic(k: int) -> list[dict[str, Any]]:
+        sp = r.stem_points[k]
+        sp = sp[np.all(np.isfinite(sp), axis=1)]
+        if sp.shape[0] >= 2:
+            X, Y, Z = (v * C.MM for v in S.tube_mesh(sp, radius, 10))
+        else:
+            X = Y = Z = np.full((2, 2), np.nan)
+        nodes = sp[1:-1] * C.MM
+        T = r.tendril_points[k]
+        shown = A_t <= r.time[k] + 1e-9
+        return [
+            {"x": X, "y": Y, "z": Z, "surfacecolor": np.zeros_like(X)},
+            {"x": nodes[:, 0], "y": nodes[:, 1], "z": nodes[:, 2]},
+            *(joined(T[c : c + 1]) for c in range(n_t)),
+            {"x": A_p[shown, 0], "y": A_p[shown, 1], "z": A_p[shown, 2]},
+        ]
+
+    static = core.support_traces(S.supports_of(cast(Any, r)), lo, hi, opacity=0.5)
+    d0 = dynamic(int(idx[0]))
+    kinds = ("surface", "scatter3d", *("scatter3d",) * n_t, "scatter3d")
+    # one trace per tendril (its hover names its node), one legend entry per fate
+    tendril_styles = []
+    first_of: dict[bool, int] = {}
+    for c in range(n_t):
+        ok = bool(anchored[c])
+        first_of.setdefault(ok, c)
+        tendril_styles.append(
+            {"mode": "lines", "line": {"width": 4 if ok else 3,
+                                       "color": C.TENDRIL if ok else C.TENDRIL_LIGHT},
+             "name": f"node {int(r.cycle_node[c])}: {r.cycle_status[c]}",
+             "legendgroup": "anchor" if ok else "lost", "showlegend": first_of[ok] == c,
+             "legendgrouptitle": {"text": "tendrils that anchor" if ok else
+                                  "tendrils that are lost"},
+             "hoverinfo": "name"}
+        )  # fmt: skip
+    styles: list[dict[str, Any]] = [
+        {"colorscale": [[0, C.STEM], [1, C.STEM]], "showscale": False, "cmin": 0, "cmax": 1,
+         "name": f"stem (at its radius, {radius * C.MM:.3g} mm)", "showlegend": True,
+         "hoverinfo": "name", "lighting": {"ambient": 0.6, "diffuse": 0.7, "specular": 0.1}},
+        {"mode": "markers", "marker": {"size": 3, "color": "black"}, "name": "nodes",
+         "hoverinfo": "name"},
+        *tendril_styles,
+        {"mode": "markers", "marker": {"size": 6, "color": C.FIRST_TOUCH, "symbol": "diamond"},
+         "name": "anchors so far", "hoverinfo": "name"},
+    ]  # fmt: skip
+
+    def trace(kind: str, d: dict[str, Any], style: dict[str, Any] | None = None) -> Any:
+        cls = go.Surface if kind == "surface" else go.Scatter3d
+        return cls(**d, **(style or {}))
+
+    traces = [trace(k, d, st) for k, d, st in zip(kinds, d0, styles, strict=True)]
+    dyn = list(range(len(static), len(static) + len(traces)))
+    fr = []
+    for q, k in enumerate(idx):
+        data = dynamic(int(k)) if q else d0
+        fr.append(
+            go.Frame(
+                name=str(q),
+                data=[trace(kd, d) for kd, d in zip(kinds, data, strict=True)],
+                traces=dyn,
+            )
+        )
+        if progress is not None:
+            progress(q + 1, idx.size)
+    fig = go.Figure(data=[*static, *traces], frames=fr)
     fig.update_layout(
-        title=f"{s.get('scenario', 'climber')}: {s.get('outcome', '')} (top "
-        f"{s['top_height'] * C.MM:.0f} mm, {len(s['anchors'])} anchors, {len(s['lost'])} lost)",
-        scene={"aspectmode": "data", "xaxis_title": "x (mm)", "yaxis_title": "y (mm)",
-               "zaxis_title": "z (mm)"},
-        sliders=[{"steps": steps, "currentvalue": {"prefix": "t = "}}],
-        updatemenus=[{"type": "buttons", "buttons": [
-            {"label": "play", "method": "animate",
-             "args": [None, {"frame": {"duration": 80, "redraw": True}, "fromcurrent": True}]},
-            {"label": "pause", "method": "animate",
-             "args": [[None], {"frame": {"duration": 0}, "mode": "immediate"}]},
-        ]}],
+        margin={"l": 0, "r": 0, "t": 10, "b": 0}, paper_bgcolor="white",
+        legend={"x": 0.01, "y": 0.97, "bgcolor": "rgba(255,255,255,0.7)", "font": {"size": 11}},
+        scene=core.scene_layout(lo * C.MM, hi * C.MM, (1.25, -1.25, 0.55), fill=1.3),
+        **core.time_controls(r.time[idx], play_ms=80),
     )  # fmt: skip
-    return str(pio.to_html(fig, full_html=True, include_plotlyjs=True, auto_play=False))
+    names = {i: str(sp.get("name") or f"support {i}") for i, sp in
+             enumerate(s.get("supports", []))}  # fmt: skip
+    ev: list[tuple[float, str, int]] = []
+    for i in range(r.cycle_node.shape[0]):
+        ev.append((float(r.cycle_start[i]), "tendril starts its search", int(r.cycle_node[i])))
+    for a in anchors:
+        where = a.get("support_name") or names.get(int(a.get("support", -1)), "a support")
+        ev.append((float(a["time"]), f"anchored on {where}", int(a["node"])))
+    for x in s.get("lost", []):
+        ev.append((float(x["time"]), f"lost: {x.get('reason', '')}", int(x["node"])))
+    events, left_out = core.group_events(ev, noun="node")
+    return core.ViewerPage(
+        figure=fig, div_id="climber-view", api="climberViewer",
+        title=str(s.get("scenario", "climber")), subtitle=str(s.get("outcome", "")),
+        times=r.time[idx], summary=_climber_rows(s), events=events, left_out=left_out,
+        note="Stem at its radius (purple), its nodes black; tendrils dark green where they "
+        "anchor, light green where they are lost; red diamonds: the anchors so far.",
+    )  # fmt: skip
 
 
-def write_climber_viewer(r: ClimberResult, path: str | Path, *, frames: int = 120) -> Path:
+def climber_viewer_html(
+    r: ClimberResult,
+    *,
+    frames: int = 120,
+    plotly_js: str = "inline",
+    progress: Callable[[int, int], None] | None = None,
+) -> str:
+    """The viewer page (see :func:`write_climber_viewer`) as a string."""
+    from tendrilsim.viz import _viewer_core as core
+
+    page = climber_viewer_page(r, frames=frames, progress=progress)
+    return core.page_html(page, plotly_js=plotly_js)
+
+
+def write_climber_viewer(
+    r: ClimberResult,
+    path: str | Path,
+    *,
+    frames: int = 120,
+    plotly_js: str = "inline",
+    progress: Callable[[int, int], None] | None = None,
+) -> Path:
     """Write the interactive 3D viewer of a climb (the stem, every tendril, the supports, a time
-    slider) as one self-contained HTML file, atomically."""
-    from tendrilsim import _io
+    slider, the summary and the events) as one HTML file, atomically; ``plotly_js`` as in
+    :func:`tendrilsim.viz.write_viewer`."""
+    from tendrilsim.viz import _viewer_core as core
 
-    return _io.write_text(Path(path), climber_viewer_html(r, frames=frames))
+    text = climber_viewer_html(r, frames=frames, plotly_js=plotly_js, progress=progress)
+    return core.write_page(text, path, plotly_js=plotly_js)
 
 
 def render_climber(
