@@ -5,8 +5,9 @@ Run::
     MPLBACKEND=Agg python examples/plot_case1.py [OUTPUT_DIR]
 
 Writes into OUTPUT_DIR (default: a new temporary folder) the figures like the paper's Fig. 8
-(``result.plot()`` returns them as matplotlib figures), a 3 s GIF of the whole run and
-``viewer.html``, one offline file to open in a browser. Takes about 15 s.
+(``tendrilsim.viz.plot(result)`` returns them as matplotlib figures, ``result.plot(name)`` one of
+them), a 3 s GIF of the whole run and ``viewer.html``, one offline file to open in a browser.
+Takes about 15 s.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import tempfile
 from pathlib import Path
 
 import tendrilsim
+from tendrilsim import viz
 from tendrilsim.viz import animate, write_viewer
 
 EXAMPLES = Path(__file__).resolve().parent
@@ -25,12 +27,12 @@ def main(out: Path) -> None:
     out.mkdir(parents=True, exist_ok=True)
     result = tendrilsim.simulate(tendrilsim.load_scenario(EXAMPLES / "paper_case1.toml"))
     print(f"outcome: {result.outcome}, {result.summary['coils']:.2f} coils")
-    figures = result.plot()  # {"circumnutation": Figure, "touch": Figure, ...}
+    figures = viz.plot(result)  # {"circumnutation": Figure, "touch": Figure, ...}
     for name, fig in figures.items():
         fig.savefig(out / f"{name}.png", dpi=120)
         print(f"wrote {out / name}.png")
     # one figure, another view angle
-    result.plot("coiling", elev=35, azim=-30)["coiling"].savefig(out / "coiling_above.png")
+    result.plot("coiling", elev=35, azim=-30).savefig(out / "coiling_above.png")
     animate(result, out / "case1.gif", fps=10, duration=3.0, size=(640, 480), dpi=70)
     print(f"wrote {out / 'case1.gif'}")
     print(f"wrote {write_viewer(result, out / 'viewer.html')}")

@@ -80,7 +80,7 @@ def main() -> int:
         data[table][field] = value
     tight = tendrilsim.simulate(tendrilsim.scenario.scenario_from_dict(data, "case 1, tight"))
     target = out / "case1_tight_coiling.png"
-    fig = tight.plot("coiling")["coiling"]
+    fig = tight.plot("coiling")
     tmp_png = out / ".case1_tight_coiling.png"
     fig.savefig(tmp_png, dpi=args.dpi, format="png")
     tmp_png.replace(target)

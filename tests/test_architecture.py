@@ -31,41 +31,31 @@ def _ancestors(name: str) -> list[str]:
     return [".".join(parts[:i]) for i in range(1, len(parts))]
 
 
-def imports_of(name: str, path: Path) -> set[str]:
-    """The tendrilsim modules ``name`` imports, anywhere in the file (lazy imports included,
-    ``if TYPE_CHECKING:`` blocks excluded), with the packages Python runs on the way to them."""
-    tree = ast.parse(path.read_text(encoding="utf-8"))
-    skip: set[int] = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.If) and getattr(node.test, "id", None) == "TYPE_CHECKING":
-            skip.update(id(n) for n in ast.walk(node))
-    named: set[str] = set()
-    for node in ast.walk(tree):
-        if id(node) in skip:
-            continue
-        if isinstance(node, ast.Import):
-            named.update(a.name for a in node.names)
-        elif isinstance(node, ast.ImportFrom):
-            mod = node.module or ""
-            if node.level:
-                base = name.split(".")
-                base = base[: len(base) - node.level + (path.name == "__init__.py")]
-                mod = ".".join(base + ([mod] if mod else []))
-            subs = {f"{mod}.{a.name}" for a in node.names if f"{mod}.{a.name}" in MODULES}
-            named.update(subs)
-            if len(subs) < len(node.names):
-                named.add(mod)
-    own = set(_ancestors(name))
-    out = set()
-    for m in named:
-        if m in MODULES:
-            out.add(m)
-            out.update(a for a in _ancestors(m) if a not in own and a in MODULES)
-    out.discard(name)
+def _import_graph() -> dict[str, set[str]]:
+    """The tendrilsim modules each module imports, from grimp's graph of the package: every
+    import statement, those inside functions included, ``if TYPE_CHECKING:`` blocks excluded;
+    with the packages Python runs on the way to an imported module."""
+    import importlib.util
+
+    import grimp
+
+    spec = importlib.util.find_spec("tendrilsim")
+    assert spec is not None and spec.origin is not None
+    assert Path(spec.origin).resolve().parent == PKG, f"tendrilsim is imported from {spec.origin}"
+    graph = grimp.build_graph("tendrilsim", exclude_type_checking_imports=True, cache_dir=None)
+    assert set(graph.modules) == set(MODULES), set(graph.modules) ^ set(MODULES)
+    out = {}
+    for m in graph.modules:
+        own = set(_ancestors(m))
+        deps = set(graph.find_modules_directly_imported_by(m))
+        for d in list(deps):
+            deps.update(a for a in _ancestors(d) if a not in own)
+        deps.discard(m)
+        out[m] = deps
     return out
 
 
-GRAPH = {m: imports_of(m, p) for m, p in MODULES.items()}
+GRAPH = _import_graph()
 
 
 def _cycles(graph: dict[str, set[str]]) -> list[list[str]]:
@@ -105,16 +95,44 @@ def _cycles(graph: dict[str, set[str]]) -> list[list[str]]:
 
 
 def test_no_import_cycle() -> None:
-    # the allowed upward imports (EXCEPTIONS) are lazy, inside a function, by their rule: they
-    # cannot make an import-time cycle, so they are not edges here (Result.plot -> viz would
-    # otherwise close viz -> sweep -> climber -> result)
-    graph = {m: {d for d in deps if (m, d) not in EXCEPTIONS} for m, deps in GRAPH.items()}
-    assert _cycles(graph) == []
+    # every import counts, those inside a function too: a lazy import is still an import
+    assert _cycles(GRAPH) == []
+
+
+def test_the_graph_counts_imports_inside_functions() -> None:
+    # viz._figures imports the kinematics only inside figure_circumnutation and _tip_path; the
+    # package tendrilsim imports the simulator only inside a TYPE_CHECKING block (not an import)
+    src = (PKG / "viz" / "_figures.py").read_text(encoding="utf-8")
+    assert "\n    from tendrilsim.kinematics import chain_frames" in src
+    assert "tendrilsim.kinematics" in GRAPH["tendrilsim.viz._figures"]
+    assert "tendrilsim.behaviour.simulator" not in GRAPH["tendrilsim"]
+
+
+#: modules that import a module by its name as a string (importlib.import_module, __import__),
+#: which no import graph sees, each with what it imports: only downward or the package's own
+HIDDEN_IMPORTS = {
+    "tendrilsim": "the top-level names and subpackages, on first use (the top floor)",
+    "tendrilsim.cli": "the subcommands' modules, tendrilsim._cli.* (the same floor)",
+    "tendrilsim.mechanics": "its own subpackages sma, materials, plots, on first use",
+    "tendrilsim.sweep._engine": "dask, pandas, pyarrow, to name the missing extra",
+}
+
+
+def test_no_import_hides_from_the_graph() -> None:
+    found = set()
+    for m, path in MODULES.items():
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.Call):
+                f = node.func
+                name = f.attr if isinstance(f, ast.Attribute) else getattr(f, "id", "")
+                if name in ("import_module", "__import__"):
+                    found.add(m)
+    assert found == set(HIDDEN_IMPORTS)
 
 
 def test_the_cycle_check_can_fail() -> None:
-    # the cycle of December 2026: behaviour.simulator -> result -> behaviour._kernels, through the
-    # behaviour package that imported the simulator
+    # a cycle the package once had: behaviour.simulator -> result -> behaviour._kernels,
+    # through the behaviour package that imported the simulator
     g = {
         "b": {"b.simulator"},
         "b.simulator": {"result"},
@@ -172,30 +190,33 @@ def test_lower_modules_do_not_load_the_simulator(module: str) -> None:
 FLOORS: list[tuple[int, tuple[str, ...]]] = [
     (0, ("tendrilsim.errors", "tendrilsim.units", "tendrilsim._registry",
          "tendrilsim._validation", "tendrilsim._json", "tendrilsim._io", "tendrilsim.limits",
-         "tendrilsim._jit", "tendrilsim._toml")),
+         "tendrilsim._jit", "tendrilsim._toml", "tendrilsim._version", "tendrilsim._plots",
+         "tendrilsim._repr")),
     (1, ("tendrilsim.kinematics", "tendrilsim.geometry", "tendrilsim.mechanics",
          "tendrilsim.errata")),
     (2, ("tendrilsim.shapes", "tendrilsim.trajectory")),
     (3, ("tendrilsim.behaviour.", "tendrilsim.behaviour")),  # all but the simulator
     (4, ("tendrilsim.scenario", "tendrilsim.result", "tendrilsim.summary")),
-    (5, ("tendrilsim.behaviour.simulator", "tendrilsim.climber")),
-    (6, ("tendrilsim.viz", "tendrilsim.export", "tendrilsim.sweep", "tendrilsim._cli",
-         "tendrilsim.cli", "tendrilsim.__main__", "tendrilsim")),
+    (5, ("tendrilsim.behaviour.simulator", "tendrilsim.robot", "tendrilsim.climber",
+         "tendrilsim.export")),
+    (6, ("tendrilsim.viz", "tendrilsim.sweep", "tendrilsim._cli", "tendrilsim.cli",
+         "tendrilsim.__main__", "tendrilsim._load")),
+    (6, ("=tendrilsim",)),  # the package itself, not what is under it
 ]  # fmt: skip
-
-#: upward imports allowed, each with its reason (docs/architecture.md)
-EXCEPTIONS = {
-    ("tendrilsim.result", "tendrilsim.viz"): "Result.plot, imported lazily",
-    ("tendrilsim.behaviour", "tendrilsim.behaviour.simulator"): "lazy re-export of simulate",
-}
 
 
 def floor_of(module: str) -> int:
     best, best_len = -1, -1
     for floor, prefixes in FLOORS:
         for p in prefixes:
+            if p.startswith("="):
+                p, only = p[1:], True
+            else:
+                only = False
             exact = p == module
-            under = (p.endswith(".") and module.startswith(p)) or module.startswith(p + ".")
+            under = not only and (
+                (p.endswith(".") and module.startswith(p)) or module.startswith(p + ".")
+            )
             if (exact or under) and (len(p) > best_len or exact):
                 best, best_len = floor, len(p) + (1000 if exact else 0)
     assert best >= 0, f"{module} has no floor: add it to FLOORS and docs/architecture.md"
@@ -208,13 +229,17 @@ def test_every_module_has_a_floor() -> None:
     assert floor_of("tendrilsim.behaviour.search") == 3
     assert floor_of("tendrilsim.behaviour.simulator") == 5
     assert floor_of("tendrilsim.geometry._shapes") == 1
+    assert floor_of("tendrilsim.robot.engines.mujoco") == 5
+    assert floor_of("tendrilsim") == 6
+    with pytest.raises(AssertionError, match=r"tendrilsim\.newpackage has no floor"):
+        floor_of("tendrilsim.newpackage")
 
 
 def upward_imports(graph: dict[str, set[str]]) -> list[str]:
     bad = []
     for m, deps in graph.items():
         for d in deps:
-            if floor_of(d) > floor_of(m) and (m, d) not in EXCEPTIONS:
+            if floor_of(d) > floor_of(m):
                 bad.append(f"{m} (floor {floor_of(m)}) imports {d} (floor {floor_of(d)})")
     return sorted(bad)
 

@@ -41,7 +41,7 @@ SCRIPT = r"""
 import json, sys, tomllib
 from pathlib import Path
 from tendrilsim import _jit
-from tendrilsim.behaviour import simulate
+from tendrilsim.behaviour.simulator import simulate
 from tendrilsim.scenario import scenario_from_dict
 
 variants = json.loads(sys.argv[2])

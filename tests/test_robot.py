@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from tendrilsim.behaviour import simulate
+from tendrilsim.behaviour.simulator import simulate
 from tendrilsim.behaviour.control import (
     CONTROLLERS,
     Command,

@@ -436,7 +436,7 @@ def test_ideal_short_modules_follow_the_tendril_on_more_scenes(
 ) -> None:
     """tests/test_robot.py's tendril equivalence (ideal modules of 1 mm or so, hinged at their
     tops, the touch law) on two more scenes, with the statics hinge (the default)."""
-    from tendrilsim.behaviour import simulate
+    from tendrilsim.behaviour.simulator import simulate
     from tendrilsim.scenario import scenario_from_dict
 
     r_body = 0.25e-3

@@ -61,10 +61,20 @@ def test_all_figures_that_apply(case1: Result, case2: Result):
     assert viz.available_figures(case2) == [
         "circumnutation", "touch", "trajectory", "joint_angles",
     ]  # fmt: skip
-    figs = case2.plot()  # Result.plot: the same as viz.plot
+    figs = viz.plot(case2)
     assert list(figs) == viz.available_figures(case2)
     for fig in figs.values():
         assert fig.axes and fig.get_suptitle().startswith("paper case 2")
+
+
+def test_result_plot_is_one_figure(case2: Result):
+    from matplotlib.figure import Figure
+
+    fig = case2.plot()  # the tip's trajectory, by default
+    assert isinstance(fig, Figure)
+    assert fig.get_suptitle() == viz.figure_trajectory(case2).get_suptitle()
+    with pytest.raises(ValueError, match=r"Result\.plot: unknown figure 'all'.*draws them all"):
+        case2.plot("all")
 
 
 def test_touch_figure_puts_the_tendril_where_it_is(case1: Result):

@@ -71,7 +71,10 @@ from typing import Any, overload
 import numpy as np
 from numpy.typing import NDArray
 
+from tendrilsim import _plots
 from tendrilsim._json import dumps, jsonable
+from tendrilsim._repr import short_repr, time_span
+from tendrilsim._typing import Figure
 from tendrilsim.errors import InputError
 from tendrilsim.trajectory import ChainState, Cone3D, Growth, SearchLaw, Sweep2D, state_into
 
@@ -395,15 +398,39 @@ class Result:
         """World frames ``(n + 1, 4, 4)`` of the final state (from ``summary['final']``)."""
         return self.final_state().frames()
 
-    def plot(self, which: Any = "all", **kw: Any) -> dict[str, Any]:
-        """Draw the run's figures (matplotlib): see :func:`tendrilsim.viz.plot`.
+    def plot(self, which: str = "trajectory", **kw: Any) -> Figure:
+        """One of the run's figures (matplotlib), drawn by :mod:`tendrilsim.viz`.
 
-        ``which`` is ``"all"`` or figure names (``circumnutation``, ``touch``, ``coiling``,
-        ``free_coiling``, ``trajectory``, ``joint_angles``); returns ``{name: Figure}``.
+        Parameters
+        ----------
+        which : str
+            The figure: ``circumnutation``, ``touch``, ``coiling``, ``free_coiling``,
+            ``trajectory`` (the default: the tip's path in every phase) or ``joint_angles``;
+            those that apply to the run are :func:`tendrilsim.viz.available_figures`.
+        **kw
+            Passed to the figure function (``elev``, ``azim`` in degrees for the 3D ones).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+
+        Raises
+        ------
+        ValueError
+            For an unknown name, or a figure that does not apply to the run.
+
+        See Also
+        --------
+        tendrilsim.viz.plot : every figure at once, as ``{name: Figure}``.
         """
-        from tendrilsim import viz
+        return _plots.figure("tendril", self, which, **kw)
 
-        return viz.plot(self, which, **kw)
+    def __repr__(self) -> str:
+        return short_repr(
+            "Result", scenario=str(self.summary.get("scenario", "")), outcome=self.outcome,
+            sections=self.n_sections, samples=int(self.time.shape[0]),
+            time=time_span(self.time), events=len(self.events),
+        )  # fmt: skip
 
     # ---------------------------------------------------------------------------------------------
     def arrays(self) -> dict[str, Any]:
@@ -704,7 +731,14 @@ def load_result(directory: str | os.PathLike[str]) -> Result:
         if summary.get("kind") == "climber":
             raise InputError(
                 f"{d}: a climber result, not a tendril's: `tendrilsim render` draws it, "
-                "`tendrilsim view` shows it; in Python, tendrilsim.climber.load_climber_result"
+                "`tendrilsim view` shows it; in Python, tendrilsim.climber.load_climber_result (or "
+                "tendrilsim.load, which reads every kind)"
+            )
+        if summary.get("kind") == "robot":
+            raise InputError(
+                f"{d}: a robot result, not a tendril's: `tendrilsim render` draws it, "
+                "`tendrilsim view` shows it; in Python, tendrilsim.robot.load_robot_result (or "
+                "tendrilsim.load, which reads every kind)"
             )
         data = _read_arrays(npz)
     finally:

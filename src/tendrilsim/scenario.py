@@ -1104,9 +1104,44 @@ def load_scenario(path: str | Path) -> Scenario:
     ------
     InputError
         If the file is missing, too large, not UTF-8 text, not valid TOML, or does not satisfy
-        the schema and the consistency rules (one message per problem).
+        the schema and the consistency rules (one message per problem), or if it is a robot,
+        climber or sweep file (naming the loader that reads it).
     """
-    return scenario_from_dict(read_toml(path), str(path), units_required=True)
+    data = read_toml(path)
+    _only_kind(data, path, "tendril")
+    return scenario_from_dict(data, str(path), units_required=True)
+
+
+#: what reads each kind of file, for the message of a loader given another kind
+LOADERS = {
+    "tendril": "tendrilsim.load_scenario",
+    "robot": "tendrilsim.robot.load_robot_scenario",
+    "climber": "tendrilsim.climber.load_climber_scenario",
+    "sweep": "tendrilsim.sweep.load_sweep",
+}
+
+
+def file_kind(data: dict[str, Any]) -> str:
+    """What a parsed TOML file describes: ``"robot"`` (a ``[robot]`` table), ``"climber"`` (a
+    ``[climber]`` table), ``"sweep"`` (a ``scenario`` file name with ``[[axis]]`` or
+    ``[derived]``) or ``"tendril"`` (anything else: its loader reports what is wrong)."""
+    if "robot" in data:
+        return "robot"
+    if "climber" in data:
+        return "climber"
+    if isinstance(data.get("scenario"), str):
+        return "sweep"
+    return "tendril"
+
+
+def _only_kind(data: dict[str, Any], path: str | Path, expected: str) -> None:
+    """Refuse a file of another kind than ``expected``, naming the loader that reads it."""
+    kind = file_kind(data)
+    if kind != expected:
+        raise InputError(
+            f"{path}: a {kind} file, not a {expected} scenario: read it with {LOADERS[kind]}() "
+            "(or tendrilsim.load(), which reads every kind)"
+        )
 
 
 def read_toml(path: str | Path) -> dict[str, Any]:

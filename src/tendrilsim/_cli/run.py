@@ -279,7 +279,7 @@ def run(args: argparse.Namespace) -> int:
         return _simulate_and_save(args, robot, simulate_robot, format_robot_summary, render_robot)
 
     promotable = _choose_jit(args, data)
-    from tendrilsim.behaviour import simulate
+    from tendrilsim.behaviour.simulator import simulate
 
     if promotable:
         simulate = _under_budget(simulate, list(args.argv_words))

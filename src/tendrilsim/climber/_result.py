@@ -43,6 +43,9 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from tendrilsim import _plots
+from tendrilsim._repr import short_repr, time_span
+from tendrilsim._typing import Figure
 from tendrilsim.errors import InputError
 from tendrilsim.result import write_result_folder
 from tendrilsim.shapes import SHAPES
@@ -137,6 +140,34 @@ class ClimberResult:
     def save(self, directory: str | os.PathLike[str]) -> Path:
         """Write ``result.npz`` and ``summary.json`` into ``directory``, atomically."""
         return write_result_folder(directory, self.arrays(), self.summary)
+
+    def plot(self, which: str = "pose", **kw: Any) -> Figure:
+        """One of the climb's figures (matplotlib), drawn by :mod:`tendrilsim.viz.climber`.
+
+        Parameters
+        ----------
+        which : str
+            ``"pose"`` (the stem and its tendrils at sample ``k``, default the last:
+            ``plot("pose", k=0)``) or ``"history"`` (the top's height, the anchors and the
+            cycles over time); the same figures as ``tendrilsim render`` (``climb_pose``,
+            ``climb_history``).
+        **kw
+            Passed to the figure function.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        return _plots.figure("climber", self, which, **kw)
+
+    def __repr__(self) -> str:
+        top = float(self.top[-1, 2]) if self.top.ndim == 2 and self.top.shape[0] else math.nan
+        return short_repr(
+            "ClimberResult", scenario=str(self.summary.get("scenario", "")),
+            outcome=str(self.summary.get("outcome", "")), nodes=int(self.node_birth.shape[0]),
+            cycles=int(self.cycle_node.shape[0]), samples=int(self.time.shape[0]),
+            time=time_span(self.time), top=f"{top:.4g} m",
+        )  # fmt: skip
 
 
 def is_climber_result(directory: str | os.PathLike[str]) -> bool:

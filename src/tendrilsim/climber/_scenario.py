@@ -33,6 +33,7 @@ from tendrilsim.scenario import (
     Time,
     World,
     _format_errors,
+    _only_kind,
     _quantity,
     _refresh_support_kinds,
     read_toml,
@@ -446,4 +447,6 @@ def load_climber_scenario(path: str | Path) -> ClimberScenario:
 
     Dimensional fields require units (``"40 mm"``, ``"1 mm/s"``), as in a tendril scenario.
     """
-    return climber_scenario_from_dict(read_toml(path), str(path), units_required=True)
+    data = read_toml(path)
+    _only_kind(data, path, "climber")
+    return climber_scenario_from_dict(data, str(path), units_required=True)

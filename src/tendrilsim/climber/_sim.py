@@ -215,7 +215,7 @@ class ClimberSimulator:
         except InputError as exc:
             cy.status, cy.reason, cy.end = "blocked", "; ".join(exc.problems), start
             return cy
-        from tendrilsim.behaviour import simulate
+        from tendrilsim.behaviour.simulator import simulate
 
         r = simulate(sc)
         cy.result = r

@@ -63,7 +63,7 @@ def joints_path(path: str | os.PathLike[str], suffix: str = ".json") -> Path:
 
 
 def _joints_json(state: ExportState, model: str, chord: Chord, coupled: bool) -> str:
-    from tendrilsim import __version__
+    from tendrilsim._version import __version__
 
     positions = state.joint_positions(chord)
     mimic = {n for n in positions if coupled and n.endswith(("_theta3", "_theta4"))}
@@ -238,7 +238,7 @@ def write_robot_mjcf(
     (n, H; the keyframe ``start``). The header says what the file holds and how to drive its
     springs (``docs/export.md``). Returns the model's names (joints, tendons, touch sensors).
     """
-    from tendrilsim import __version__
+    from tendrilsim._version import __version__
 
     note = (
         f"tendrilsim {__version__}: MJCF of the robot '{scenario.name}', state {label}. SI units.\n"

@@ -15,7 +15,7 @@ import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Literal, Union
+from typing import Any, Literal, Union
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -23,11 +23,9 @@ from numpy.typing import ArrayLike, NDArray
 from tendrilsim._validation import check_finite, check_nonnegative, check_transform
 from tendrilsim.errors import InputError
 from tendrilsim.kinematics import dh_from_arcs
+from tendrilsim.result import Result
+from tendrilsim.scenario import Scenario
 from tendrilsim.shapes import SHAPES
-
-if TYPE_CHECKING:
-    from tendrilsim.result import Result
-    from tendrilsim.scenario import Scenario
 
 __all__ = ["JOINTS", "ExportState", "export_state", "joint_names", "joint_values"]
 
@@ -310,7 +308,7 @@ def _spec_dict(spec: Any) -> dict[str, Any]:
 
 
 def _from_scenario(scenario: Scenario, at: At, radius: float | None, flag: str) -> ExportState:
-    from tendrilsim.behaviour import simulate
+    from tendrilsim.behaviour.simulator import simulate
 
     state = _from_result(simulate(scenario), at, None, flag)
     td = scenario.tendril

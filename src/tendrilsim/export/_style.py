@@ -33,7 +33,7 @@ def display_radius(state: ExportState, visual_radius: float | None) -> float:
 
 def header(state: ExportState, fmt_name: str) -> str:
     """The comment at the top of an exported file."""
-    from tendrilsim import __version__
+    from tendrilsim._version import __version__
 
     when = ""
     if state.time is not None and state.label in ("initial", "final"):

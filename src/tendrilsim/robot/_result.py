@@ -55,13 +55,16 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from tendrilsim import _plots
+from tendrilsim._repr import short_repr, time_span
+from tendrilsim._typing import Figure
 from tendrilsim.errors import InputError
 from tendrilsim.result import write_result_folder
+from tendrilsim.robot._chain import ModuleChain
 from tendrilsim.robot._contacts import contact_summary
 from tendrilsim.robot.engines._protocol import TORQUE_TERMS
 
 if TYPE_CHECKING:  # pragma: no cover
-    from tendrilsim.robot._chain import ModuleChain
     from tendrilsim.robot._sim import RobotSimulator, _Recorder, _State
 
 __all__ = ["OUTCOMES", "ROBOT_FORMAT_VERSION", "RobotResult", "load_robot_result"]
@@ -219,6 +222,34 @@ class RobotResult:
     def save(self, directory: str | os.PathLike[str]) -> Path:
         """Write ``result.npz`` and ``summary.json`` into ``directory``, atomically."""
         return write_result_folder(directory, self.arrays(), self.summary)
+
+    def plot(self, which: str = "pose", **kw: Any) -> Figure:
+        """One of the run's figures (matplotlib), drawn by :mod:`tendrilsim.viz.robot`.
+
+        Parameters
+        ----------
+        which : str
+            ``"pose"`` (the chain at sample ``k``, default the last: ``plot("pose", k=0)``) or
+            ``"history"`` (hinge angles, spring temperatures and currents over time); the same
+            figures as ``tendrilsim render`` (``robot_pose``, ``robot_history``).
+        **kw
+            Passed to the figure function.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        return _plots.figure("robot", self, which, **kw)
+
+    def __repr__(self) -> str:
+        engine = self.summary.get("engine")
+        return short_repr(
+            "RobotResult", scenario=str(self.summary.get("scenario", "")),
+            outcome=str(self.summary.get("outcome", "")), modules=self.n_modules,
+            hinges=int(self.angle.shape[2]) if self.angle.ndim == 3 else 0,
+            samples=int(self.time.shape[0]), time=time_span(self.time),
+            **({"engine": str(engine.get("name", ""))} if isinstance(engine, dict) else {}),
+        )  # fmt: skip
 
 
 def load_robot_result(directory: str | os.PathLike[str]) -> RobotResult:

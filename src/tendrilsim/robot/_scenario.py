@@ -33,6 +33,7 @@ from tendrilsim.scenario import (
     _format_errors,
     _lacks_unit,
     _no_unit_message,
+    _only_kind,
     read_toml,
 )
 from tendrilsim.units import format_si, to_si
@@ -725,4 +726,6 @@ def load_robot_scenario(path: str | Path) -> RobotScenario:
     Dimensional fields require units (``"78 mm"``, ``"25 degC"``; a bare number is refused
     with the fix), as in a tendril scenario file.
     """
-    return robot_scenario_from_dict(read_toml(path), str(path), units_required=True)
+    data = read_toml(path)
+    _only_kind(data, path, "robot")
+    return robot_scenario_from_dict(data, str(path), units_required=True)

@@ -241,7 +241,7 @@ def run_one(
 
     if is_robot_data(prepared):
         return run_robot_one(prepared, index, overrides)
-    from tendrilsim.behaviour import simulate
+    from tendrilsim.behaviour.simulator import simulate
     from tendrilsim.errors import InputError
     from tendrilsim.scenario import scenario_from_edit
 

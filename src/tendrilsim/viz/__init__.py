@@ -15,6 +15,11 @@ The plotting libraries (matplotlib, plotly, imageio-ffmpeg: ``pip install 'tendr
 are imported only when a view is drawn.
 """
 
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+from tendrilsim import _plots
 from tendrilsim.viz._animation import animate, render_frame
 from tendrilsim.viz._figures import (
     FIGURES,
@@ -41,6 +46,9 @@ from tendrilsim.viz._scene import (
 )
 from tendrilsim.viz._sweep_maps import save_sweep_maps, sweep_maps
 from tendrilsim.viz._viewer import viewer_html, write_viewer
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = [
     "FIGURES",
@@ -69,3 +77,40 @@ __all__ = [
     "viewer_html",
     "write_viewer",
 ]
+
+
+# -------------------------------------------------------------------------------------------------
+# the figures behind each result's ``.plot()`` (``tendrilsim._plots``: results do not import views)
+
+
+def _one(name: str, which: Any, allowed: tuple[str, ...]) -> str:
+    if not isinstance(which, str) or which not in allowed:
+        raise ValueError(
+            f"{name}.plot: unknown figure {which!r}; choose one of {', '.join(allowed)}"
+            + (" (tendrilsim.viz.plot(result) draws them all)" if name == "Result" else "")
+        )
+    return which
+
+
+def _tendril_figure(result: Any, which: str, **kw: Any) -> Figure:
+    name = _one("Result", which, tuple(FIGURES))
+    return plot(result, name, **kw)[name]
+
+
+def _robot_figure(result: Any, which: str, **kw: Any) -> Figure:
+    from tendrilsim.viz import robot
+
+    fns = {"pose": robot.figure_robot_pose, "history": robot.figure_robot_history}
+    return fns[_one("RobotResult", which, tuple(fns))](result, **kw)
+
+
+def _climber_figure(result: Any, which: str, **kw: Any) -> Figure:
+    from tendrilsim.viz import climber
+
+    fns = {"pose": climber.figure_climb_pose, "history": climber.figure_climb_history}
+    return fns[_one("ClimberResult", which, tuple(fns))](result, **kw)
+
+
+_plots.PLOTTERS.add("tendril", _tendril_figure)
+_plots.PLOTTERS.add("robot", _robot_figure)
+_plots.PLOTTERS.add("climber", _climber_figure)

@@ -11,18 +11,15 @@ import math
 import os
 from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, cast
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import NDArray
 
+from tendrilsim._typing import Axes3D
+from tendrilsim.result import Result
 from tendrilsim.viz import _scene as S
 from tendrilsim.viz import _style as C
-
-if TYPE_CHECKING:
-    from mpl_toolkits.mplot3d import Axes3D
-
-    from tendrilsim.result import Result
 
 __all__ = ["animate", "render_frame"]
 

@@ -12,21 +12,16 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from tendrilsim._typing import Axes, Axes3D, Figure
+from tendrilsim.result import Result
 from tendrilsim.shapes import SHAPES
 from tendrilsim.viz import _scene as S
 from tendrilsim.viz import _style as C
-
-if TYPE_CHECKING:
-    from matplotlib.axes import Axes
-    from matplotlib.figure import Figure
-    from mpl_toolkits.mplot3d import Axes3D
-
-    from tendrilsim.result import Result
 
 __all__ = [
     "FIGURES",

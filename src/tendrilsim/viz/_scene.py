@@ -12,17 +12,15 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from tendrilsim.result import Result
 from tendrilsim.shapes import SHAPES, ShapeView
 from tendrilsim.shapes.cylinder import axial_range as _axial_range
 from tendrilsim.shapes.cylinder import perpendicular_basis as _basis
-
-if TYPE_CHECKING:
-    from tendrilsim.result import Result
 
 __all__ = [
     "PHASE_LABELS",

@@ -10,14 +10,12 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
+from tendrilsim._typing import Figure
 from tendrilsim.errors import InputError
-
-if TYPE_CHECKING:
-    from matplotlib.figure import Figure
 
 __all__ = ["MAP_QUANTITIES", "OUTCOME_COLOURS", "save_sweep_maps", "sweep_maps"]
 

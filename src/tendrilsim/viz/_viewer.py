@@ -13,16 +13,14 @@ import html
 import json
 import os
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from tendrilsim.result import Result
 from tendrilsim.viz import _scene as S
 from tendrilsim.viz import _style as C
-
-if TYPE_CHECKING:
-    from tendrilsim.result import Result
 
 __all__ = ["viewer_html", "write_viewer"]
 

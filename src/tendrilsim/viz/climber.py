@@ -14,16 +14,13 @@ matplotlib and plotly are imported when a view is drawn.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, cast
+from typing import Any, cast
 
 import numpy as np
 
+from tendrilsim._typing import Figure
+from tendrilsim.climber import ClimberResult
 from tendrilsim.viz import _style as C
-
-if TYPE_CHECKING:  # pragma: no cover
-    from matplotlib.figure import Figure
-
-    from tendrilsim.climber import ClimberResult
 
 __all__ = [
     "CLIMBER_FIGURES",

@@ -18,16 +18,13 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
+from tendrilsim._typing import Figure
+from tendrilsim.robot import RobotResult
 from tendrilsim.viz import _style as C
-
-if TYPE_CHECKING:  # pragma: no cover
-    from matplotlib.figure import Figure
-
-    from tendrilsim.robot import RobotResult
 
 __all__ = [
     "animate_robot",

@@ -26,15 +26,13 @@ torque ``+a F_0`` and ``-a F_1``.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import NDArray
 
 from tendrilsim._registry import Registry
-
-if TYPE_CHECKING:  # pragma: no cover
-    from tendrilsim.mechanics.sma import SMASpring
+from tendrilsim.mechanics.sma import SMASpring
 
 __all__ = [
     "ENGINES",
