@@ -4,6 +4,7 @@ in the recorded pose."""
 
 from __future__ import annotations
 
+import json
 import math
 import re
 from pathlib import Path
@@ -120,11 +121,17 @@ def test_export_writes_a_robot_mjcf_that_loads_in_the_recorded_pose(
             d.xmat[m.body(f"m{j}_upper").id].reshape(3, 3), F[2 * j + 1, :3, :3], atol=1e-12
         )
     assert abs(r.angle[-1, 0, 0]) > math.radians(1.0)  # a bent pose, not the straight one
-    # the scenario file too (its start), and URDF is refused for a robot
+    # the scenario file too (its start); and the result as URDF, its hinge angles beside it
     assert main(["export", str(f), "-o", str(tmp_path / "start.xml"), "--quiet"]) == 0
     mujoco.MjModel.from_xml_path(str(tmp_path / "start.xml"))
-    assert main(["export", str(f), "--format", "urdf", "-o", str(tmp_path / "r.urdf")]) == 2
-    assert not (tmp_path / "r.urdf").exists()
+    urdf_path = tmp_path / "r.urdf"
+    assert main(["export", str(out), "--at", "final", "-o", str(urdf_path), "--quiet"]) == 0
+    yourdfpy = pytest.importorskip("yourdfpy")
+    urdf = yourdfpy.URDF.load(str(urdf_path), build_scene_graph=True, load_meshes=False)
+    urdf.update_cfg(json.loads(urdf_path.with_name("r.joints.json").read_text())["joints"])
+    for j in range(r.n_modules):
+        T = urdf.get_transform(frame_to=f"m{j}_upper", frame_from="world")
+        assert np.allclose(T, F[2 * j + 1], atol=1e-12)
 
 
 def test_export_at_a_time_outside_the_run_is_refused(

@@ -58,13 +58,14 @@ def _state_of_result(result: Any, at: str) -> tuple[Any, Any, str, float]:
     return result.base_transform[k], result.angle[k], at, float(result.time[k])
 
 
-def export_robot_mjcf(source: str | Path, at: str, out: Path) -> str:
-    """Write the MJCF of a robot scenario (the chain straight at the start of its search) or of
-    a robot result (its state ``at``) to ``out``; a one-line description of what was written."""
+def export_robot_mjcf(source: str | Path, at: str, out: Path, fmt: str = "mjcf") -> str:
+    """Write the MJCF (or, ``fmt="urdf"``, the URDF and its joint values) of a robot scenario (the
+    chain straight at the start of its search) or of a robot result (its state ``at``) to
+    ``out``; a one-line description of what was written."""
     import numpy as np
 
     from tendrilsim.errors import InputError
-    from tendrilsim.export import write_robot_mjcf
+    from tendrilsim.export import joints_path, write_robot_mjcf, write_robot_urdf
     from tendrilsim.robot import load_robot_result, load_robot_scenario, robot_scenario_from_dict
 
     src = Path(source)
@@ -89,8 +90,14 @@ def export_robot_mjcf(source: str | Path, at: str, out: Path) -> str:
 
         sim = RobotSimulator(sc)
         base, theta, label, t = sim.base(0.0), np.zeros((sim.n, sim.H)), "initial", 0.0
-    spec = write_robot_mjcf(sc, out, base, theta, label=f"{label} (t = {t:.6g} s)")
     n = len(sc.robot.modules)
+    if fmt == "urdf":
+        urdf = write_robot_urdf(sc, out, base, theta, label=f"{label} (t = {t:.6g} s)")
+        return (
+            f"URDF  {out}  (robot: {n} modules, {n * len(urdf.joints[0])} hinges, state {label}, "
+            f"t = {t:.6g} s)\njoints {joints_path(out)}"
+        )
+    spec = write_robot_mjcf(sc, out, base, theta, label=f"{label} (t = {t:.6g} s)")
     return (
         f"MJCF  {out}  (robot: {n} modules, {n * len(spec.joints[0])} hinges, "
         f"{2 * n * len(spec.joints[0])} spring tendons, state {label}, t = {t:.6g} s; "

@@ -133,7 +133,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _robot(args: argparse.Namespace, fmt: str | None, out: Any) -> int:
-    """A robot scenario or result: its MJCF."""
+    """A robot scenario or result: its MJCF or URDF."""
     from pathlib import Path
 
     from tendrilsim import _io
@@ -142,11 +142,6 @@ def _robot(args: argparse.Namespace, fmt: str | None, out: Any) -> int:
 
     if fmt is None and out is not None and out.suffix.lower() in _FORMAT_OF_SUFFIX:
         fmt = _FORMAT_OF_SUFFIX[out.suffix.lower()]
-    if fmt == "urdf":
-        raise InputError(
-            "--format urdf: a robot is exported as MJCF only (its springs, switches and contact "
-            "settings have no URDF form); give --format mjcf or -o FILE.xml"
-        )
     tendril_only = {
         "--radius": args.radius,
         "--visual-radius": args.visual_radius,
@@ -157,11 +152,16 @@ def _robot(args: argparse.Namespace, fmt: str | None, out: Any) -> int:
         if value:
             raise InputError(f"{flag}: for a tendril; a robot's links have their module's width")
     src = Path(args.source)
+    fmt = fmt or "mjcf"
     if out is None:
-        out = Path(src.resolve().name if src.is_dir() else src.stem).with_suffix(".xml")
+        out = Path(src.resolve().name if src.is_dir() else src.stem).with_suffix(_SUFFIX[fmt])
     _io.check_output_file(out, flag="-o: ")
+    if fmt == "urdf":
+        from tendrilsim.export import joints_path
+
+        _io.check_output_file(joints_path(out), flag="-o: ")
     try:
-        line = export_robot_mjcf(src, args.at, out)
+        line = export_robot_mjcf(src, args.at, out, fmt)
     except OSError as exc:
         raise InputError(f"-o: cannot write {str(out)!r} ({exc.strerror or exc})") from None
     if not args.quiet:

@@ -17,9 +17,12 @@ import os
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from tendrilsim.export._io import json_text, write_atomic
 from tendrilsim.export._mjcf import MAX_SECTIONS, mjcf_documents
 from tendrilsim.export._robot_mjcf import RobotMJCF, robot_mjcf
+from tendrilsim.export._robot_urdf import RobotURDF, robot_urdf
 from tendrilsim.export._state import (
     JOINTS,
     At,
@@ -37,14 +40,17 @@ __all__ = [
     "MAX_SECTIONS",
     "ExportState",
     "RobotMJCF",
+    "RobotURDF",
     "export_state",
     "joint_names",
     "joint_values",
     "joints_path",
     "robot_mjcf",
+    "robot_urdf",
     "to_mjcf",
     "to_urdf",
     "write_robot_mjcf",
+    "write_robot_urdf",
 ]
 
 
@@ -250,4 +256,46 @@ def write_robot_mjcf(
     )
     spec = robot_mjcf(scenario, base, theta, comment=note)
     write_atomic(Path(path), spec.xml)
+    return spec
+
+
+def write_robot_urdf(
+    scenario: Any,
+    path: str | os.PathLike[str],
+    base: Any = None,
+    theta: Any = None,
+    *,
+    label: str = "initial",
+) -> RobotURDF:
+    """Write the URDF of a robot scenario (:func:`robot_urdf`) and its state's hinge angles.
+
+    URDF holds no state: the hinge angles ``theta`` (n, H; rad) go beside the file as
+    ``<stem>.joints.json`` (:func:`joints_path`), with the base pose. The links, hinges and frames
+    are the MJCF's (:func:`write_robot_mjcf`); the springs, switches and contact settings are
+    only there (``docs/export.md``). Returns the text and the names.
+    """
+    from tendrilsim._version import __version__
+
+    note = (
+        f"tendrilsim {__version__}: URDF of the robot '{scenario.name}', state {label}. SI units.\n"
+        "Module j: links m{j}_basal, m{j}_upper (and m{j}_hinge between the two hinges of a 3d\n"
+        "module); revolute joints m{j}_h0 about y (and m{j}_h1 about -x), limits = the stop;\n"
+        "fixed joints base_fixed (the base pose), m{j}_weld, tip_fixed. The frames are those of\n"
+        "the MJCF export's bodies of the same names. The springs, switches and contact settings\n"
+        "have no URDF form (export MJCF for them); the state's hinge angles are in the\n"
+        f"{joints_path(Path(path)).name} beside this file. See docs/export.md."
+    )
+    spec = robot_urdf(scenario, base, theta, comment=note)
+    target = Path(path)
+    data = {
+        "generator": f"tendrilsim {__version__}",
+        "model": target.name,
+        "name": str(scenario.name),
+        "state": label,
+        "units": {"revolute": "rad", "base_transform": "m"},
+        "joints": spec.positions,
+        "base_transform": (np.eye(4) if base is None else np.asarray(base, float)).tolist(),
+    }
+    write_atomic(joints_path(target), json_text(data))
+    write_atomic(target, spec.xml)
     return spec
