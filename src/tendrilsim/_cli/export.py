@@ -13,7 +13,7 @@ _FORMAT_OF_SUFFIX = {".urdf": "urdf", ".xml": "mjcf", ".mjcf": "mjcf"}
 
 
 #: the one-line help of the command (``tendrilsim --help`` lists it)
-HELP = "export a tendril state to URDF or MJCF (MuJoCo), or a robot to MJCF"
+HELP = "export a tendril or a robot to URDF or MJCF (MuJoCo), or a climb to MJCF"
 
 
 def register(sub: Any) -> None:
@@ -25,10 +25,15 @@ def register(sub: Any) -> None:
         "one state, as the paper's rigid-chain equivalent (Table 1): URDF (with the joint "
         "values in FILE's stem + .joints.json and .joints.yaml) or MJCF (the joint values are "
         "the joints' ref and a keyframe). Frames s{i} are the section ends. A robot scenario (or "
-        "robot result) is written as MJCF only: two links per module, hinges with their stops, "
-        "a tendon and a motor per spring, touch sensors on the switches. See docs/export.md.",
+        "robot result) is written as MJCF (two links per module, hinges with their stops, "
+        "a tendon and a motor per spring, touch sensors on the switches) or URDF (the same links, "
+        "hinges and frames; the hinge angles in FILE's stem + .joints.json). A climber result (or "
+        "scenario, climbed first) is written as MJCF: the stem, its tendrils and the supports at "
+        "--at. See docs/export.md.",
     )
-    p.add_argument("source", help="scenario file (TOML) or result folder (tendril or robot)")
+    p.add_argument(
+        "source", help="scenario file (TOML) or result folder (tendril, robot or climber)"
+    )
     p.add_argument(
         "--format",
         choices=sorted(_SUFFIX),
@@ -89,6 +94,8 @@ def run(args: argparse.Namespace) -> int:
 
     if is_robot_source(args.source):
         return _robot(args, fmt, out)
+    if _is_climber_source(args.source):
+        return _climber(args, fmt, out)
     if fmt is None:
         if out is None or out.suffix.lower() not in _FORMAT_OF_SUFFIX:
             raise InputError(
@@ -166,4 +173,81 @@ def _robot(args: argparse.Namespace, fmt: str | None, out: Any) -> int:
         raise InputError(f"-o: cannot write {str(out)!r} ({exc.strerror or exc})") from None
     if not args.quiet:
         print(line)
+    return 0
+
+
+def _is_climber_source(source: str) -> bool:
+    """A climber result folder or a climber scenario file."""
+    from pathlib import Path
+
+    p = Path(source)
+    if p.is_dir():
+        from tendrilsim.climber import is_climber_result
+
+        return is_climber_result(p)
+    if p.is_file() and p.suffix.lower() == ".toml":
+        from tendrilsim.climber import is_climber_scenario
+
+        return is_climber_scenario(p)
+    return False
+
+
+def _climber(args: argparse.Namespace, fmt: str | None, out: Any) -> int:
+    """A climber result (or scenario, climbed first): the MJCF of the stem and its tendrils at
+    ``--at``."""
+    from pathlib import Path
+
+    from tendrilsim import _io
+    from tendrilsim.errors import InputError
+
+    if fmt is None and out is not None and out.suffix.lower() in _FORMAT_OF_SUFFIX:
+        fmt = _FORMAT_OF_SUFFIX[out.suffix.lower()]
+    if fmt == "urdf":
+        raise InputError(
+            "--format urdf: a climb is exported as MJCF (a static scene of the stem, its tendrils "
+            "and the supports at one time); give --format mjcf or -o FILE.xml"
+        )
+    tendril_only = {
+        "--radius": args.radius,
+        "--visual-radius": args.visual_radius,
+        "--uncoupled": args.uncoupled,
+        "--fixed-chord": args.fixed_chord,
+    }
+    for flag, value in tendril_only.items():
+        if value:
+            raise InputError(f"{flag}: for a tendril; a climb has its stem's and tendrils' radii")
+    src = Path(args.source)
+    if out is None:
+        out = Path(src.resolve().name if src.is_dir() else src.stem).with_suffix(".xml")
+    _io.check_output_file(out, flag="-o: ")
+    from tendrilsim.climber import load_climber_result
+    from tendrilsim.export import write_climber_mjcf
+
+    if args.at not in ("initial", "final"):  # its units, before the climb (its span after)
+        from tendrilsim.units import to_si
+
+        try:
+            float(args.at)
+        except ValueError:
+            to_si(args.at, "time", "--at")
+    if src.is_dir():
+        result = load_climber_result(src)
+    else:
+        from tendrilsim.climber import simulate_climber
+        from tendrilsim.climber._cli import load_checked
+
+        result = simulate_climber(load_checked(src))
+    from tendrilsim.export._climber_mjcf import climber_sample
+
+    climber_sample(result, args.at)  # a time outside the climb is refused before writing
+    try:
+        spec = write_climber_mjcf(result, out, args.at)
+    except OSError as exc:
+        raise InputError(f"-o: cannot write {str(out)!r} ({exc.strerror or exc})") from None
+    if not args.quiet:
+        n = sum(len(v) for v in spec.tendrils.values())
+        print(
+            f"MJCF  {out}  (climb: t = {spec.time:.6g} s, {len(spec.stem)} stem capsules, "
+            f"{len(spec.tendrils)} tendrils in {n} capsules)"
+        )
     return 0

@@ -390,6 +390,7 @@ def _summary(
             for k in sorted({str(x["reason"]) for x in lost})
         },
         "supports": [SHAPES[sp.kind].to_dict(sp) for sp in sc.support],
+        "tendril_radius": sc.tendril.tendril.radius,
         "run_time": run_time,
         "units": {
             "duration": "s",
@@ -398,6 +399,7 @@ def _summary(
             "pull_start": "s",
             "pull_end": "s",
             "base": "m",
+            "tendril_radius": "m",
             "growth_rate": "m/s",
             "node_spacing": "m",
             "phyllotaxis": "rad",

@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from tendrilsim.export._climber_mjcf import ClimberMJCF, climber_mjcf
 from tendrilsim.export._io import json_text, write_atomic
 from tendrilsim.export._mjcf import MAX_SECTIONS, mjcf_documents
 from tendrilsim.export._robot_mjcf import RobotMJCF, robot_mjcf
@@ -38,9 +39,11 @@ from tendrilsim.export._urdf import urdf_text
 __all__ = [
     "JOINTS",
     "MAX_SECTIONS",
+    "ClimberMJCF",
     "ExportState",
     "RobotMJCF",
     "RobotURDF",
+    "climber_mjcf",
     "export_state",
     "joint_names",
     "joint_values",
@@ -49,6 +52,7 @@ __all__ = [
     "robot_urdf",
     "to_mjcf",
     "to_urdf",
+    "write_climber_mjcf",
     "write_robot_mjcf",
     "write_robot_urdf",
 ]
@@ -298,4 +302,25 @@ def write_robot_urdf(
     }
     write_atomic(joints_path(target), json_text(data))
     write_atomic(target, spec.xml)
+    return spec
+
+
+def write_climber_mjcf(
+    result: Any, path: str | os.PathLike[str], at: str | float = "final"
+) -> ClimberMJCF:
+    """Write the MJCF of a climb at one sample (:func:`climber_mjcf`): the stem, the tendrils
+    born by then and the supports, a static scene MuJoCo loads. Returns the text and the names."""
+    from tendrilsim._version import __version__
+    from tendrilsim.export._climber_mjcf import climber_sample
+
+    k = climber_sample(result, at)
+    note = (
+        f"tendrilsim {__version__}: MJCF of the climb '{result.summary.get('scenario', '')}' at "
+        f"t = {float(result.time[k]):.6g} s (sample {k}). SI units.\n"
+        "Static geoms: the stem's capsules stem{i} (base to top), sites node{k} and top;\n"
+        "tendril c (cycle c of the result) as capsules t{c}_{i} along its centre line, site\n"
+        "t{c}_tip; the supports support{j} / obstacle{j}. See docs/export.md."
+    )
+    spec = climber_mjcf(result, at, comment=note)
+    write_atomic(Path(path), spec.xml)
     return spec
