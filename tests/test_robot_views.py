@@ -63,7 +63,26 @@ def test_render_refuses_tendril_figures_for_a_robot(
 ) -> None:
     _, out = robot_run
     assert main(["render", str(out), "--which", "touch"]) == 2
-    assert "robot_history" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "--which: touch: not a figure of a robot result; it has the figures" in err
+    assert "the figures robot_history, robot_pose (or all)" in err
+
+
+def test_render_which_robot_pose_draws_that_figure_only(
+    robot_run: tuple[Path, Path], tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # the figure names the parser offers are the ones the messages offer
+    _, out = robot_run
+    fig = tmp_path / "fig"
+    assert main(["render", str(out), "--which", "robot_pose", "-o", str(fig), "--dpi", "40"]) == 0
+    assert sorted(p.name for p in fig.iterdir() if p.suffix == ".png") == ["robot_pose.png"]
+    case1 = tmp_path / "case1"
+    run = ["run", str(Path(__file__).resolve().parents[1] / "examples" / "paper_case1.toml")]
+    assert main([*run, "-o", str(case1), "--quiet"]) == 0
+    assert main(["render", str(case1), "--which", "robot_pose"]) == 2
+    assert "not a figure of a tendril result; it has the figures circumnutation" in (
+        capsys.readouterr().err
+    )
 
 
 def _axis_ranges(page: str) -> dict[str, tuple[float, float]]:

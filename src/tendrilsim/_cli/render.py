@@ -18,6 +18,10 @@ if TYPE_CHECKING:
     from tendrilsim.result import Result
 
 FIGURE_NAMES = ("circumnutation", "touch", "coiling", "free_coiling", "trajectory", "joint_angles")
+#: the figures of a robot result (``tendrilsim render`` of a folder a robot run wrote)
+ROBOT_FIGURES = ("robot_history", "robot_pose")
+#: the figures of a climber result (tendrilsim.viz.climber.CLIMBER_FIGURES, not imported here)
+CLIMBER_FIGURE_NAMES = ("climb_history", "climb_pose")
 
 
 #: the one-line help of the command (``tendrilsim --help`` lists it)
@@ -47,10 +51,12 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--which",
         nargs="+",
-        choices=[*FIGURE_NAMES, "all"],
+        choices=[*FIGURE_NAMES, *ROBOT_FIGURES, *CLIMBER_FIGURE_NAMES, "all"],
         default=["all"],
         metavar="NAME",
-        help=f"figures to draw: {', '.join(FIGURE_NAMES)} or all (default: all that apply)",
+        help=f"figures to draw: for a tendril {', '.join(FIGURE_NAMES)}; for a robot "
+        f"{', '.join(ROBOT_FIGURES)}; for a climb {', '.join(CLIMBER_FIGURE_NAMES)}; or all "
+        "(default: all that apply)",
     )
     p.add_argument("--animate", metavar="FILE", help="write an animation (.mp4 or .gif)")
     p.add_argument("--fps", type=float, default=30.0, help="animation frames per second (30)")
@@ -58,7 +64,10 @@ def register(sub: Any) -> None:
         "--duration", default="10 s", help="animation length, a time with units ('10 s', '1 min')"
     )
     p.add_argument(
-        "--size", default="960x720", help="animation size in pixels, WIDTHxHEIGHT (960x720)"
+        "--size",
+        default="960x720",
+        help="a tendril's animation size in pixels, WIDTHxHEIGHT (960x720); a robot's or a "
+        "climb's animation has its figure's size",
     )
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
     from tendrilsim._cli.sweep import add_plot_options
@@ -111,6 +120,7 @@ def run(args: argparse.Namespace) -> int:
         return _render_climber(args)
     if is_robot_result(args.result):
         return _robot(args)
+    _only(args.which, FIGURE_NAMES, "a tendril result")
     result = load_result(args.result)
     say = (lambda *a: None) if args.quiet else print
     args.duration = to_si(args.duration, "time", "--duration")
@@ -182,8 +192,7 @@ def _render_climber(args: argparse.Namespace) -> int:
     result = load_climber_result(args.result)
     say = (lambda *a: None) if args.quiet else print
     duration = to_si(args.duration, "time", "--duration")
-    if args.which != ["all"]:
-        raise InputError("--which: a climber result has the figures climb_history, climb_pose")
+    chosen = _only(args.which, CLIMBER_FIGURE_NAMES, "a climber result")
     if args.animate:
         _check_animation(args, duration)
     if not (math.isfinite(args.dpi) and 10 <= args.dpi <= 1200):
@@ -193,23 +202,23 @@ def _render_climber(args: argparse.Namespace) -> int:
     figures_out = None
     if not args.animate or args.output:
         figures_out = Path(args.output) if args.output else Path(args.result) / "figures"
-        _io.check_output_folder(
-            figures_out, [f"{n}.{args.format}" for n in CLIMBER_FIGURES], flag="-o: "
-        )
+        _io.check_output_folder(figures_out, [f"{n}.{args.format}" for n in chosen], flag="-o: ")
     if args.animate:
         _io.check_output_file(args.animate, flag="--animate: ")
-    if figures_out is not None:
+    if figures_out is not None and list(chosen) == list(CLIMBER_FIGURES):
         for p in render_climber(result, figures_out, fmt=args.format, dpi=args.dpi):
+            say(f"wrote {p}")
+    elif figures_out is not None:
+        from tendrilsim.viz.climber import figure_climb_history, figure_climb_pose
+
+        draw = {"climb_history": figure_climb_history, "climb_pose": figure_climb_pose}
+        for p in _save(figures_out, {n: draw[n](result) for n in chosen}, args.format, args.dpi):
             say(f"wrote {p}")
     if args.animate:
         fps = max(1, round(args.fps))
         path = animate_climb(result, args.animate, fps=fps, duration=duration)
         say(f"wrote {path}: a {duration:.1f} s video of {result.time[-1]:.1f} s of the climb")
     return 0
-
-
-#: the figures of a robot result (``tendrilsim render`` of a folder a robot run wrote)
-ROBOT_FIGURES = ("robot_history", "robot_pose")
 
 
 def _robot(args: argparse.Namespace) -> int:
@@ -223,12 +232,7 @@ def _robot(args: argparse.Namespace) -> int:
 
     say = (lambda *a: None) if args.quiet else print
     result = load_robot_result(args.result)
-    which = [w for w in args.which if w != "all"]
-    if which:
-        raise InputError(
-            f"--which: {', '.join(which)}: a robot result has the figures "
-            f"{', '.join(ROBOT_FIGURES)} (drawn together)"
-        )
+    chosen = _only(args.which, ROBOT_FIGURES, "a robot result")
     if args.format != "png":
         raise InputError(f"--format {args.format}: a robot result's figures are PNG")
     duration = to_si(args.duration, "time", "--duration")
@@ -241,8 +245,14 @@ def _robot(args: argparse.Namespace) -> int:
         raise InputError(f"{exc}; install the views with: pip install 'tendrilsim[viz]'") from None
     if not args.animate or args.output:
         out = Path(args.output) if args.output else Path(args.result) / "figures"
-        _io.check_output_folder(out, [f"{n}.png" for n in ROBOT_FIGURES], flag="-o: ")
-        for p in viz_robot.render_robot(result, out, dpi=args.dpi):
+        _io.check_output_folder(out, [f"{n}.png" for n in chosen], flag="-o: ")
+        if list(chosen) == list(ROBOT_FIGURES):
+            paths = viz_robot.render_robot(result, out, dpi=args.dpi)
+        else:
+            draw = {"robot_history": viz_robot.figure_robot_history,
+                    "robot_pose": viz_robot.figure_robot_pose}  # fmt: skip
+            paths = _save(out, {n: draw[n](result) for n in chosen}, "png", args.dpi)
+        for p in paths:
             say(f"wrote {p}")
     if args.animate:
         t0 = time.perf_counter()
@@ -267,3 +277,33 @@ def _check_animation(args: Any, duration: float) -> None:
         raise InputError(f"--fps: must be in (0, 240], got {args.fps:g}")
     if not (math.isfinite(duration) and 0 < duration <= 3600):
         raise InputError(f"--duration: must be in (0, 3600] s, got {duration:g}")
+
+
+def _only(which: list[str], names: tuple[str, ...], what: str) -> tuple[str, ...]:
+    """The figures ``--which`` asks of ``what`` (all its ``names`` for ``all``); another kind's
+    figure names are refused, naming this kind's."""
+    from tendrilsim.errors import InputError
+
+    if "all" in which:
+        return names
+    other = [w for w in which if w not in names]
+    if other:
+        raise InputError(
+            f"--which: {', '.join(other)}: not a figure of {what}; it has the figures "
+            f"{', '.join(names)} (or all)"
+        )
+    return tuple(dict.fromkeys(which))
+
+
+def _save(folder: Path, figures: dict[str, Any], fmt: str, dpi: float) -> list[Path]:
+    """Write ``{name: Figure}`` into ``folder`` as ``name.fmt``, together (``_io.staged``)."""
+    from pathlib import Path
+
+    from tendrilsim import _io
+
+    d = Path(folder)
+    files = {f"{n}.{fmt}": fig for n, fig in figures.items()}
+    with _io.staged(d, list(files)) as st:
+        for name, fig in files.items():
+            fig.savefig(st.file(name), dpi=dpi, format=fmt)
+    return [d / name for name in files]
