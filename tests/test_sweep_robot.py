@@ -59,7 +59,7 @@ name = "radius"
 values = ["300 mm", "400 mm"]
 [derived]
 "support.0.radius" = "radius"
-"support.0.center.0" = "radius + 0.07"
+"support.0.center.0" = "radius + 70 mm"
 """
 
 
@@ -135,7 +135,7 @@ def test_wire_diameter_axis_with_its_coil() -> None:
     sw = _sweep(
         '[[axis]]\nfield = "robot.module.actuator.wire_diameter"\nname = "d"\n'
         'values = ["500 um", "750 um"]\n'
-        '[derived]\n"robot.module.actuator.outer_diameter" = "d + 5.25e-3"\n'
+        '[derived]\n"robot.module.actuator.outer_diameter" = "d + 5.25 mm"\n'
     )
     from tendrilsim.sweep._robot import robot_validate
     from tendrilsim.sweep._spec import set_path
@@ -281,8 +281,8 @@ def test_world_gravity_axes() -> None:
     assert _row_scenario(vectors, 1).world.gravity == pytest.approx((1.62, 0.0, 0.0))
     tilted = _sweep(
         '[[axis]]\nname = "tilt"\nvalues = ["0 deg", "30 deg", "90 deg"]\n'
-        '[derived]\n"world.gravity.0" = "9.80665 * sin(tilt)"\n'
-        '"world.gravity.2" = "-9.80665 * cos(tilt)"\n'
+        '[derived]\n"world.gravity.0" = "9.80665 m/s^2 * sin(tilt)"\n'
+        '"world.gravity.2" = "-9.80665 m/s^2 * cos(tilt)"\n'
     )
     for k, deg in enumerate((0.0, 30.0, 90.0)):
         a = math.radians(deg)  # gravity tilted by a about y, in the x-z plane of the chain
@@ -303,7 +303,7 @@ def test_underpowered_row_has_its_numbers() -> None:
 
     sw = _sweep(
         '[[axis]]\nname = "radius"\nvalues = ["150 mm"]\n'
-        '[derived]\n"support.0.radius" = "radius"\n"support.0.center.0" = "radius + 0.07"\n'
+        '[derived]\n"support.0.radius" = "radius"\n"support.0.center.0" = "radius + 70 mm"\n'
     )
     row = run_one(sw.prepared, 0, Design(sw).row(0).overrides)
     assert row["outcome"] == "underpowered", row

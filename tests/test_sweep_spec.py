@@ -126,6 +126,58 @@ def test_expressions_are_restricted() -> None:
         Expression.parse("sqrt(d)", {"d"}, "x")({"d": -1.0})
 
 
+def test_expressions_take_quantities_with_units() -> None:
+    dims = {"radius": "length", "tilt": "angle", "d": "length"}
+    e = Expression.parse("radius + 70 mm", dims, "x", target="length")
+    assert e({"radius": 0.2}) == pytest.approx(0.27, rel=1e-15)  # 200 mm + 70 mm, by hand
+    g = Expression.parse("9.80665 m/s^2 * sin(tilt)", dims, "x", target="acceleration")
+    assert g({"tilt": math.radians(30.0)}) == pytest.approx(9.80665 / 2, rel=1e-15)
+    assert Expression.parse("radius * sin(45 deg)", dims, "x", target="length")(
+        {"radius": 1.0}
+    ) == pytest.approx(math.sqrt(0.5), rel=1e-15)
+    assert Expression.parse("5 N m / radius", dims, "x", target="force")(
+        {"radius": 0.01}
+    ) == pytest.approx(500.0, rel=1e-15)
+    assert Expression.parse("d / sqrt(2)", dims, "x", target="length")({"d": 2.0}) == (
+        pytest.approx(math.sqrt(2.0), rel=1e-15)
+    )
+
+
+@pytest.mark.parametrize(
+    ("text", "target", "message"),
+    [
+        ("radius + 0.07", "length",
+         r"'radius \+ 0\.07': the units do not add up \(it mixes a length and a plain number\);"
+         r" .*write it as 'radius \+ 0\.07 m'"),
+        ("max(radius, 0.01) - 0.002", "length", r"write it as 'max\(radius, 0\.01 m\) - 0\.002 m'"),
+        ("radius * radius", "length", r"gives a quantity in 'm \*\* 2', the field takes a length"),
+        ("0.005", "length", r"gives a plain number, .*write '0\.005 m'"),
+        ("sin(radius)", None, r"sin\(\) takes a plain number or an angle, got a quantity in 'm'"),
+        ("radius + 3 s", "length", r"it mixes a length and a time"),
+    ],
+)  # fmt: skip
+def test_bare_numbers_and_wrong_units_are_refused_with_the_fix(
+    text: str, target: str | None, message: str
+) -> None:
+    with pytest.raises(InputError, match=message):
+        Expression.parse(text, {"radius": "length"}, "derived x", target=target)
+
+
+def test_sweep_file_with_a_bare_si_number_is_refused(tmp_path: Path) -> None:
+    (tmp_path / "case1.toml").write_text((ROOT / "examples" / "paper_case1.toml").read_text())
+    f = tmp_path / "s.toml"
+    f.write_text(
+        'scenario = "case1.toml"\n[[axis]]\nname = "d"\nvalues = ["10 mm", "20 mm"]\n'
+        '[derived]\n"support.0.center.0" = "d + 0.001"\n'
+    )
+    with pytest.raises(InputError, match=r"derived 'support\.0\.center\.0': 'd \+ 0\.001'.*"
+                       r"write it as 'd \+ 0\.001 m'"):  # fmt: skip
+        load_sweep(f)
+    f.write_text(f.read_text().replace("d + 0.001", "d + 1 mm"))
+    row = dict(Design(load_sweep(f)).row(1).overrides)
+    assert row[("support", 0, "center", 0)] == f"{0.021!r} m"  # 20 mm + 1 mm, in SI
+
+
 def test_set_path_copies_only_the_path() -> None:
     base = {"a": {"b": [1, 2, 3]}, "c": {"d": 4}}
     new = set_path(base, ("a", "b", 1), 9)

@@ -135,6 +135,16 @@ class Derived:
         return _written(si, self.dimension)
 
 
+def _first(axis: Axis) -> float:
+    """An SI value of a named axis for the unit check of the expressions (its first value, or
+    the low end of its range; 1 for a categorical axis)."""
+    if axis.kind != "categorical" and axis.si:
+        return float(axis.si[0])
+    if axis.bounds is not None:
+        return float(axis.bounds[0])
+    return 1.0
+
+
 def _written(si: float, dimension: str | None) -> Any:
     unit = DIMENSIONS[dimension] if dimension else ""
     return f"{si!r} {unit}" if unit else si
@@ -648,7 +658,6 @@ def sweep_from_dict(data: dict[str, Any], source: str, base_dir: Path, text: str
             if key in seen:
                 raise InputError(f"{source}: {a.label} repeats {seen[key]}")
             seen[key] = a.label
-    names = {a.name for a in axes if a.name}
     derived: list[Derived] = []
     dspec = data.get("derived", {})
     if not isinstance(dspec, dict):
@@ -662,11 +671,16 @@ def sweep_from_dict(data: dict[str, Any], source: str, base_dir: Path, text: str
         if parts in seen:
             raise InputError(f"{where}: the field is also set by {seen[parts]}")
         seen[parts] = f"derived {key!r}"
-        expr = Expression.parse(expr_text, names, where)
-        used.update(expr.names)
         _prepare(prepared, dump, parts)
         found, written = _lookup(base, parts)
         dim = dimension_of(written, where) if found and isinstance(written, str) else None
+        if found and not isinstance(written, str) and dim is None:
+            dim = "dimensionless" if isinstance(written, (int, float)) else None
+        expr = Expression.parse(
+            expr_text, {a.name: a.dimension for a in axes if a.name}, where,
+            target=dim, sample={a.name: _first(a) for a in axes if a.name},
+        )  # fmt: skip
+        used.update(expr.names)
         derived.append(Derived(field=parts, expression=expr, dimension=dim, label=where))
     for a in axes:
         if a.field is None and a.name not in used:
