@@ -1,7 +1,7 @@
 # tendrilsim: two commands do everything on a fresh machine.
 #   make main   -> set up .venv and run the paper's case 1 (result, figures and viewer in results/case1)
 #   make test   -> set up .venv and run the whole test suite
-# `make check` adds ruff and mypy (what .ci/run calls).
+# `make check` adds ruff and mypy (what .ci/run calls); `make docs` builds the API reference.
 
 PYTHON ?= python3
 VENV ?= .venv
@@ -9,7 +9,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 export MPLBACKEND := Agg
 
-.PHONY: main test lint typecheck check bench gallery clean
+.PHONY: main test lint typecheck check docs bench gallery clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -32,6 +32,12 @@ typecheck: $(STAMP)
 	$(PY) -m mypy
 
 check: test lint typecheck
+
+# the API reference from the numpydoc docstrings (build/docs/index.html); a reference to a name
+# that does not exist (renamed, removed, misspelt) fails the build
+docs: $(STAMP)
+	rm -rf docs/api/generated
+	$(PY) -m sphinx -q -n -W --keep-going -b html docs/api build/docs
 
 gallery: $(STAMP)
 	$(PY) scripts/make_gallery.py

@@ -948,9 +948,9 @@ def scenario_from_dict(
     return sc
 
 
-#: top-level tables that :class:`Scenario`'s own validator reads together (``coiling.
-#: report_tolerance = "5 %"`` is of ``tendril.length / tendril.sections``): when one of them
-#: changes, :func:`scenario_from_edit` validates all of them again
+#: top-level tables that :class:`Scenario`'s own validator reads together (a
+#: ``coiling.report_tolerance`` of ``"5 %"`` is of ``tendril.length / tendril.sections``): when
+#: one of them changes, :func:`scenario_from_edit` validates all of them again
 READ_TOGETHER: tuple[frozenset[str], ...] = (frozenset({"tendril", "coiling"}),)
 
 

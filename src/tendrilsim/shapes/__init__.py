@@ -1,4 +1,4 @@
-"""Support shapes: one module per kind, one registry (:data:`SHAPES`).
+"""Support shapes: one module per kind, one registry (:data:`~tendrilsim.shapes.SHAPES`).
 
 The built-in kinds are :mod:`~tendrilsim.shapes.cylinder` (the support a tendril coils on),
 :mod:`~tendrilsim.shapes.sphere` and :mod:`~tendrilsim.shapes.plane` (obstacles). A new kind is

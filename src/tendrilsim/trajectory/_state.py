@@ -157,7 +157,8 @@ def tips_into(
 ) -> None:  # pragma: no cover - compiled
     """Stem pose (N, 4, 4) and tip position (N, 3) of a result at each of ``times``.
 
-    Exactly what :func:`state_into` and :func:`chain_frames_into` give at each time, to the last
+    Exactly what :func:`state_into` and
+    :func:`~tendrilsim.kinematics._kernels.chain_frames_into` give at each time, to the last
     bit, without their cost per section and sample: see :func:`_tips_general`. A run's samples
     (times in order, sections bent one after the other after the search, the free-coiling part
     straight) take :func:`_tips_in_order`, which also finds what changed between two samples
