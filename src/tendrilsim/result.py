@@ -5,42 +5,42 @@ A result folder holds two files that open without tendrilsim:
 ``result.npz``
     NumPy arrays, SI units (the ``units`` entry, a JSON string, names the unit of each array):
 
-    ==========================  ==========  ============================================
-    name                        shape       meaning
-    ==========================  ==========  ============================================
-    ``format_version``          ()          integer, :data:`FORMAT_VERSION`
-    ``time``                    (N,)        sample times, s
-    ``phase``                   (N,)        0 search, 1 coiling, 2 free coiling, 3 stopped
-    ``base_transform``          (N, 4, 4)   stem (base) pose in the world
-    ``fc_length``               (N,)        free-coiling length from the stem to the first
-                                            contact, m (the whole length before contact)
-    ``stem_position``           (N, 3)      m
-    ``tip_position``            (N, 3)      m
-    ``section_length``          (n,)        arc length of each section before free coiling, m
-    ``curvature``               (n,)        final curvature of each section, 1/m
-    ``phi``                     (n,)        bending-plane angle of each section, rad
-    ``bend_start``, ``bend_end``  (n,)        when each section started/ended bending, s
-                                            (NaN: never bent)
-    ``event_time``              (E,)        s
-    ``event_section``           (E,)        section index (-1: none)
-    ``event_point``             (E, 3)      m (NaN: none)
-    ``event_kind``              (E,)        string
-    ``final_clearance``         (n,)        each chord's clearance to the nearest shape in
-                                            the final state, m
-    ``search_law``              ()          the circumnutation law, a JSON string:
-                                            ``{"mode": "3d", "period": s, "cone_angle":
-                                            rad, "cone_growth": rad/period,
-                                            "start_azimuth": rad, "direction": +1 ccw /
-                                            -1 cw}`` (the fields of the mode's law class,
-                                            :mod:`tendrilsim.trajectory.circumnutation`)
-    ``growth``                  ()          growth while searching, a JSON string:
-                                            ``{"rate": m/s, "initial": m, "maximum": m}``
-    ``search_end``              ()          when the search stopped, s
-    ``base_after_search``       (4, 4)      stem pose from then until the free coiling
-    ``fc``                      (7,)        free coiling: sections that shorten, start
-                                            time (s), end time (s), pull distance (m),
-                                            pull direction (3, unit)
-    ==========================  ==========  ============================================
+    ==============================  ==========  ============================================
+    name                            shape       meaning
+    ==============================  ==========  ============================================
+    ``format_version``              ()          integer, :data:`FORMAT_VERSION`
+    ``time``                        (N,)        sample times, s
+    ``phase``                       (N,)        0 search, 1 coiling, 2 free coiling, 3 stopped
+    ``base_transform``              (N, 4, 4)   stem (base) pose in the world
+    ``fc_length``                   (N,)        free-coiling length from the stem to the first
+                                                contact, m (the whole length before contact)
+    ``stem_position``               (N, 3)      m
+    ``tip_position``                (N, 3)      m
+    ``section_length``              (n,)        arc length of each section before free coiling, m
+    ``curvature``                   (n,)        final curvature of each section, 1/m
+    ``phi``                         (n,)        bending-plane angle of each section, rad
+    ``bend_start``, ``bend_end``    (n,)        when each section started/ended bending, s
+                                                (NaN: never bent)
+    ``event_time``                  (E,)        s
+    ``event_section``               (E,)        section index (-1: none)
+    ``event_point``                 (E, 3)      m (NaN: none)
+    ``event_kind``                  (E,)        string
+    ``final_clearance``             (n,)        each chord's clearance to the nearest shape in
+                                                the final state, m
+    ``search_law``                  ()          the circumnutation law, a JSON string:
+                                                ``{"mode": "3d", "period": s, "cone_angle":
+                                                rad, "cone_growth": rad/period,
+                                                "start_azimuth": rad, "direction": +1 ccw /
+                                                -1 cw}`` (the fields of the mode's law class,
+                                                :mod:`tendrilsim.trajectory.circumnutation`)
+    ``growth``                      ()          growth while searching, a JSON string:
+                                                ``{"rate": m/s, "initial": m, "maximum": m}``
+    ``search_end``                  ()          when the search stopped, s
+    ``base_after_search``           (4, 4)      stem pose from then until the free coiling
+    ``fc``                          (7,)        free coiling: sections that shorten, start
+                                                time (s), end time (s), pull distance (m),
+                                                pull direction (3, unit)
+    ==============================  ==========  ============================================
 
     A section bends at a constant rate, so its curvature at time ``t`` is
     ``curvature * clip((t - bend_start) / (bend_end - bend_start), 0, 1)`` (0 before it bends);
