@@ -191,7 +191,7 @@ FLOORS: list[tuple[int, tuple[str, ...]]] = [
     (0, ("tendrilsim.errors", "tendrilsim.units", "tendrilsim._registry",
          "tendrilsim._validation", "tendrilsim._json", "tendrilsim._io", "tendrilsim.limits",
          "tendrilsim._jit", "tendrilsim._toml", "tendrilsim._version", "tendrilsim._plots",
-         "tendrilsim._repr")),
+         "tendrilsim._repr", "tendrilsim._typing")),
     (1, ("tendrilsim.kinematics", "tendrilsim.geometry", "tendrilsim.mechanics",
          "tendrilsim.errata")),
     (2, ("tendrilsim.shapes", "tendrilsim.trajectory")),
