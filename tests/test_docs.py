@@ -44,3 +44,26 @@ def test_render_takes_every_figure_name_it_documents() -> None:
         assert name in which.help or name == "all", name
     size = next(a for a in p._actions if a.dest == "size")
     assert f"({size.default})" in size.help  # the documented default is the parser's
+
+
+def test_every_documented_cli_default_is_the_parsers() -> None:
+    """An option whose help ends with its default in brackets, ``(150)``, has that default."""
+    from tendrilsim.cli import build_parser
+
+    parser = build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    checked = []
+    for name, sp in sub.choices.items():
+        for a in sp._actions:
+            m = re.search(r"\(([^()]*)\)\s*$", a.help or "")
+            if not a.option_strings or m is None or a.default in (None, False, argparse.SUPPRESS):
+                continue
+            if "'" in m.group(1):
+                continue  # examples of values, not the default
+            d = a.default
+            text = f"{d:g}" if isinstance(d, float) else " ".join(map(str, d)) if isinstance(
+                d, list) else str(d)  # fmt: skip
+            written = m.group(1).removeprefix("default ").removeprefix("default: ")
+            assert written.startswith(text), (name, a.option_strings, a.default, a.help)
+            checked.append((name, a.dest))
+    assert ("render", "which") in checked and ("render", "dpi") in checked
