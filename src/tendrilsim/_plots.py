@@ -9,19 +9,37 @@ import of its views, so ``result.plot()`` works without importing :mod:`tendrils
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from typing import Any
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing: the package imports this
+if TYPE_CHECKING:  # module at its own import, which stays cheap (fast --help)
+    from collections.abc import Callable
+    from typing import Any
 
-from tendrilsim._registry import Registry
+    from tendrilsim._registry import Registry
+
+    #: result kind (``"tendril"``, ``"robot"``, ``"climber"``) -> ``f(result, which, **kw)``
+    PLOTTERS: Registry[Callable[..., Any]]
 
 __all__ = ["PLOTTERS", "figure", "loader"]
-
-#: result kind (``"tendril"``, ``"robot"``, ``"climber"``) -> ``f(result, which, **kw) -> Figure``
-PLOTTERS: Registry[Callable[..., Any]] = Registry("result kind with figures")
 
 #: called once when a kind is not registered yet: imports the module that registers it (set by
 #: the package ``tendrilsim``)
 loader: Callable[[], object] | None = None
+
+
+def _plotters() -> Registry[Callable[..., Any]]:
+    """The registry, made on first use (so that importing this module imports nothing)."""
+    reg = globals().get("PLOTTERS")
+    if reg is None:
+        from tendrilsim._registry import Registry
+
+        reg = globals()["PLOTTERS"] = Registry("result kind with figures")
+    return reg
+
+
+def __getattr__(name: str) -> object:
+    if name == "PLOTTERS":
+        return _plotters()
+    raise AttributeError(f"module 'tendrilsim._plots' has no attribute {name!r}")
 
 
 def figure(kind: str, result: object, which: str, **kw: Any) -> Any:
@@ -42,6 +60,7 @@ def figure(kind: str, result: object, which: str, **kw: Any) -> Any:
     -------
     matplotlib.figure.Figure
     """
-    if kind not in PLOTTERS and loader is not None:
+    plotters = _plotters()
+    if kind not in plotters and loader is not None:
         loader()
-    return PLOTTERS[kind](result, which, **kw)
+    return plotters[kind](result, which, **kw)
