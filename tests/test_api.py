@@ -127,6 +127,11 @@ def test_one_kind_loaders_point_to_the_right_one(runs: dict[str, Path]) -> None:
     with pytest.raises(InputError, match=r"a climber result, .*load_climber_result"):
         tendrilsim.load_result(runs["climber"])
     assert load_sweep(EX / "sweep_robot_pole.toml").kind == "robot"
+    sweep_folder = runs["tendril"].parent / "sweep"
+    sweep_folder.mkdir()
+    (sweep_folder / "_sweep.json").write_text("{}")
+    with pytest.raises(InputError, match=r"a sweep folder, not a result: .*read_sweep"):
+        tendrilsim.load_result(sweep_folder)
 
 
 @pytest.mark.parametrize(

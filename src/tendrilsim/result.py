@@ -715,6 +715,11 @@ def load_result(directory: str | os.PathLike[str]) -> Result:
         lock = None  # a read-only or foreign folder: read it without the lock
     try:
         missing = [p.name for p in (npz, js) if not p.is_file()]
+        if missing and (d / "_sweep.json").is_file():
+            raise InputError(
+                f"{d}: a sweep folder, not a result: its table is tendrilsim.sweep.read_sweep "
+                "(or tendrilsim.load, which reads every kind); `tendrilsim render` draws its maps"
+            )
         if missing:
             raise InputError(
                 f"{d}: not a tendrilsim result folder (no {' and no '.join(missing)} in it)"
