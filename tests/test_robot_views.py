@@ -4,6 +4,7 @@ in the recorded pose."""
 
 from __future__ import annotations
 
+import json
 import math
 import re
 from pathlib import Path
@@ -62,7 +63,26 @@ def test_render_refuses_tendril_figures_for_a_robot(
 ) -> None:
     _, out = robot_run
     assert main(["render", str(out), "--which", "touch"]) == 2
-    assert "robot_history" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "--which: touch: not a figure of a robot result; it has the figures" in err
+    assert "the figures robot_history, robot_pose (or all)" in err
+
+
+def test_render_which_robot_pose_draws_that_figure_only(
+    robot_run: tuple[Path, Path], tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # the figure names the parser offers are the ones the messages offer
+    _, out = robot_run
+    fig = tmp_path / "fig"
+    assert main(["render", str(out), "--which", "robot_pose", "-o", str(fig), "--dpi", "40"]) == 0
+    assert sorted(p.name for p in fig.iterdir() if p.suffix == ".png") == ["robot_pose.png"]
+    case1 = tmp_path / "case1"
+    run = ["run", str(Path(__file__).resolve().parents[1] / "examples" / "paper_case1.toml")]
+    assert main([*run, "-o", str(case1), "--quiet"]) == 0
+    assert main(["render", str(case1), "--which", "robot_pose"]) == 2
+    assert "not a figure of a tendril result; it has the figures circumnutation" in (
+        capsys.readouterr().err
+    )
 
 
 def _axis_ranges(page: str) -> dict[str, tuple[float, float]]:
@@ -120,11 +140,17 @@ def test_export_writes_a_robot_mjcf_that_loads_in_the_recorded_pose(
             d.xmat[m.body(f"m{j}_upper").id].reshape(3, 3), F[2 * j + 1, :3, :3], atol=1e-12
         )
     assert abs(r.angle[-1, 0, 0]) > math.radians(1.0)  # a bent pose, not the straight one
-    # the scenario file too (its start), and URDF is refused for a robot
+    # the scenario file too (its start); and the result as URDF, its hinge angles beside it
     assert main(["export", str(f), "-o", str(tmp_path / "start.xml"), "--quiet"]) == 0
     mujoco.MjModel.from_xml_path(str(tmp_path / "start.xml"))
-    assert main(["export", str(f), "--format", "urdf", "-o", str(tmp_path / "r.urdf")]) == 2
-    assert not (tmp_path / "r.urdf").exists()
+    urdf_path = tmp_path / "r.urdf"
+    assert main(["export", str(out), "--at", "final", "-o", str(urdf_path), "--quiet"]) == 0
+    yourdfpy = pytest.importorskip("yourdfpy")
+    urdf = yourdfpy.URDF.load(str(urdf_path), build_scene_graph=True, load_meshes=False)
+    urdf.update_cfg(json.loads(urdf_path.with_name("r.joints.json").read_text())["joints"])
+    for j in range(r.n_modules):
+        T = urdf.get_transform(frame_to=f"m{j}_upper", frame_from="world")
+        assert np.allclose(T, F[2 * j + 1], atol=1e-12)
 
 
 def test_export_at_a_time_outside_the_run_is_refused(

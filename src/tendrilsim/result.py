@@ -5,42 +5,42 @@ A result folder holds two files that open without tendrilsim:
 ``result.npz``
     NumPy arrays, SI units (the ``units`` entry, a JSON string, names the unit of each array):
 
-    ==========================  ==========  ============================================
-    name                        shape       meaning
-    ==========================  ==========  ============================================
-    ``format_version``          ()          integer, :data:`FORMAT_VERSION`
-    ``time``                    (N,)        sample times, s
-    ``phase``                   (N,)        0 search, 1 coiling, 2 free coiling, 3 stopped
-    ``base_transform``          (N, 4, 4)   stem (base) pose in the world
-    ``fc_length``               (N,)        free-coiling length from the stem to the first
-                                            contact, m (the whole length before contact)
-    ``stem_position``           (N, 3)      m
-    ``tip_position``            (N, 3)      m
-    ``section_length``          (n,)        arc length of each section before free coiling, m
-    ``curvature``               (n,)        final curvature of each section, 1/m
-    ``phi``                     (n,)        bending-plane angle of each section, rad
-    ``bend_start``, ``bend_end``  (n,)        when each section started/ended bending, s
-                                            (NaN: never bent)
-    ``event_time``              (E,)        s
-    ``event_section``           (E,)        section index (-1: none)
-    ``event_point``             (E, 3)      m (NaN: none)
-    ``event_kind``              (E,)        string
-    ``final_clearance``         (n,)        each chord's clearance to the nearest shape in
-                                            the final state, m
-    ``search_law``              ()          the circumnutation law, a JSON string:
-                                            ``{"mode": "3d", "period": s, "cone_angle":
-                                            rad, "cone_growth": rad/period,
-                                            "start_azimuth": rad, "direction": +1 ccw /
-                                            -1 cw}`` (the fields of the mode's law class,
-                                            :mod:`tendrilsim.trajectory.circumnutation`)
-    ``growth``                  ()          growth while searching, a JSON string:
-                                            ``{"rate": m/s, "initial": m, "maximum": m}``
-    ``search_end``              ()          when the search stopped, s
-    ``base_after_search``       (4, 4)      stem pose from then until the free coiling
-    ``fc``                      (7,)        free coiling: sections that shorten, start
-                                            time (s), end time (s), pull distance (m),
-                                            pull direction (3, unit)
-    ==========================  ==========  ============================================
+    ==============================  ==========  ============================================
+    name                            shape       meaning
+    ==============================  ==========  ============================================
+    ``format_version``              ()          integer, :data:`FORMAT_VERSION`
+    ``time``                        (N,)        sample times, s
+    ``phase``                       (N,)        0 search, 1 coiling, 2 free coiling, 3 stopped
+    ``base_transform``              (N, 4, 4)   stem (base) pose in the world
+    ``fc_length``                   (N,)        free-coiling length from the stem to the first
+                                                contact, m (the whole length before contact)
+    ``stem_position``               (N, 3)      m
+    ``tip_position``                (N, 3)      m
+    ``section_length``              (n,)        arc length of each section before free coiling, m
+    ``curvature``                   (n,)        final curvature of each section, 1/m
+    ``phi``                         (n,)        bending-plane angle of each section, rad
+    ``bend_start``, ``bend_end``    (n,)        when each section started/ended bending, s
+                                                (NaN: never bent)
+    ``event_time``                  (E,)        s
+    ``event_section``               (E,)        section index (-1: none)
+    ``event_point``                 (E, 3)      m (NaN: none)
+    ``event_kind``                  (E,)        string
+    ``final_clearance``             (n,)        each chord's clearance to the nearest shape in
+                                                the final state, m
+    ``search_law``                  ()          the circumnutation law, a JSON string:
+                                                ``{"mode": "3d", "period": s, "cone_angle":
+                                                rad, "cone_growth": rad/period,
+                                                "start_azimuth": rad, "direction": +1 ccw /
+                                                -1 cw}`` (the fields of the mode's law class,
+                                                :mod:`tendrilsim.trajectory.circumnutation`)
+    ``growth``                      ()          growth while searching, a JSON string:
+                                                ``{"rate": m/s, "initial": m, "maximum": m}``
+    ``search_end``                  ()          when the search stopped, s
+    ``base_after_search``           (4, 4)      stem pose from then until the free coiling
+    ``fc``                          (7,)        free coiling: sections that shorten, start
+                                                time (s), end time (s), pull distance (m),
+                                                pull direction (3, unit)
+    ==============================  ==========  ============================================
 
     A section bends at a constant rate, so its curvature at time ``t`` is
     ``curvature * clip((t - bend_start) / (bend_end - bend_start), 0, 1)`` (0 before it bends);
@@ -71,7 +71,10 @@ from typing import Any, overload
 import numpy as np
 from numpy.typing import NDArray
 
+from tendrilsim import _plots
 from tendrilsim._json import dumps, jsonable
+from tendrilsim._repr import short_repr, time_span
+from tendrilsim._typing import Figure
 from tendrilsim.errors import InputError
 from tendrilsim.trajectory import ChainState, Cone3D, Growth, SearchLaw, Sweep2D, state_into
 
@@ -397,15 +400,39 @@ class Result:
         """World frames ``(n + 1, 4, 4)`` of the final state (from ``summary['final']``)."""
         return self.final_state().frames()
 
-    def plot(self, which: Any = "all", **kw: Any) -> dict[str, Any]:
-        """Draw the run's figures (matplotlib): see :func:`tendrilsim.viz.plot`.
+    def plot(self, which: str = "trajectory", **kw: Any) -> Figure:
+        """One of the run's figures (matplotlib), drawn by :mod:`tendrilsim.viz`.
 
-        ``which`` is ``"all"`` or figure names (``circumnutation``, ``touch``, ``coiling``,
-        ``free_coiling``, ``trajectory``, ``joint_angles``); returns ``{name: Figure}``.
+        Parameters
+        ----------
+        which : str
+            The figure: ``circumnutation``, ``touch``, ``coiling``, ``free_coiling``,
+            ``trajectory`` (the default: the tip's path in every phase) or ``joint_angles``;
+            those that apply to the run are :func:`tendrilsim.viz.available_figures`.
+        **kw
+            Passed to the figure function (``elev``, ``azim`` in degrees for the 3D ones).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+
+        Raises
+        ------
+        ValueError
+            For an unknown name, or a figure that does not apply to the run.
+
+        See Also
+        --------
+        tendrilsim.viz.plot : every figure at once, as ``{name: Figure}``.
         """
-        from tendrilsim import viz
+        return _plots.figure("tendril", self, which, **kw)
 
-        return viz.plot(self, which, **kw)
+    def __repr__(self) -> str:
+        return short_repr(
+            "Result", scenario=str(self.summary.get("scenario", "")), outcome=self.outcome,
+            sections=self.n_sections, samples=int(self.time.shape[0]),
+            time=time_span(self.time), events=len(self.events),
+        )  # fmt: skip
 
     # ---------------------------------------------------------------------------------------------
     def arrays(self) -> dict[str, Any]:
@@ -690,6 +717,11 @@ def load_result(directory: str | os.PathLike[str]) -> Result:
         lock = None  # a read-only or foreign folder: read it without the lock
     try:
         missing = [p.name for p in (npz, js) if not p.is_file()]
+        if missing and (d / "_sweep.json").is_file():
+            raise InputError(
+                f"{d}: a sweep folder, not a result: its table is tendrilsim.sweep.read_sweep "
+                "(or tendrilsim.load, which reads every kind); `tendrilsim render` draws its maps"
+            )
         if missing:
             raise InputError(
                 f"{d}: not a tendrilsim result folder (no {' and no '.join(missing)} in it)"
@@ -706,7 +738,14 @@ def load_result(directory: str | os.PathLike[str]) -> Result:
         if summary.get("kind") == "climber":
             raise InputError(
                 f"{d}: a climber result, not a tendril's: `tendrilsim render` draws it, "
-                "`tendrilsim view` shows it; in Python, tendrilsim.climber.load_climber_result"
+                "`tendrilsim view` shows it; in Python, tendrilsim.climber.load_climber_result (or "
+                "tendrilsim.load, which reads every kind)"
+            )
+        if summary.get("kind") == "robot":
+            raise InputError(
+                f"{d}: a robot result, not a tendril's: `tendrilsim render` draws it, "
+                "`tendrilsim view` shows it; in Python, tendrilsim.robot.load_robot_result (or "
+                "tendrilsim.load, which reads every kind)"
             )
         data = _read_arrays(npz)
     finally:

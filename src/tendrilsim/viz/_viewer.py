@@ -13,17 +13,15 @@ from __future__ import annotations
 import html
 import os
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from tendrilsim.result import Result
 from tendrilsim.viz import _scene as S
 from tendrilsim.viz import _style as C
 from tendrilsim.viz import _viewer_core as core
-
-if TYPE_CHECKING:
-    from tendrilsim.result import Result
 
 __all__ = ["viewer_html", "viewer_page", "write_viewer"]
 
