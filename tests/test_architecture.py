@@ -179,7 +179,8 @@ FLOORS: list[tuple[int, tuple[str, ...]]] = [
     (3, ("tendrilsim.behaviour.", "tendrilsim.behaviour")),  # all but the simulator
     (4, ("tendrilsim.scenario", "tendrilsim.result", "tendrilsim.summary")),
     (5, ("tendrilsim.behaviour.simulator", "tendrilsim.climber")),
-    (6, ("tendrilsim.viz", "tendrilsim.export", "tendrilsim.sweep", "tendrilsim._cli",
+    (6, ("tendrilsim.viz", "tendrilsim.export", "tendrilsim.sweep", "tendrilsim.optimize",
+         "tendrilsim._cli",
          "tendrilsim.cli", "tendrilsim.__main__", "tendrilsim")),
 ]  # fmt: skip
 

@@ -35,6 +35,7 @@ _SUBMODULES = {
         "scenario",
         "result",
         "sweep",
+        "optimize",
     )
     if importlib.util.find_spec(f"tendrilsim.{name}") is not None
 }

@@ -3,8 +3,8 @@
 Scenario ``i`` is a pure function of the sweep and ``i``, so that any range of indices can be
 made on its own (the engine sends ranges to the workers, and a resumed sweep makes only the
 missing ones). Grid order is C order over the axes as listed: the last axis varies fastest.
-Random and Latin-hypercube designs are seeded; their values are drawn once for the whole design
-(``numpy.random.default_rng(seed)``).
+Random, Latin-hypercube and Sobol' designs are seeded; their values are drawn once for the whole
+design (:func:`unit_samples`: numpy's generator and :mod:`scipy.stats.qmc`).
 """
 
 from __future__ import annotations
@@ -19,7 +19,32 @@ from numpy.typing import NDArray
 
 from tendrilsim.sweep._spec import Axis, FieldPath, Sweep
 
-__all__ = ["Design", "Row"]
+__all__ = ["Design", "Row", "unit_samples"]
+
+
+def unit_samples(method: str, n: int, d: int, seed: int | None) -> NDArray[np.float64]:
+    """``n`` points of the unit cube ``[0, 1)^d`` from a seeded generator, shape (n, d).
+
+    ``"random"``: independent uniform draws (``numpy.random.default_rng(seed)``); ``"lhs"``: a
+    Latin hypercube (:class:`scipy.stats.qmc.LatinHypercube`: on every axis each of the ``n``
+    equal strata holds one point); ``"sobol"``: a scrambled Sobol' sequence
+    (:class:`scipy.stats.qmc.Sobol`; its balance holds for ``n`` a power of two). The same
+    seed gives the same points on every run.
+    """
+    import warnings
+
+    from scipy.stats import qmc
+
+    rng = np.random.default_rng(seed)
+    if method == "random":
+        return rng.random((n, d))
+    if method == "lhs":
+        return np.asarray(qmc.LatinHypercube(d=d, rng=rng).random(n), dtype=np.float64)
+    if method == "sobol":
+        with warnings.catch_warnings():  # n not a power of two: scipy warns of the balance
+            warnings.simplefilter("ignore", UserWarning)
+            return np.asarray(qmc.Sobol(d=d, scramble=True, rng=rng).random(n), dtype=np.float64)
+    raise ValueError(f"unknown sampling method {method!r}")
 
 
 @dataclass(frozen=True)
@@ -53,17 +78,9 @@ class Design:
 
     @cached_property
     def _unit_samples(self) -> NDArray[np.float64]:
-        """(count, axes) numbers in [0, 1) of a random or Latin-hypercube design."""
+        """(count, axes) numbers in [0, 1) of a random, Latin-hypercube or Sobol design."""
         sw = self.sweep
-        rng = np.random.default_rng(sw.seed)
-        n, d = sw.count, len(sw.axes)
-        if sw.method == "random":
-            return rng.random((n, d))
-        # Latin hypercube: on each axis, one sample in each of the n equal strata, in random order
-        u = np.empty((n, d))
-        for j in range(d):
-            u[:, j] = (rng.permutation(n) + rng.random(n)) / n
-        return u
+        return unit_samples(sw.method, sw.count, len(sw.axes), sw.seed)
 
     def _sampled(self, axis: Axis, u: float) -> tuple[Any, Any]:
         """(SI value, value as written) at the unit sample ``u`` of a sampled axis."""
@@ -83,9 +100,6 @@ class Design:
         sw = self.sweep
         if not 0 <= i < sw.count:
             raise IndexError(f"scenario {i} is not in 0..{sw.count - 1}")
-        columns: dict[str, Any] = {}
-        overrides: list[tuple[FieldPath | None, Any]] = []
-        named: dict[str, float] = {}
         if sw.method == "grid":
             if sw.zip:
                 picks = [i] * len(sw.axes)
@@ -97,8 +111,23 @@ class Design:
                 picks.reverse()
             chosen = [(a.si[k], a.values[k]) for a, k in zip(sw.axes, picks, strict=True)]
         else:
-            u = self._unit_samples[i]
-            chosen = [self._sampled(a, float(u[j])) for j, a in enumerate(sw.axes)]
+            return self.row_at(i, self._unit_samples[i])
+        return self._row(i, chosen)
+
+    def row_at(self, index: int, u: Any) -> Row:
+        """The row at the point ``u`` of the unit cube (one number in [0, 1] per axis, in the
+        axes' order; 1 is the upper end): what an optimiser working in the unit cube asks."""
+        sw = self.sweep
+        if len(u) != len(sw.axes):
+            raise ValueError(f"{len(u)} coordinates for {len(sw.axes)} axes")
+        chosen = [self._sampled(a, min(max(float(u[j]), 0.0), 1.0)) for j, a in enumerate(sw.axes)]
+        return self._row(index, chosen)
+
+    def _row(self, i: int, chosen: list[tuple[Any, Any]]) -> Row:
+        sw = self.sweep
+        columns: dict[str, Any] = {}
+        overrides: list[tuple[FieldPath | None, Any]] = []
+        named: dict[str, float] = {}
         for a, (si, written) in zip(sw.axes, chosen, strict=True):
             columns[a.column] = si
             if a.field is not None:

@@ -71,6 +71,10 @@ ROBOT_COLUMNS: dict[str, tuple[tuple[tuple[str, ...], ...], str]] = {
     "underpowered_module": ((("underpowered", "module"),), ""),
     "torque_deficit": ((("underpowered", "short_by"),), "N*m"),
     "duration": ((("duration",),), "s"),
+    "mass": ((("mass",),), "kg"),
+    "allowed_stress": ((("totals", "allowed_stress"),), "Pa"),
+    "temperature_limit": ((("totals", "temperature_limit"),), "K"),
+    "hold_force": ((("grasp", "hold_force"),), "N"),
 }
 ROBOT_UNITS = {c: u for c, (_, u) in ROBOT_COLUMNS.items()}
 #: the module and the missing torque in an ``underpowered`` reason (robot/_result.py)
@@ -257,7 +261,7 @@ def robot_result_row(summary: dict[str, Any]) -> dict[str, Any]:
     # totals a summary does not give: the extreme of its per-module values
     picks = (
         ("peak_temperature", max), ("torque_margin", min), ("peak_spring_stress", max),
-        ("peak_contact_force", max),
+        ("peak_contact_force", max), ("allowed_stress", min),
     )  # fmt: skip
     for col, pick in picks:
         if math.isnan(row[col]):

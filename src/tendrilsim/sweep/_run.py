@@ -223,6 +223,8 @@ def run_robot_one(
         else:
             try:
                 row = robot_result_row(simulate_robot(sc).summary)
+                if math.isnan(row["temperature_limit"]):
+                    row["temperature_limit"] = temperature_limit(sc)
             except InputError as exc:  # e.g. a chain that starts inside the support
                 row = robot_failed("; ".join(exc.problems))
             except Exception as exc:  # a simulator failure must not lose the rest of the sweep
@@ -231,6 +233,19 @@ def run_robot_one(
                 )
     row["run_time"] = time.perf_counter() - t0
     return row
+
+
+def temperature_limit(sc: Any) -> float:
+    """The lowest documented safe temperature of a robot scenario's spring alloys, K (NaN if
+    none of them documents one, or the actuators are ideal)."""
+    limits = []
+    for m in sc.robot.modules:
+        act = m.actuator
+        wire = getattr(act, "wire", None) if getattr(act, "model", "sma") == "sma" else None
+        t = getattr(getattr(wire, "material", None), "max_temperature", None)
+        if t is not None:
+            limits.append(float(t))
+    return min(limits) if limits else math.nan
 
 
 def run_one(

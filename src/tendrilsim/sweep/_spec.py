@@ -156,7 +156,7 @@ class Sweep:
     prepared: dict[str, Any]
     axes: tuple[Axis, ...]
     derived: tuple[Derived, ...]
-    method: Literal["grid", "random", "lhs"]
+    method: Literal["grid", "random", "lhs", "sobol"]
     zip: bool
     count: int
     seed: int | None
@@ -603,9 +603,9 @@ def sweep_from_dict(data: dict[str, Any], source: str, base_dir: Path, text: str
         raise InputError(f"{source}: design: expected a table [design]")
     _only(design, _DESIGN, f"{source}: design")
     method = design.get("method", "grid")
-    if method not in ("grid", "random", "lhs"):
+    if method not in ("grid", "random", "lhs", "sobol"):
         raise InputError(
-            f"{source}: design.method: expected 'grid', 'random' or 'lhs', got {method!r}"
+            f"{source}: design.method: expected 'grid', 'random', 'lhs' or 'sobol', got {method!r}"
         )
     zipped = design.get("zip", False)
     if not isinstance(zipped, bool):

@@ -1,0 +1,384 @@
+"""The optimisation loop: pymoo's NSGA-II/III asks, the sweep engine's Dask workers evaluate.
+
+Each generation's designs (points of the unit cube, one coordinate per variable) become rows
+exactly as a sampled sweep's (:meth:`tendrilsim.sweep.Design.row_at`), times every scene, and
+run on the sweep's Dask cluster (:func:`tendrilsim.sweep._run.run_batch`, local processes by
+default). A generation is stored as one Parquet chunk of the sweep storage when it has run, so
+the folder reads as one table of every run.
+
+Resuming is a replay: the algorithm is seeded and deterministic, so it is run again from the
+start, and a generation whose chunk is stored is read back instead of evaluated (its stored
+unit-cube points must be the ones asked, bit for bit, or the folder is refused). A run killed
+at any moment (Ctrl-C, ``kill -9``) therefore continues to the same designs as one that was not.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from tendrilsim.errors import InputError
+from tendrilsim.optimize._spec import OptimizeSpec, load_optimize
+from tendrilsim.sweep._design import Design, Row, unit_samples
+from tendrilsim.sweep._run import Rows, result_columns, run_batch
+
+__all__ = ["OptimizeResult", "evaluate_generation", "margins", "run_optimize"]
+
+#: the margin of a run that has no value for a constraint (invalid, or the quantity not
+#: reported): as far from feasible as a bound missed by its own size
+MISSING = 1.0
+#: a finite stand-in for an objective that has no value (the design is infeasible anyway)
+NO_VALUE = 1e30
+INSTALL_HINT = "pip install 'tendrilsim[optimize]'"
+
+
+@dataclass
+class OptimizeResult:
+    """What :func:`run_optimize` returns.
+
+    Attributes
+    ----------
+    runs : pandas.DataFrame
+        Every run (design x scene): variables in SI, scene columns, results, ``generation``,
+        ``design``, ``scene_index``, ``scenario``.
+    designs : pandas.DataFrame
+        One row per design: variables, the worst value over the scenes of each objective and
+        constrained column, each constraint's margin (``margin.<i>``; <= 0 holds), ``feasible``.
+    front : pandas.DataFrame
+        The feasible designs no other feasible design dominates (empty if none is feasible).
+    summary : dict
+        What ``_optimize.json`` holds (counts, the best designs, the binding constraint).
+    out : Path or None
+        The folder.
+    """
+
+    runs: Any
+    designs: Any
+    front: Any
+    summary: dict[str, Any]
+    out: Path | None = None
+    files: list[Path] = field(default_factory=list)
+
+
+def require_optimizer() -> None:
+    """InputError naming the extra if pymoo (or the sweep engine) is missing."""
+    from tendrilsim.sweep._engine import require_engine
+
+    require_engine()
+    try:
+        import pymoo  # noqa: F401
+    except ImportError:
+        raise InputError(
+            f"optimisation needs pymoo, which is not installed; install it with: {INSTALL_HINT}"
+        ) from None
+
+
+def _algorithm(spec: OptimizeSpec) -> Any:
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.algorithms.moo.nsga3 import NSGA3
+    from pymoo.core.population import Population
+    from pymoo.util.ref_dirs import get_reference_directions
+
+    d = len(spec.design.axes)
+    x0 = unit_samples(spec.initial, spec.population, d, spec.seed)
+    sampling = Population.new("X", x0)
+    if spec.algorithm == "nsga3":
+        m = len(spec.objectives)
+        parts = max(1, round(spec.population ** (1 / max(1, m - 1))) - 1) if m > 1 else 1
+        ref = get_reference_directions("das-dennis", m, n_partitions=parts)
+        return NSGA3(ref_dirs=ref, pop_size=spec.population, sampling=sampling)
+    return NSGA2(pop_size=spec.population, sampling=sampling)
+
+
+def _problem(spec: OptimizeSpec) -> Any:
+    from pymoo.core.problem import Problem
+
+    d = len(spec.design.axes)
+    return Problem(
+        n_var=d, n_obj=len(spec.objectives), n_ieq_constr=len(spec.constraints) + 1,
+        xl=np.zeros(d), xu=np.ones(d),
+    )  # fmt: skip
+
+
+def design_rows(spec: OptimizeSpec, X: NDArray[np.float64], start: int) -> list[Row]:
+    """The runs of the designs ``X`` (unit cube, (n, d)): design-major, then scene; indices
+    from ``start``."""
+    design = Design(spec.design)
+    scenes = [Row(0, {}, [])] if spec.scenes is None else Design(spec.scenes).rows(
+        0, spec.scenes.count
+    )
+    out = []
+    k = start
+    for x in X:
+        dr = design.row_at(k, x)
+        for sr in scenes:
+            out.append(Row(k, {**dr.columns, **sr.columns}, [*dr.overrides, *sr.overrides]))
+            k += 1
+    return out
+
+
+def margins(spec: OptimizeSpec, runs: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """(F, G) of the designs of ``runs`` (a table of n x scenes rows, design-major).
+
+    F (n, objectives): each objective's worst value over the scenes, as pymoo minimises it
+    (negated for ``maximize``; :data:`NO_VALUE` where a scene has none). G (n, constraints + 1):
+    each constraint's relative margin, worst over the scenes (<= 0 holds: ``(value - max) /
+    |max|``, ``(min - value) / |min|``, 0 or 1 for an outcome), then 0 if every run is valid
+    and has every objective, else 1.
+    """
+    k = spec.n_scenes
+    n = len(runs) // k
+    F = np.empty((n, len(spec.objectives)))
+    G = np.empty((n, len(spec.constraints) + 1))
+    err = runs["error"].notna().to_numpy().reshape(n, k)
+    for j, o in enumerate(spec.objectives):
+        v = runs[o.column].to_numpy(dtype=float).reshape(n, k)
+        worst = v.max(axis=1) if o.sense == "minimize" else v.min(axis=1)
+        worst = np.where(np.isnan(v).any(axis=1), np.nan, worst)
+        F[:, j] = np.where(np.isnan(worst), NO_VALUE, worst if o.sense == "minimize" else -worst)
+    for j, c in enumerate(spec.constraints):
+        if c.kind == "in":
+            vals = runs[c.column].to_numpy(dtype=object).reshape(n, k)
+            g = np.array([[0.0 if v in c.allowed else 1.0 for v in row] for row in vals])
+        else:
+            v = runs[c.column].to_numpy(dtype=float).reshape(n, k)
+            if c.limit_column is not None:
+                lim = runs[c.limit_column].to_numpy(dtype=float).reshape(n, k)
+                scale = np.where(np.isfinite(lim) & (lim != 0), np.abs(lim), 1.0)
+            else:
+                lim = np.full_like(v, float(c.limit))  # type: ignore[arg-type]
+                scale = np.full_like(v, c.scale)
+            with np.errstate(invalid="ignore"):
+                g = (v - lim) / scale if c.kind == "max" else (lim - v) / scale
+            g = np.where(np.isnan(g), MISSING, g)
+        G[:, j] = g.max(axis=1)
+    undefined = err.any(axis=1) | (F >= NO_VALUE).any(axis=1)
+    G[:, -1] = undefined.astype(float)
+    return F, G
+
+
+def evaluate_generation(
+    cl: Any, prepared: Any, rows: list[Row], threads: int, version: str, results: tuple[str, ...]
+) -> dict[str, list[Any]]:
+    """Run ``rows`` on the cluster, a few tasks per worker thread; the result columns in the
+    rows' order."""
+    from distributed import wait
+
+    per = max(1, math.ceil(len(rows) / (4 * threads)))
+    futs = []
+    for a in range(0, len(rows), per):
+        chunk = rows[a : a + per]
+        futs.append(
+            cl.submit(
+                run_batch, prepared, Rows([(r.index, r.overrides) for r in chunk]), version,
+                pure=False,
+            )
+        )  # fmt: skip
+    try:
+        wait(futs)
+        parts = [f.result() for f in futs]
+    except BaseException:
+        for f in futs:
+            f.cancel()
+        raise
+    out: dict[str, list[Any]] = {c: [] for c in ("scenario", *results)}
+    for p in parts:
+        for c in out:
+            out[c].extend(p[c])
+    return out
+
+
+def _schema(spec: OptimizeSpec) -> Any:
+    import pyarrow as pa
+
+    from tendrilsim.sweep._store import manifest_for, schema_for
+
+    man = manifest_for(spec.store_sweep())
+    base = schema_for(man)
+    fields = [base.field(a.column) for a in spec.design.axes]
+    if spec.scenes is not None:
+        sman = manifest_for(spec.scenes)
+        sbase = schema_for(sman)
+        fields += [sbase.field(a.column) for a in spec.scenes.axes]
+    fields += [pa.field(f"unit.{a.column}", pa.float64()) for a in spec.design.axes]
+    fields += [base.field(c) for c in result_columns(spec.design.prepared)]
+    fields += [
+        pa.field("generation", pa.int64()), pa.field("design", pa.int64()),
+        pa.field("scene_index", pa.int64()), pa.field("scenario", pa.int64()),
+    ]  # fmt: skip
+    return pa.schema(fields, metadata=base.metadata)
+
+
+def _table(
+    spec: OptimizeSpec, schema: Any, rows: list[Row], X: Any, res: dict[str, list[Any]],
+    generation: int, first_design: int,
+) -> Any:
+    import pyarrow as pa
+
+    k = spec.n_scenes
+    cols: dict[str, list[Any]] = {name: [] for name in schema.names}
+    for i, r in enumerate(rows):
+        for c, v in r.columns.items():
+            cols[c].append(v)
+        for j, a in enumerate(spec.design.axes):
+            cols[f"unit.{a.column}"].append(float(X[i // k, j]))
+        cols["generation"].append(generation)
+        cols["design"].append(first_design + i // k)
+        cols["scene_index"].append(i % k)
+    for c, vals in res.items():
+        cols[c] = [None if (isinstance(v, float) and v != v) else v for v in vals]
+    return pa.Table.from_pydict(cols, schema=schema)
+
+
+def run_optimize(
+    spec: OptimizeSpec | str | Path,
+    out: str | Path | None = None,
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    client: Any = None,
+    progress: Callable[[int, int], None] | None = None,
+    figures: bool = True,
+    best: int = 5,
+) -> OptimizeResult:
+    """Search the design space of an optimisation file; return the runs, designs and front.
+
+    Parameters
+    ----------
+    spec : OptimizeSpec or path
+        An optimisation file (``docs/design.md``, Optimisation) or :func:`load_optimize`'s.
+    out : path, optional
+        The folder: every generation is stored there as a Parquet chunk of the sweep storage
+        when it has run; running the same file into it again continues after a crash,
+        ``kill -9`` or Ctrl-C to the same designs. Without it nothing is stored.
+    workers, scheduler, client
+        The Dask cluster, as for :func:`tendrilsim.sweep` (local processes by default).
+    progress : callable, optional
+        ``progress(runs_done, budget)`` after every generation.
+    figures : bool
+        Draw the figures into ``OUT/_figures`` (the front, objectives against variables,
+        constraint margins).
+    best : int
+        How many of the best feasible designs to write as scenario files.
+
+    Returns
+    -------
+    OptimizeResult
+
+    Raises
+    ------
+    InputError
+        Invalid file, folder or options (before any run).
+    tendrilsim.sweep.SweepError
+        The cluster failed (stored generations are kept).
+    KeyboardInterrupt
+        On Ctrl-C, after the cluster is closed (stored generations are kept).
+    """
+    from tendrilsim.sweep._engine import (
+        SweepError,
+        _close,
+        _start,
+        _warm,
+        start_fork_server,
+    )
+
+    if workers is not None and not (isinstance(workers, int) and 1 <= workers <= 1024):
+        raise InputError(f"--workers: must be a whole number in 1..1024, got {workers!r}")
+    if workers is not None and (scheduler is not None or client is not None):
+        raise InputError("--workers is for the local cluster; an existing cluster has its own")
+    sp = spec if isinstance(spec, OptimizeSpec) else load_optimize(spec)
+    if scheduler is None and client is None:
+        start_fork_server()
+    require_optimizer()
+    import pandas as pd
+    import pyarrow.parquet as pq
+
+    from tendrilsim import __version__
+    from tendrilsim.sweep._store import SweepStore
+
+    store = SweepStore.open(out, sp.store_sweep()) if out is not None else None
+    schema = _schema(sp)
+    results = result_columns(sp.design.prepared)
+    tables: list[Any] = []
+    stored = {a: b for a, b in store.done_ranges()} if store is not None else {}
+    problem = _problem(sp)
+    algo = _algorithm(sp)
+    algo.setup(problem, termination=("n_gen", sp.generations), seed=sp.seed, verbose=False)
+    cl = cluster = None
+    threads = 1
+    prepared = None
+    own_client = client is None
+    done = 0
+    k = sp.n_scenes
+    try:
+        gen = 0
+        start = 0
+        n_design = 0
+        while algo.has_next():
+            pop = algo.ask()
+            X = np.asarray(pop.get("X"), dtype=float)
+            rows = design_rows(sp, X, start)
+            stop = start + len(rows)
+            table = None
+            if store is not None and stored.get(start) == stop:
+                path = store.root / f"part-{start:012d}-{stop:012d}.parquet"
+                table = pq.read_table(path, schema=schema)
+                got = np.column_stack(
+                    [table.column(f"unit.{a.column}").to_numpy() for a in sp.design.axes]
+                )[::k]
+                if got.shape != X.shape or not np.array_equal(got, X):
+                    raise InputError(
+                        f"-o {store.root}: generation {gen} stored there is not the one this "
+                        "file's optimiser asks for (another pymoo version, or the folder was "
+                        "changed); start in a new folder"
+                    )
+            elif start in stored:
+                raise InputError(f"-o {store.root}: chunk at run {start} does not match")  # type: ignore[union-attr]
+            else:
+                if cl is None:
+                    cl, cluster, threads = _start(workers, scheduler, client)
+                    _warm(cl, sp.design)
+                    prepared = cl.scatter(sp.design.prepared, broadcast=True, hash=False)
+                try:
+                    res = evaluate_generation(cl, prepared, rows, threads, __version__, results)
+                except (KeyboardInterrupt, InputError):
+                    raise
+                except Exception as exc:
+                    raise SweepError(
+                        f"generation {gen} failed on the cluster ({type(exc).__name__}: {exc});"
+                        " the generations already stored are kept, run again to continue"
+                    ) from exc
+                if res["scenario"] != [r.index for r in rows]:  # pragma: no cover
+                    raise SweepError(f"generation {gen}: the workers returned other rows")
+                table = _table(sp, schema, rows, X, res, gen, n_design)
+                if store is not None:
+                    store.write_chunk(start, stop, table)
+            tables.append(table)
+            F, G = margins(sp, table.to_pandas())
+            pop.set("F", F, "G", G)
+            algo.tell(infills=pop)
+            done = stop
+            if progress is not None:
+                progress(done, sp.budget)
+            start = stop
+            n_design += len(X)
+            gen += 1
+    finally:
+        if cl is not None:
+            _close(cl, cluster, own_client)
+        if store is not None:
+            store.close()
+    import pyarrow as pa
+
+    runs = pa.concat_tables(tables).to_pandas() if tables else schema.empty_table().to_pandas()
+    assert isinstance(runs, pd.DataFrame)
+    from tendrilsim.optimize._report import report
+
+    return report(sp, runs, store.root if store is not None else None, figures, best)
+
