@@ -34,6 +34,7 @@ COMMANDS: dict[str, str] = {
     "export": "export",
     "sweep": "sweep",
     "sweep-plot": "sweep",
+    "optimize": "optimize",
 }
 
 

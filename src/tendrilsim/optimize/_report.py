@@ -53,9 +53,7 @@ def _designs(spec: OptimizeSpec, runs: Any) -> Any:
                 out[c.column] = worst
         else:
             vals = runs[c.column].to_numpy(dtype=object).reshape(n, k)
-            out[f"{c.column}.all"] = [
-                ",".join(sorted({str(x) for x in row})) for row in vals
-            ]
+            out[f"{c.column}.all"] = [",".join(sorted({str(x) for x in row})) for row in vals]
         out[f"margin.{j}"] = G[:, j]
     out["valid"] = G[:, -1] <= 0
     out["violation"] = np.clip(G, 0, None).sum(axis=1)
@@ -82,7 +80,9 @@ def _front(spec: OptimizeSpec, designs: Any) -> Any:
     front = feas.iloc[np.sort(idx)]
     keys = [a.column for a in spec.design.axes]
     front = front.drop_duplicates(subset=keys)
-    return front.sort_values(spec.objectives[0].column, ascending=spec.objectives[0].sense == "minimize")
+    return front.sort_values(
+        spec.objectives[0].column, ascending=spec.objectives[0].sense == "minimize"
+    )
 
 
 def binding(spec: OptimizeSpec, designs: Any, runs: Any) -> dict[str, Any] | None:
@@ -147,7 +147,9 @@ def _toml_value(v: Any) -> str:
     if isinstance(v, (list, tuple)):
         return "[" + ", ".join(_toml_value(x) for x in v) + "]"
     if isinstance(v, dict):
-        return "{" + ", ".join(f"{json.dumps(str(a))} = {_toml_value(b)}" for a, b in v.items()) + "}"
+        return (
+            "{" + ", ".join(f"{json.dumps(str(a))} = {_toml_value(b)}" for a, b in v.items()) + "}"
+        )
     raise TypeError(f"cannot write {v!r} as TOML")
 
 
@@ -210,9 +212,7 @@ def _write(path: Path, data: bytes) -> None:
     _atomic_write(path, data)
 
 
-def report(
-    spec: OptimizeSpec, runs: Any, out: Path | None, figures: bool, best: int
-) -> Any:
+def report(spec: OptimizeSpec, runs: Any, out: Path | None, figures: bool, best: int) -> Any:
     """Build the :class:`OptimizeResult`, and with ``out`` write the files."""
     from tendrilsim import __version__
     from tendrilsim.optimize._run import OptimizeResult
@@ -228,9 +228,11 @@ def report(
         "kind": spec.kind,
         "runs": len(runs),
         "designs": len(designs),
-        "distinct_designs": int(
+        "distinct_designs": (
             len(designs.drop_duplicates(subset=[a.column for a in spec.design.axes]))
-        ) if len(designs) else 0,
+            if len(designs)
+            else 0
+        ),
         "feasible": n_feas,
         "front": len(front),
         "objectives": [o.label for o in spec.objectives],
@@ -241,7 +243,7 @@ def report(
     keys = [a.column for a in spec.design.axes]
     files: list[Path] = []
     chosen = front.head(best) if len(front) else front
-    for i, (_, r) in enumerate(chosen.iterrows()):
+    for _, r in chosen.iterrows():
         item = {c: _plain(r[c]) for c in ["design", *keys, *[o.column for o in spec.objectives]]}
         summary["best"].append(item)
     if out is not None:
@@ -259,10 +261,17 @@ def report(
             old.unlink()
         design_rows = runs.drop_duplicates("design").set_index("design")
         for i, item in enumerate(summary["best"]):
-            u = [float(design_rows.loc[item["design"], f"unit.{a.column}"]) for a in spec.design.axes]
+            u = [
+                float(design_rows.loc[item["design"], f"unit.{a.column}"]) for a in spec.design.axes
+            ]
             raw = scenario_of(spec, u)
-            vals = ", ".join(f"{k_} = {item[k_]:.6g}" if isinstance(item[k_], float) else f"{k_} = {item[k_]}" for k_ in keys)
-            objs = ", ".join(f"{o.column} = {item[o.column]:.6g} {o.unit}".rstrip() for o in spec.objectives)
+            vals = ", ".join(
+                f"{k_} = {item[k_]:.6g}" if isinstance(item[k_], float) else f"{k_} = {item[k_]}"
+                for k_ in keys
+            )
+            objs = ", ".join(
+                f"{o.column} = {item[o.column]:.6g} {o.unit}".rstrip() for o in spec.objectives
+            )
             header = (
                 f"design {item['design']} of {spec.name} (tendrilsim optimize {spec.source})\n"
                 f"{vals} (SI)\n{objs}" + (" (worst over the scenes)" if spec.scenes else "")
@@ -278,7 +287,9 @@ def report(
             from tendrilsim.optimize._figures import save_figures
 
             files += save_figures(spec, designs, front, out / "_figures")
-    return OptimizeResult(runs=runs, designs=designs, front=front, summary=summary, out=out, files=files)
+    return OptimizeResult(
+        runs=runs, designs=designs, front=front, summary=summary, out=out, files=files
+    )
 
 
 def _plain(v: Any) -> Any:
@@ -297,18 +308,26 @@ def describe(summary: dict[str, Any]) -> list[str]:
         f"({summary['distinct_designs']:,} distinct), {summary['feasible']:,} feasible",
     ]
     if summary["front"]:
-        lines.append(f"front         {summary['front']} designs ({'; '.join(summary['objectives'])})")
+        lines.append(
+            f"front         {summary['front']} designs ({'; '.join(summary['objectives'])})"
+        )
         for b in summary["best"]:
             vals = ", ".join(
                 f"{k} = {v:.4g}" if isinstance(v, float) else f"{k} = {v}"
                 for k, v in b.items() if k not in ("design", "scenario_file")
             )  # fmt: skip
-            lines.append(f"  design {b['design']}: {vals}" + (f"  -> {b['scenario_file']}" if "scenario_file" in b else ""))
+            lines.append(
+                f"  design {b['design']}: {vals}"
+                + (f"  -> {b['scenario_file']}" if "scenario_file" in b else "")
+            )
     else:
         bind = summary.get("binding")
         lines.append("feasible      none")
         if bind:
-            lines.append(f"binding       {bind['binding']} (at design {bind['design']}, the nearest to feasible)")
+            lines.append(
+                f"binding       {bind['binding']} (at design {bind['design']}, the nearest "
+                "to feasible)"
+            )
             for it in bind["violated"]:
                 if it.get("by") is not None:
                     lines.append(

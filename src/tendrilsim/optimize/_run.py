@@ -110,8 +110,8 @@ def design_rows(spec: OptimizeSpec, X: NDArray[np.float64], start: int) -> list[
     """The runs of the designs ``X`` (unit cube, (n, d)): design-major, then scene; indices
     from ``start``."""
     design = Design(spec.design)
-    scenes = [Row(0, {}, [])] if spec.scenes is None else Design(spec.scenes).rows(
-        0, spec.scenes.count
+    scenes = (
+        [Row(0, {}, [])] if spec.scenes is None else Design(spec.scenes).rows(0, spec.scenes.count)
     )
     out = []
     k = start
@@ -216,8 +216,13 @@ def _schema(spec: OptimizeSpec) -> Any:
 
 
 def _table(
-    spec: OptimizeSpec, schema: Any, rows: list[Row], X: Any, res: dict[str, list[Any]],
-    generation: int, first_design: int,
+    spec: OptimizeSpec,
+    schema: Any,
+    rows: list[Row],
+    X: Any,
+    res: dict[str, list[Any]],
+    generation: int,
+    first_design: int,
 ) -> Any:
     import pyarrow as pa
 
@@ -381,4 +386,3 @@ def run_optimize(
     from tendrilsim.optimize._report import report
 
     return report(sp, runs, store.root if store is not None else None, figures, best)
-

@@ -243,8 +243,13 @@ def _constraint(i: int, spec: Any, units: dict[str, str], robot: bool, source: s
     unit = units[col]
     if col == "outcome" or kind == "in":
         words = spec[kind]
-        if col != "outcome" or kind != "in":
+        if col != "outcome":
             raise InputError(f"{where}: a set of words (in = [...]) is for outcome only")
+        if kind != "in":
+            raise InputError(
+                f"{where}: outcome is a word; give the outcomes allowed, in = ['grasped'], "
+                f"not {kind} = {words!r}"
+            )
         if not isinstance(words, list) or not words or not all(isinstance(w, str) for w in words):
             raise InputError(f"{where}: in: expected a list of outcomes, got {words!r}")
         from tendrilsim.robot import OUTCOMES as ROBOT_OUTCOMES
@@ -268,7 +273,8 @@ def _constraint(i: int, spec: Any, units: dict[str, str], robot: bool, source: s
         return Constraint(col, "max", None, lc, (), unit, f"{col} <= the material's {lc}")
     lim = _limit(value, col, unit, f"{where}: {kind}")
     op = "<=" if kind == "max" else ">="
-    return Constraint(col, kind, lim, None, (), unit, f"{col} {op} {lim:.4g} {unit}".rstrip())
+    bound: Literal["min", "max"] = "max" if kind == "max" else "min"
+    return Constraint(col, bound, lim, None, (), unit, f"{col} {op} {lim:.4g} {unit}".rstrip())
 
 
 def _outcomes(robot: bool, robot_outcomes: Any) -> set[str]:
@@ -277,7 +283,9 @@ def _outcomes(robot: bool, robot_outcomes: Any) -> set[str]:
     return set()  # tendril and climber outcomes are checked by the runs themselves
 
 
-def optimize_from_dict(data: dict[str, Any], source: str, base_dir: Path, text: str = "") -> OptimizeSpec:
+def optimize_from_dict(
+    data: dict[str, Any], source: str, base_dir: Path, text: str = ""
+) -> OptimizeSpec:
     """Validate a parsed optimisation file (see :func:`load_optimize`)."""
     if not isinstance(data, dict):
         raise InputError(f"{source}: expected a TOML table")
@@ -318,9 +326,7 @@ def optimize_from_dict(data: dict[str, Any], source: str, base_dir: Path, text: 
     try:
         design = sweep_from_dict(design_data, source, base_dir)
     except InputError as exc:
-        raise InputError(
-            [p.replace(": axis ", ": variable ") for p in exc.problems]
-        ) from None
+        raise InputError([p.replace(": axis ", ": variable ") for p in exc.problems]) from None
     scenes: Sweep | None = None
     sspec = data.get("scenes")
     if sspec is not None:
@@ -340,17 +346,13 @@ def optimize_from_dict(data: dict[str, Any], source: str, base_dir: Path, text: 
         theirs = {a.field for a in scenes.axes if a.field} | {d.field for d in scenes.derived}
         both = sorted(".".join(str(p) for p in f) for f in mine & theirs)
         if both:
-            raise InputError(
-                f"{source}: scenes set {', '.join(both)}, which the variables set too"
-            )
+            raise InputError(f"{source}: scenes set {', '.join(both)}, which the variables set too")
         clash = {a.column for a in design.axes} & {a.column for a in scenes.axes}
         if clash:
             raise InputError(
                 f"{source}: scenes: column(s) {', '.join(sorted(clash))} are variables' names too"
             )
-    units = {
-        c: u for c, u in result_units(design.prepared).items() if c not in _NOT_RESULTS
-    }
+    units = {c: u for c, u in result_units(design.prepared).items() if c not in _NOT_RESULTS}
     robot = design.kind == "robot"
     cspec = data.get("constraint", [])
     if not isinstance(cspec, list):

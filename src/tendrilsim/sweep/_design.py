@@ -92,6 +92,8 @@ class Design:
             lo_i, hi_i = math.ceil(lo), math.floor(hi)
             k = min(lo_i + int(u * (hi_i - lo_i + 1)), hi_i)
             return k, k
+        if u >= 1.0:  # the upper end (an optimiser's bound), exactly
+            return hi, axis.written(hi)
         x = math.exp(math.log(lo) + u * math.log(hi / lo)) if axis.log else lo + u * (hi - lo)
         return x, axis.written(x)
 
