@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from tendrilsim.optimize._spec import OptimizeSpec
+from tendrilsim.sweep._design import Design
 from tendrilsim.sweep._spec import set_path
 
 __all__ = ["binding", "dump_toml", "report"]
@@ -194,13 +195,14 @@ def _key(k: Any) -> str:
     return k if k.replace("_", "").replace("-", "").isalnum() else json.dumps(k)
 
 
-def scenario_of(spec: OptimizeSpec, unit: Any) -> dict[str, Any]:
-    """The base scenario (as written) with the design at unit-cube point ``unit`` applied."""
-    from tendrilsim.sweep._design import Design
-
-    row = Design(spec.design).row_at(0, unit)
+def scenario_of(spec: OptimizeSpec, unit: Any, scene: int | None = None) -> dict[str, Any]:
+    """The base scenario (as written) with the design at unit-cube point ``unit`` applied (and
+    scene ``scene``'s fields, if given)."""
+    overrides = list(Design(spec.design).row_at(0, unit).overrides)
+    if scene is not None and spec.scenes is not None:
+        overrides += Design(spec.scenes).row(scene).overrides
     raw = spec.design.prepared
-    for path, value in row.overrides:
+    for path, value in overrides:
         if path is not None:
             raw = set_path(raw, path, value)
     return raw
@@ -246,6 +248,9 @@ def report(spec: OptimizeSpec, runs: Any, out: Path | None, figures: bool, best:
     for _, r in chosen.iterrows():
         item = {c: _plain(r[c]) for c in ["design", *keys, *[o.column for o in spec.objectives]]}
         summary["best"].append(item)
+    if bind is not None:  # nothing feasible: the design nearest to it, to study or rerun
+        r = designs[designs["design"] == bind["design"]].iloc[0]
+        bind["values"] = {c: _plain(r[c]) for c in [*keys, *[o.column for o in spec.objectives]]}
     if out is not None:
         import pyarrow as pa
         import pyarrow.parquet as pq
@@ -257,30 +262,56 @@ def report(spec: OptimizeSpec, runs: Any, out: Path | None, figures: bool, best:
             files.append(out / name)
         bdir = out / "_best"
         bdir.mkdir(exist_ok=True)
-        for old in bdir.glob("best-*.toml"):
+        for old in [*bdir.glob("best-*.toml"), *bdir.glob("nearest*.toml")]:
             old.unlink()
         design_rows = runs.drop_duplicates("design").set_index("design")
-        for i, item in enumerate(summary["best"]):
+        named = [(f"best-{i + 1:02d}", item) for i, item in enumerate(summary["best"])]
+        if bind is not None:
+            named.append(("nearest", {"design": bind["design"], **bind["values"]}))
+        for stem, item in named:
             u = [
                 float(design_rows.loc[item["design"], f"unit.{a.column}"]) for a in spec.design.axes
             ]
-            raw = scenario_of(spec, u)
             vals = ", ".join(
-                f"{k_} = {item[k_]:.6g}" if isinstance(item[k_], float) else f"{k_} = {item[k_]}"
-                for k_ in keys
+                f"{c} = {item[c]:.6g}" if isinstance(item[c], float) else f"{c} = {item[c]}"
+                for c in keys
             )
             objs = ", ".join(
-                f"{o.column} = {item[o.column]:.6g} {o.unit}".rstrip() for o in spec.objectives
+                f"{o.column} = {_fmt(item[o.column])} {o.unit}".rstrip() for o in spec.objectives
             )
+            what = "nearest to feasible (none is)" if stem == "nearest" else "a feasible design"
             header = (
-                f"design {item['design']} of {spec.name} (tendrilsim optimize {spec.source})\n"
-                f"{vals} (SI)\n{objs}" + (" (worst over the scenes)" if spec.scenes else "")
+                f"design {item['design']} of {spec.name!r}, {what} "
+                f"(tendrilsim optimize {spec.source})\n{vals} (SI)\n{objs}"
+                + (" (worst over the scenes)" if spec.n_scenes > 1 else "")
             )
-            text = dump_toml(raw, header)
-            p = bdir / f"best-{i + 1:02d}.toml"
-            _write(p, text.encode())
-            files.append(p)
-            item["scenario_file"] = str(p)
+            k = spec.n_scenes
+            paths = []
+            for sc in range(k) if spec.scenes is not None else [None]:
+                raw = scenario_of(spec, u, sc)
+                where = (
+                    ""
+                    if sc is None
+                    else f"\nscene {sc} of {k}: "
+                    + ", ".join(
+                        f"{a.column} = {v}"
+                        for a, v in zip(
+                            spec.scenes.axes,  # type: ignore[union-attr]
+                            Design(spec.scenes).row(sc).columns.values(),  # type: ignore[arg-type]
+                            strict=True,
+                        )
+                    )
+                )
+                text = dump_toml(raw, header + where)
+                suffix = "" if k == 1 else f"-scene-{sc:02d}"
+                p = bdir / f"{stem}{suffix}.toml"
+                _write(p, text.encode())
+                files.append(p)
+                paths.append(str(p))
+            if stem == "nearest" and bind is not None:
+                bind["scenario_file"] = paths[0] if len(paths) == 1 else paths
+            else:
+                item["scenario_file"] = paths[0] if len(paths) == 1 else paths
         _write(out / "_optimize.json", json.dumps(summary, indent=2, default=_plain).encode())
         files.append(out / "_optimize.json")
         if figures and len(designs):
@@ -290,6 +321,10 @@ def report(spec: OptimizeSpec, runs: Any, out: Path | None, figures: bool, best:
     return OptimizeResult(
         runs=runs, designs=designs, front=front, summary=summary, out=out, files=files
     )
+
+
+def _fmt(v: Any) -> str:
+    return f"{v:.6g}" if isinstance(v, float) else str(v)
 
 
 def _plain(v: Any) -> Any:

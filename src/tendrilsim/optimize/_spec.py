@@ -45,7 +45,7 @@ from typing import Any, Literal
 from tendrilsim.errors import InputError
 from tendrilsim.sweep._run import result_columns, result_units
 from tendrilsim.sweep._spec import Sweep, _only, _read_toml, sweep_from_dict
-from tendrilsim.units import DIMENSIONS, dimension_of, to_si
+from tendrilsim.units import DIMENSIONS, to_si
 
 __all__ = [
     "MAX_EVALUATIONS",
@@ -216,12 +216,19 @@ def _limit(value: Any, column: str, unit: str, where: str) -> float:
                 f"got {value!r}"
             )
         return float(value)
-    if not isinstance(value, str) or dimension_of(value, where) != dim:
+    example = f"'{value} {unit}'" if not isinstance(value, str) else f"'5 {unit}'"
+    if not isinstance(value, str):
         raise InputError(
             f"{where}: {column} is a {dim} ({unit}); write the bound with its unit, e.g. "
-            f"'{value} {unit}', got {value!r}"
+            f"{example}, got {value!r}"
         )
-    return to_si(value, dim, where)
+    try:
+        return to_si(value, dim, where)
+    except InputError:
+        raise InputError(
+            f"{where}: {column} is a {dim} ({unit}); write the bound in a unit of it, e.g. "
+            f"{example}, got {value!r}"
+        ) from None
 
 
 def _constraint(i: int, spec: Any, units: dict[str, str], robot: bool, source: str) -> Constraint:
