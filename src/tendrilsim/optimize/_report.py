@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import math
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -48,7 +49,8 @@ def _designs(spec: OptimizeSpec, runs: Any) -> Any:
     for j, c in enumerate(spec.constraints):
         if c.kind != "in":
             v = runs[c.column].to_numpy(dtype=float).reshape(n, k)
-            with np.errstate(invalid="ignore"):
+            with warnings.catch_warnings():  # a design without any value: NaN, said so
+                warnings.simplefilter("ignore", RuntimeWarning)
                 worst = np.nanmax(v, axis=1) if c.kind == "max" else np.nanmin(v, axis=1)
             if c.column not in out:
                 out[c.column] = worst

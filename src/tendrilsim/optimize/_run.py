@@ -37,6 +37,11 @@ MISSING = 1.0
 NO_VALUE = 1e30
 INSTALL_HINT = "pip install 'tendrilsim[optimize]'"
 
+#: timings of the last :func:`run_optimize` (s): ``startup`` (cluster start and warm-up),
+#: ``evaluate`` (generations run on the cluster, wall), ``optimizer`` (pymoo's ask and tell and
+#: the margins), ``read`` (generations read back on resume), ``runs`` (run now), ``workers``
+last_report: dict[str, float] = {}
+
 
 @dataclass
 class OptimizeResult:
@@ -321,16 +326,23 @@ def run_optimize(
     own_client = client is None
     done = 0
     k = sp.n_scenes
+    import time
+
+    last_report.clear()
+    rep = {"startup": 0.0, "evaluate": 0.0, "optimizer": 0.0, "read": 0.0, "runs": 0.0}
     try:
         gen = 0
         start = 0
         n_design = 0
         while algo.has_next():
+            t0 = time.perf_counter()
             pop = algo.ask()
             X = np.asarray(pop.get("X"), dtype=float)
             rows = design_rows(sp, X, start)
             stop = start + len(rows)
             table = None
+            t1 = time.perf_counter()
+            rep["optimizer"] += t1 - t0
             if store is not None and stored.get(start) == stop:
                 path = store.root / f"part-{start:012d}-{stop:012d}.parquet"
                 table = pq.read_table(path, schema=schema)
@@ -343,6 +355,7 @@ def run_optimize(
                         "file's optimiser asks for (another pymoo version, or the folder was "
                         "changed); start in a new folder"
                     )
+                rep["read"] += time.perf_counter() - t1
             elif start in stored:
                 raise InputError(f"-o {store.root}: chunk at run {start} does not match")  # type: ignore[union-attr]
             else:
@@ -350,6 +363,9 @@ def run_optimize(
                     cl, cluster, threads = _start(workers, scheduler, client)
                     _warm(cl, sp.design)
                     prepared = cl.scatter(sp.design.prepared, broadcast=True, hash=False)
+                    rep["workers"] = float(threads)
+                    rep["startup"] = time.perf_counter() - t1
+                    t1 = time.perf_counter()
                 try:
                     res = evaluate_generation(cl, prepared, rows, threads, __version__, results)
                 except (KeyboardInterrupt, InputError):
@@ -361,13 +377,17 @@ def run_optimize(
                     ) from exc
                 if res["scenario"] != [r.index for r in rows]:  # pragma: no cover
                     raise SweepError(f"generation {gen}: the workers returned other rows")
+                rep["evaluate"] += time.perf_counter() - t1
+                rep["runs"] += len(rows)
                 table = _table(sp, schema, rows, X, res, gen, n_design)
                 if store is not None:
                     store.write_chunk(start, stop, table)
             tables.append(table)
+            t2 = time.perf_counter()
             F, G = margins(sp, table.to_pandas())
             pop.set("F", F, "G", G)
             algo.tell(infills=pop)
+            rep["optimizer"] += time.perf_counter() - t2
             done = stop
             if progress is not None:
                 progress(done, sp.budget)
@@ -375,6 +395,7 @@ def run_optimize(
             n_design += len(X)
             gen += 1
     finally:
+        last_report.update(rep)
         if cl is not None:
             _close(cl, cluster, own_client)
         if store is not None:
