@@ -158,8 +158,12 @@ def compare(quick: bool) -> None:
         ref = allF[feas].max(axis=0) * 1.0 + 1e-9 if feas.any() and allF.shape[1] > 1 else None
         best = _score(allF, allG, ref)
         print(f"\n{q}: {spec.describe()}; budget {budget} designs in batches of {pop}")
-        print(f"  best over every run: {best:.6g} ({'hypervolume' if ref is not None else 'value'})")
-        print(f"  {'optimiser':14s} {'evals to 95%':>13s} {'final':>10s} {'wall s':>8s} {'own s':>7s}")
+        print(
+            f"  best over every run: {best:.6g} ({'hypervolume' if ref is not None else 'value'})"
+        )
+        print(
+            f"  {'optimiser':14s} {'evals to 95%':>13s} {'final':>10s} {'wall s':>8s} {'own s':>7s}"
+        )
         for name in ("pymoo-nsga2", "optuna-nsga2", "optuna-tpe"):
             reach, final, wall, own = [], [], [], []
             for seed in seeds:
@@ -206,8 +210,8 @@ def speed(quick: bool, evals: int) -> None:
 
     from tendrilsim.optimize import load_optimize, run_optimize
     from tendrilsim.optimize._run import design_rows, last_report
-    from tendrilsim.sweep._run import run_one
     from tendrilsim.sweep._design import unit_samples
+    from tendrilsim.sweep._run import run_one
 
     gens = max(1, evals // 50)
     with tempfile.TemporaryDirectory() as tmp:
@@ -234,13 +238,17 @@ def speed(quick: bool, evals: int) -> None:
         for w, (wall, rep) in out.items():
             ideal = n / w * one
             print(
-                f"  {w} worker(s): {rep['evaluate']:.2f} s evaluating ({rep['evaluate'] / ideal:.2f}"
-                f" x {n}/{w} x single), optimiser {rep['optimizer']:.2f} s, start-up "
+                f"  {w} worker(s): {rep['evaluate']:.2f} s evaluating "
+                f"({rep['evaluate'] / ideal:.2f} x {n}/{w} x single), optimiser "
+                f"{rep['optimizer']:.2f} s, start-up "
                 f"{rep['startup']:.2f} s, wall {wall:.2f} s"
             )
         r1 = out[1][1]["evaluate"] + out[1][1]["optimizer"]
         r2 = out[2][1]["evaluate"] + out[2][1]["optimizer"]
-        print(f"  throughput 1 -> 2 workers: {r1 / r2:.2f}x (evaluation and optimiser, start-up apart)")
+        print(
+            f"  throughput 1 -> 2 workers: {r1 / r2:.2f}x (evaluation and optimiser, "
+            "start-up apart)"
+        )
 
     from tendrilsim.robot import load_robot_scenario, simulate_robot
 
@@ -251,7 +259,10 @@ def speed(quick: bool, evals: int) -> None:
         t = time.perf_counter()
         simulate_robot(sc)
         ts.append(time.perf_counter() - t)
-    print(f"\nrobot: one evaluation of the 22-module pole (statics): median {statistics.median(ts):.2f} s")
+    print(
+        "\nrobot: one evaluation of the 22-module pole (statics): median "
+        f"{statistics.median(ts):.2f} s"
+    )
 
 
 def main() -> None:
