@@ -321,3 +321,35 @@ def test_optimize_from_dict_needs_an_objective(tmp_path: Path) -> None:
     del data["objective"]
     with pytest.raises(InputError, match=r"give at least one \[\[objective\]\]"):
         optimize_from_dict(data, "x.toml", tmp_path)
+
+
+def test_hold_force_absent_from_the_summary_is_a_clear_error(tmp_path: Path) -> None:
+    pytest.importorskip("pandas")
+    from tendrilsim.optimize._run import check_reported
+
+    text = f"""
+scenario = "{ROBOT.as_posix()}"
+[[variable]]
+field = "robot.module.lever_arm"
+range = ["4 mm", "20 mm"]
+[[constraint]]
+column = "hold_force"
+min = "2 N"
+[[objective]]
+minimize = "energy"
+"""
+    sp = spec_of(tmp_path, text)
+    nan = float("nan")
+    check_reported(sp, _runs([{"outcome": "underpowered", "hold_force": nan}]))  # no grasp yet
+    check_reported(sp, _runs([{"outcome": "grasped", "hold_force": 3.0}]))  # reported
+    with pytest.raises(InputError, match=r"hold_force: .* does not report grasp.hold_force"):
+        check_reported(sp, _runs([{"outcome": "grasped", "hold_force": nan}]))
+
+
+def test_cli_bad_file_exits_2_without_a_traceback(tmp_path: Path) -> None:
+    from tendrilsim.cli import main
+
+    p = tmp_path / "bad.toml"
+    p.write_text(TENDRIL.replace('minimize = "first_contact_arclength"', 'minimize = "speed"'))
+    assert main(["optimize", str(p), "-o", str(tmp_path / "o")]) == 2
+    assert not (tmp_path / "o").exists()

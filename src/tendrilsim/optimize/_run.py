@@ -168,6 +168,26 @@ def margins(spec: OptimizeSpec, runs: Any) -> tuple[NDArray[np.float64], NDArray
     return F, G
 
 
+#: columns only some versions' summaries report: column -> where the summary has it
+OPTIONAL_COLUMNS = {"hold_force": "grasp.hold_force"}
+
+
+def check_reported(spec: OptimizeSpec, runs: Any) -> None:
+    """InputError if a constraint or objective reads a column that the runs' summaries do not
+    report at all: a grasped run without a hold force means this version has none."""
+    used = {c.column for c in spec.constraints} | {o.column for o in spec.objectives}
+    for col, where in OPTIONAL_COLUMNS.items():
+        if col not in used or col not in runs:
+            continue
+        grasped = runs[runs["outcome"] == "grasped"]
+        if len(grasped) and grasped[col].isna().all():
+            raise InputError(
+                f"{spec.source}: {col}: the robot summary of this tendrilsim does not report "
+                f"{where} (a grasped run has none), so it cannot be constrained or optimised; "
+                "use torque_margin or payload_capacity for the hold instead"
+            )
+
+
 def evaluate_generation(
     cl: Any, prepared: Any, rows: list[Row], threads: int, version: str, results: tuple[str, ...]
 ) -> dict[str, list[Any]]:
@@ -384,7 +404,9 @@ def run_optimize(
                     store.write_chunk(start, stop, table)
             tables.append(table)
             t2 = time.perf_counter()
-            F, G = margins(sp, table.to_pandas())
+            df = table.to_pandas()
+            check_reported(sp, df)
+            F, G = margins(sp, df)
             pop.set("F", F, "G", G)
             algo.tell(infills=pop)
             rep["optimizer"] += time.perf_counter() - t2
