@@ -8,8 +8,7 @@ Two parts, each measured in one run on this machine:
    two of the design questions:
 
    - ``tendril``: the robust tendril of ``examples/optimize_tendril_robust.toml`` (every support
-     radius of its scenes grasped; maximise the worst coils, minimise the worst first-contact
-     arclength): the feasible front's hypervolume after each batch;
+     radius of its scenes grasped; maximise the worst coils, minimise the tendril's length): the feasible front's hypervolume after each batch;
    - ``climber``: the trellis climber of ``examples/optimize_climber.toml`` (reach the top;
      maximise the mean speed): the best feasible speed after each batch.
 

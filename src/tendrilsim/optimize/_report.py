@@ -241,6 +241,11 @@ def report(spec: OptimizeSpec, runs: Any, out: Path | None, figures: bool, best:
         "front": len(front),
         "objectives": [o.label for o in spec.objectives],
         "constraints": [c.label for c in spec.constraints],
+        "outcomes": (
+            {str(k): int(v) for k, v in runs["outcome"].fillna("invalid").value_counts().items()}
+            if len(runs)
+            else {}
+        ),
         "best": [],
         "binding": bind,
     }  # fmt: skip
@@ -344,6 +349,10 @@ def describe(summary: dict[str, Any]) -> list[str]:
         f"evaluated     {summary['runs']:,} runs, {summary['designs']:,} designs "
         f"({summary['distinct_designs']:,} distinct), {summary['feasible']:,} feasible",
     ]
+    if summary.get("outcomes"):
+        lines.append(
+            "outcomes      " + ", ".join(f"{k} {v:,}" for k, v in summary["outcomes"].items())
+        )
     if summary["front"]:
         lines.append(
             f"front         {summary['front']} designs ({'; '.join(summary['objectives'])})"

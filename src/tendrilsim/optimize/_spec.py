@@ -377,10 +377,15 @@ def optimize_from_dict(
         if len(o) != 1:
             raise InputError(f"{where}: give one of minimize = 'COLUMN' or maximize = 'COLUMN'")
         sense, col = next(iter(o.items()))
+        variables = {a.column: a.unit for a in design.axes if a.kind != "categorical"}
+        if col in variables:  # a design variable itself (a length, a count): its own unit
+            objectives.append(Objective(col, sense, variables[col]))
+            continue
         if col not in units or col == "outcome":
             raise InputError(
-                f"{where}: {sense} {col!r}: not a numeric result of this scenario; one of: "
-                f"{', '.join(sorted(c for c in units if c != 'outcome'))}"
+                f"{where}: {sense} {col!r}: not a numeric result of this scenario nor a numeric "
+                "variable; one of: "
+                f"{', '.join([*sorted(c for c in units if c != 'outcome'), *variables])}"
             )
         objectives.append(Objective(col, sense, units[col]))
     if len({o.column for o in objectives}) != len(objectives):
