@@ -3,12 +3,14 @@
 Two parts, each measured in one run on this machine:
 
 1. **Which optimiser** (``--compare``): pymoo's NSGA-II against Optuna's NSGA-II and TPE
-   samplers, the same evaluations (the sweep worker's ``run_one``, in this process), the same
-   unit-cube encoding, the same seed list, batches of one population (as the Dask loop asks), on
-   two of the design questions:
+   samplers (the pymoo NSGA-II and the Optuna TPE are ``tendrilsim optimize``'s own loop,
+   ``algorithm = "nsga2"`` and ``"tpe"``), the same evaluations (the sweep worker's
+   ``run_one``, in this process), the same unit-cube encoding, the same seeds, batches of one
+   population (as the Dask loop asks), on two of the design questions:
 
    - ``tendril``: the robust tendril of ``examples/optimize_tendril_robust.toml`` (every support
-     radius of its scenes grasped; maximise the worst coils, minimise the tendril's length): the feasible front's hypervolume after each batch;
+     of its scenes grasped; maximise the worst coils, minimise the tendril's length): the
+     feasible front's hypervolume after each batch;
    - ``climber``: the trellis climber of ``examples/optimize_climber.toml`` (reach the top;
      maximise the mean speed): the best feasible speed after each batch.
 
@@ -52,7 +54,9 @@ def _evaluator(spec: Any) -> Any:
 
         rows = design_rows(spec, X, start)
         res = [run_one(spec.design.prepared, r.index, r.overrides) for r in rows]
-        df = pd.DataFrame({c: [r[c] for r in res] for c in cols})
+        df = pd.DataFrame(
+            [{**r.columns, **{c: x[c] for c in cols}} for r, x in zip(rows, res, strict=True)]
+        )
         return margins(spec, df)
 
     return f
@@ -70,27 +74,24 @@ def _score(F: np.ndarray, G: np.ndarray, ref: np.ndarray | None) -> float:
     return float(HV(ref_point=ref)(F[feas]))
 
 
-def run_pymoo(spec: Any, f: Any, budget: int, pop: int, seed: int) -> dict[str, Any]:
-    from pymoo.algorithms.moo.nsga2 import NSGA2
-    from pymoo.core.population import Population
-    from pymoo.core.problem import Problem
+def run_product(spec: Any, f: Any, budget: int, pop: int, seed: int, algo: str) -> dict[str, Any]:
+    """The loop of ``tendrilsim optimize`` (its Asker: pymoo's NSGA-II or Optuna's TPE)."""
+    import dataclasses
 
-    from tendrilsim.sweep._design import unit_samples
+    from tendrilsim.optimize._run import Asker
 
-    d = len(spec.design.axes)
-    prob = Problem(n_var=d, n_obj=len(spec.objectives), n_ieq_constr=len(spec.constraints) + 1,
-                   xl=np.zeros(d), xu=np.ones(d))  # fmt: skip
-    algo = NSGA2(pop_size=pop, sampling=Population.new("X", unit_samples("lhs", pop, d, seed)))
-    algo.setup(prob, termination=("n_gen", budget // pop), seed=seed, verbose=False)
+    sp = dataclasses.replace(
+        spec, algorithm=algo, population=pop, generations=budget // pop, seed=seed
+    )
+    asker = Asker.of(sp)
     Fs, Gs, own, t0 = [], [], 0.0, time.perf_counter()
-    while algo.has_next():
+    while asker.has_next():
         a = time.perf_counter()
-        p = algo.ask()
+        X = asker.ask()
         own += time.perf_counter() - a
-        F, G = f(p.get("X"), sum(len(x) for x in Fs))
+        F, G = f(X, sum(len(x) for x in Fs))
         a = time.perf_counter()
-        p.set("F", F, "G", G)
-        algo.tell(infills=p)
+        asker.tell(F, G)
         own += time.perf_counter() - a
         Fs.append(F)
         Gs.append(G)
@@ -98,21 +99,14 @@ def run_pymoo(spec: Any, f: Any, budget: int, pop: int, seed: int) -> dict[str, 
 
 
 def run_optuna(spec: Any, f: Any, budget: int, pop: int, seed: int, kind: str) -> dict[str, Any]:
+    """Optuna's NSGA-II sampler, batches of one population (its first: Optuna's own)."""
     import optuna
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     d = len(spec.design.axes)
     m = len(spec.objectives)
 
-    def cons(t: Any) -> list[float]:
-        return list(t.user_attrs["g"])
-
-    if kind == "nsga2":
-        sampler: Any = optuna.samplers.NSGAIISampler(
-            population_size=pop, seed=seed, constraints_func=cons
-        )
-    else:
-        sampler = optuna.samplers.TPESampler(seed=seed, constraints_func=cons)
+    sampler: Any = optuna.samplers.NSGAIISampler(population_size=pop, seed=seed)
     study = optuna.create_study(directions=["minimize"] * m, sampler=sampler)
     Fs, Gs, own, t0 = [], [], 0.0, time.perf_counter()
     done = 0
@@ -124,7 +118,8 @@ def run_optuna(spec: Any, f: Any, budget: int, pop: int, seed: int, kind: str) -
         F, G = f(X, done)
         a = time.perf_counter()
         for t, fv, gv in zip(trials, F, G, strict=True):
-            t.set_user_attr("g", [float(x) for x in gv])
+            for j, x in enumerate(gv):
+                t.set_constraint(f"g{j}", float(x))
             study.tell(t, list(map(float, fv)) if m > 1 else float(fv[0]))
         own += time.perf_counter() - a
         Fs.append(F)
@@ -147,10 +142,10 @@ def compare(quick: bool) -> None:
         runs: dict[tuple[str, int], dict[str, Any]] = {}
         for seed in seeds:
             for name in ("pymoo-nsga2", "optuna-nsga2", "optuna-tpe"):
-                if name == "pymoo-nsga2":
-                    runs[name, seed] = run_pymoo(spec, f, budget, pop, seed)
+                if name == "optuna-nsga2":
+                    runs[name, seed] = run_optuna(spec, f, budget, pop, seed, "nsga2")
                 else:
-                    runs[name, seed] = run_optuna(spec, f, budget, pop, seed, name.split("-")[1])
+                    runs[name, seed] = run_product(spec, f, budget, pop, seed, name.split("-")[1])
         allF = np.vstack([np.vstack(r["F"]) for r in runs.values()])
         allG = np.vstack([np.vstack(r["G"]) for r in runs.values()])
         feas = (allG <= 0).all(axis=1)

@@ -100,7 +100,7 @@ def test_bad_files_name_the_field_and_the_value(tmp_path: Path, edit: Any, match
     text = TENDRIL.replace(*edit)
     if not match:
         text = TENDRIL.replace("[optimizer]", '[optimizer]\nalgorithm = "cmaes"')
-        match = "optimizer.algorithm: expected 'nsga2' or 'nsga3', got 'cmaes'"
+        match = "optimizer.algorithm: expected 'nsga2', 'nsga3' or 'tpe', got 'cmaes'"
     with pytest.raises(InputError, match=match):
         spec_of(tmp_path, text)
 

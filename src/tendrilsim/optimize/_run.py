@@ -101,6 +101,98 @@ def _algorithm(spec: OptimizeSpec) -> Any:
     return NSGA2(pop_size=spec.population, sampling=sampling)
 
 
+class Asker:
+    """One generation at a time: ``ask()`` the designs (unit cube, (n, d)), ``tell(F, G)``.
+
+    pymoo's NSGA-II / NSGA-III (``algorithm = "nsga2" | "nsga3"``), or Optuna's TPE sampler
+    (``"tpe"``: a batch of ``population`` trials asked together per generation). Both seeded:
+    the same results give the same next designs.
+    """
+
+    def __init__(self, spec: OptimizeSpec) -> None:
+        self.spec = spec
+        self.gen = 0
+
+    @staticmethod
+    def of(spec: OptimizeSpec) -> Asker:
+        return _OptunaAsker(spec) if spec.algorithm == "tpe" else _PymooAsker(spec)
+
+    def has_next(self) -> bool:
+        return self.gen < self.spec.generations
+
+    def ask(self) -> NDArray[np.float64]:
+        raise NotImplementedError
+
+    def tell(self, F: NDArray[np.float64], G: NDArray[np.float64]) -> None:
+        raise NotImplementedError
+
+
+class _PymooAsker(Asker):
+    def __init__(self, spec: OptimizeSpec) -> None:
+        super().__init__(spec)
+        self.algo = _algorithm(spec)
+        self.algo.setup(
+            _problem(spec), termination=("n_gen", spec.generations), seed=spec.seed, verbose=False
+        )
+        self.pop: Any = None
+
+    def has_next(self) -> bool:
+        return bool(self.algo.has_next())
+
+    def ask(self) -> NDArray[np.float64]:
+        self.pop = self.algo.ask()
+        return np.asarray(self.pop.get("X"), dtype=float)
+
+    def tell(self, F: NDArray[np.float64], G: NDArray[np.float64]) -> None:
+        self.pop.set("F", F, "G", G)
+        self.algo.tell(infills=self.pop)
+        self.gen += 1
+
+
+class _OptunaAsker(Asker):
+    def __init__(self, spec: OptimizeSpec) -> None:
+        super().__init__(spec)
+        try:
+            import optuna
+        except ImportError:
+            raise InputError(
+                "optimizer.algorithm = 'tpe' needs optuna, which is not installed; install it "
+                "with: pip install optuna"
+            ) from None
+        import warnings
+
+        optuna.logging.set_verbosity(optuna.logging.WARNING)
+        with warnings.catch_warnings():  # multivariate TPE is marked experimental
+            warnings.simplefilter("ignore")
+            sampler = optuna.samplers.TPESampler(
+                seed=spec.seed, n_startup_trials=spec.population, multivariate=True
+            )
+        self.study = optuna.create_study(
+            directions=["minimize"] * len(spec.objectives), sampler=sampler
+        )
+        # the first population is the file's initial sampling, as for pymoo
+        d = len(spec.design.axes)
+        for x in unit_samples(spec.initial, spec.population, d, spec.seed):
+            self.study.enqueue_trial({f"x{j}": float(v) for j, v in enumerate(x)})
+        self.trials: list[Any] = []
+
+    def ask(self) -> NDArray[np.float64]:
+        d = len(self.spec.design.axes)
+        self.trials = [self.study.ask() for _ in range(self.spec.population)]
+        return np.array(
+            [[t.suggest_float(f"x{j}", 0.0, 1.0) for j in range(d)] for t in self.trials],
+            dtype=float,
+        )
+
+    def tell(self, F: NDArray[np.float64], G: NDArray[np.float64]) -> None:
+        for t, f, g in zip(self.trials, F, G, strict=True):
+            for j, gj in enumerate(g):
+                t.set_constraint(f"g{j}", float(gj))
+            vals = [float(x) for x in f]
+            self.study.tell(t, vals if len(vals) > 1 else vals[0])
+        self.gen += 1
+
+
 def _problem(spec: OptimizeSpec) -> Any:
     from pymoo.core.problem import Problem
 
@@ -337,9 +429,7 @@ def run_optimize(
     results = result_columns(sp.design.prepared)
     tables: list[Any] = []
     stored = {a: b for a, b in store.done_ranges()} if store is not None else {}
-    problem = _problem(sp)
-    algo = _algorithm(sp)
-    algo.setup(problem, termination=("n_gen", sp.generations), seed=sp.seed, verbose=False)
+    algo = Asker.of(sp)
     cl = cluster = None
     threads = 1
     prepared = None
@@ -356,8 +446,7 @@ def run_optimize(
         n_design = 0
         while algo.has_next():
             t0 = time.perf_counter()
-            pop = algo.ask()
-            X = np.asarray(pop.get("X"), dtype=float)
+            X = algo.ask()
             rows = design_rows(sp, X, start)
             stop = start + len(rows)
             table = None
@@ -407,8 +496,7 @@ def run_optimize(
             df = table.to_pandas()
             check_reported(sp, df)
             F, G = margins(sp, df)
-            pop.set("F", F, "G", G)
-            algo.tell(infills=pop)
+            algo.tell(F, G)
             rep["optimizer"] += time.perf_counter() - t2
             done = stop
             if progress is not None:

@@ -133,7 +133,7 @@ class OptimizeSpec:
     scenes: Sweep | None
     constraints: tuple[Constraint, ...]
     objectives: tuple[Objective, ...]
-    algorithm: Literal["nsga2", "nsga3"]
+    algorithm: Literal["nsga2", "nsga3", "tpe"]
     population: int
     generations: int
     seed: int
@@ -173,8 +173,9 @@ class OptimizeSpec:
     def describe(self) -> str:
         """One line: the budget and the algorithm."""
         scenes = f" x {self.n_scenes} scenes" if self.scenes is not None else ""
+        lib = "Optuna" if self.algorithm == "tpe" else "pymoo"
         return (
-            f"{self.algorithm.upper()} (pymoo), population {self.population} x "
+            f"{self.algorithm.upper()} ({lib}), population {self.population} x "
             f"{self.generations} generations{scenes} = at most {self.budget:,} runs, seed "
             f"{self.seed}, of {self.design.scenario_source}"
         )
@@ -308,9 +309,9 @@ def optimize_from_dict(
         raise InputError(f"{source}: optimizer: expected a table [optimizer]")
     _only(opt, _OPTIMIZER, f"{source}: optimizer")
     algorithm = opt.get("algorithm", "nsga2")
-    if algorithm not in ("nsga2", "nsga3"):
+    if algorithm not in ("nsga2", "nsga3", "tpe"):
         raise InputError(
-            f"{source}: optimizer.algorithm: expected 'nsga2' or 'nsga3', got {algorithm!r}"
+            f"{source}: optimizer.algorithm: expected 'nsga2', 'nsga3' or 'tpe', got {algorithm!r}"
         )
     population = _whole(opt.get("population", 16), f"{source}: optimizer.population", 2, 100_000)
     generations = _whole(opt.get("generations", 10), f"{source}: optimizer.generations", 1, 100_000)
