@@ -353,3 +353,40 @@ def test_cli_bad_file_exits_2_without_a_traceback(tmp_path: Path) -> None:
     p.write_text(TENDRIL.replace('minimize = "first_contact_arclength"', 'minimize = "speed"'))
     assert main(["optimize", str(p), "-o", str(tmp_path / "o")]) == 2
     assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("algorithm", ["nsga2", "nsga3", "tpe"])
+def test_the_optimisers_replay_the_same_designs_from_the_same_results(
+    tmp_path: Path, algorithm: str
+) -> None:
+    # resuming reruns the seeded optimiser over the stored results: it must ask the same points
+    pytest.importorskip("pymoo")
+    if algorithm == "tpe":
+        pytest.importorskip("optuna")
+    text = TENDRIL.replace("[optimizer]", f'[optimizer]\nalgorithm = "{algorithm}"')
+    sp = spec_of(tmp_path, text)
+    from tendrilsim.optimize._run import Asker
+
+    def fake(X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        # a smooth two-objective problem with one constraint in the unit cube
+        F = np.column_stack([X[:, 0] ** 2 + X[:, 1], (1 - X[:, 0]) ** 2 + X[:, 2]])
+        G = np.column_stack([0.5 - X[:, 1] - X[:, 2], np.zeros(len(X)), np.zeros(len(X))])
+        return F, G
+
+    asked = []
+    for _ in range(2):
+        a = Asker.of(sp)
+        xs = []
+        while a.has_next():
+            X = a.ask()
+            xs.append(X.copy())
+            a.tell(*fake(X))
+        asked.append(xs)
+    assert len(asked[0]) == sp.generations
+    for x0, x1 in zip(*asked, strict=True):
+        assert x0.shape == (sp.population, 3)
+        assert np.array_equal(x0, x1)
+    # the first population is the file's Latin hypercube for both libraries
+    from tendrilsim.sweep._design import unit_samples
+
+    assert np.allclose(asked[0][0], unit_samples("lhs", sp.population, 3, sp.seed))
