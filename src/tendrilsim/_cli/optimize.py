@@ -1,6 +1,6 @@
 """``tendrilsim optimize SPEC.toml -o OUT``: the best feasible designs under constraints.
 
-Searches the design variables of an optimisation file with pymoo's NSGA-II (or NSGA-III), each
+Searches the design variables of an optimisation file with Optuna's TPE or pymoo's NSGA-II, each
 generation evaluated on Dask (a local cluster by default, ``--scheduler`` for an existing one)
 and stored in OUT as Parquet; the same command again continues an interrupted run to the same
 designs. See ``docs/design.md`` (Optimisation).
@@ -14,7 +14,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-HELP = "search the best feasible designs (pymoo on Dask); Pareto front, scenario files"
+HELP = "search the best feasible designs (Optuna/pymoo on Dask); front, scenario files"
 HELPS = {"optimize": HELP}
 
 
@@ -25,7 +25,7 @@ def register(sub: Any) -> None:
         help=HELP,
         description="Search the design variables of an optimisation file (a base scenario of a "
         "tendril, robot or climber; variables, constraints, objectives, optional scenes; see "
-        "docs/design.md) with pymoo's NSGA-II or NSGA-III. Each generation runs on Dask (local "
+        "docs/design.md) with Optuna's TPE (the default) or pymoo's NSGA-II or NSGA-III. Each generation runs on Dask (local "
         "processes by default, --scheduler for a cluster) and is stored in OUT as Parquet; "
         "running the same command again continues an interrupted run to the same designs. "
         "Writes the designs, the Pareto front, the best feasible designs as scenario files "

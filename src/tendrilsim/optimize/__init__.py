@@ -3,13 +3,14 @@
 An optimisation file names a base scenario (a tendril, a robot or a climber), design variables
 (parsed by the sweep's parser: dotted paths, units, log scales, whole numbers, choices,
 ``[derived]`` fields), constraints on anything the run's summary reports, one or more objectives
-and, optionally, scenes every design must pass. :func:`run_optimize` searches it with pymoo's
-NSGA-II (or NSGA-III), each generation evaluated in parallel on the sweep engine's Dask cluster
-and stored as Parquet, seeded and resumable. ``tendrilsim.optimize(...)`` is
+and, optionally, scenes every design must pass. :func:`run_optimize` searches it with Optuna's
+TPE sampler (the default) or pymoo's NSGA-II / NSGA-III, a generation of designs at a time
+evaluated in parallel on the sweep engine's Dask cluster and stored as Parquet, seeded and
+resumable. ``tendrilsim.optimize(...)`` is
 :func:`run_optimize`. See ``docs/design.md`` (Optimisation).
 
-Needs the ``optimize`` extra (``pip install 'tendrilsim[optimize]'``: pymoo and the sweep
-engine); reading and checking optimisation files does not.
+Needs the ``optimize`` extra (``pip install 'tendrilsim[optimize]'``: Optuna, pymoo and the
+sweep engine); reading and checking optimisation files does not.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The optimisation loop: pymoo's NSGA-II/III asks, the sweep engine's Dask workers evaluate.
+"""The optimisation loop: Optuna's TPE or pymoo's NSGA-II/III asks, the sweep's Dask evaluates.
 
 Each generation's designs (points of the unit cube, one coordinate per variable) become rows
 exactly as a sampled sweep's (:meth:`tendrilsim.sweep.Design.row_at`), times every scene, and
@@ -72,16 +72,21 @@ class OptimizeResult:
 
 
 def require_optimizer() -> None:
-    """InputError naming the extra if pymoo (or the sweep engine) is missing."""
+    """InputError naming the extra if Optuna, pymoo or the sweep engine is missing."""
     from tendrilsim.sweep._engine import require_engine
 
     require_engine()
-    try:
-        import pymoo  # noqa: F401
-    except ImportError:
+    missing = []
+    for mod in ("optuna", "pymoo"):
+        try:
+            __import__(mod)
+        except ImportError:
+            missing.append(mod)
+    if missing:
         raise InputError(
-            f"optimisation needs pymoo, which is not installed; install it with: {INSTALL_HINT}"
-        ) from None
+            f"optimisation needs {', '.join(missing)}, which is not installed; install it with: "
+            f"{INSTALL_HINT}"
+        )
 
 
 def _algorithm(spec: OptimizeSpec) -> Any:
@@ -157,7 +162,7 @@ class _OptunaAsker(Asker):
         except ImportError:
             raise InputError(
                 "optimizer.algorithm = 'tpe' needs optuna, which is not installed; install it "
-                "with: pip install optuna"
+                f"with: {INSTALL_HINT}"
             ) from None
         import warnings
 

@@ -26,7 +26,7 @@ exactly what they mean in a sweep::
     field = "support.0.radius"
     values = ["1 mm", "2 mm"]
     [optimizer]
-    algorithm = "nsga2"                    # pymoo's NSGA-II, or "nsga3"
+    algorithm = "tpe"                      # Optuna's TPE (default); pymoo's "nsga2", "nsga3"
     population = 16
     generations = 8
     seed = 1
@@ -308,7 +308,7 @@ def optimize_from_dict(
     if not isinstance(opt, dict):
         raise InputError(f"{source}: optimizer: expected a table [optimizer]")
     _only(opt, _OPTIMIZER, f"{source}: optimizer")
-    algorithm = opt.get("algorithm", "nsga2")
+    algorithm = opt.get("algorithm", "tpe")
     if algorithm not in ("nsga2", "nsga3", "tpe"):
         raise InputError(
             f"{source}: optimizer.algorithm: expected 'nsga2', 'nsga3' or 'tpe', got {algorithm!r}"
