@@ -25,8 +25,8 @@ def register(sub: Any) -> None:
         help=HELP,
         description="Search the design variables of an optimisation file (a base scenario of a "
         "tendril, robot or climber; variables, constraints, objectives, optional scenes; see "
-        "docs/design.md) with Optuna's TPE (the default) or pymoo's NSGA-II or NSGA-III. Each generation runs on Dask (local "
-        "processes by default, --scheduler for a cluster) and is stored in OUT as Parquet; "
+        "docs/design.md) with Optuna's TPE (the default) or pymoo's NSGA-II or NSGA-III. Each "
+        "generation runs on Dask (local processes by default, --scheduler for a cluster) and is stored in OUT as Parquet; "
         "running the same command again continues an interrupted run to the same designs. "
         "Writes the designs, the Pareto front, the best feasible designs as scenario files "
         "(OUT/_best), figures (OUT/_figures) and a summary that names the binding constraint "
