@@ -285,14 +285,27 @@ def check_reported(spec: OptimizeSpec, runs: Any) -> None:
             )
 
 
+#: a task's work below this (s) is cheap: Dask's cost per task (about 13 ms, docs/sweeps.md)
+#: and the imbalance of one task per thread are then the smaller evil
+CHEAP_TASK = 0.5
+
+
 def evaluate_generation(
-    cl: Any, prepared: Any, rows: list[Row], threads: int, version: str, results: tuple[str, ...]
-) -> dict[str, list[Any]]:
-    """Run ``rows`` on the cluster, a few tasks per worker thread; the result columns in the
-    rows' order."""
+    cl: Any, prepared: Any, rows: list[Row], threads: int, version: str, results: tuple[str, ...],
+    run_time: float | None = None,
+) -> dict[str, list[Any]]:  # fmt: skip
+    """Run ``rows`` on the cluster; the result columns in the rows' order.
+
+    Four tasks per worker thread (the workers finish together although runs differ in length),
+    or one per thread where the last generation's runs took ``run_time`` (s, the mean) so
+    little that four tasks would cost more in Dask's overhead than they save.
+    """
     from distributed import wait
 
-    per = max(1, math.ceil(len(rows) / (4 * threads)))
+    tasks = 4 * threads
+    if run_time is not None and run_time * len(rows) / tasks < CHEAP_TASK:
+        tasks = threads
+    per = max(1, math.ceil(len(rows) / tasks))
     futs = []
     for a in range(0, len(rows), per):
         chunk = rows[a : a + per]
@@ -445,6 +458,7 @@ def run_optimize(
 
     last_report.clear()
     rep = {"startup": 0.0, "evaluate": 0.0, "optimizer": 0.0, "read": 0.0, "runs": 0.0}
+    mean_run: float | None = None
     try:
         gen = 0
         start = 0
@@ -481,7 +495,11 @@ def run_optimize(
                     rep["startup"] = time.perf_counter() - t1
                     t1 = time.perf_counter()
                 try:
-                    res = evaluate_generation(cl, prepared, rows, threads, __version__, results)
+                    res = evaluate_generation(
+                        cl, prepared, rows, threads, __version__, results, mean_run
+                    )
+                    times = [t for t in res["run_time"] if t == t]
+                    mean_run = sum(times) / len(times) if times else None
                 except (KeyboardInterrupt, InputError):
                     raise
                 except Exception as exc:
