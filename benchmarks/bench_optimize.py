@@ -193,13 +193,14 @@ range = ["40 mm", "70 mm"]
 [[objective]]
 maximize = "coils"
 [optimizer]
+algorithm = "{algorithm}"
 population = 50
 generations = {gens}
 seed = 5
 """
 
 
-def speed(quick: bool, evals: int) -> None:
+def speed(quick: bool, evals: int, algorithm: str) -> None:
     import tempfile
 
     from tendrilsim.optimize import load_optimize, run_optimize
@@ -210,7 +211,9 @@ def speed(quick: bool, evals: int) -> None:
     gens = max(1, evals // 50)
     with tempfile.TemporaryDirectory() as tmp:
         p = Path(tmp) / "speed.toml"
-        p.write_text(SPEED.format(case=(EX / "paper_case1.toml").as_posix(), gens=gens))
+        p.write_text(
+            SPEED.format(case=(EX / "paper_case1.toml").as_posix(), gens=gens, algorithm=algorithm)
+        )
         spec = load_optimize(p)
         rows = design_rows(spec, unit_samples("random", 60, 2, 9), 0)
         run_one(spec.design.prepared, 0, rows[0].overrides)  # warm
@@ -227,7 +230,10 @@ def speed(quick: bool, evals: int) -> None:
             run_optimize(spec, None, workers=w, figures=False)
             wall = time.perf_counter() - t
             out[w] = (wall, dict(last_report))
-        print(f"\nspeed: {n} evaluations of case 1 (support radius x length), population 50")
+        print(
+            f"\nspeed: {n} evaluations of case 1 (support radius x length), population 50, "
+            f"{algorithm}"
+        )
         print(f"  single evaluation in this process: median {one * 1e3:.2f} ms (60 designs)")
         for w, (wall, rep) in out.items():
             ideal = n / w * one
@@ -265,12 +271,15 @@ def main() -> None:
     ap.add_argument("--speed", action="store_true", help="only the speed part")
     ap.add_argument("--quick", action="store_true", help="smaller budgets, fewer seeds")
     ap.add_argument("--evals", type=int, default=500, help="evaluations of the speed part (500)")
+    ap.add_argument(
+        "--algorithm", default="tpe", help="the speed part's optimiser: tpe (default) or nsga2"
+    )
     args = ap.parse_args()
     both = not (args.compare or args.speed)
     if args.compare or both:
         compare(args.quick)
     if args.speed or both:
-        speed(args.quick, args.evals)
+        speed(args.quick, args.evals, args.algorithm)
 
 
 if __name__ == "__main__":
