@@ -390,3 +390,20 @@ def test_the_optimisers_replay_the_same_designs_from_the_same_results(
     from tendrilsim.sweep._design import unit_samples
 
     assert np.allclose(asked[0][0], unit_samples("lhs", sp.population, 3, sp.seed))
+
+
+def test_a_scene_may_set_a_field_the_base_leaves_at_its_default(tmp_path: Path) -> None:
+    # paper_case1.toml has no [output] table: the scene's field is set on the design's scenario
+    text = TENDRIL + (
+        '[scenes]\n[[scenes.axis]]\nfield = "output.samples_per_period"\nvalues = [40, 80]\n'
+    )
+    sp = spec_of(tmp_path, text)
+    from tendrilsim.scenario import scenario_from_dict
+    from tendrilsim.sweep._spec import set_path
+
+    rows = design_rows(sp, np.array([[0.5, 0.5, 0.5]]), 0)
+    assert len(rows) == 2
+    raw = sp.design.prepared
+    for path, value in rows[1].overrides:
+        raw = set_path(raw, path, value)
+    assert scenario_from_dict(raw).output.samples_per_period == 80

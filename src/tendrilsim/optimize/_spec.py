@@ -285,6 +285,24 @@ def _constraint(i: int, spec: Any, units: dict[str, str], robot: bool, source: s
     return Constraint(col, bound, lim, None, (), unit, f"{col} {op} {lim:.4g} {unit}".rstrip())
 
 
+def _containers(dst: Any, src: Any, parts: tuple[Any, ...]) -> None:
+    """Copy into ``dst`` the containers on ``parts`` that ``src`` has and ``dst`` lacks (a
+    field the base leaves at its default, prepared by the scenes' parser)."""
+    for p in parts[:-1]:
+        if isinstance(dst, dict) and isinstance(src, dict):
+            if p not in dst and p in src:
+                dst[p] = copy.deepcopy(src[p])
+                return
+            if p not in dst or p not in src:
+                return
+        elif not (
+            isinstance(dst, list) and isinstance(src, list) and isinstance(p, int)
+            and p < len(dst) and p < len(src)
+        ):  # fmt: skip
+            return
+        dst, src = dst[p], src[p]
+
+
 def _outcomes(robot: bool, robot_outcomes: Any) -> set[str]:
     if robot:
         return set(robot_outcomes)
@@ -355,6 +373,8 @@ def optimize_from_dict(
         both = sorted(".".join(str(p) for p in f) for f in mine & theirs)
         if both:
             raise InputError(f"{source}: scenes set {', '.join(both)}, which the variables set too")
+        for parts in theirs:  # the scenes' fields are set on the design's scenario
+            _containers(design.prepared, scenes.prepared, parts)
         clash = {a.column for a in design.axes} & {a.column for a in scenes.axes}
         if clash:
             raise InputError(
