@@ -19,7 +19,8 @@ import sys
 import types
 from typing import Any
 
-from tendrilsim.optimize._run import OptimizeResult, run_optimize
+from tendrilsim.optimize._margins import OptimizeResult
+from tendrilsim.optimize._run import run_optimize
 from tendrilsim.optimize._spec import (
     Constraint,
     Objective,

@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from tendrilsim.optimize._margins import NO_VALUE, OptimizeResult, margins
 from tendrilsim.optimize._spec import OptimizeSpec
 from tendrilsim.sweep._design import Design
 from tendrilsim.sweep._spec import set_path
@@ -30,8 +31,6 @@ __all__ = ["binding", "dump_toml", "report"]
 def _designs(spec: OptimizeSpec, runs: Any) -> Any:
     """One row per design: variables, worst objective values, constrained values, margins."""
     import pandas as pd
-
-    from tendrilsim.optimize._run import NO_VALUE, margins
 
     k = spec.n_scenes
     if len(runs) == 0:
@@ -219,7 +218,6 @@ def _write(path: Path, data: bytes) -> None:
 def report(spec: OptimizeSpec, runs: Any, out: Path | None, figures: bool, best: int) -> Any:
     """Build the :class:`OptimizeResult`, and with ``out`` write the files."""
     from tendrilsim import __version__
-    from tendrilsim.optimize._run import OptimizeResult
 
     designs = _designs(spec, runs)
     front = _front(spec, designs) if len(designs) else designs
