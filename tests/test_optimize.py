@@ -407,3 +407,13 @@ def test_a_scene_may_set_a_field_the_base_leaves_at_its_default(tmp_path: Path) 
     for path, value in rows[1].overrides:
         raw = set_path(raw, path, value)
     assert scenario_from_dict(raw).output.samples_per_period == 80
+
+
+@pytest.mark.parametrize("path", sorted((ROOT / "examples").glob("optimize_*.toml")))
+def test_the_example_files_are_valid(path: Path, capsys: Any) -> None:
+    from tendrilsim.cli import main
+
+    if path.name == "optimize_robot_base.toml":  # the robot files' base scenario
+        return
+    assert main(["validate", str(path)]) == 0
+    assert "valid optimisation: " in capsys.readouterr().out

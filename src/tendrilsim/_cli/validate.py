@@ -50,6 +50,11 @@ def run(args: argparse.Namespace) -> int:
             if "axis" in data:
                 _validate_sweep(path, args.quiet)
                 continue
+            if "variable" in data and "objective" in data:
+                from tendrilsim.optimize import load_optimize
+
+                print(f"{path}: valid optimisation: {load_optimize(path).describe()}")
+                continue
             sc: Any
             if "climber" in data:
                 from tendrilsim.climber._cli import load_checked as load_climber
