@@ -199,7 +199,7 @@ FLOORS: list[tuple[int, tuple[str, ...]]] = [
     (4, ("tendrilsim.scenario", "tendrilsim.result", "tendrilsim.summary")),
     (5, ("tendrilsim.behaviour.simulator", "tendrilsim.robot", "tendrilsim.climber",
          "tendrilsim.export")),
-    (6, ("tendrilsim.viz", "tendrilsim.sweep", "tendrilsim._cli", "tendrilsim.cli",
+    (6, ("tendrilsim.viz", "tendrilsim.sweep", "tendrilsim.optimize", "tendrilsim._cli", "tendrilsim.cli",
          "tendrilsim.__main__", "tendrilsim._load")),
     (6, ("=tendrilsim",)),  # the package itself, not what is under it
 ]  # fmt: skip

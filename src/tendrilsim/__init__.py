@@ -53,6 +53,7 @@ _SUBMODULES = {
         "scenario",
         "result",
         "sweep",
+        "optimize",
     )
     if importlib.util.find_spec(f"tendrilsim.{name}") is not None
 }
