@@ -3,6 +3,8 @@
 - Helical spring of the free-coiling (FC) part: :func:`spring_stiffness` (Eq. 1),
   :func:`spring_stiffness_from_length` (Eq. 2), :func:`coiled_length` (Eq. 10),
   :func:`spring_index`, :func:`spring_force` and :func:`design_spring`.
+- An elastic rod in quasi-static balance (a climbing stem): :func:`solve_rod` (weight, pulling
+  springs, contact with solids), checked against :func:`cantilever_tip_deflection`.
 - Perversion: :func:`perversion_centreline`, two opposite-handed helices with zero net twist.
 - Capstan grip of the coils: :func:`capstan_ratio`, :func:`capstan_holding_force`.
 - The tendril's bending demand: :func:`bending_demand` (strain ``r kappa``, moment ``E I kappa``).
@@ -32,6 +34,12 @@ from tendrilsim.mechanics._perversion import (
     perversion_centreline,
     perversion_min_end_to_end,
 )
+from tendrilsim.mechanics._rod import (
+    RodSolution,
+    RodSpring,
+    cantilever_tip_deflection,
+    solve_rod,
+)
 from tendrilsim.mechanics._spring import (
     SPRING_INDEX_RANGE,
     SpringDesign,
@@ -51,9 +59,12 @@ from tendrilsim.mechanics._spring import (
 __all__ = [
     "SPRING_INDEX_RANGE",
     "Perversion",
+    "RodSolution",
+    "RodSpring",
     "SpringDesign",
     "SpringIndexWarning",
     "bending_demand",
+    "cantilever_tip_deflection",
     "capstan_holding_force",
     "capstan_ratio",
     "capstan_required_friction",
@@ -67,6 +78,7 @@ __all__ = [
     "perversion_min_end_to_end",
     "plots",
     "sma",
+    "solve_rod",
     "spring_force",
     "spring_force_limit",
     "spring_index",

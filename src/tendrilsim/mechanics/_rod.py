@@ -1,0 +1,436 @@
+"""A discretised elastic rod in quasi-static balance: a climbing stem under weight, pulls, contact.
+
+The rod is a chain of points ``x_0 .. x_N`` (m), clamped at ``x_0`` along ``base_direction``,
+with rest segment lengths ``l_i``. Its potential energy (J) is
+
+.. math::
+
+    E = \\sum_i \\frac{EA}{2 l_i} (|e_i| - l_i)^2
+      + \\sum_j \\frac{EI}{\\bar l_j} (1 - t_{j-1} \\cdot t_j)
+      - \\sum_i f_i \\cdot x_i
+      + \\sum_k U_k(|x_{n_k} - a_k|)
+      + \\sum_{i, s} \\frac{k_c}{2} \\max(0, r - c_{i s})^2
+
+with ``e_i = x_{i+1} - x_i``, ``t_i = e_i / |e_i|``, ``t_{-1}`` the clamp's direction,
+``\\bar l_j = (l_{j-1} + l_j) / 2`` (``l_{-1} = l_0``): stretching (nearly inextensible: ``EA``
+is the section's), bending (``EI (1 - cos theta) / l`` is ``EI kappa^2 l / 2`` for small
+angles), the weight ``f_i`` lumped at the points, springs ``U_k`` from rod points to fixed
+anchors (they only pull: ``K (d - L)`` for ``d > L``, at most ``F_max``), and a penalty on each
+segment's clearance ``c`` to every solid (the segment-solid queries of
+:mod:`tendrilsim.geometry`) below the rod's radius ``r``.
+
+:func:`solve_rod` finds a minimum by Newton's method on the exact gradient, with the banded
+Hessian from finite differences of the gradient (coloured: 15 gradients per Hessian) and a
+backtracking line search. A balance is reported ``stable`` only where the Hessian is positive
+definite (its Cholesky factor exists without damping). The contact stiffness is raised until no
+segment goes deeper than ``tolerance`` into a solid.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = ["RodSolution", "RodSpring", "cantilever_tip_deflection", "solve_rod"]
+
+F64 = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class RodSpring:
+    """A spring from rod point ``index`` to the fixed ``anchor`` (m) that only pulls.
+
+    Its force is ``min(K (d - L), F_max)`` toward the anchor for a distance ``d > L`` (N), 0
+    otherwise (``stiffness`` ``K`` N/m, ``rest_length`` ``L`` m, ``force_limit`` ``F_max`` N).
+    """
+
+    index: int
+    anchor: tuple[float, float, float]
+    rest_length: float
+    stiffness: float
+    force_limit: float = math.inf
+
+    def force(self, d: float) -> float:
+        """The spring's tension at distance ``d`` (m), N."""
+        return min(self.stiffness * max(d - self.rest_length, 0.0), self.force_limit)
+
+
+@dataclass
+class RodSolution:
+    """A balance of the rod (SI).
+
+    Attributes
+    ----------
+    points : ndarray, shape (N + 1, 3)
+        The rod's points, m (``points[0]`` the clamp).
+    converged : bool
+        The gradient (the out-of-balance force) fell below the tolerance.
+    stable : bool
+        The Hessian at the balance is positive definite (a minimum, not a saddle).
+    iterations : int
+        Newton iterations.
+    residual : float
+        Largest out-of-balance force on a point, N.
+    spring_forces : ndarray, shape (S,)
+        Each spring's tension, N.
+    penetration : float
+        Deepest a segment goes into a solid, m (0: none).
+    contact_force : ndarray, shape (N, 3)
+        The solids' push on each segment, N.
+    """
+
+    points: F64
+    converged: bool
+    stable: bool
+    iterations: int
+    residual: float
+    spring_forces: F64
+    penetration: float
+    contact_force: F64 = field(default_factory=lambda: np.zeros((0, 3)))
+
+
+class _Rod:
+    def __init__(
+        self,
+        rest: F64,
+        base: F64,
+        direction: F64,
+        EI: float,
+        EA: float,
+        load: F64,
+        springs: Sequence[RodSpring],
+        solids: Sequence[Any],
+        radius: float,
+    ) -> None:
+        self.l = rest
+        self.N = rest.shape[0]
+        self.base = base
+        self.t0 = direction / np.linalg.norm(direction)
+        self.EI, self.EA = EI, EA
+        lbar = 0.5 * (np.concatenate([[0.0], rest[:-1]]) + rest)  # the clamp: half a segment
+        self.kb = EI / lbar  # (N,) joint j between t_{j-1} and t_j
+        self.ks = EA / rest
+        # the load lumped at the points 1..N: half of each adjacent segment
+        w = np.zeros(self.N + 1)
+        w[:-1] += 0.5 * rest
+        w[1:] += 0.5 * rest
+        self.f = w[1:, None] * load[None, :]  # (N, 3), point 0 is clamped
+        self.springs = list(springs)
+        self.solids = list(solids)
+        self.radius = radius
+        self.kc = 0.0
+        self.eps = 0.0  # a contact is taken or released beyond this penetration (m)
+        self.active = [np.zeros(self.N, dtype=bool) for _ in self.solids]
+        self._stretch_index = _stretch_index(self.N)
+
+    def points(self, X: F64) -> F64:
+        return np.vstack([self.base, X.reshape(self.N, 3)])
+
+    def energy_grad(
+        self, X: F64, want_energy: bool = True, stretch: bool = True
+    ) -> tuple[float, F64]:
+        P = self.points(X)
+        e = np.diff(P, axis=0)  # (N, 3)
+        L = np.linalg.norm(e, axis=1)
+        t = e / L[:, None]
+        tp = np.vstack([self.t0, t[:-1]])  # t_{j-1}
+        cos = np.einsum("ij,ij->i", tp, t)
+        E = 0.0
+        if want_energy:
+            E = float(np.sum(0.5 * self.ks * (L - self.l) ** 2) + np.sum(self.kb * (1.0 - cos)))
+            E -= float(np.sum(self.f * P[1:]))
+        # dE/de_i: stretch, and bending with both joints i (t_{i-1}, t_i) and i + 1 (t_i, t_{i+1})
+        ge = (self.ks * (L - self.l))[:, None] * t if stretch else np.zeros_like(t)
+        # joint j: d(-kb cos)/dt_j = -kb t_{j-1}, d/dt_{j-1} = -kb t_j
+        dt = -self.kb[:, None] * tp  # on t_j from joint j
+        dt[:-1] += -self.kb[1:, None] * t[1:]  # on t_j from joint j + 1
+        ge += (dt - np.einsum("ij,ij->i", dt, t)[:, None] * t) / L[:, None]
+        G = np.zeros((self.N + 1, 3))
+        G[1:] += ge
+        G[:-1] -= ge
+        G[1:] -= self.f
+        for sp in self.springs:
+            r = P[sp.index] - np.asarray(sp.anchor)
+            d = float(np.linalg.norm(r))
+            s = d - sp.rest_length
+            if s <= 0.0 or d == 0.0:
+                continue
+            se = min(s, sp.force_limit / sp.stiffness)
+            if want_energy:
+                E += 0.5 * sp.stiffness * se * se + sp.force_limit * (s - se) * (s > se)
+            G[sp.index] += sp.force(d) * r / d
+        for solid, mask in zip(self.solids, self.active, strict=True):
+            if not mask.any():
+                continue
+            a, b = P[:-1][mask], P[1:][mask]
+            cp = solid.closest_points(a, b)
+            pen = self.radius - cp.clearance  # either sign: the contact is held while active
+            if want_energy:
+                E += float(0.5 * self.kc * np.sum(pen**2))
+            fn = (self.kc * pen)[:, None] * cp.normal  # the solid's push on each segment
+            G[:-1][mask] -= (1.0 - cp.t)[:, None] * fn
+            G[1:][mask] -= cp.t[:, None] * fn
+        return E, G[1:].ravel()
+
+    def contact(self, P: F64) -> tuple[float, F64, list[NDArray[np.bool_]]]:
+        """The deepest penetration (m), the push on each segment (N, shape (N, 3)) and the
+        contacts a next round holds: the segments in a solid, and the held ones it still
+        pushes (not pulls)."""
+        deepest, push, nxt = 0.0, np.zeros((self.N, 3)), []
+        for solid, mask in zip(self.solids, self.active, strict=True):
+            cp = solid.closest_points(P[:-1], P[1:])
+            pen = self.radius - cp.clearance
+            deepest = max(deepest, float(np.max(pen, initial=0.0)))
+            push[mask] += (self.kc * pen[mask])[:, None] * cp.normal[mask]
+            nxt.append((pen > self.eps) | (mask & (pen >= -self.eps)))
+        return deepest, push, nxt
+
+    def hessian_banded(self, X: F64, h: float) -> F64:
+        """The Hessian in upper banded form (9, 3N): the stretching part exactly, the rest
+        (bending, springs, contact) from coloured central differences of the gradient."""
+        n = X.shape[0]
+        u = 8  # points p and p + 2 couple: 3 * 2 + 2 off-diagonals
+        ab = np.zeros((u + 1, n))
+        colours = 15  # points p and p + 5 (same coordinate) touch no common row
+        G0 = self.energy_grad(X, False, False)[1]
+        for c, (br, bc, src) in enumerate(_colour_index(self.N)):
+            Xp = X.copy()
+            Xp[c::colours] += h
+            D = (self.energy_grad(Xp, False, False)[1] - G0) / h
+            ab[br, bc] = D[src]
+        # stretching, exact: ks (t t^T + (1 - l / |e|) (I - t t^T)) per segment
+        P = self.points(X)
+        e = np.diff(P, axis=0)
+        L = np.linalg.norm(e, axis=1)
+        t = e / L[:, None]
+        tt = t[:, :, None] * t[:, None, :]
+        geo = 1.0 - self.l / L
+        B = self.ks[:, None, None] * (tt + geo[:, None, None] * (np.eye(3) - tt))
+        seg, x, y, sign, br, bc = self._stretch_index
+        np.add.at(ab, (br, bc), sign * B[seg, x, y])
+        return ab
+
+
+@functools.lru_cache(maxsize=64)
+def _colour_index(N: int) -> list[tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]]]:
+    """Per colour (dofs ``c, c + 15, ...``): the band rows, columns and gradient rows its
+    difference fills (rows of the points within two of the perturbed one, above the diagonal)."""
+    n, u, out = 3 * N, 8, []
+    for c in range(15):
+        br, bc, src = [], [], []
+        for j in range(c, n, 15):
+            for i in range(max(0, 3 * (j // 3 - 2)), j + 1):
+                br.append(u + i - j)
+                bc.append(j)
+                src.append(i)
+        out.append(
+            (
+                np.array(br, dtype=np.int64),
+                np.array(bc, dtype=np.int64),
+                np.array(src, dtype=np.int64),
+            )
+        )
+    return out
+
+
+@functools.lru_cache(maxsize=64)
+def _stretch_index(N: int) -> tuple[NDArray[Any], ...]:
+    """Where each segment's 3 x 3 stretching block goes in the upper banded Hessian: segment,
+    block row, block column, sign, band row, column (the point p's dofs are 3 (p - 1) ..)."""
+    out: list[tuple[int, int, int, float, int, int]] = []
+    u = 8
+    for i in range(N):
+        for a, b, sign in ((i, i, 1.0), (i + 1, i + 1, 1.0), (i, i + 1, -1.0)):
+            if a == 0:
+                continue
+            for x in range(3):
+                for y in range(3):
+                    r, c = 3 * (a - 1) + x, 3 * (b - 1) + y
+                    if r <= c:
+                        out.append((i, x, y, sign, u + r - c, c))
+    arr = np.array(out, dtype=float).T
+    return tuple(arr[k].astype(np.int64) if k != 3 else arr[k] for k in range(6))
+
+
+def solve_rod(
+    rest_lengths: ArrayLike,
+    *,
+    base: ArrayLike,
+    base_direction: ArrayLike,
+    bending_stiffness: float,
+    axial_stiffness: float,
+    load_per_length: ArrayLike = (0.0, 0.0, 0.0),
+    springs: Sequence[RodSpring] = (),
+    solids: Sequence[Any] = (),
+    radius: float = 0.0,
+    tolerance: float = 1e-6,
+    initial: ArrayLike | None = None,
+    max_iterations: int = 200,
+) -> RodSolution:
+    """The quasi-static balance of a clamped rod under its load, springs and contacts.
+
+    Parameters
+    ----------
+    rest_lengths : array-like, shape (N,)
+        Rest length of each segment, m (> 0).
+    base : array-like, shape (3,)
+        The clamped point, m.
+    base_direction : array-like, shape (3,)
+        The rod's tangent at the clamp (any length).
+    bending_stiffness : float
+        ``EI``, N m^2.
+    axial_stiffness : float
+        ``EA``, N.
+    load_per_length : array-like, shape (3,)
+        Distributed load (the weight ``rho A g``), N/m.
+    springs : sequence of RodSpring
+        Pulls from rod points to fixed anchors.
+    solids : sequence of geometry obstacles
+        Bodies the rod must not enter (``clearance`` and ``closest_points`` of
+        :class:`tendrilsim.geometry.Obstacle`).
+    radius : float
+        The rod's radius, m: a segment's clearance to a solid stays above it, to ``tolerance``.
+    tolerance : float
+        The deepest a segment may go into a solid, m.
+    initial : array-like, shape (N + 1, 3), optional
+        A starting shape (the previous balance); straight along ``base_direction`` by default.
+    max_iterations : int
+        Newton iterations per contact stiffness.
+
+    Returns
+    -------
+    RodSolution
+    """
+    rest = np.asarray(rest_lengths, dtype=float)
+    if rest.ndim != 1 or rest.size < 1 or not np.all(rest > 0):
+        raise ValueError(f"rest_lengths must be positive lengths, got {rest!r}")
+    x0 = np.asarray(base, dtype=float)
+    d0 = np.asarray(base_direction, dtype=float)
+    rod = _Rod(
+        rest,
+        x0,
+        d0,
+        float(bending_stiffness),
+        float(axial_stiffness),
+        np.asarray(load_per_length, dtype=float),
+        springs,
+        solids,
+        float(radius),
+    )
+    if initial is None:
+        s = np.concatenate([[0.0], np.cumsum(rest)])
+        P = x0 + s[:, None] * rod.t0
+    else:
+        P = np.array(initial, dtype=float)
+        if P.shape != (rod.N + 1, 3):
+            raise ValueError(f"initial must have shape {(rod.N + 1, 3)}, got {P.shape}")
+        P[0] = x0
+    X = P[1:].ravel().copy()
+    length = float(np.sum(rest))
+    # force scale: the weight, the springs' pulls, the stiffness over the length
+    scale = max(
+        float(np.linalg.norm(load_per_length)) * length,
+        max((min(sp.stiffness * length, sp.force_limit) for sp in springs), default=0.0),
+        rod.EI / length**2,
+    )
+    ftol = 1e-9 * scale
+    e_round = 1e-13 * scale * length  # the energy's round-off, J
+    rod.kc = 10.0 * scale / max(tolerance, 1e-12)
+    rod.eps = 1e-3 * tolerance
+    it_total = 0
+    converged = stable = False
+    residual = math.inf
+    pen, push = 0.0, np.zeros((rod.N, 3))
+    for _ in range(8):  # contact stiffness rounds, until no segment is deeper than tolerance
+        for _ in range(50):  # contact set: hold what pushes, take what enters, release what pulls
+            converged, stable, it, residual, X = _newton(rod, X, ftol, max_iterations, e_round)
+            it_total += it
+            pen, push, nxt = rod.contact(rod.points(X))
+            if all(np.array_equal(a, b) for a, b in zip(nxt, rod.active, strict=True)):
+                break
+            rod.active = nxt
+        else:
+            converged = False
+        if pen <= tolerance:
+            break
+        rod.kc *= 10.0
+    P = rod.points(X)
+    forces = np.array([sp.force(float(np.linalg.norm(P[sp.index] - sp.anchor))) for sp in springs])
+    return RodSolution(P, converged, stable, it_total, residual, forces, pen, push)
+
+
+def _newton(
+    rod: _Rod, X: F64, ftol: float, max_it: int, e_round: float
+) -> tuple[bool, bool, int, float, F64]:
+    from scipy.linalg import LinAlgError, eig_banded, solveh_banded
+
+    length = float(np.sum(rod.l))
+    h = 1e-6 * float(np.min(rod.l))
+    E, G = rod.energy_grad(X)
+    for it in range(1, max_it + 1):
+        res = float(np.max(np.abs(G)))
+        H = rod.hessian_banded(X, h)
+        stable = True
+        try:
+            dx = -solveh_banded(H, G, check_finite=False)
+        except LinAlgError:
+            stable = False
+            # not positive definite: shift by twice its lowest eigenvalue (a descent step)
+            lam = float(eig_banded(H, eigvals_only=True, select="i", select_range=(0, 0))[0])
+            mu = 2.0 * abs(lam) + 1e-12 * float(np.max(np.abs(H[-1])))
+            while True:
+                Hd = H.copy()
+                Hd[-1] += mu
+                try:
+                    dx = -solveh_banded(Hd, G, check_finite=False)
+                    break
+                except LinAlgError:
+                    mu *= 10.0
+        # balanced: the out-of-balance force is below the tolerance, or the Newton step is at
+        # the round-off of the positions (the stretching forces' round-off floor, EA eps)
+        tiny = float(np.max(np.abs(dx))) <= 1e-13 * length
+        if res < ftol or tiny:
+            if stable:
+                return True, True, it, res, X
+            # balanced but a saddle (a column past its buckling load): leave it down its
+            # softest direction, as any imperfection would
+            _, v = eig_banded(H, select="i", select_range=(0, 0), check_finite=False)
+            dx = v[:, 0] * 1e-2 * length / max(float(np.max(np.abs(v[:, 0]))), 1e-300)
+        step = 1.0
+        # at most a tenth of the length per step along any point
+        big = float(np.max(np.abs(dx)))
+        if big > 0.1 * float(np.sum(rod.l)):
+            step = 0.1 * float(np.sum(rod.l)) / big
+        slope = float(G @ dx)
+        while step > 1e-12:
+            Xn = X + step * dx
+            En, Gn = rod.energy_grad(Xn)
+            # sufficient decrease of the energy (to its round-off, near the minimum)
+            if En <= E + 1e-4 * step * slope + e_round:
+                break
+            step *= 0.5
+        X, E, G = Xn, En, Gn
+    res = float(np.max(np.abs(G)))
+    return res < ftol, False, max_it, res, X
+
+
+def cantilever_tip_deflection(
+    weight_per_length: float, length: float, bending_stiffness: float
+) -> float:
+    """Tip deflection of a clamped cantilever under its own uniform weight, small deflections.
+
+    ``w L^4 / (8 E I)`` (Timoshenko & Gere, *Mechanics of Materials*, table of beam deflections),
+    m.
+
+    Examples
+    --------
+    >>> round(cantilever_tip_deflection(8.0, 1.0, 1.0), 12)
+    1.0
+    """
+    return weight_per_length * length**4 / (8.0 * bending_stiffness)
