@@ -18,7 +18,7 @@ for name in ("climb_trellis", "climb_pole", "climb_stall"):
     s = r.summary
     print(
         f"{name}: {s['outcome']} at t = {s['duration']:.0f} s; top {s['top_height'] * 1e3:.0f} mm "
-        f"= growth {s['growth'] * 1e3:.0f} mm + pulls {s['pull_height'] * 1e3:.1f} mm; "
+        f"(the stem grew {s['growth'] * 1e3:.0f} mm); "
         f"{len(s['anchors'])} anchored, {len(s['lost'])} lost; "
         f"mean speed {s['mean_speed'] * 1e3:.3f} mm/s"
     )

@@ -61,8 +61,8 @@ def format_climber_summary(summary: dict[str, Any]) -> str:
         f"{summary['anchor_height'] * mm:.4g} mm at t = {summary['duration']:.2f} s"
     )
     lines.append(
-        f"gained        {summary['height_gained'] * mm:.4g} mm = growth "
-        f"{summary['growth'] * mm:.4g} mm + pulls {summary['pull_height'] * mm:.4g} mm"
+        f"gained        {summary['height_gained'] * mm:.4g} mm (the stem's top; it grew "
+        f"{summary['growth'] * mm:.4g} mm)"
     )
     v = summary.get("mean_speed")
     va = summary.get("anchor_speed")

@@ -8,8 +8,10 @@ name                   shape             meaning
 ``time``               (M,)              sample times, s (uniform, plus every cycle's events)
 ``top``                (M, 3)            the stem's top, m
 ``anchor_height``      (M,)              height of the highest anchor (the base before), m
-``stem_points``        (M, K + 2, 3)     the stem's polyline: base, nodes 1..K, top, m (NaN:
-                                         a node not yet born)
+``stem_points``        (M, K + 2, 3)     the stem's base, nodes 1..K and top, m (NaN: a node
+                                         not yet born)
+``stem_shape``         (M, Q, 3)         the stem's body: its rod's balance at Q evenly spaced
+                                         stem lengths from the base to the top, m
 ``tendril_points``     (M, C, p, 3)      every tendril's centre line (section ends 0, s, 2s,
                                          ..., n with the stride s = ``summary["tendril_stride"]``,
                                          1 unless the history would exceed 200 MB), m (NaN: not
@@ -20,8 +22,10 @@ name                   shape             meaning
 ``cycle_start``        (C,)              its search starts, s
 ``cycle_end``          (C,)              it is done (pull end, or it gave up), s
 ``cycle_grasp``        (C,)              grasp time, s (NaN: none)
-``cycle_stroke``       (C,)              the pull the node received, m
-``cycle_delta``        (C, 3)            the node's displacement by its pull, m
+``cycle_stroke``       (C,)              how much its spring's chord shortened over the pull, m
+``cycle_delta``        (C, 3)            the node's move over its pull, m
+``cycle_anchor``       (C, 3)            its grasp point (first contact), m (NaN: none)
+``cycle_force``        (C,)              its spring's tension at the end of the pull, N
 ``cycle_frame``        (C, 4, 4)         the node's frame when its search started (m)
 ``cycle_status``       (C,)              ``anchored`` or why it was lost
 =====================  ================  ========================================================
@@ -52,7 +56,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = ["CLIMBER_FORMAT_VERSION", "LOSSES", "OUTCOMES", "ClimberResult", "load_climber_result"]
 
-CLIMBER_FORMAT_VERSION = 1
+CLIMBER_FORMAT_VERSION = 2
 
 #: every outcome of a climb, with its meaning
 OUTCOMES: dict[str, str] = {
@@ -65,7 +69,6 @@ OUTCOMES: dict[str, str] = {
 #: why a tendril is lost: the tendril simulator's outcomes, and the climber's own
 LOSSES: dict[str, str] = {
     "blocked": "its node or its straight start pose is inside or touching a support",
-    "too_weak": "its spring's force limit is below the weight its pull must lift",
     "late": "the climb ended (stall, target, duration) before it grasped",
 }
 
@@ -74,6 +77,7 @@ UNITS = {
     "top": "m",
     "anchor_height": "m",
     "stem_points": "m",
+    "stem_shape": "m",
     "tendril_points": "m",
     "node_arclength": "m",
     "node_birth": "s",
@@ -83,11 +87,14 @@ UNITS = {
     "cycle_grasp": "s",
     "cycle_stroke": "m",
     "cycle_delta": "m",
+    "cycle_anchor": "m",
+    "cycle_force": "N",
     "cycle_frame": "m (translation)",
     "cycle_status": "",
 }
 
 _ARRAYS = tuple(UNITS)
+_NEW_IN_2 = ("stem_shape", "cycle_anchor", "cycle_force")
 
 
 @dataclass
@@ -98,6 +105,7 @@ class ClimberResult:
     top: NDArray[np.float64]
     anchor_height: NDArray[np.float64]
     stem_points: NDArray[np.float64]
+    stem_shape: NDArray[np.float64]
     tendril_points: NDArray[np.float64]
     node_arclength: NDArray[np.float64]
     node_birth: NDArray[np.float64]
@@ -107,6 +115,8 @@ class ClimberResult:
     cycle_grasp: NDArray[np.float64]
     cycle_stroke: NDArray[np.float64]
     cycle_delta: NDArray[np.float64]
+    cycle_anchor: NDArray[np.float64]
+    cycle_force: NDArray[np.float64]
     cycle_frame: NDArray[np.float64]
     cycle_status: NDArray[np.str_]
     summary: dict[str, Any] = field(default_factory=dict)
@@ -157,7 +167,12 @@ def load_climber_result(directory: str | os.PathLike[str]) -> ClimberResult:
             if str(data["kind"]) != "climber":
                 raise KeyError("kind")
             version = int(data["format_version"])
-            arrays = {k: data[k] for k in _ARRAYS}
+            arrays = {k: data[k] for k in _ARRAYS if k in data or k not in _NEW_IN_2}
+            C0 = arrays["cycle_node"].shape[0]
+            if "stem_shape" not in arrays:  # format 1: the stem's polyline was its body
+                arrays["stem_shape"] = arrays["stem_points"]
+            arrays.setdefault("cycle_anchor", np.full((C0, 3), np.nan))
+            arrays.setdefault("cycle_force", np.full(C0, np.nan))
     except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
         raise InputError(f"{d}: not a tendrilsim climber result folder ({exc})") from None
     if version > CLIMBER_FORMAT_VERSION:
@@ -213,14 +228,20 @@ def build_result(
     K = max(K, len(sim.cycles))
     node_s = np.array([c.node_arclength(k) for k in range(1, K + 1)])
     node_b = np.array([sim.birth(k) for k in range(1, K + 1)])
-    top = np.array([sim.top(ti) for ti in t])
+    shapes = [sim.shape(float(ti)) for ti in t]
+    top = np.array([sh.points[-1] for sh in shapes])
     stem = np.full((M, K + 2, 3), np.nan)
     stem[:, 0] = sim.base
     stem[:, K + 1] = top
     for j in range(K):
         for i, ti in enumerate(t):
             if node_b[j] <= ti:
-                stem[i, j + 1] = sim.node_position(j + 1, ti)
+                stem[i, j + 1] = shapes[i].at(float(node_s[j]))
+    Q = c.stem.segments * (K + 1) + 1
+    body = np.empty((M, Q, 3))
+    for i, sh in enumerate(shapes):
+        u = np.linspace(0.0, float(sh.arclength[-1]), Q)
+        body[i] = np.array([np.interp(u, sh.arclength, sh.points[:, d]) for d in range(3)]).T
     anchor_h = np.full(M, float(sim.base[2]))
     for cy in sim.cycles:
         if cy.anchored:
@@ -239,14 +260,20 @@ def build_result(
             continue
         n = r.n_sections
         dur = float(r.summary["duration"])
+        k = _kept(n, stride)
+        # drawn from its node: the tendril's run is in its node's frame at its start; the node
+        # then goes where the stem's balance puts it. The whole tendril moves with it until the
+        # grasp; after it, the free-coiling part bends from the node to the anchor (the shift
+        # fades along it) and the coils stay on the support
+        s_k = k * (r.summary["length"] / n)
+        l0 = float(r.summary["first_contact"]["arclength"]) if cy.anchored else math.inf
+        fade = np.clip(1.0 - s_k / l0, 0.0, 1.0) if l0 > 0 else np.zeros(k.shape[0])
         last = None
         for i, ti in enumerate(t):
             if ti < cy.born:
                 continue
             T = cy.frame
-            if ti < cy.start:  # born, waiting for the tendril below: carried with its node
-                T = T.copy()
-                T[:3, 3] = sim.node_position(cy.node, ti)
+            if ti < cy.start:  # born, waiting for the tendril below
                 F = r.frames_at(0.0)
             elif ti - cy.start >= dur:
                 if last is None:
@@ -254,10 +281,13 @@ def build_result(
                 F = last
             else:
                 F = r.frames_at(ti - cy.start)
-            k = _kept(n, stride)
-            tpts[i, ci, : k.shape[0]] = F[k, :3, 3] @ T[:3, :3].T + T[:3, 3]
+            p = F[k, :3, 3] @ T[:3, :3].T + T[:3, 3]
+            shift = stem[i, cy.node] - p[0] if cy.node <= K else np.zeros(3)
+            w = fade if cy.anchored and ti >= cy.grasp else np.ones(k.shape[0])
+            tpts[i, ci, : k.shape[0]] = p + w[:, None] * shift[None, :]
     res = ClimberResult(
-        time=t, top=top, anchor_height=anchor_h, stem_points=stem, tendril_points=tpts,
+        time=t, top=top, anchor_height=anchor_h, stem_points=stem, stem_shape=body,
+        tendril_points=tpts,
         node_arclength=node_s, node_birth=node_b,
         cycle_node=np.array([cy.node for cy in sim.cycles], dtype=np.int64),
         cycle_start=np.array([cy.start for cy in sim.cycles]),
@@ -265,6 +295,8 @@ def build_result(
         cycle_grasp=np.array([cy.grasp for cy in sim.cycles]),
         cycle_stroke=np.array([cy.stroke for cy in sim.cycles]),
         cycle_delta=np.array([cy.delta for cy in sim.cycles]).reshape(C, 3),
+        cycle_anchor=np.array([cy.anchor for cy in sim.cycles]).reshape(C, 3),
+        cycle_force=np.array([cy.force for cy in sim.cycles]).reshape(C),
         cycle_frame=np.array([cy.frame for cy in sim.cycles]).reshape(C, 4, 4),
         cycle_status=np.array([cy.status for cy in sim.cycles], dtype="U16").reshape(C),
         tendrils=[cy.result for cy in sim.cycles],
@@ -297,10 +329,11 @@ def _summary(
                     "first_contact_arclength": s["first_contact"]["arclength"],
                     "pull": cy.stroke,
                     "pull_full": cy.full_pull,
-                    "pull_force": fc.get("pull_force"),
-                    "pull_force_limit": fc.get("pull_force_limit"),
-                    "lifted_weight": cy.lifted_weight,
+                    "pull_force": cy.force,
+                    "pull_force_limit": (cy.force_limit if math.isfinite(cy.force_limit) else None),
+                    "spring_stiffness": cy.stiffness,
                     "pull_limited_by": cy.pull_limited_by,
+                    "anchor": cy.anchor.tolist(),
                     "pull_start": cy.pull_start,
                     "pull_end": cy.pull_end,
                     "point": sim.node_position(cy.node, t_end).tolist(),
@@ -320,7 +353,6 @@ def _summary(
     z0 = float(sim.base[2])
     top_h = float(res.top[-1, 2])
     anchor_h = float(res.anchor_height[-1])
-    pulls_z = float(sum(cy.delta[2] * cy.fraction(t_end) for cy in sim.cycles if cy.anchored))
     growth = c.growth_rate * t_end
     first_top = z0 + c.initial_length
     last_anchor = max((a["time"] for a in anchors), default=math.nan)
@@ -348,7 +380,14 @@ def _summary(
         "anchor_height": anchor_h,
         "height_gained": top_h - first_top,
         "growth": growth,
-        "pull_height": pulls_z,
+        "stem_length": sim.stem_length(t_end),
+        "stem_balance": {
+            "solves": sim.solves,
+            "converged": all(sh.converged for sh in sim._shapes.values()),
+            "stable": all(sh.stable for sh in sim._shapes.values()),
+            "max_penetration": max((sh.penetration for sh in sim._shapes.values()), default=0.0),
+            "contact_tolerance": sim.tolerance,
+        },
         "mean_speed": (top_h - first_top) / t_end if t_end > 0 else None,
         "anchor_speed": (anchor_h - z0) / last_anchor if anchors and last_anchor > 0 else None,
         "tendrils": len(sim.cycles),
@@ -383,7 +422,11 @@ def _summary(
             "anchor_height": "m",
             "height_gained": "m",
             "growth": "m",
-            "pull_height": "m",
+            "stem_length": "m",
+            "max_penetration": "m",
+            "contact_tolerance": "m",
+            "spring_stiffness": "N/m",
+            "anchor": "m",
             "mean_speed": "m/s",
             "anchor_speed": "m/s",
             "turns": "turns about the support axis",
@@ -392,7 +435,6 @@ def _summary(
             "pull_full": "m",
             "pull_force": "N",
             "pull_force_limit": "N",
-            "lifted_weight": "N",
             "point": "m",
             "displacement": "m",
             "center": "m",

@@ -80,6 +80,9 @@ class StemSpec(_Model):
         description="longest stem above the last anchor that holds itself up, m; 'auto': "
         "Greenhill's self-buckling length from E, r, rho and gravity",
     )
+    segments: int = Field(
+        default=4, ge=1, le=64, description="rod segments per node spacing (the stem's body)"
+    )
 
     @property
     def area(self) -> float:
@@ -416,6 +419,7 @@ def climber_scenario_from_dict(
             except InputError as exc:
                 problems += exc.problems
         c = top.climber
+        problems += [f"{source}: {p}" for p in stem_problems(c, supports, data)]
         if c.target_height is not None and c.target_height <= c.base[2]:
             problems.append(
                 f"{source}: climber.target_height: must be above the base "
@@ -424,10 +428,50 @@ def climber_scenario_from_dict(
     if problems:
         raise InputError(problems)
     assert top is not None and tendril is not None
-    return ClimberScenario(
+    out = ClimberScenario(
         name=top.name, climber=top.climber, gravity=gravity, tendril=tendril,
         overrides=overrides, support=tuple(supports), raw=copy.deepcopy(data),
     )  # fmt: skip
+    c, lim = top.climber, out.free_length_limit
+    if c.initial_length > lim:
+        how = (
+            "Greenhill's self-buckling length (7.837 E I / q)^(1/3) of this stem"
+            if c.stem.max_free_length == "auto"
+            else "climber.stem.max_free_length"
+        )
+        raise InputError(
+            f"{source}: climber.initial_length: {data['climber'].get('initial_length')!r} "
+            f"({c.initial_length * 1e3:.6g} mm) is longer than the stem can hold up unanchored: "
+            f"at most {lim * 1e3:.6g} mm ({how}); a longer initial stem would have sagged"
+        )
+    return out
+
+
+def stem_problems(c: ClimberSpec, supports: list[Any], data: dict[str, Any]) -> list[str]:
+    """The stem against the scene: a support inside the stem (the straight, upright stem from
+    one radius above its base to the longest it grows in ``duration``), and an initial stem
+    longer than it can hold up."""
+    from tendrilsim.shapes import SHAPES
+
+    out: list[str] = []
+    st = c.stem
+    top = c.initial_length + c.growth_rate * c.duration
+    a = [c.base[0], c.base[1], c.base[2] + min(st.radius, top)]
+    b = [c.base[0], c.base[1], c.base[2] + top]
+    for i, spec in enumerate(supports):
+        if spec.kind not in SHAPES or top <= st.radius:
+            continue
+        clearance = float(SHAPES[spec.kind].from_spec(spec).clearance([a], [b])[0])
+        if clearance < st.radius:
+            name = f"support[{i}]" + (f" {spec.name!r}" if spec.name else "")
+            out.append(
+                f"{name} is inside the stem: it comes {clearance * 1e3:.4g} mm from the stem's "
+                f"axis, {(st.radius - clearance) * 1e3:.4g} mm inside its radius "
+                f"{st.radius * 1e3:.4g} mm (climber.stem.radius) on the way up from the base "
+                f"to the stem's length at the end, {top * 1e3:.4g} mm; move it at least "
+                f"{st.radius * 1e3:.4g} mm from the axis"
+            )
+    return out
 
 
 def is_climber_scenario(path: str | Path) -> bool:

@@ -4,16 +4,20 @@ The model (``docs/climbing.md``), in short:
 
 * The stem grows at its top at ``growth_rate``: its length is ``S(t) = S0 + g t``. Node ``k``
   sits at stem length ``s_k = first_node + (k - 1) node_spacing``, born when ``S(t) = s_k``.
-* Above the last anchor (the base, at first) the stem is straight along ``+z``.
+* The stem is an elastic body: a discretised rod (:func:`tendrilsim.mechanics.solve_rod`) of the
+  stem's radius, bending stiffness and weight, clamped upright at its base, nearly inextensible,
+  resting on and against the supports (their segment queries, the tendrils' contact
+  tolerance). Its shape at any time is its quasi-static balance under its weight and the pulls.
 * The tendrils work one after the other, lowest first: node ``k``'s tendril starts when it is
   born and the tendril below is done. It is the tendril simulator's own run
   (:func:`tendrilsim.simulate`), in the node's frame: origin at the node, ``z`` up, turned
   about ``z`` by ``(k - 1) phyllotaxis``; the world's supports are placed in that frame.
-* A tendril that grasps anchors its node at the grasp. Its free-coiling pull (Eq. 10, bounded by
-  the spring's force limit against the weight it lifts) moves the node by the simulator's stem
-  displacement, scaled to the stroke the force allows; the stem above the node moves with it
-  (the internode below lengthens: the growth zone yields to the pull).
-* So the top is at ``base + S(t) z + sum_k Delta_k frac_k(t)``: growth plus the pulls.
+* A tendril that grasps anchors at its first contact. Its free-coiling part becomes a spring
+  from the node to that anchor (Eq. 2 stiffness, the wire's force limit), unloaded at the
+  grasp; over the pull its rest length closes from the chord to ``l1`` (Eq. 10), and it pulls
+  the node with ``min(K stretch, F_max)``. The node goes where the rod's balance puts it: the
+  tendril shortens, the stem bends toward the anchor; no internode stretches.
+* Height is the rod's top, where the stem's body ends up.
 * The stem above the last anchor holds itself up only up to ``free_length_limit`` (Greenhill's
   self-buckling length, or ``max_free_length``): longer, the climber has ``stalled``.
 """
@@ -32,6 +36,7 @@ from numpy.typing import NDArray
 from tendrilsim.climber._result import OUTCOMES, ClimberResult, build_result
 from tendrilsim.climber._scenario import ClimberScenario
 from tendrilsim.errors import InputError
+from tendrilsim.mechanics import RodSpring, solve_rod
 from tendrilsim.result import Result
 from tendrilsim.scenario import Scenario
 
@@ -120,12 +125,16 @@ class TendrilCycle:
     pull_start: float = math.nan
     pull_end: float = math.nan
     end: float = math.nan  #: the cycle ends (pull end, or the tendril gave up), s
-    stroke: float = 0.0  #: the pull the node received, m
+    stroke: float = 0.0  #: how much the spring's chord shortened over the pull, m
     full_pull: float = 0.0  #: Eq. (10)'s l0 - l1, m
-    delta: F64 = field(default_factory=lambda: np.zeros(3))  #: the node's displacement, m
-    lifted_weight: float = 0.0  #: the weight the pull lifts, along the pull, N
+    delta: F64 = field(default_factory=lambda: np.zeros(3))  #: the node's move over the pull, m
+    anchor: F64 = field(default_factory=lambda: np.full(3, np.nan))  #: the grasp point, m
+    chord: float = math.nan  #: node to anchor at the grasp (the unloaded spring), m
+    closed: float = math.nan  #: the spring's rest length at the end of the pull (l1), m
+    stiffness: float = math.nan  #: the spring's K, N/m (Eq. 2; a rigid link without G)
+    force_limit: float = math.inf  #: its force bound F_max, N
+    force: float = 0.0  #: its tension at the end of the pull, in the stem's balance, N
     pull_limited_by: str = "none"
-    lateral_stiffness: float = math.nan  #: 3 E I / s^3 of the stem at the node, N/m
 
     @property
     def anchored(self) -> bool:
@@ -142,11 +151,38 @@ class TendrilCycle:
             return 1.0
         return (t - self.pull_start) / (self.pull_end - self.pull_start)
 
+    def spring(self, index: int, t: float) -> RodSpring:
+        """Its free-coiling spring at ``t`` on rod point ``index``: the rest length closes from
+        the chord to ``l1`` over the pull."""
+        rest = self.chord - self.fraction(t) * max(self.chord - self.closed, 0.0)
+        return RodSpring(index, (float(self.anchor[0]), float(self.anchor[1]),
+                                 float(self.anchor[2])), rest, self.stiffness, self.force_limit)  # fmt: skip
+
+
+@dataclass
+class StemShape:
+    """The stem's balance at one time: its rod points and their stem lengths (SI)."""
+
+    time: float
+    arclength: F64  #: (P,) m
+    points: F64  #: (P, 3) m
+    forces: dict[int, float] = field(default_factory=dict)  #: each held node's spring tension, N
+    converged: bool = True
+    stable: bool = True
+    penetration: float = 0.0  #: m
+    contacts: list[NDArray[np.bool_]] = field(default_factory=list)  #: held segments per support
+
+    def at(self, s: float) -> F64:
+        """The stem's point at stem length ``s`` (m; linear between the rod's points)."""
+        return np.array([np.interp(s, self.arclength, self.points[:, i]) for i in range(3)])
+
 
 class ClimberSimulator:
     """Runs a climber scenario: ``ClimberSimulator(scenario).run()`` gives a ClimberResult."""
 
     def __init__(self, scenario: ClimberScenario, progress: Progress | None = None) -> None:
+        from tendrilsim.shapes import SHAPES
+
         self.sc = scenario
         self.progress = progress
         c = scenario.climber
@@ -158,6 +194,14 @@ class ClimberSimulator:
         self.q = c.stem.weight_per_length(float(np.linalg.norm(g)))  # N/m
         self.l_max = scenario.free_length_limit
         self.cycles: list[TendrilCycle] = []
+        self.solids = [SHAPES[sp.kind].from_spec(sp) for sp in scenario.support]
+        # the deepest the stem may go into a support: the tendrils' contact tolerance, at least
+        # 1e-4 of the stem's radius (a penalty contact; the result reports the deepest)
+        self.tolerance = max(scenario.tendril.coiling.contact_tolerance, 1e-4 * c.stem.radius)
+        self.EA = c.stem.young_modulus * c.stem.area
+        self._shapes: dict[float, StemShape] = {}
+        self._last: StemShape | None = None
+        self.solves = 0
 
     # stem kinematics ------------------------------------------------------------------------
     def stem_length(self, t: float) -> float:
@@ -168,24 +212,86 @@ class ClimberSimulator:
         """When node ``k`` appears at the top, s."""
         return max(0.0, (self.c.node_arclength(k) - self.c.initial_length) / self.c.growth_rate)
 
-    def node_position(self, k: int, t: float) -> F64:
-        """Node ``k`` (or the top: ``k = 0`` with ``s`` of the top) at time ``t``, m.
+    def grid(self, S: float) -> F64:
+        """The rod's points' stem lengths for a stem of length ``S`` (m): the base, every node
+        below the top and ``climber.stem.segments`` segments per node spacing between them."""
+        c = self.c
+        cuts = [0.0]
+        k = 1
+        while c.node_arclength(k) < S - 1e-12:
+            cuts.append(c.node_arclength(k))
+            k += 1
+        if S - cuts[-1] > 1e-12:
+            cuts.append(S)
+        out = [np.zeros(1)]
+        for a, b in zip(cuts, cuts[1:], strict=False):
+            n = max(1, math.ceil(c.stem.segments * (b - a) / c.node_spacing - 1e-9))
+            out.append(np.linspace(a, b, n + 1)[1:])
+        return np.concatenate(out)
 
-        ``base + s_k z + sum of the displacements of the anchored nodes j <= k``.
-        """
-        s = self.c.node_arclength(k)
-        return self._carried(s, k, t)
+    def shape(self, t: float) -> StemShape:
+        """The stem's balance at ``t``: the rod under its weight, the springs of the tendrils
+        that hold it at ``t``, against the supports (cached by time)."""
+        got = self._shapes.get(t)
+        if got is not None:
+            return got
+        S = self.stem_length(t)
+        s = self.grid(S)
+        if s.shape[0] < 2:
+            shp = StemShape(t, s, self.base[None, :].copy())
+            self._shapes[t] = shp
+            return shp
+        springs, held = [], []
+        for cy in self.cycles:
+            if cy.anchored and cy.grasp <= t and cy.arclength <= S + 1e-12:
+                i = int(np.argmin(np.abs(s - cy.arclength)))
+                springs.append(cy.spring(i, t))
+                held.append(cy.node)
+        initial = None
+        last = self._last
+        if last is not None and last.points.shape[0] >= 2:
+            # the previous balance, at the new stem lengths; the top beyond it straight on
+            P = np.array([np.interp(s, last.arclength, last.points[:, i]) for i in range(3)]).T
+            beyond = s > last.arclength[-1]
+            if beyond.any():
+                tip = last.points[-1] - last.points[-2]
+                tip /= max(float(np.linalg.norm(tip)), 1e-300)
+                P[beyond] = last.points[-1] + (s[beyond] - last.arclength[-1])[:, None] * tip
+            initial = P
+        contacts = None
+        if last is not None and last.contacts:
+            # the previous balance's contacts, by stem length (segment midpoints)
+            mid = 0.5 * (s[:-1] + s[1:])
+            contacts = []
+            for old in last.contacts:
+                m = np.zeros(mid.shape[0], dtype=bool)
+                if old.any():
+                    idx = np.searchsorted(last.arclength, mid) - 1
+                    ok = (idx >= 0) & (idx < old.shape[0])
+                    m[ok] = old[idx[ok]]
+                contacts.append(m)
+        st = self.c.stem
+        sol = solve_rod(
+            np.diff(s), base=self.base, base_direction=self.up,
+            bending_stiffness=st.bending_stiffness, axial_stiffness=self.EA,
+            load_per_length=self.q * self.g / max(float(np.linalg.norm(self.g)), 1e-300),
+            springs=springs, solids=self.solids, radius=st.radius,
+            tolerance=max(self.tolerance, 1e-12), initial=initial, contacts=contacts,
+        )  # fmt: skip
+        self.solves += 1
+        shp = StemShape(t, s, sol.points, dict(zip(held, sol.spring_forces.tolist(), strict=True)),
+                        sol.converged, sol.stable, sol.penetration, sol.contacts)  # fmt: skip
+        self._shapes[t] = shp
+        self._last = shp
+        return shp
+
+    def node_position(self, k: int, t: float) -> F64:
+        """Node ``k`` at time ``t`` (born by then), m: its point of the stem's balance."""
+        return self.shape(t).at(self.c.node_arclength(k))
 
     def top(self, t: float) -> F64:
         """The top of the stem at ``t``, m."""
-        return self._carried(self.stem_length(t), 10**9, t)
-
-    def _carried(self, s: float, k: int, t: float) -> F64:
-        p = self.base + s * self.up
-        for cy in self.cycles:
-            if cy.node <= k and cy.anchored:
-                p = p + cy.delta * cy.fraction(t)
-        return p
+        return self.shape(t).points[-1].copy()
 
     def stall_time(self, s_anchor: float) -> float:
         """When the stem above an anchor at stem length ``s_anchor`` outgrows the limit, s."""
@@ -235,47 +341,36 @@ class ClimberSimulator:
         else:
             cy.pull_start = cy.pull_end = cy.grasp
         cy.end = cy.pull_end
-        # the pull's direction in the world, and the weight it lifts (the stem from the last
-        # anchor to the top: the node's share of the growing internode, and everything above)
-        d_local = r.fc_direction if cy.full_pull > 0 else np.zeros(3)
-        d = T[:3, :3] @ d_local
-        above = max(self.stem_length(cy.pull_start) - cy.arclength, 0.0)
-        below = cy.arclength - s_anchor
-        lift = max(0.0, -float(d @ self.g) / max(float(np.linalg.norm(self.g)), 1e-300))
-        W = self.q * (above + 0.5 * below) * lift if np.linalg.norm(self.g) > 0 else 0.0
-        cy.lifted_weight = W
-        stroke = cy.full_pull
+        # the anchor: the first contact, in the world; the spring: unloaded at the grasp (the
+        # chord from the node), closing to l1 (Eq. 10) over the pull
+        fc_point = np.asarray(r.summary["first_contact"]["point"], dtype=float)
+        cy.anchor = T[:3, :3] @ fc_point + T[:3, 3]
+        x0 = self.node_position(k, cy.grasp)
+        cy.chord = float(np.linalg.norm(x0 - cy.anchor))
+        cy.closed = float(fc["l1"]) if cy.full_pull > 0 else cy.chord
         K = fc.get("stiffness")
-        if W > 0 and K is not None and cy.full_pull > 0:
-            limit = float(fc["pull_force_limit"])
-            if W > limit:
-                cy.status = "too_weak"
-                cy.reason = (
-                    f"the pull must lift {W:.4g} N, more than the spring's force limit "
-                    f"{limit:.4g} N: the coil cannot hold the stem"
-                )
-                cy.end = cy.grasp
-                return cy
-            stroke = max(0.0, cy.full_pull - W / float(K))
-            cy.pull_limited_by = "weight" if stroke < cy.full_pull else "none"
-        cy.stroke = stroke
-        cy.delta = d * stroke
-        force = fc.get("pull_force_limit")
-        if force is not None and stroke > 0:
-            # the stem holds the node laterally: a cantilever from the last anchor, stiffness
-            # 3 E I / s^3, under the spring's lateral force (at most its bound); the growing
-            # internode yields along the axis
-            axial = float(cy.delta @ self.up) * self.up
-            lateral = cy.delta - axial
-            lat = float(np.linalg.norm(lateral))
-            if lat > 0:
-                k_s = 3.0 * self.c.stem.bending_stiffness / max(below, 1e-12) ** 3
-                f_lat = float(force) * lat / stroke
-                cy.lateral_stiffness = k_s
-                if f_lat / k_s < lat:
-                    cy.delta = axial + lateral * (f_lat / k_s / lat)
-                    cy.pull_limited_by = "stem_stiffness"
+        if K is not None:
+            cy.stiffness = float(K)
+            cy.force_limit = float(fc["pull_force_limit"])
+        else:  # the paper's kinematic pull: a link as stiff as the stem, of unbounded force
+            cy.stiffness = self.EA / max(float(fc["l0"]), 1e-12)
+            cy.force_limit = math.inf
         cy.status = "anchored"
+        self.cycles.append(cy)  # its spring holds the stem from the grasp on
+        try:
+            end = self.shape(cy.pull_end)
+        finally:
+            self.cycles.pop()
+        x1 = end.at(cy.arclength)
+        cy.delta = x1 - x0
+        cy.stroke = cy.chord - float(np.linalg.norm(x1 - cy.anchor))
+        cy.force = end.forces.get(k, 0.0)
+        if cy.force <= 0.0:
+            cy.pull_limited_by = "none"  # the spring closed: the node followed the whole pull
+        elif cy.force >= cy.force_limit * (1 - 1e-12):
+            cy.pull_limited_by = "force_limit"  # it pulls at its bound, held by the stem
+        else:
+            cy.pull_limited_by = "stem"  # its linear force balances the stem's weight, stiffness
         return cy
 
     # the climb -----------------------------------------------------------------------------
@@ -305,6 +400,7 @@ class ClimberSimulator:
                 if cy.grasp > t_stall or cy.grasp > c.duration:
                     cy.status, cy.reason = "late", "the climb had ended before it grasped"
                     cy.delta = np.zeros(3)
+                    self._shapes.clear()  # its spring no longer holds the stem
                     break
                 s_anchor = cy.arclength
                 if c.target_height is not None:
@@ -340,18 +436,30 @@ class ClimberSimulator:
             if (cy.anchored and cy.grasp > t_end) or (not cy.anchored and cy.end > t_end):
                 cy.status, cy.reason = "late", "the climb ended before it grasped"
                 cy.delta, cy.end = np.zeros(3), t_end
+                self._shapes.clear()
         assert outcome in OUTCOMES
         return outcome, reason, t_end
 
     def _reach_time(self, cy: TendrilCycle, target: float) -> float:
-        """When node ``cy.node`` reaches height ``target`` while anchored (inf: never)."""
+        """When node ``cy.node`` reaches height ``target`` while anchored (inf: never): at the
+        grasp, or during its pull (the first crossing, to 1e-9 s, by bisection of the stem's
+        balances)."""
         z0 = float(self.node_position(cy.node, cy.grasp)[2])
         if z0 >= target:
             return cy.grasp
         z1 = float(self.node_position(cy.node, cy.pull_end)[2])
-        if z1 < target or z1 <= z0:
+        if z1 < target:
             return math.inf
-        return cy.pull_start + (target - z0) / (z1 - z0) * (cy.pull_end - cy.pull_start)
+        lo, hi = cy.pull_start, cy.pull_end
+        for _ in range(60):  # bounded: 2^-60 of the pull's duration
+            if hi - lo <= 1e-9:
+                break
+            mid = 0.5 * (lo + hi)
+            if float(self.node_position(cy.node, mid)[2]) >= target:
+                hi = mid
+            else:
+                lo = mid
+        return hi
 
 
 def simulate_climber(scenario: ClimberScenario, progress: Progress | None = None) -> ClimberResult:

@@ -83,6 +83,8 @@ class RodSolution:
         Deepest a segment goes into a solid, m (0: none).
     contact_force : ndarray, shape (N, 3)
         The solids' push on each segment, N.
+    contacts : list of ndarray of bool, shape (N,) each
+        The segments held against each solid.
     """
 
     points: F64
@@ -93,6 +95,7 @@ class RodSolution:
     spring_forces: F64
     penetration: float
     contact_force: F64 = field(default_factory=lambda: np.zeros((0, 3)))
+    contacts: list[NDArray[np.bool_]] = field(default_factory=list)
 
 
 class _Rod:
@@ -127,10 +130,14 @@ class _Rod:
         self.kc = 0.0
         self.eps = 0.0  # a contact is taken or released beyond this penetration (m)
         self.active = [np.zeros(self.N, dtype=bool) for _ in self.solids]
+        self.held: list[tuple[Any, NDArray[np.bool_]]] = []  # the solids with held contacts
         self._stretch_index = _stretch_index(self.N)
 
     def points(self, X: F64) -> F64:
-        return np.vstack([self.base, X.reshape(self.N, 3)])
+        P = np.empty((self.N + 1, 3))
+        P[0] = self.base
+        P[1:] = X.reshape(self.N, 3)
+        return P
 
     def energy_grad(
         self, X: F64, want_energy: bool = True, stretch: bool = True
@@ -155,7 +162,7 @@ class _Rod:
         G[1:] += ge
         G[:-1] -= ge
         G[1:] -= self.f
-        for sp in self.springs:
+        for sp in self.springs if stretch else ():
             r = P[sp.index] - np.asarray(sp.anchor)
             d = float(np.linalg.norm(r))
             s = d - sp.rest_length
@@ -165,9 +172,7 @@ class _Rod:
             if want_energy:
                 E += 0.5 * sp.stiffness * se * se + sp.force_limit * (s - se) * (s > se)
             G[sp.index] += sp.force(d) * r / d
-        for solid, mask in zip(self.solids, self.active, strict=True):
-            if not mask.any():
-                continue
+        for solid, mask in self.held:
             a, b = P[:-1][mask], P[1:][mask]
             cp = solid.closest_points(a, b)
             pen = self.radius - cp.clearance  # either sign: the contact is held while active
@@ -183,17 +188,22 @@ class _Rod:
         contacts a next round holds: the segments in a solid, and the held ones it still
         pushes (not pulls)."""
         deepest, push, nxt = 0.0, np.zeros((self.N, 3)), []
+        a, b = P[:-1], P[1:]
         for solid, mask in zip(self.solids, self.active, strict=True):
-            cp = solid.closest_points(P[:-1], P[1:])
-            pen = self.radius - cp.clearance
+            if mask.any():
+                cp = solid.closest_points(a, b)
+                pen = self.radius - cp.clearance
+                push[mask] += (self.kc * pen[mask])[:, None] * cp.normal[mask]
+            else:
+                pen = self.radius - solid.clearance(a, b)
             deepest = max(deepest, float(np.max(pen, initial=0.0)))
-            push[mask] += (self.kc * pen[mask])[:, None] * cp.normal[mask]
             nxt.append((pen > self.eps) | (mask & (pen >= -self.eps)))
+        self.held = [(sd, m) for sd, m in zip(self.solids, nxt, strict=True) if m.any()]
         return deepest, push, nxt
 
     def hessian_banded(self, X: F64, h: float) -> F64:
-        """The Hessian in upper banded form (9, 3N): the stretching part exactly, the rest
-        (bending, springs, contact) from coloured central differences of the gradient."""
+        """The Hessian in upper banded form (9, 3N): stretching and springs exactly, the rest
+        (bending, contact) from coloured forward differences of the gradient."""
         n = X.shape[0]
         u = 8  # points p and p + 2 couple: 3 * 2 + 2 off-diagonals
         ab = np.zeros((u + 1, n))
@@ -214,6 +224,23 @@ class _Rod:
         B = self.ks[:, None, None] * (tt + geo[:, None, None] * (np.eye(3) - tt))
         seg, x, y, sign, br, bc = self._stretch_index
         np.add.at(ab, (br, bc), sign * B[seg, x, y])
+        # the springs, exact: K n n^T + (F / d) (I - n n^T) while linear, (F / d)(I - n n^T)
+        # at the force bound, K n n^T from the rest length on (the pull starts), 0 when slack
+        for sp in self.springs:
+            if sp.index == 0:
+                continue
+            r = P[sp.index] - np.asarray(sp.anchor)
+            d = float(np.linalg.norm(r))
+            if d == 0.0 or d < sp.rest_length:
+                continue
+            nn = np.outer(r, r) / (d * d)
+            F = sp.force(d)
+            k_axial = sp.stiffness if sp.stiffness * (d - sp.rest_length) < sp.force_limit else 0.0
+            Hs = k_axial * nn + (F / d) * (np.eye(3) - nn)
+            o = 3 * (sp.index - 1)
+            for a_ in range(3):
+                for b_ in range(a_, 3):
+                    ab[u + a_ - b_, o + b_] += Hs[a_, b_]
         return ab
 
 
@@ -271,6 +298,7 @@ def solve_rod(
     radius: float = 0.0,
     tolerance: float = 1e-6,
     initial: ArrayLike | None = None,
+    contacts: Sequence[ArrayLike] | None = None,
     max_iterations: int = 200,
 ) -> RodSolution:
     """The quasi-static balance of a clamped rod under its load, springs and contacts.
@@ -300,6 +328,9 @@ def solve_rod(
         The deepest a segment may go into a solid, m.
     initial : array-like, shape (N + 1, 3), optional
         A starting shape (the previous balance); straight along ``base_direction`` by default.
+    contacts : sequence of array-like of bool, shape (N,) each, optional
+        The segments held against each solid to start from (a previous balance's
+        :attr:`RodSolution.contacts`); none by default.
     max_iterations : int
         Newton iterations per contact stiffness.
 
@@ -339,8 +370,15 @@ def solve_rod(
         max((min(sp.stiffness * length, sp.force_limit) for sp in springs), default=0.0),
         rod.EI / length**2,
     )
-    ftol = 1e-9 * scale
+    ftol = 1e-8 * scale  # the out-of-balance force counted as balanced, N
     e_round = 1e-13 * scale * length  # the energy's round-off, J
+    if contacts is not None:
+        if len(contacts) != len(rod.solids):
+            raise ValueError(
+                f"contacts: one mask per solid ({len(rod.solids)}), got {len(contacts)}"
+            )
+        rod.active = [np.asarray(m, dtype=bool).reshape(rod.N).copy() for m in contacts]
+        rod.held = [(sd, m) for sd, m in zip(rod.solids, rod.active, strict=True) if m.any()]
     rod.kc = 10.0 * scale / max(tolerance, 1e-12)
     rod.eps = 1e-3 * tolerance
     it_total = 0
@@ -362,7 +400,7 @@ def solve_rod(
         rod.kc *= 10.0
     P = rod.points(X)
     forces = np.array([sp.force(float(np.linalg.norm(P[sp.index] - sp.anchor))) for sp in springs])
-    return RodSolution(P, converged, stable, it_total, residual, forces, pen, push)
+    return RodSolution(P, converged, stable, it_total, residual, forces, pen, push, rod.active)
 
 
 def _newton(
@@ -373,12 +411,16 @@ def _newton(
     length = float(np.sum(rod.l))
     h = 1e-6 * float(np.min(rod.l))
     E, G = rod.energy_grad(X)
+    stable, checked = False, False  # the Hessian's Cholesky factor exists; it was formed here
     for it in range(1, max_it + 1):
         res = float(np.max(np.abs(G)))
+        if res < ftol and checked and stable:  # balanced, at a positive definite Hessian
+            return True, True, it, res, X
         H = rod.hessian_banded(X, h)
-        stable = True
+        checked = True
         try:
             dx = -solveh_banded(H, G, check_finite=False)
+            stable = True
         except LinAlgError:
             stable = False
             # not positive definite: shift by twice its lowest eigenvalue (a descent step)
