@@ -64,30 +64,35 @@ def test_propped_cantilever_rests_on_a_bar_with_three_eighths_of_its_weight():
     assert cantilever_tip_deflection(q, L, EI) > 1000 * 1e-7
 
 
-def test_a_column_above_its_greenhill_length_is_no_stable_straight_balance():
-    # a vertical column clamped at its foot buckles under its weight at q l^3 / E I = 7.837
-    q, n = 1.0, 40
+def test_a_column_buckles_under_its_weight_at_greenhills_length_at_second_order():
+    # a vertical column clamped at its foot buckles under its own weight at q l^3 / E I = 7.837
+    # (Greenhill 1881; Timoshenko & Gere sec. 2.10): below, the straight balance is stable (and
+    # shortened by q l^2 / (2 EA)); above, the solver leaves the straight saddle and sags
+    q = 1.0
     lc = (7.837 * EI / q) ** (1 / 3)
-    tops = {}
-    for f in (0.95, 1.05):
-        s = solve_rod(
-            np.full(n, f * lc / n),
-            base=[0, 0, 0],
-            base_direction=[0, 0, 1],
-            bending_stiffness=EI,
-            axial_stiffness=EA,
-            load_per_length=[0, 0, -q],
-            max_iterations=60,
-        )
-        assert s.converged is (f < 1)
-        tops[f] = s.points[-1]
-    # below: the straight column is the stable balance; above: the straight one is a saddle,
-    # and the solver leaves it down its buckling mode: it sags sideways (the slow descent to
-    # the bent balance is not followed to its end here)
-    assert np.hypot(*tops[0.95][:2]) < 1e-9
-    length = 0.95 * lc  # shortened by its weight: q l^2 / (2 EA) = 3.8 um
-    assert tops[0.95][2] == pytest.approx(length - q * length**2 / (2 * EA), abs=1e-8)
-    assert np.hypot(*tops[1.05][:2]) > 0.05 * lc
+
+    def column(n, f):
+        return solve_rod(np.full(n, f * lc / n), base=[0, 0, 0], base_direction=[0, 0, 1],
+                         bending_stiffness=EI, axial_stiffness=EA, load_per_length=[0, 0, -q])  # fmt: skip
+
+    s = column(40, 0.95)
+    assert s.converged and s.stable
+    assert np.hypot(*s.points[-1, :2]) < 1e-9
+    length = 0.95 * lc
+    assert s.points[-1, 2] == pytest.approx(length - q * length**2 / (2 * EA), abs=1e-8)
+    errs = []
+    for n in (10, 20):
+        lo, hi = 0.9, 1.1
+        for _ in range(16):
+            f = 0.5 * (lo + hi)
+            s = column(n, f)
+            bent = np.hypot(*s.points[-1, :2]) > 1e-6
+            assert bent or (s.converged and s.stable)  # straight only while that is stable
+            lo, hi = (lo, f) if bent else (f, hi)
+        errs.append(1.0 - 0.5 * (lo + hi))
+    # measured: 1.7e-3 (n = 10), 4.1e-4 (20), 9.1e-5 (40), 1.0e-5 (80)
+    assert 0 < errs[1] < 5e-4
+    assert errs[0] / errs[1] == pytest.approx(4.0, rel=0.15)
 
 
 def test_bad_rest_lengths_are_refused():
@@ -99,3 +104,31 @@ def test_bad_rest_lengths_are_refused():
             bending_stiffness=1.0,
             axial_stiffness=1.0,
         )
+
+
+def test_the_hessian_is_the_gradients_derivative():
+    # the exact banded Hessian against central differences of the exact gradient, on a bent,
+    # stretched rod with a spring (seeded)
+    from tendrilsim.mechanics import _rod
+
+    rng = np.random.default_rng(7)
+    n, length = 12, 0.1
+    sp = RodSpring(index=n, anchor=(0.015, 0.0, 0.1), rest_length=0.002, stiffness=80.0,
+                   force_limit=12.0)  # fmt: skip
+    rod = _rod._Rod(np.full(n, length / n), np.zeros(3), np.array([0.0, 0.0, 1.0]), 0.6, 1.5e5,
+                    np.array([0.0, 0.0, -0.5]), [sp], [], 0.004)  # fmt: skip
+    s = np.linspace(0.0, length, n + 1)
+    X = (s[1:, None] * np.array([0.0, 0.0, 1.0]) + rng.normal(0, 1e-3, (n, 3))).ravel()
+    h = 1e-7
+    fd = np.empty((3 * n, 3 * n))
+    for j in range(3 * n):
+        a, b = X.copy(), X.copy()
+        a[j] += h
+        b[j] -= h
+        fd[:, j] = (rod.energy_grad(a)[1] - rod.energy_grad(b)[1]) / (2 * h)
+    ab = rod.hessian_exact(X)
+    H = np.zeros_like(fd)
+    for j in range(3 * n):
+        for i in range(max(0, j - 8), j + 1):
+            H[i, j] = H[j, i] = ab[8 + i - j, j]
+    assert np.abs(H - fd).max() < 1e-8 * np.abs(fd).max()  # measured 3e-11

@@ -19,9 +19,10 @@ anchors (they only pull: ``K (d - L)`` for ``d > L``, at most ``F_max``), and a 
 segment's clearance ``c`` to every solid (the segment-solid queries of
 :mod:`tendrilsim.geometry`) below the rod's radius ``r``.
 
-:func:`solve_rod` finds a minimum by Newton's method on the exact gradient, with the banded
-Hessian from finite differences of the gradient (coloured: 15 gradients per Hessian) and a
-backtracking line search. A balance is reported ``stable`` only where the Hessian is positive
+:func:`solve_rod` finds a minimum by Newton's method on the exact gradient and the exact
+banded Hessian (the contacts' without the turning of the normal, which scales with the
+penetration), with a backtracking line search; the contacts are an active set (held while
+they push, taken when a segment enters a solid). A balance is reported ``stable`` only where the Hessian is positive
 definite (its Cholesky factor exists without damping). The contact stiffness is raised until no
 segment goes deeper than ``tolerance`` into a solid.
 """
@@ -131,7 +132,6 @@ class _Rod:
         self.eps = 0.0  # a contact is taken or released beyond this penetration (m)
         self.active = [np.zeros(self.N, dtype=bool) for _ in self.solids]
         self.held: list[tuple[Any, NDArray[np.bool_]]] = []  # the solids with held contacts
-        self._stretch_index = _stretch_index(self.N)
 
     def points(self, X: F64) -> F64:
         P = np.empty((self.N + 1, 3))
@@ -201,34 +201,59 @@ class _Rod:
         self.held = [(sd, m) for sd, m in zip(self.solids, nxt, strict=True) if m.any()]
         return deepest, push, nxt
 
-    def hessian_banded(self, X: F64, h: float) -> F64:
-        """The Hessian in upper banded form (9, 3N): stretching and springs exactly, the rest
-        (bending, contact) from coloured forward differences of the gradient."""
-        n = X.shape[0]
-        u = 8  # points p and p + 2 couple: 3 * 2 + 2 off-diagonals
-        ab = np.zeros((u + 1, n))
-        colours = 15  # points p and p + 5 (same coordinate) touch no common row
-        G0 = self.energy_grad(X, False, False)[1]
-        for c, (br, bc, src) in enumerate(_colour_index(self.N)):
-            Xp = X.copy()
-            Xp[c::colours] += h
-            D = (self.energy_grad(Xp, False, False)[1] - G0) / h
-            ab[br, bc] = D[src]
-        # stretching, exact: ks (t t^T + (1 - l / |e|) (I - t t^T)) per segment
+    def hessian_exact(self, X: F64) -> F64:
+        """The Hessian in upper banded form (9, 3N), assembled from its parts: stretching,
+        bending (exact), springs (exact) and the held contacts (``k_c w w^T n n^T``, the
+        normal's turning left out: it scales with the penetration)."""
         P = self.points(X)
+        N = self.N
         e = np.diff(P, axis=0)
         L = np.linalg.norm(e, axis=1)
         t = e / L[:, None]
+        eye = np.eye(3)
         tt = t[:, :, None] * t[:, None, :]
-        geo = 1.0 - self.l / L
-        B = self.ks[:, None, None] * (tt + geo[:, None, None] * (np.eye(3) - tt))
-        seg, x, y, sign, br, bc = self._stretch_index
-        np.add.at(ab, (br, bc), sign * B[seg, x, y])
-        # the springs, exact: K n n^T + (F / d) (I - n n^T) while linear, (F / d)(I - n n^T)
-        # at the force bound, K n n^T from the rest length on (the pull starts), 0 when slack
+        Pt = eye - tt  # (N, 3, 3) projections
+        H = np.zeros((N + 1, 3, N + 1, 3))
+        # edge-diagonal blocks: stretching, and each joint's own-edge bending terms
+        Bd = self.ks[:, None, None] * (tt + (1.0 - self.l / L)[:, None, None] * Pt)
+        tp = np.vstack([self.t0, t[:-1]])  # t_{j-1} at joint j
+        c = np.einsum("ij,ij->i", tp, t)
+        # joint j, the edge j side (tb = t_j, the other ta = t_{j-1}): kb / Lb^2 (c Pb + tb v^T
+        # + v tb^T), v = Pb ta
+        v = np.einsum("ijk,ik->ij", Pt, tp)
+        Bd += (self.kb / L**2)[:, None, None] * (
+            c[:, None, None] * Pt + t[:, :, None] * v[:, None, :] + v[:, :, None] * t[:, None, :]
+        )
+        # joint j + 1, the edge j side (ta = t_j, tb = t_{j+1})
+        if N > 1:
+            ta, tb, La = t[:-1], t[1:], L[:-1]
+            cc = c[1:]
+            w = np.einsum("ijk,ik->ij", Pt[:-1], tb)
+            Bd[:-1] += (self.kb[1:] / La**2)[:, None, None] * (
+                cc[:, None, None] * Pt[:-1]
+                + ta[:, :, None] * w[:, None, :]
+                + w[:, :, None] * ta[:, None, :]
+            )
+            # off-diagonal (edge j, edge j + 1) blocks of joint j + 1: -kb Pa Pb / (La Lb)
+            Bo = -(self.kb[1:] / (La * L[1:]))[:, None, None] * np.einsum(
+                "ijk,ikl->ijl", Pt[:-1], Pt[1:]
+            )
+        i = np.arange(N)
+        H[i, :, i, :] += Bd
+        H[i + 1, :, i + 1, :] += Bd
+        H[i, :, i + 1, :] -= Bd
+        H[i + 1, :, i, :] -= Bd
+        if N > 1:
+            j = np.arange(N - 1)
+            BoT = np.transpose(Bo, (0, 2, 1))
+            H[j, :, j + 1, :] += Bo
+            H[j + 1, :, j, :] += BoT
+            H[j, :, j + 2, :] -= Bo
+            H[j + 2, :, j, :] -= BoT
+            H[j + 1, :, j + 1, :] -= Bo + BoT
+            H[j + 1, :, j + 2, :] += Bo
+            H[j + 2, :, j + 1, :] += BoT
         for sp in self.springs:
-            if sp.index == 0:
-                continue
             r = P[sp.index] - np.asarray(sp.anchor)
             d = float(np.linalg.norm(r))
             if d == 0.0 or d < sp.rest_length:
@@ -236,53 +261,32 @@ class _Rod:
             nn = np.outer(r, r) / (d * d)
             F = sp.force(d)
             k_axial = sp.stiffness if sp.stiffness * (d - sp.rest_length) < sp.force_limit else 0.0
-            Hs = k_axial * nn + (F / d) * (np.eye(3) - nn)
-            o = 3 * (sp.index - 1)
-            for a_ in range(3):
-                for b_ in range(a_, 3):
-                    ab[u + a_ - b_, o + b_] += Hs[a_, b_]
+            H[sp.index, :, sp.index, :] += k_axial * nn + (F / d) * (eye - nn)
+        for solid, mask in self.held:
+            idx = np.nonzero(mask)[0]
+            cp = solid.closest_points(P[:-1][idx], P[1:][idx])
+            for m, s in enumerate(idx):
+                nn = self.kc * np.outer(cp.normal[m], cp.normal[m])
+                wt = (1.0 - cp.t[m], cp.t[m])
+                for a in range(2):
+                    for b in range(2):
+                        H[s + a, :, s + b, :] += wt[a] * wt[b] * nn
+        Hd = H[1:, :, 1:, :].reshape(3 * N, 3 * N)
+        br, bc, src = _band_index(N)
+        ab = np.zeros((9, 3 * N))
+        ab[br, bc] = Hd[src, bc]
         return ab
 
 
-@functools.lru_cache(maxsize=64)
-def _colour_index(N: int) -> list[tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]]]:
-    """Per colour (dofs ``c, c + 15, ...``): the band rows, columns and gradient rows its
-    difference fills (rows of the points within two of the perturbed one, above the diagonal)."""
-    n, u, out = 3 * N, 8, []
-    for c in range(15):
-        br, bc, src = [], [], []
-        for j in range(c, n, 15):
-            for i in range(max(0, 3 * (j // 3 - 2)), j + 1):
-                br.append(u + i - j)
-                bc.append(j)
-                src.append(i)
-        out.append(
-            (
-                np.array(br, dtype=np.int64),
-                np.array(bc, dtype=np.int64),
-                np.array(src, dtype=np.int64),
-            )
-        )
-    return out
-
 
 @functools.lru_cache(maxsize=64)
-def _stretch_index(N: int) -> tuple[NDArray[Any], ...]:
-    """Where each segment's 3 x 3 stretching block goes in the upper banded Hessian: segment,
-    block row, block column, sign, band row, column (the point p's dofs are 3 (p - 1) ..)."""
-    out: list[tuple[int, int, int, float, int, int]] = []
-    u = 8
-    for i in range(N):
-        for a, b, sign in ((i, i, 1.0), (i + 1, i + 1, 1.0), (i, i + 1, -1.0)):
-            if a == 0:
-                continue
-            for x in range(3):
-                for y in range(3):
-                    r, c = 3 * (a - 1) + x, 3 * (b - 1) + y
-                    if r <= c:
-                        out.append((i, x, y, sign, u + r - c, c))
-    arr = np.array(out, dtype=float).T
-    return tuple(arr[k].astype(np.int64) if k != 3 else arr[k] for k in range(6))
+def _band_index(N: int) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]]:
+    """The upper band (9 rows) of a (3N, 3N) matrix: band rows, columns and matrix rows."""
+    n, u = 3 * N, 8
+    j = np.repeat(np.arange(n), u + 1)
+    i = j + np.tile(np.arange(-u, 1), n)
+    ok = i >= 0
+    return (u + i - j)[ok], j[ok], i[ok]
 
 
 def solve_rod(
@@ -409,15 +413,11 @@ def _newton(
     from scipy.linalg import LinAlgError, eig_banded, solveh_banded
 
     length = float(np.sum(rod.l))
-    h = 1e-6 * float(np.min(rod.l))
     E, G = rod.energy_grad(X)
-    stable, checked = False, False  # the Hessian's Cholesky factor exists; it was formed here
+    stable = False
     for it in range(1, max_it + 1):
         res = float(np.max(np.abs(G)))
-        if res < ftol and checked and stable:  # balanced, at a positive definite Hessian
-            return True, True, it, res, X
-        H = rod.hessian_banded(X, h)
-        checked = True
+        H = rod.hessian_exact(X)  # at this X: the stability below is this balance's
         try:
             dx = -solveh_banded(H, G, check_finite=False)
             stable = True
