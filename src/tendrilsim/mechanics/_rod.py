@@ -390,13 +390,18 @@ def solve_rod(
     residual = math.inf
     pen, push = 0.0, np.zeros((rod.N, 3))
     for _ in range(8):  # contact stiffness rounds, until no segment is deeper than tolerance
-        for _ in range(50):  # contact set: hold what pushes, take what enters, release what pulls
+        for rnd in range(50):  # contact set: hold what pushes, take what enters, release what
+            # pulls; after 4 rounds nothing is released (a set that only grows ends: a segment
+            # sliding along a parallel surface would otherwise flip between held and free)
             converged, stable, it, residual, X = _newton(rod, X, ftol, max_iterations, e_round)
             it_total += it
             pen, push, nxt = rod.contact(rod.points(X))
+            if rnd >= 4:
+                nxt = [a | b for a, b in zip(nxt, rod.active, strict=True)]
             if all(np.array_equal(a, b) for a, b in zip(nxt, rod.active, strict=True)):
                 break
             rod.active = nxt
+            rod.held = [(sd, m) for sd, m in zip(rod.solids, nxt, strict=True) if m.any()]
         else:
             converged = False
         if pen <= tolerance:
