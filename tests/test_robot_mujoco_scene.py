@@ -116,6 +116,8 @@ def test_ten_small_modules_run_to_a_verdict_and_their_stops_hold(table: bool) ->
     assert s["outcome"] not in ("unfinished", "")
     # the modules that saturate stop within 0.5 deg of their 17 deg stop
     assert math.degrees(float(np.max(np.abs(r.angle)))) <= 17.0 + 0.5
+    # and at every physics step: a period that overruns a stop by 0.25 deg is stepped again
+    assert 0.0 <= s["engine_info"]["stop_overrun"] <= math.radians(0.25)
     switches = [e for e in s["events"] if e["kind"] == "switch"]
     assert switches and all(e["support"] == 0 for e in switches)
 

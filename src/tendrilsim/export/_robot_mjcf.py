@@ -104,7 +104,7 @@ CONTACT: dict[str, str] = {
     # the stops and the hinges' friction loss: impedance near 1, so that a stop holds within
     # 0.5 deg under the chain's weight and on impact
     "solimplimit": "0.99 0.9999 0.0005 0.5 2",
-    "noslip_iterations": "20",
+    "noslip_iterations": "5",
     "noslip_tolerance": "1e-10",
 }
 #: the most bodies nested in one MJCF file (MuJoCo's XML reader: 500 nested elements)

@@ -103,6 +103,8 @@ class MujocoEngine:
         self.base = np.eye(4)
         self.steps_total = 0
         self.refined_periods = 0
+        #: the largest overrun of a stop in any period, as integrated, rad
+        self.worst_overrun = 0.0
         self.mode_steps = {"tendon": 0, "element": 0}
 
     # ---------------------------------------------------------------------------------------------
@@ -271,7 +273,8 @@ class MujocoEngine:
             m.opt.timestep = hh
             if level:
                 m.jnt_solref[self._jid, 0] = np.minimum(solref0[:, 0], 2.0 * hh)
-            if integrate(hh, kk) <= STOP_TOL or level == STOP_REFINE:
+            overrun = integrate(hh, kk)
+            if overrun <= STOP_TOL or level == STOP_REFINE:
                 break
             mj.mj_setState(m, d, saved, bits)
             self._goal = goal0.copy()
@@ -279,6 +282,7 @@ class MujocoEngine:
         m.opt.timestep = h
         k = kk
         self.refined_periods += int(level > 0)
+        self.worst_overrun = max(self.worst_overrun, overrun)
         self.mode_steps["element" if element else "tendon"] += k
         self.steps_total += k
         self._forward()
@@ -514,6 +518,7 @@ class MujocoEngine:
             "physics_steps": self.steps_total,
             "spring_mode_steps": dict(self.mode_steps),
             "refined_periods": self.refined_periods,
+            "stop_overrun": max(self.worst_overrun, 0.0),
             "contact": {"cone": "elliptic", "impratio": 10.0},
         }
 
