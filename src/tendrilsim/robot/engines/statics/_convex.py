@@ -435,19 +435,21 @@ class FrictionStaticsHinge(HingeModel):
         lam = np.where(sol.normal_force > FORCE_TOL, sol.normal_force, 0.0)
         fric = np.where((lam > 0.0)[:, None], sol.friction_force, 0.0)
         gn_on, gt_on = gn[on], gt[on]
-        contact = gn_on.T @ lam + np.einsum("ckm,ck->m", gt_on, fric) if lam.size else np.zeros(nh)
-        table = np.zeros(nh)
+        flat_c = np.zeros(nh)
+        if lam.size:
+            flat_c = gn_on.T @ lam + np.einsum("ckm,ck->m", gt_on, fric)
+        flat_t = np.zeros(nh)
         if rows_t.shape[0]:
-            table = np.einsum("qkm,qk->m", rows_t, sol.table_force)
-        contact = contact.reshape(n, H)
-        table = table.reshape(n, H)
+            flat_t = np.einsum("qkm,qk->m", rows_t, sol.table_force)
+        contact = flat_c.reshape(n, H)
+        table = flat_t.reshape(n, H)
         D = spring + grav + pay + damping
         hold = -(D + contact + table)
         theta = eng.theta
         at_stop = np.abs(theta) >= self.stop - 1e-12
-        fr = np.zeros(nh)
-        fr[free] = sol.friction
-        fr = fr.reshape(n, H)
+        flat_f = np.zeros(nh)
+        flat_f[free] = sol.friction
+        fr = flat_f.reshape(n, H)
         friction = np.where(at_stop, np.clip(fr, -self.tau_c, self.tau_c),
                             np.clip(hold, -self.tau_c, self.tau_c))  # fmt: skip
         stop = np.where(at_stop, hold - friction, 0.0)

@@ -323,7 +323,11 @@ class HingeModel:
 
     def start(self, eng: KinematicEngine) -> dict[str, FloatArray]:
         """The chain settles under its load with its springs cold (nothing driven yet)."""
-        return self.advance(eng, 0.0, self.sim.sc.robot.control_period, self.sim.cold_springs())
+        advance: Any = self.advance  # type: ignore[attr-defined]  # each solver's own
+        out: dict[str, FloatArray] = advance(
+            eng, 0.0, self.sim.sc.robot.control_period, self.sim.cold_springs()
+        )
+        return out
 
     def _forces(
         self, frames: FloatArray, cs: ContactSet, A: NDArray[np.int64], lv: FloatArray
