@@ -1,13 +1,13 @@
 """Compiled (numba) kernels of the statics hinge's contact solve.
 
-The statics hinge (:class:`~tendrilsim.robot.engines.StaticsHinge`) evaluates, several times per
+The statics hinge (:class:`~tendrilsim.robot.engines.statics.ActiveSetHinge`) evaluates, several times per
 control period, the chain's hinge axes, its gravity, payload and table-friction torques, the
 contacts of a set with the shapes and with itself, and their hinge Jacobian. Each is a few dozen
 small NumPy operations on arrays of 22 modules: the overhead of the calls, not the arithmetic, is
 their cost. These kernels do the same arithmetic in one compiled call each. They take plain
 float64 and int64 arrays and write into ``out`` arrays.
 
-The NumPy formulations stay (:meth:`StaticsHinge.loads`,
+The NumPy formulations stay (:meth:`ActiveSetHinge.loads`,
 :func:`~tendrilsim.robot.engines._contact_set.gap_jacobian` and
 :func:`~tendrilsim.robot.engines._contact_set.contacts_at` without a shape table): they run
 where the kernels are interpreted (``TENDRILSIM_JIT=off``: plain Python loops are slower than
@@ -349,7 +349,7 @@ def gravity_jacobian(
 ) -> np.ndarray:  # pragma: no cover - compiled
     """``d D_q / d theta_u`` among the hinges ``(I[q], Hh[q])`` (m, m), N m/rad.
 
-    The gravity (and payload) torque's derivatives, as :meth:`StaticsHinge._jacobian` writes
+    The gravity (and payload) torque's derivatives, as :meth:`ActiveSetHinge._jacobian` writes
     them: where hinge u is distal of q (or q itself), turning the first moment ``W_u`` about
     ``a_u`` gives ``(a_q . W_u)(a_u . g) - (a_q . a_u)(W_u . g)``; where u comes before q it
     turns q's axis as well, ``(a_q x (W_q x g)) . a_u + (a_q . W_q)(a_u . g) - (a_q . a_u)(W_q .
@@ -514,7 +514,7 @@ def _contact_stiffness(
     """``Ki[c, q, u]``: the rate of contact c's torque per newton on free hinge q per radian of
     free hinge u, by turning each hinge u by 1e-7 rad (Rodrigues, about its axis through its
     point: the nodes after it, the hinge axes and points it carries), finding the contacts'
-    closest points again and differencing the gap Jacobian (as ``StaticsHinge._contact_stiffness``
+    closest points again and differencing the gap Jacobian (as ``ActiveSetHinge._contact_stiffness``
     does with arrays)."""
     ax, hp, _, _, _, _, _, _, _, _, G, _ = w
     eps = 1e-7
@@ -632,7 +632,7 @@ def conditions_hold(
     balance_tol: float,
 ) -> bool:  # pragma: no cover - compiled
     """Whether every complementarity condition of a pose balanced on a set holds, as
-    ``StaticsHinge._complementarity`` checks them, or where it is in doubt False (the Python
+    ``ActiveSetHinge._complementarity`` checks them, or where it is in doubt False (the Python
     check then decides): no link overlaps a shape or a link far from it along the chain by more
     than ``pen_tol`` (m) outside the set; no force of the set pulls (``lam >= -force_tol``, N); no
     free hinge is past its stop, has turned back past ``theta_p`` against ``sgn``, or slides
@@ -773,7 +773,7 @@ def newton_on_set(
     pen_tol: float,
     force_tol: float,
 ) -> tuple:  # pragma: no cover - compiled
-    """The Newton iterations of the contact solve (``StaticsHinge._kkt``) on a fixed set of
+    """The Newton iterations of the contact solve (``ActiveSetHinge._kkt``) on a fixed set of
     contacts and fixed hinge statuses, with its line search, in one call.
 
     From the pose ``theta`` (``frames`` at it) and the forces ``lam`` of the set's contacts
