@@ -283,6 +283,11 @@ def test_cold_springs_are_one_colour_without_a_scale_and_keys_explain_the_marks(
     assert any(k.startswith("module at its width") for k in keys) and "support" in keys
     h = figure_robot_history(r)
     assert [a.get_ylabel() for a in colorbars(h)] == ["module (0: at the base)"]
+    # the kinematic engine's balances are steps, not ramps between samples
+    assert r.summary["engine"] == "kinematic"
+    assert {ln.get_drawstyle() for ln in h.axes[0].get_lines() if len(ln.get_xdata()) > 2} == {
+        "steps-post"
+    }
     texts = [t.get_text() for ax in h.axes if ax.get_legend() for t in ax.get_legend().get_texts()]
     lim = math.degrees(r.summary["per_module"][0]["limit_angle"])
     assert f"hinge stop ±{lim:.3g} deg" in texts and "a spring is heated (shaded)" in texts

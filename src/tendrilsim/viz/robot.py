@@ -80,7 +80,8 @@ def figure_robot_history(r: RobotResult) -> Figure:
     """Hinge angles (deg), hottest-spring temperatures (degC) and, when the engine computed them
     (``mujoco``), the contact normal and friction forces (N) of every module against time;
     slipping contacts are marked. A colour bar is the key of the modules (by number, 0 at the
-    base); the dotted lines are the hinge stops; shading marks the heating."""
+    base); the dotted lines are the hinge stops; shading marks the heating. The kinematic
+    engine's angles are drawn as steps (a balance per sample), MuJoCo's as lines."""
     from matplotlib import colormaps
     from matplotlib.cm import ScalarMappable
     from matplotlib.colors import Normalize
@@ -105,11 +106,15 @@ def figure_robot_history(r: RobotResult) -> Figure:
         return cmap(mod_norm(j))
 
     Tm = r.module_temperature() - _C0
+    # a quasi-static engine records a balance at each sample and nothing between: its angles
+    # are steps (a sag under a load is a jump at the sample, not a ramp from the one before)
+    steps = str(r.summary.get("engine", "kinematic")) == "kinematic"
     for j in moving:
         col = color(j)
         for h in range(r.angle.shape[2]):
             ls = "-" if h == 0 else "--"
-            ax1.plot(t, np.degrees(r.angle[:, j, h]), ls, color=col, lw=1.1)
+            ax1.plot(t, np.degrees(r.angle[:, j, h]), ls, color=col, lw=1.1,
+                     drawstyle="steps-post" if steps else "default")  # fmt: skip
         ax2.plot(t, Tm[:, j], color=col, lw=1.1)
     on = np.any(r.current > 0, axis=tuple(range(1, r.current.ndim)))
     heated = bool(np.any(on))
