@@ -502,7 +502,7 @@ class RobotSimulator:
                 quiet_since = t + dt
             es = st.advance(t, dt)
             t = t0 + (k + 1) * dt
-            if self.progress is not None and k % 100 == 0:
+            if self.progress is not None:  # every control period (a bar throttles its drawing)
                 self.progress("robot", 0.25 + 0.7 * min((t - t0) / rb.duration, 1.0))
         return outcome, reason, t
 
