@@ -334,6 +334,7 @@ def _simulate_and_save(
     # a tqdm bar on a terminal (after bar_after seconds: a short run prints none)
     with ProgressBar("run", not args.quiet, delay=bar_after) as bar:
         result = simulate(scenario, progress=bar.fraction)
+        bar.fraction("done", 1.0)  # a run that ends early (a grasp) ends its bar too
     result.save(out)
     stale = [n for n in ("figures", "viewer.html") if (out / n).exists()]
     if stale and not args.quiet and not (args.render and stale == ["figures"]):
