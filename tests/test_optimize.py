@@ -417,3 +417,29 @@ def test_the_example_files_are_valid(path: Path, capsys: Any) -> None:
         return
     assert main(["validate", str(path)]) == 0
     assert "valid optimisation: " in capsys.readouterr().out
+
+
+def test_a_sobol_sweep_design_is_seeded(tmp_path: Path) -> None:
+    from tendrilsim.sweep import Design, load_sweep
+
+    body = f"""
+scenario = "{CASE1.as_posix()}"
+[[axis]]
+field = "support.0.radius"
+range = ["0.5 mm", "3 mm"]
+[[axis]]
+field = "tendril.sections"
+range = [20, 60]
+[design]
+method = "sobol"
+count = 8
+seed = 11
+"""
+    path = tmp_path / "s.toml"
+    path.write_text(body, encoding="utf-8")
+    a, b = Design(load_sweep(path)), Design(load_sweep(path))
+    rows = [a.row(i).columns for i in range(8)]
+    assert rows == [b.row(i).columns for i in range(8)]
+    u = unit_samples("sobol", 8, 2, 11)  # the design is scipy's scrambled Sobol' points
+    assert [r["support.0.radius"] for r in rows] == pytest.approx(list(5e-4 + u[:, 0] * 2.5e-3))
+    assert sorted((u[:, 0] * 8).astype(int)) == list(range(8))  # 2^3 points: balanced
