@@ -5,6 +5,9 @@
 ``tendrilsim optimize SPEC -o OUT``, runs each under the optimisation's own engine and under
 ``--engine`` (default MuJoCo), and prints for each the outcome, the constrained values and
 whether every constraint of the optimisation file holds (its verdict) under both.
+
+Given a folder that holds no optimisation (an empty one), it first runs a minimal one there: two
+designs of ``examples/optimize_robot_1g.toml`` on one worker, so that the script runs on its own.
 """
 
 from __future__ import annotations
@@ -17,7 +20,7 @@ from pathlib import Path
 import pandas as pd
 
 from tendrilsim import _toml
-from tendrilsim.optimize import load_optimize
+from tendrilsim.optimize import load_optimize, run_optimize
 from tendrilsim.optimize._run import margins
 from tendrilsim.sweep._robot import is_robot_data, robot_prepared
 from tendrilsim.sweep._run import run_one
@@ -29,6 +32,16 @@ def main() -> None:
     ap.add_argument("--engine", default="mujoco", help="the other engine (mujoco)")
     args = ap.parse_args()
     out = Path(args.out)
+    if not (out / "_optimize.json").is_file():
+        tiny = dataclasses.replace(
+            load_optimize(Path(__file__).parent / "optimize_robot_1g.toml"),
+            population=2,
+            generations=1,
+        )
+        run = out / "opt_1g_tiny"
+        print(f"{out} holds no optimisation: running two designs of the 1 g question into {run}")
+        run_optimize(tiny, run, workers=1, figures=False)
+        out = run
     summary = json.loads((out / "_optimize.json").read_text())
     spec_file = json.loads((out / "_sweep.json").read_text())["sweep_file"]
     spec = dataclasses.replace(load_optimize(spec_file), scenes=None)  # one file = one scene
@@ -60,5 +73,5 @@ def main() -> None:
             )
 
 
-if __name__ == "__main__":
+if __name__ == "__main__":  # (the local cluster's workers import this file)
     main()

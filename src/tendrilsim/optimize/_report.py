@@ -88,11 +88,13 @@ def _front(spec: OptimizeSpec, designs: Any) -> Any:
 
 
 def binding(spec: OptimizeSpec, designs: Any, runs: Any) -> dict[str, Any] | None:
-    """The constraint that binds at the design nearest to feasible (least total violation),
-    with by how much; None if a design is feasible."""
+    """The constraint that binds at the design nearest to feasible (the least total violation,
+    among the valid designs if there is one), with by how much; None if a design is feasible."""
     if len(designs) == 0 or designs["feasible"].any():
         return None
-    best = designs.sort_values("violation", kind="stable").iloc[0]
+    # the least total violation among the valid designs (an invalid one only if all are)
+    order = designs.assign(_invalid=~designs["valid"].astype(bool))
+    best = order.sort_values(["_invalid", "violation"], kind="stable").iloc[0]
     k = spec.n_scenes
     d = int(best["design"])
     rows = runs[runs["design"] == d]
