@@ -51,71 +51,104 @@ def _fraction(a: dict, t_end: float) -> float:
 
 
 # -------------------------------------------------------------------------------------------------
-def test_pole_every_tendril_grasps_and_height_is_growth_plus_pulls_by_hand():
+def _one_node(**changes) -> dict:
+    """climb_pole.toml with one tendril, no weight, a soft stem (E = 300 MPa) and spring (G =
+    30 MPa: K = 81 N/m, a linear force of about 1.6 N, below its 30 N bound)."""
     raw = _raw("climb_pole.toml")
-    raw["world"] = {"gravity": "0 m/s^2"}  # no weight: every pull is Eq. (10)'s full stroke
-    r = _climb(raw)
+    raw["world"] = {"gravity": "0 m/s^2"}
+    raw["climber"]["max_nodes"] = 1
+    raw["climber"]["target_height"] = "10 m"
+    raw["climber"]["stem"]["young_modulus"] = "300 MPa"
+    raw["free_coiling"]["shear_modulus"] = "30 MPa"
+    for path, value in changes.items():
+        table, key = path.split(".")
+        raw[table][key] = value
+    return raw
+
+
+def test_the_spring_pulls_with_its_linear_force_and_the_stem_balances_it_by_hand():
+    r = _climb(_one_node())
     s = r.summary
-    assert s["outcome"] == "reached"
-    assert s["lost"] == [] and len(s["anchors"]) == s["tendrils"] >= 5
-    d_t, D = 1.5e-3, 5.0e-3  # [free_coiling] of the file
-    cone = math.radians(35.0)
-    t_end = s["duration"]
-    by_hand = 1.0e-3 * t_end  # growth: 1 mm/s from a stem of length 0
-    for a in s["anchors"]:
-        l0 = a["first_contact_arclength"]
-        l1 = 1.0 * (l0 / (math.pi * D)) * d_t  # Eq. (10): l1 = c1 n_c d_t, n_c = l0 / (pi D)
-        assert a["pull_full"] == pytest.approx(l0 - l1, rel=1e-12)
-        assert a["pull"] == pytest.approx(l0 - l1, rel=1e-12)  # no weight to lift
-        # the pull runs along the tendril's axis at the grasp: cone_angle from the vertical
-        by_hand += (l0 - l1) * math.cos(cone) * _fraction(a, t_end)
-        assert a["turns"] >= 1.0  # min_turns
-    assert s["height_gained"] == pytest.approx(by_hand, rel=1e-9)
-    assert s["top_height"] == pytest.approx(by_hand, rel=1e-9)  # base at z = 0, no initial stem
-    assert s["height_gained"] == pytest.approx(s["growth"] + s["pull_height"], rel=1e-12)
-
-
-def test_weight_shortens_the_stroke_by_w_over_k_by_hand():
-    raw = _raw("climb_pole.toml")
-    raw["free_coiling"]["shear_modulus"] = "30 MPa"  # a soft spring: W / K is a millimetre
-    raw["climber"]["target_height"] = "100 mm"
-    r = _climb(raw)
-    a = r.summary["anchors"][0]  # node 1, its last anchor is the base
-    G, d_t, D, cone = 30e6, 1.5e-3, 5.0e-3, math.radians(35.0)
+    a = s["anchors"][0]
+    G, d_t, D = 30e6, 1.5e-3, 5.0e-3
     l0 = a["first_contact_arclength"]
-    n_c = l0 / (math.pi * D)
-    K = G * d_t**4 / (8 * D**3 * n_c)  # Eq. (2)
-    q = 1000.0 * math.pi * 4e-3**2 * 9.81  # rho pi r^2 g of [climber.stem], N/m
-    s1 = 40e-3  # node 1 at one node spacing
-    above = 1e-3 * a["time"] - s1  # stem grown above node 1 when its pull starts (1 mm/s)
-    W = q * (above + 0.5 * s1) * math.cos(cone)  # along the pull
-    assert a["lifted_weight"] == pytest.approx(W, rel=1e-9)
-    # the balance at the end of the pull: the spring, closed at l1 = l0 - pull_full, is left at
-    # l0 - pull, where its force K (L - l1) carries the weight
-    l1 = l0 - a["pull_full"]
-    residual = K * ((l0 - a["pull"]) - l1) - W
-    assert abs(residual) < 1e-9 * W
-    assert a["pull"] < a["pull_full"]
-    assert a["pull_limited_by"] in ("weight", "stem_stiffness")
-
-
-def test_stem_stiffness_holds_the_node_laterally_by_hand():
-    r = _climb(_raw("climb_pole.toml"))
-    a = r.summary["anchors"][0]
-    d = np.asarray(a["displacement"])
-    cone = math.radians(35.0)
-    # axial: the stroke's vertical part; lateral: the cantilever 3 E I / s^3 under the lateral
-    # part of the spring's force bound F = pi d^3 tau / (8 D K_W) (docs/scenario.md)
-    assert d[2] == pytest.approx(a["pull"] * math.cos(cone), rel=1e-12)
-    C = 5.0 / 1.5
-    K_W = (4 * C - 1) / (4 * C - 4) + 0.615 / C
-    F = math.pi * 1.5e-3**3 * 172e6 / (8 * 5e-3 * K_W)
-    assert a["pull_force_limit"] == pytest.approx(F, rel=1e-9)
-    EI = 3e9 * math.pi * 4e-3**4 / 4
+    K = G * math.pi * d_t**4 / (8 * D**2 * l0)  # Eq. (2)
+    l1 = 1.0 * (l0 / (math.pi * D)) * d_t  # Eq. (10), c1 = 1
+    assert a["spring_stiffness"] == pytest.approx(K, rel=1e-12)
+    assert a["pull_full"] == pytest.approx(l0 - l1, rel=1e-12)
+    # its force: K (stretch), the stretch left where the stem holds the node (not its bound)
+    x, anchor = np.asarray(a["point"]), np.asarray(a["anchor"])
+    F = K * (np.linalg.norm(x - anchor) - l1)
+    assert a["pull_force"] == pytest.approx(F, rel=1e-9)
+    assert a["pull_force"] < a["pull_force_limit"] and a["pull_limited_by"] == "stem"
+    # the stem holds it as a cantilever from the base: 3 E I / s^3 against the lateral part
+    # of the pull (small deflection)
+    EI = 300e6 * math.pi * 4e-3**4 / 4
     k_s = 3 * EI / 40e-3**3
-    # the balance sideways: the cantilever's force k_s * delta is the spring's lateral force
-    residual = k_s * float(np.hypot(d[0], d[1])) - F * math.sin(cone)
-    assert abs(residual) < 1e-9 * F
+    u = (anchor - x) / np.linalg.norm(anchor - x)
+    lateral = float(np.hypot(x[0], x[1]))
+    assert k_s * lateral == pytest.approx(F * float(np.hypot(u[0], u[1])), rel=0.02)
+    # the pull shortened the tendril (its chord), it moved the node toward the anchor
+    assert a["pull"] > 0 and float(np.dot(a["displacement"], u)) > 0
+
+
+def test_height_is_where_the_stem_ends_up_and_no_internode_stretches():
+    r = _climb(_one_node())
+    s = r.summary
+    S = s["stem_length"]  # 1 mm/s from a stem of length 0
+    assert S == pytest.approx(1e-3 * s["duration"], rel=1e-12)
+    body = r.stem_shape[-1]
+    length = float(np.sum(np.linalg.norm(np.diff(body, axis=0), axis=1)))
+    EA = 300e6 * math.pi * 4e-3**2
+    F = s["anchors"][0]["pull_force"]
+    assert length <= S * (1 + F / EA) + 1e-12  # nearly inextensible: at most F / EA strain
+    assert length >= S * (1 - 1e-3)  # (the views' body is a chord polyline of the rod)
+    assert s["top_height"] == pytest.approx(r.top[-1, 2], rel=1e-15)
+    assert s["top_height"] <= S * (1 + 1e-9)  # bent toward the pole: below its length
+    x1 = np.asarray(s["anchors"][0]["point"])
+    assert float(np.linalg.norm(x1)) <= 40e-3 * (1 + F / EA)  # node 1 at 40 mm of stem
+
+
+def test_a_tendril_anchored_below_its_node_holds_but_does_not_lift():
+    raw = _one_node(**{"circumnutation.cone_angle": "120 deg"})
+    raw["world"] = {"gravity": "9.81 m/s^2"}
+    r = _climb(raw)
+    a = r.summary["anchors"][0]
+    x1, anchor = np.asarray(a["point"]), np.asarray(a["anchor"])
+    x0 = x1 - np.asarray(a["displacement"])
+    assert anchor[2] < x0[2] - 5e-3  # anchored well below its node
+    assert a["pull_force"] > 0  # it holds
+    assert x1[2] <= x0[2] + 1e-9  # it does not lift the node
+    body = r.stem_shape[-1]  # nor shorten (or stretch) the stem: its length is its growth
+    length = float(np.sum(np.linalg.norm(np.diff(body, axis=0), axis=1)))
+    assert length == pytest.approx(r.summary["stem_length"], rel=1e-3)
+
+
+def test_a_bar_inside_the_stem_is_refused_by_validate_and_run(tmp_path):
+    raw = _raw("climb_trellis.toml")
+    raw["climber"]["trellis"][0]["distance"] = "5 mm"  # bar axis 5 mm: 3.5 mm from the surface
+    with pytest.raises(InputError, match=r"'bar 1' is inside the stem: .* 0\.5 mm inside"):
+        climber_scenario_from_dict(raw, "test", units_required=True)
+    f = tmp_path / "in.toml"
+    text = (
+        (EX / "climb_trellis.toml").read_text().replace('distance = "15 mm"', 'distance = "5 mm"')
+    )
+    f.write_text(text)
+    for cmd in ("validate", "run"):
+        args = [PY, "-m", "tendrilsim", cmd, str(f)] + (
+            ["-o", str(tmp_path / "o")] if cmd == "run" else []
+        )
+        p = subprocess.run(args, capture_output=True, text=True)
+        assert p.returncode == 2, p.stderr
+        assert "inside the stem" in p.stderr and "Traceback" not in p.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_an_initial_stem_longer_than_greenhills_length_is_refused():
+    raw = _raw("climb_stall.toml")
+    raw["climber"]["initial_length"] = "400 mm"  # Greenhill: 341.8 mm for this stem
+    with pytest.raises(InputError, match=r"initial_length: '400 mm' .* at most 341\.8"):
+        climber_scenario_from_dict(raw, "test", units_required=True)
 
 
 # -------------------------------------------------------------------------------------------------
@@ -152,7 +185,9 @@ def test_trellis_beyond_reach_stalls_at_greenhill_height():
     assert s["outcome"] == "stalled"
     assert s["anchors"] == []
     assert {x["reason"] for x in s["lost"]} <= {"not_found", "late"}
-    assert s["top_height"] == pytest.approx(l_c, rel=1e-12)  # the base is the only anchor
+    # the base is the only anchor: the stem at its buckling length (it starts to sag there:
+    # measured 0.36 mm below its length)
+    assert s["top_height"] == pytest.approx(l_c, abs=1e-3)
     assert s["duration"] == pytest.approx(l_c / 1e-3, rel=1e-12)  # grown at 1 mm/s
 
 
@@ -165,7 +200,8 @@ def test_stall_above_a_finite_pole_where_the_reach_rule_says():
     s = r.summary
     assert s["outcome"] == "stalled" and s["anchors"]
     last = max(s["anchors"], key=lambda a: a["node"])
-    assert s["top_height"] == pytest.approx(last["point"][2] + 0.120, rel=1e-12)
+    # the free top stands above the last anchor (bent a little by the pulls below)
+    assert s["top_height"] == pytest.approx(last["point"][2] + 0.120, abs=1e-3)
     # the reach rule: the straight tendril from a node at height h, (d - R) from the pole's
     # surface, first reaches the surface at h + (d - R) cot(cone) (nearest azimuth); it can
     # touch the pole only if that is below the pole's top
@@ -271,10 +307,11 @@ def test_climbing_speed_converges_with_sections_and_does_not_depend_on_sampling(
     # falls 4-5 fold per doubling, as the coils do, docs/scenario.md)
     assert e1 / e2 > 3.0 and e2 / e3 > 3.0
     assert e3 / speeds[400] < 2e-4
-    # the stem is event-driven: its samples (views) do not change the climb
+    # the views' samples do not change the climb (the stem's balances are solved to 1e-8 of
+    # their load, starting from the previous one)
     other = copy.deepcopy(raw)
     other["climber"]["samples"] = 17
-    assert _climb(other).summary["mean_speed"] == speeds[100]
+    assert _climb(other).summary["mean_speed"] == pytest.approx(speeds[100], rel=1e-9)
 
 
 # -------------------------------------------------------------------------------------------------
