@@ -72,8 +72,14 @@ def test_a_column_buckles_under_its_weight_at_greenhills_length_at_second_order(
     lc = (7.837 * EI / q) ** (1 / 3)
 
     def column(n, f):
-        return solve_rod(np.full(n, f * lc / n), base=[0, 0, 0], base_direction=[0, 0, 1],
-                         bending_stiffness=EI, axial_stiffness=EA, load_per_length=[0, 0, -q])  # fmt: skip
+        return solve_rod(
+            np.full(n, f * lc / n),
+            base=[0, 0, 0],
+            base_direction=[0, 0, 1],
+            bending_stiffness=EI,
+            axial_stiffness=EA,
+            load_per_length=[0, 0, -q],
+        )
 
     s = column(40, 0.95)
     assert s.converged and s.stable
@@ -113,10 +119,20 @@ def test_the_hessian_is_the_gradients_derivative():
 
     rng = np.random.default_rng(7)
     n, length = 12, 0.1
-    sp = RodSpring(index=n, anchor=(0.015, 0.0, 0.1), rest_length=0.002, stiffness=80.0,
-                   force_limit=12.0)  # fmt: skip
-    rod = _rod._Rod(np.full(n, length / n), np.zeros(3), np.array([0.0, 0.0, 1.0]), 0.6, 1.5e5,
-                    np.array([0.0, 0.0, -0.5]), [sp], [], 0.004)  # fmt: skip
+    sp = RodSpring(
+        index=n, anchor=(0.015, 0.0, 0.1), rest_length=0.002, stiffness=80.0, force_limit=12.0
+    )
+    rod = _rod._Rod(
+        np.full(n, length / n),
+        np.zeros(3),
+        np.array([0.0, 0.0, 1.0]),
+        0.6,
+        1.5e5,
+        np.array([0.0, 0.0, -0.5]),
+        [sp],
+        [],
+        0.004,
+    )
     s = np.linspace(0.0, length, n + 1)
     X = (s[1:, None] * np.array([0.0, 0.0, 1.0]) + rng.normal(0, 1e-3, (n, 3))).ravel()
     h = 1e-7

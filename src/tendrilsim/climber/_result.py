@@ -317,7 +317,7 @@ def _summary(
         r = cy.result
         s = r.summary if r is not None else {}
         if cy.anchored:
-            fc = s.get("free_coiling") or {}
+            s.get("free_coiling") or {}
             si = int(s["first_contact"]["support"])
             anchors.append(
                 {

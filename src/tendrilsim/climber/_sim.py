@@ -24,6 +24,7 @@ The model (``docs/climbing.md``), in short:
 
 from __future__ import annotations
 
+import itertools
 import math
 import time as _time
 from collections.abc import Callable
@@ -155,8 +156,8 @@ class TendrilCycle:
         """Its free-coiling spring at ``t`` on rod point ``index``: the rest length closes from
         the chord to ``l1`` over the pull."""
         rest = self.chord - self.fraction(t) * max(self.chord - self.closed, 0.0)
-        return RodSpring(index, (float(self.anchor[0]), float(self.anchor[1]),
-                                 float(self.anchor[2])), rest, self.stiffness, self.force_limit)  # fmt: skip
+        a = (float(self.anchor[0]), float(self.anchor[1]), float(self.anchor[2]))
+        return RodSpring(index, a, rest, self.stiffness, self.force_limit)
 
 
 @dataclass
@@ -224,7 +225,7 @@ class ClimberSimulator:
         if S - cuts[-1] > 1e-12:
             cuts.append(S)
         out = [np.zeros(1)]
-        for a, b in zip(cuts, cuts[1:], strict=False):
+        for a, b in itertools.pairwise(cuts):
             n = max(1, math.ceil(c.stem.segments * (b - a) / c.node_spacing - 1e-9))
             out.append(np.linspace(a, b, n + 1)[1:])
         return np.concatenate(out)

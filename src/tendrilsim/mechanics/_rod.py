@@ -22,9 +22,9 @@ segment's clearance ``c`` to every solid (the segment-solid queries of
 :func:`solve_rod` finds a minimum by Newton's method on the exact gradient and the exact
 banded Hessian (the contacts' without the turning of the normal, which scales with the
 penetration), with a backtracking line search; the contacts are an active set (held while
-they push, taken when a segment enters a solid). A balance is reported ``stable`` only where the Hessian is positive
-definite (its Cholesky factor exists without damping). The contact stiffness is raised until no
-segment goes deeper than ``tolerance`` into a solid.
+they push, taken when a segment enters a solid). A balance is reported ``stable`` only where
+the Hessian at it is positive definite (its Cholesky factor exists without damping). The contact
+stiffness is raised until no segment goes deeper than ``tolerance`` into a solid.
 """
 
 from __future__ import annotations
@@ -276,7 +276,6 @@ class _Rod:
         ab = np.zeros((9, 3 * N))
         ab[br, bc] = Hd[src, bc]
         return ab
-
 
 
 @functools.lru_cache(maxsize=64)

@@ -103,7 +103,8 @@ def _supports_2d(ax: Any, r: ClimberResult, plane: tuple[int, int], lo: Any, hi:
 
 
 def _bounds(r: ClimberResult) -> tuple[Any, Any]:
-    pts = np.concatenate([r.stem_points.reshape(-1, 3), r.tendril_points.reshape(-1, 3)])
+    pts = np.concatenate([r.stem_points.reshape(-1, 3), r.stem_shape.reshape(-1, 3),
+                          r.tendril_points.reshape(-1, 3)])  # fmt: skip
     pts = pts[np.all(np.isfinite(pts), axis=1)]
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     pad = 0.05 * float(np.max(hi - lo)) + 0.01
@@ -115,8 +116,26 @@ def _draw(ax: Any, r: ClimberResult, k: int, plane: tuple[int, int]) -> list[Any
     out = []
     sp = r.stem_points[k]
     ok = np.all(np.isfinite(sp), axis=1)
-    out += ax.plot(sp[ok, a] * C.MM, sp[ok, b] * C.MM, color=C.STEM, lw=2.5)
+    body = r.stem_shape[k]  # the stem's body (its rod's balance), and its nodes on it
+    good = np.all(np.isfinite(body), axis=1)
+    out += ax.plot(body[good, a] * C.MM, body[good, b] * C.MM, color=C.STEM, lw=2.5)
     out += ax.plot(sp[ok, a][1:-1] * C.MM, sp[ok, b][1:-1] * C.MM, "o", color=C.STEM, ms=3)
+    # the anchors that hold the stem at this time, and each spring's pull (node to anchor)
+    t = float(r.time[k])
+    for c in range(r.cycle_node.shape[0]):
+        if str(r.cycle_status[c]) != "anchored" or not t >= float(r.cycle_grasp[c]):
+            continue
+        node, anchor = sp[int(r.cycle_node[c])], r.cycle_anchor[c]
+        if not (np.all(np.isfinite(node)) and np.all(np.isfinite(anchor))):
+            continue
+        out += ax.plot([node[a] * C.MM, anchor[a] * C.MM], [node[b] * C.MM, anchor[b] * C.MM],
+                       ls=":", color=C.TENDRIL, lw=1.0)  # fmt: skip
+        out += ax.plot([anchor[a] * C.MM], [anchor[b] * C.MM], "x", color=C.TENDRIL, ms=5)
+        force = float(r.cycle_force[c])
+        if np.isfinite(force) and t >= float(r.cycle_end[c]):  # its tension once it has pulled
+            out.append(ax.annotate(f"{force:.3g} N", (anchor[a] * C.MM, anchor[b] * C.MM),
+                                   xytext=(3, 3), textcoords="offset points", fontsize=6,
+                                   color=C.TENDRIL))  # fmt: skip
     for c in range(r.tendril_points.shape[1]):
         p = r.tendril_points[k, c]
         good = np.all(np.isfinite(p), axis=1)
