@@ -48,7 +48,7 @@ def main() -> None:
     first = sim.tendril_scenario(1, node_frame(sim.node_position(1, sim.birth(1)), 0.0))
 
     sim.run_cycles()
-    own = [sim.tendril_scenario(cy.node, cy.frame) for cy in sim.cycles]
+    own = [sim.tendril_scenario(cy.node, cy.frame) for cy in sim.cycles if cy.result is not None]
 
     def each() -> None:
         for x in own:
