@@ -1,7 +1,9 @@
 """The climber (issue 21): the checks of the issue, each value with its source.
 
-- beside a pole within every tendril's reach, every tendril grasps, and the height gained is the
-  growth plus the pulls of Eq. (10), computed here by hand;
+- the stem as an elastic body: a tendril's spring pulls with its Eq. (2) stiffness times its
+  stretch, the stem holds it as a cantilever, height is the body's top, no internode
+  stretches, a tendril anchored below its node does not lift it, each by hand; a bar inside
+  the stem and an initial stem beyond Greenhill's length are refused;
 - a trellis beyond reach (length x sin(cone) from the node) stalls at Greenhill's height;
 - invariance under a rotation about the vertical and under a mirror;
 - convergence of the climbing speed with the tendril's sections, and with the stem's sampling;
