@@ -94,6 +94,19 @@ def test_the_spring_pulls_with_its_linear_force_and_the_stem_balances_it_by_hand
     assert a["pull"] > 0 and float(np.dot(a["displacement"], u)) > 0
 
 
+def test_the_stems_balance_converges_with_its_segments():
+    # the node pulled by its spring, with 2, 4, 8 rod segments per node spacing against 16
+    # (measured: 4.9e-5, 1.2e-5, 2.4e-6 m; its move is 0.42 mm): second order, about fourfold
+    got = {}
+    for m in (2, 4, 8, 16):
+        raw = _one_node()
+        raw["climber"]["stem"]["segments"] = m
+        got[m] = np.asarray(_climb(raw).summary["anchors"][0]["point"])
+    err = [float(np.linalg.norm(got[m] - got[16])) for m in (2, 4, 8)]
+    assert err[0] / err[1] > 3.0 and err[1] / err[2] > 3.0
+    assert err[2] < 5e-6
+
+
 def test_height_is_where_the_stem_ends_up_and_no_internode_stretches():
     r = _climb(_one_node())
     s = r.summary
