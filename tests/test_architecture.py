@@ -115,6 +115,7 @@ HIDDEN_IMPORTS = {
     "tendrilsim.cli": "the subcommands' modules, tendrilsim._cli.* (the same floor)",
     "tendrilsim.mechanics": "its own subpackages sma, materials, plots, on first use",
     "tendrilsim.sweep._engine": "dask, pandas, pyarrow, to name the missing extra",
+    "tendrilsim.optimize._run": "optuna, pymoo, to name the missing extra",
 }
 
 
@@ -199,8 +200,8 @@ FLOORS: list[tuple[int, tuple[str, ...]]] = [
     (4, ("tendrilsim.scenario", "tendrilsim.result", "tendrilsim.summary")),
     (5, ("tendrilsim.behaviour.simulator", "tendrilsim.robot", "tendrilsim.climber",
          "tendrilsim.export")),
-    (6, ("tendrilsim.viz", "tendrilsim.sweep", "tendrilsim.optimize", "tendrilsim._cli", "tendrilsim.cli",
-         "tendrilsim.__main__", "tendrilsim._load")),
+    (6, ("tendrilsim.viz", "tendrilsim.sweep", "tendrilsim.optimize", "tendrilsim._cli",
+         "tendrilsim.cli", "tendrilsim.__main__", "tendrilsim._load")),
     (6, ("=tendrilsim",)),  # the package itself, not what is under it
 ]  # fmt: skip
 
