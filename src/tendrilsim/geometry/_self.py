@@ -2,8 +2,9 @@
 
 A coil must not pass through itself: the centre lines of chords that are far apart along the
 tendril (more than ``min_separation`` of arc length, e.g. half a turn) must stay at least a
-tendril diameter apart. :func:`chain_self_distance` finds the smallest such distance with a
-uniform grid (O(n) for a chain that does not fold onto itself everywhere), exactly for segments.
+tendril diameter apart. :func:`chain_self_distance` finds the smallest such distance exactly for
+segments, culling with a bounding chord per block of about ``sqrt(n)`` chords (the nearest
+blocks first): about O(n) for a chain that does not fold onto itself everywhere.
 """
 
 from __future__ import annotations
@@ -112,58 +113,163 @@ def _close_pairs(
 
 
 @njit(cache=True)
-def _self_distance(
+def _point_seg(P: np.ndarray, k: int, a: int, b: int) -> float:  # pragma: no cover - compiled
+    """Distance from node ``k`` to the segment from node ``a`` to node ``b``."""
+    d0, d1, d2 = P[b, 0] - P[a, 0], P[b, 1] - P[a, 1], P[b, 2] - P[a, 2]
+    w0, w1, w2 = P[k, 0] - P[a, 0], P[k, 1] - P[a, 1], P[k, 2] - P[a, 2]
+    dd = d0 * d0 + d1 * d1 + d2 * d2
+    t = 0.0 if dd <= 1e-300 else min(max((w0 * d0 + w1 * d1 + w2 * d2) / dd, 0.0), 1.0)
+    q0, q1, q2 = w0 - t * d0, w1 - t * d1, w2 - t * d2
+    return math.sqrt(q0 * q0 + q1 * q1 + q2 * q2)
+
+
+@njit(cache=True)
+def _seg_seg_nodes(P: np.ndarray, a0: int, a1: int, b0: int, b1: int) -> float:  # pragma: no cover
+    """Closest distance between the segments ``P[a0] P[a1]`` and ``P[b0] P[b1]`` (the arithmetic
+    of :func:`_seg_seg_st`, in scalars: no temporary arrays)."""
+    d10, d11, d12 = P[a1, 0] - P[a0, 0], P[a1, 1] - P[a0, 1], P[a1, 2] - P[a0, 2]
+    d20, d21, d22 = P[b1, 0] - P[b0, 0], P[b1, 1] - P[b0, 1], P[b1, 2] - P[b0, 2]
+    r0, r1, r2 = P[a0, 0] - P[b0, 0], P[a0, 1] - P[b0, 1], P[a0, 2] - P[b0, 2]
+    a = d10 * d10 + d11 * d11 + d12 * d12
+    e = d20 * d20 + d21 * d21 + d22 * d22
+    f = d20 * r0 + d21 * r1 + d22 * r2
+    if a <= 1e-300 and e <= 1e-300:
+        s = 0.0
+        t = 0.0
+    elif a <= 1e-300:
+        s = 0.0
+        t = min(max(f / e, 0.0), 1.0)
+    else:
+        c = d10 * r0 + d11 * r1 + d12 * r2
+        if e <= 1e-300:
+            t = 0.0
+            s = min(max(-c / a, 0.0), 1.0)
+        else:
+            b = d10 * d20 + d11 * d21 + d12 * d22
+            den = a * e - b * b
+            s = min(max((b * f - c * e) / den, 0.0), 1.0) if den > 1e-300 * a * e else 0.0
+            t = (b * s + f) / e
+            if t < 0.0:
+                t = 0.0
+                s = min(max(-c / a, 0.0), 1.0)
+            elif t > 1.0:
+                t = 1.0
+                s = min(max((b - c) / a, 0.0), 1.0)
+    x0 = r0 + s * d10 - t * d20
+    x1 = r1 + s * d11 - t * d21
+    x2 = r2 + s * d12 - t * d22
+    return math.sqrt(x0 * x0 + x1 * x1 + x2 * x2)
+
+
+@njit(cache=True)
+def _self_distance_brute(
     P: np.ndarray, arclength: np.ndarray, min_sep: float, reach: float
 ) -> tuple[float, int, int]:  # pragma: no cover - compiled
+    """The reference of :func:`_self_distance`: every pair, by :func:`_seg_seg`, the first
+    (smallest ``i``, then ``j``) of the nearest. O(m^2): for the tests."""
     m = P.shape[0] - 1
     best = math.inf
     bi = -1
     bj = -1
-    if m < 2:
-        return best, bi, bj
-    lmax = 0.0
     for i in range(m):
-        d = P[i + 1] - P[i]
-        lmax = max(lmax, math.sqrt(np.dot(d, d)))
-    h = max(reach + lmax, 1e-300)
-    lo = P[0].copy()
+        for j in range(i + 1, m):
+            if arclength[j] - arclength[i + 1] < min_sep:
+                continue
+            d = _seg_seg(P[i], P[i + 1], P[j], P[j + 1])
+            if d < best:
+                best = d
+                bi = i
+                bj = j
+    if best > reach:
+        return math.inf, -1, -1
+    return best, bi, bj
+
+
+@njit(cache=True)
+def _self_distance(
+    P: np.ndarray, arclength: np.ndarray, min_sep: float, reach: float
+) -> tuple[float, int, int]:  # pragma: no cover - compiled
+    """As :func:`_self_distance_brute` (the same distance to the bit, the same pair), with
+    bounding chords: the chain in blocks of ``B`` chords, each bounded by the chord of its end
+    nodes and the largest distance of its nodes from it (every point of the block lies within
+    that of the chord: the distance to a segment is convex). A pair of blocks, then a chord
+    against a block, is skipped where that bound is above the nearest distance found (or
+    ``reach``); the pairs of blocks are visited nearest bound first."""
+    m = P.shape[0] - 1
+    if m < 2:
+        return math.inf, -1, -1
+    B = max(16, int(math.sqrt(m)))
+    nb = (m + B - 1) // B
+    start = np.empty(nb, dtype=np.int64)
+    stop = np.empty(nb, dtype=np.int64)  # the block's last node (its chords end there)
+    dev = np.empty(nb)
+    scale = 0.0
     for i in range(m + 1):
         for r in range(3):
-            lo[r] = min(lo[r], P[i, r])
-    # cell of each segment's midpoint, sorted so that each cell's segments are contiguous
-    keys = np.empty(m, dtype=np.int64)
-    cells = np.empty((m, 3), dtype=np.int64)
-    span = np.zeros(3, dtype=np.int64)
-    for i in range(m):
-        for r in range(3):
-            c = math.floor((0.5 * (P[i, r] + P[i + 1, r]) - lo[r]) / h)
-            cells[i, r] = c
-            span[r] = max(span[r], c + 1)
-    for i in range(m):
-        keys[i] = (cells[i, 0] * (span[1] + 2) + cells[i, 1]) * (span[2] + 2) + cells[i, 2]
-    order = np.argsort(keys)
-    sk = keys[order]
-    for i in range(m):
-        for dx in range(-1, 2):
-            for dy in range(-1, 2):
-                for dz in range(-1, 2):
-                    cx = cells[i, 0] + dx
-                    cy = cells[i, 1] + dy
-                    cz = cells[i, 2] + dz
-                    if cx < 0 or cy < 0 or cz < 0:
-                        continue
-                    key = (cx * (span[1] + 2) + cy) * (span[2] + 2) + cz
-                    k = np.searchsorted(sk, key)
-                    while k < m and sk[k] == key:
-                        j = order[k]
-                        k += 1
-                        if j <= i or arclength[j] - arclength[i + 1] < min_sep:
-                            continue
-                        d = _seg_seg(P[i], P[i + 1], P[j], P[j + 1])
-                        if d < best:
-                            best = d
-                            bi = i
-                            bj = j
+            scale = max(scale, abs(P[i, r]))
+    for k in range(nb):
+        a = k * B
+        b = min(m, (k + 1) * B)
+        start[k] = a
+        stop[k] = b
+        w = 0.0
+        for i in range(a + 1, b):
+            w = max(w, _point_seg(P, i, a, b))
+        dev[k] = w
+    # a margin for the rounding of the bounds (their error is a few ulps of the coordinates)
+    eps = 1e-12 * (scale + reach) + 1e-300
+    cap = max(reach, 0.0) + eps
+    # the pairs of blocks within reach, by their bound
+    npair = 0
+    pa = np.empty(nb * (nb + 1) // 2 if nb < 4096 else 16 * nb, dtype=np.int64)
+    pb = np.empty(pa.shape[0], dtype=np.int64)
+    pl = np.empty(pa.shape[0])
+    for ka in range(nb):
+        for kb in range(ka, nb):
+            # the farthest apart of the two blocks' chords along the chain
+            if arclength[stop[kb] - 1] - arclength[start[ka] + 1] < min_sep:
+                continue
+            lb = _seg_seg_nodes(P, start[ka], stop[ka], start[kb], stop[kb]) - dev[ka] - dev[kb]
+            if lb > cap:
+                continue
+            if npair == pa.shape[0]:
+                grow = 2 * npair
+                qa = np.empty(grow, dtype=np.int64)
+                qb = np.empty(grow, dtype=np.int64)
+                ql = np.empty(grow)
+                qa[:npair] = pa
+                qb[:npair] = pb
+                ql[:npair] = pl
+                pa, pb, pl = qa, qb, ql
+            pa[npair] = ka
+            pb[npair] = kb
+            pl[npair] = lb
+            npair += 1
+    order = np.argsort(pl[:npair], kind="mergesort")
+    best = math.inf
+    bi = -1
+    bj = -1
+    for q in range(npair):
+        p = order[q]
+        lim = min(best, reach) + eps
+        if pl[p] > lim:
+            break  # the bounds are sorted: no later pair can be nearer
+        ka = pa[p]
+        kb = pb[p]
+        for i in range(start[ka], stop[ka]):
+            if arclength[stop[kb] - 1] - arclength[i + 1] < min_sep:
+                continue
+            lim = min(best, reach) + eps
+            if _seg_seg_nodes(P, i, i + 1, start[kb], stop[kb]) - dev[kb] > lim:
+                continue
+            for j in range(max(i + 1, start[kb]), stop[kb]):
+                if arclength[j] - arclength[i + 1] < min_sep:
+                    continue
+                d = _seg_seg_nodes(P, i, i + 1, j, j + 1)
+                if d < best or (d == best and (i < bi or (i == bi and j < bj))):
+                    best = d
+                    bi = i
+                    bj = j
     if best > reach:
         return math.inf, -1, -1
     return best, bi, bj
