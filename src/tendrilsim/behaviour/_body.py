@@ -51,15 +51,19 @@ _jit = njit(cache=True, error_model="numpy")
 
 #: chords per block of the still part (one bounding chord each)
 BLOCK = 32
+#: chords per sub-block of a block (one bounding chord each, searched inside a block near enough)
+SUB = 8
 #: the search's resolution, a fraction of the tendril radius (see the module doc)
 RESOLUTION = 0.01
 
 
 def new_body(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Arrays for the still part of a tendril of ``n`` sections: nodes (n + 2, 3), their arc
-    lengths (n + 2,), the node count (1,), and each block's deviation from its chord (nb,)."""
+    lengths (n + 2,), the node count (1,), and each block's deviation from its chord, then each
+    sub-block's (nb + ns,)."""
     nb = (n + 2) // BLOCK + 1
-    return np.zeros((n + 2, 3)), np.zeros(n + 2), np.zeros(1, dtype=np.int64), np.zeros(nb)
+    ns = (n + 2) // SUB + 1
+    return np.zeros((n + 2, 3)), np.zeros(n + 2), np.zeros(1, dtype=np.int64), np.zeros(nb + ns)
 
 
 @_jit
@@ -125,16 +129,18 @@ def _seg_point(e0: np.ndarray, e1: np.ndarray, c0: float, c1: float, c2: float) 
 
 
 @_jit
-def _block_deviation(P: np.ndarray, cnt: int, blk: int, dev: np.ndarray) -> None:
-    """Largest distance of block ``blk``'s nodes from the chord of its first and last nodes:
-    every chord of the block lies within it of that chord (the distance to a segment is
-    convex)."""  # pragma: no cover
-    i0 = blk * BLOCK
-    i1 = min((blk + 1) * BLOCK, cnt - 1)
+def _block_deviation(
+    P: np.ndarray, cnt: int, blk: int, size: int, dev: np.ndarray, at: int
+) -> None:  # pragma: no cover - compiled
+    """Largest distance of the nodes of block ``blk`` (of ``size`` chords) from the chord of its
+    first and last nodes, into ``dev[at]``: every chord of the block lies within it of that
+    chord (the distance to a segment is convex)."""
+    i0 = blk * size
+    i1 = min((blk + 1) * size, cnt - 1)
     worst = 0.0
     for i in range(i0 + 1, i1):
         worst = max(worst, _seg_point(P[i0], P[i1], P[i, 0], P[i, 1], P[i, 2]))
-    dev[blk] = worst
+    dev[at] = worst
 
 
 @_jit
@@ -165,7 +171,10 @@ def body_add(
     S[c] = s
     cnt[0] = c + 1
     # chord c - 1 (node c - 1 to node c) is in block (c - 1) // BLOCK, whose chord now ends at c
-    _block_deviation(P, c + 1, (c - 1) // BLOCK, dev)
+    # (and in sub-block (c - 1) // SUB, whose deviations follow the blocks')
+    _block_deviation(P, c + 1, (c - 1) // BLOCK, BLOCK, dev, (c - 1) // BLOCK)
+    nb = P.shape[0] // BLOCK + 1
+    _block_deviation(P, c + 1, (c - 1) // SUB, SUB, dev, nb + (c - 1) // SUB)
 
 
 @_jit
@@ -189,37 +198,50 @@ def _piece_at(
 @_jit
 def _distance(
     e0: np.ndarray, e1: np.ndarray, P: np.ndarray, cnt: int, dev: np.ndarray, last: int,
-    cap: float, lb: np.ndarray,
+    cap: float, lb: np.ndarray, cand: np.ndarray, ncand: int, eps: float,
 ) -> tuple[float, int]:  # pragma: no cover - compiled  # fmt: skip
     """Smallest distance from the segment ``e0 e1`` to chords ``0 .. last - 1`` of the still
     part, capped at ``cap``; and the nearest chord (-1 if none is nearer than ``cap``).
 
     A block's chord less its deviation bounds every chord of the block from below (``lb``,
     scratch): the block nearest by that bound is searched first, then only the blocks whose
-    bound is below the distance found."""
+    bound is below the distance found; inside a block, a sub-block of :data:`SUB` chords only
+    where its own bound is. Only the blocks ``cand[:ncand]`` are searched (the others are known
+    to be farther than ``cap``). The bounds are compared with a margin for their rounding, so
+    the distance is the nearest chord's to the bit."""
     best = cap
     bi = -1
-    nblk = (last + BLOCK - 1) // BLOCK
+    nb = P.shape[0] // BLOCK + 1
     first = -1
     low = math.inf
-    for blk in range(nblk):
+    for q in range(ncand):
+        blk = cand[q]
         i1 = min((blk + 1) * BLOCK, cnt - 1)
-        v = _seg_seg_rows(e0, e1, P, blk * BLOCK, i1) - dev[blk]
+        v = _seg_seg_rows(e0, e1, P, blk * BLOCK, i1) - dev[blk] - eps
         lb[blk] = v
         if v < low:
             low = v
             first = blk
     if first < 0 or low >= best:
         return best, bi
-    for k in range(-1, nblk):
-        blk = first if k < 0 else k
+    for k in range(-1, ncand):
+        blk = first if k < 0 else cand[k]
         if (k >= 0 and blk == first) or lb[blk] >= best:
             continue
-        for i in range(blk * BLOCK, min(last, (blk + 1) * BLOCK)):
-            d = _seg_seg_rows(e0, e1, P, i, i + 1)
-            if d < best:
-                best = d
-                bi = i
+        stop = min(last, (blk + 1) * BLOCK)
+        for sb in range(blk * (BLOCK // SUB), (blk + 1) * (BLOCK // SUB)):
+            j0 = sb * SUB
+            if j0 >= stop:
+                break
+            j1 = min(stop, j0 + SUB)
+            v = _seg_seg_rows(e0, e1, P, j0, min(j0 + SUB, cnt - 1)) - dev[nb + sb] - eps
+            if v >= best:
+                continue
+            for i in range(j0, j1):
+                d = _seg_seg_rows(e0, e1, P, i, i + 1)
+                if d < best:
+                    best = d
+                    bi = i
     return best, bi
 
 
@@ -265,6 +287,16 @@ def body_first_touch(
     best_u = 0.0
     bound = upper
     lb = np.empty(dev.shape[0])
+    cand = np.empty(dev.shape[0], dtype=np.int64)
+    ncand = 0
+    # a margin for the rounding of the bounds: a few ulps of the coordinates
+    scale = 0.0
+    for i in range(c):
+        for r in range(3):
+            scale = max(scale, abs(P[i, r]))
+    for r in range(3):
+        scale = max(scale, abs(F[r, 3]))
+    eps = 1e-12 * (scale + ls + rest)
     stack_a = np.empty(80)
     stack_b = np.empty(80)
     stack_ga = np.empty(80)
@@ -289,14 +321,23 @@ def body_first_touch(
         if last > 0 and bound > 0.0:
             cap = thr + lip * bound + res + 1e-300
             _piece_at(0.0, F, ph, ls, u0, u1, chord, A, e0, e1)
-            g0 = _distance(e0, e1, P, c, dev, last, cap, lb)[0] - thr
+            # the blocks that can come nearer than cap at an angle up to bound: a point of the
+            # piece moves at most lip per radian, so a block farther than cap + lip bound at 0
+            # never does
+            ncand = 0
+            for blk in range((last + BLOCK - 1) // BLOCK):
+                v = _seg_seg_rows(e0, e1, P, blk * BLOCK, min((blk + 1) * BLOCK, c - 1))
+                if v - dev[blk] - eps < cap + lip * bound:
+                    cand[ncand] = blk
+                    ncand += 1
+            g0 = _distance(e0, e1, P, c, dev, last, cap, lb, cand, ncand, eps)[0] - thr
             _piece_at(bound, F, ph, ls, u0, u1, chord, A, e0, e1)
-            g1 = _distance(e0, e1, P, c, dev, last, cap, lb)[0] - thr
+            g1 = _distance(e0, e1, P, c, dev, last, cap, lb, cand, ncand, eps)[0] - thr
             if g0 <= 0.0:
                 # already within thr where it starts: it may not bend at all
                 best_x, bound = 0.0, 0.0
                 _piece_at(0.0, F, ph, ls, u0, u1, chord, A, e0, e1)
-                best_i = _distance(e0, e1, P, c, dev, last, cap, lb)[1]
+                best_i = _distance(e0, e1, P, c, dev, last, cap, lb, cand, ncand, eps)[1]
                 best_u = span0
             else:
                 top = 0
@@ -313,12 +354,12 @@ def body_first_touch(
                         # early rather than pass through): a is the last angle found clear
                         best_x, bound = a, a
                         _piece_at(b, F, ph, ls, u0, u1, chord, A, e0, e1)
-                        best_i = _distance(e0, e1, P, c, dev, last, cap, lb)[1]
+                        best_i = _distance(e0, e1, P, c, dev, last, cap, lb, cand, ncand, eps)[1]
                         best_u = span0
                         continue
                     m = 0.5 * (a + b)
                     _piece_at(m, F, ph, ls, u0, u1, chord, A, e0, e1)
-                    gm = _distance(e0, e1, P, c, dev, last, cap, lb)[0] - thr
+                    gm = _distance(e0, e1, P, c, dev, last, cap, lb, cand, ncand, eps)[0] - thr
                     # the right half below, the left half on top: left first
                     top += 1
                     stack_a[top], stack_b[top], stack_ga[top], stack_gb[top] = m, b, gm, gb
