@@ -220,7 +220,8 @@ class Scene3D:
             )  # fmt: skip
 
     def tube(self, ax: Axes3D, pts: F64, radius: float, color: str | Sequence[str]) -> None:
-        """A shaded tube of ``radius`` (m) about a polyline: the FC spring's wire.
+        """A shaded tube of ``radius`` (m) about a polyline: the tendril's body, the FC spring's
+        wire.
 
         With two colours, the first half of the polyline gets the first, the rest the second.
         """
@@ -260,8 +261,28 @@ class Scene3D:
                 edgecolors=edge, linewidths=0.5, **kw,
             )  # fmt: skip
 
+    @property
+    def body_radius(self) -> float:
+        """The tendril's radius (m) from the run's summary; 0 for the paper's idealisation."""
+        return float((self.r.summary.get("tendril") or {}).get("radius", 0.0) or 0.0)
+
+    def body(self, ax: Axes3D, pts: F64, color: str, lw: float = 2.2) -> None:
+        """A part of the tendril (polyline, m) at its thickness: a tube of the tendril's radius,
+        or a line of ``lw`` points where the radius is 0."""
+        r = self.body_radius
+        if r <= 0.0 or pts.shape[0] < 2:
+            self.line(ax, pts, color, lw=lw)
+            return
+        # clipped to the box as a line is (a close-up draws only what lies inside it)
+        tol = 1e-9 * float(np.max(self.hi - self.lo))
+        inside = np.all((pts >= self.lo - tol) & (pts <= self.hi + tol), axis=1)
+        for a, b, v in S.runs(inside.astype(np.int64)):
+            if v == 1 and b - a >= 2:
+                self.tube(ax, pts[a:b], r, color)
+
     def tendril(self, ax: Axes3D, shape: S.TendrilShape, lw: float = 2.2) -> None:
-        """The tendril at one time: FC part (a spring during free coiling) and GC part.
+        """The tendril at one time: FC part (a spring during free coiling) and GC part, at its
+        thickness (tubes of its radius; lines of ``lw`` points at radius 0).
 
         The spring's two helices are shaded in two greens; the perversion joins them.
         """
@@ -269,8 +290,8 @@ class Scene3D:
             d = (self.r.summary.get("free_coiling") or {}).get("wire_diameter", 0.0)
             self.tube(ax, shape.fc, max(0.5 * float(d), 0.0) or 2e-4, (C.SPRING, C.SPRING_2))
         else:
-            self.line(ax, shape.fc, C.TENDRIL, lw=lw)
-        self.line(ax, shape.gc, C.TENDRIL, lw=lw)
+            self.body(ax, shape.fc, C.TENDRIL, lw=lw)
+        self.body(ax, shape.gc, C.TENDRIL, lw=lw)
 
     def stem_marker(self, ax: Axes3D, p: Any) -> None:
         """The stem (base of the tendril)."""
@@ -428,8 +449,8 @@ def figure_touch(result: Result, *, elev: float | None = None, azim: float | Non
     sc.setup(ax, "First touch")
     sc.draw_supports(ax)
     shape = S.tendril_shape(result, t, sc.supports)
-    sc.line(ax, shape.fc, C.TENDRIL, lw=2.6)
-    sc.line(ax, shape.gc, C.TENDRIL_LIGHT, lw=2.2)
+    sc.body(ax, shape.fc, C.TENDRIL, lw=2.6)
+    sc.body(ax, shape.gc, C.TENDRIL_LIGHT, lw=2.2)
     sc.stem_marker(ax, shape.stem)
     sc.point(ax, fc["point"], C.FIRST_TOUCH, marker="*", size=220.0)
     p = np.asarray(fc["point"]) * C.MM
