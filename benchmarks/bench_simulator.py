@@ -32,6 +32,9 @@ from tendrilsim.scenario import scenario_from_dict
 
 CASE1 = Path(__file__).resolve().parents[1] / "examples" / "paper_case1_ideal.toml"
 CASE1_BODY = CASE1.with_name("paper_case1.toml")
+#: benchmarks/README.md's recorded medians per run (s), one loaded run (2026-12-25, 05:58 UTC):
+#: case 1 at radius 0 ("today's case 1", the target) and with its body before the culled checks
+RECORDED = {100: {"ideal": 7.2e-3, "body": 18.7e-3}, 3200: {"ideal": 32.6e-3, "body": 0.759}}
 
 
 def scenario(method: str, n: int, step: str = "0.1 deg", file: Path = CASE1) -> Any:
@@ -151,6 +154,19 @@ def main() -> None:
                 f"({coiled[k]} sections), {res[k].outcome}"
             )
         print(f"  n = {n:>5} body / ideal: {med['body'] / med['ideal']:.2f}x per run")
+        rec = RECORDED[n]
+        print(
+            f"  n = {n:>5} recorded: ideal {rec['ideal'] * 1e3:.2f} ms, body "
+            f"{rec['body'] * 1e3:.2f} ms ({rec['body'] / rec['ideal']:.2f}x); body now / "
+            f"recorded ideal {med['body'] / rec['ideal']:.2f}x, / recorded body "
+            f"{med['body'] / rec['body']:.2f}x (the machine's load differs: the ratio of the same"
+            " run decides)"
+        )
+        print(
+            f"  n = {n:>5} target (no slower than today's case 1, per run): body / ideal "
+            f"{med['body'] / med['ideal']:.2f}x <= 1: "
+            f"{'PASS' if med['body'] <= med['ideal'] else 'FAIL'}"
+        )
         body_rows.append({"n": n, "median_s": med, "coiled_sections": coiled})
     out["body"] = body_rows
     if args.json:
