@@ -41,3 +41,19 @@ def test_culled_body_distance_is_the_nearest_chords(seed: int) -> None:
             lb = np.empty(dev.shape[0])
             got = _distance(e0, e1, P, c, dev, last, cap, lb, cand, nblk, 1e-15)
             assert got == want
+
+
+def test_last_chord_by_bisection_is_the_linear_scans() -> None:
+    # reference: the scan from the last node back (the largest k with s_start - S[k] >= min_sep)
+    from tendrilsim.behaviour._body import _last_chord
+
+    rng = np.random.default_rng(11)
+    for _ in range(300):
+        cnt = int(rng.integers(1, 60))
+        S = np.cumsum(rng.uniform(1e-4, 1e-3, size=cnt))
+        s_start = float(S[-1] + rng.uniform(0.0, 5e-3))
+        min_sep = float(rng.uniform(0.0, 2e-2))
+        k = cnt - 1
+        while k > 0 and s_start - S[k] < min_sep:
+            k -= 1
+        assert _last_chord(S, cnt, s_start, min_sep) == k

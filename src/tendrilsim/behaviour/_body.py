@@ -248,10 +248,19 @@ def _distance(
 @_jit
 def _last_chord(S: np.ndarray, cnt: int, s_start: float, min_sep: float) -> int:
     """Chords ``0 .. k - 1`` end at least ``min_sep`` before ``s_start``: returns ``k``."""
-    k = cnt - 1
-    while k > 0 and s_start - S[k] < min_sep:
-        k -= 1
-    return k
+    # the largest k <= cnt - 1 with s_start - S[k] >= min_sep (0 if none): S increases, so
+    # a bisection finds it
+    if s_start - S[cnt - 1] >= min_sep:
+        return cnt - 1
+    lo = 0  # lo: 0, or s_start - S[lo] >= min_sep
+    hi = cnt - 1  # s_start - S[hi] < min_sep
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if s_start - S[mid] >= min_sep:
+            lo = mid
+        else:
+            hi = mid
+    return lo
 
 
 @_jit
@@ -289,14 +298,10 @@ def body_first_touch(
     lb = np.empty(dev.shape[0])
     cand = np.empty(dev.shape[0], dtype=np.int64)
     ncand = 0
-    # a margin for the rounding of the bounds: a few ulps of the coordinates
-    scale = 0.0
-    for i in range(c):
-        for r in range(3):
-            scale = max(scale, abs(P[i, r]))
-    for r in range(3):
-        scale = max(scale, abs(F[r, 3]))
-    eps = 1e-12 * (scale + ls + rest)
+    # a margin for the rounding of the bounds: a few ulps of the coordinates (every node lies
+    # within its arc length s_b of the section's start, and the moving part within ls + rest)
+    scale = abs(F[0, 3]) + abs(F[1, 3]) + abs(F[2, 3])
+    eps = 1e-12 * (scale + s_b + ls + rest)
     stack_a = np.empty(80)
     stack_b = np.empty(80)
     stack_ga = np.empty(80)
@@ -323,14 +328,16 @@ def body_first_touch(
             _piece_at(0.0, F, ph, ls, u0, u1, chord, A, e0, e1)
             # the blocks that can come nearer than cap at an angle up to bound: a point of the
             # piece moves at most lip per radian, so a block farther than cap + lip bound at 0
-            # never does
+            # never does (the bounds at 0 are those that the distance at 0 computes, into lb)
+            nall = (last + BLOCK - 1) // BLOCK
+            for blk in range(nall):
+                cand[blk] = blk
+            g0 = _distance(e0, e1, P, c, dev, last, cap, lb, cand, nall, eps)[0] - thr
             ncand = 0
-            for blk in range((last + BLOCK - 1) // BLOCK):
-                v = _seg_seg_rows(e0, e1, P, blk * BLOCK, min((blk + 1) * BLOCK, c - 1))
-                if v - dev[blk] - eps < cap + lip * bound:
+            for blk in range(nall):
+                if lb[blk] < cap + lip * bound:
                     cand[ncand] = blk
                     ncand += 1
-            g0 = _distance(e0, e1, P, c, dev, last, cap, lb, cand, ncand, eps)[0] - thr
             _piece_at(bound, F, ph, ls, u0, u1, chord, A, e0, e1)
             g1 = _distance(e0, e1, P, c, dev, last, cap, lb, cand, ncand, eps)[0] - thr
             if g0 <= 0.0:
