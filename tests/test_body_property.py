@@ -21,9 +21,9 @@ from typing import Any
 
 import numpy as np
 
-from tendrilsim.behaviour import simulate
 from tendrilsim.behaviour._body import RESOLUTION
 from tendrilsim.behaviour._dispatch import frames_and_clearance
+from tendrilsim.behaviour.simulator import simulate
 from tendrilsim.errors import InputError
 from tendrilsim.geometry import chain_self_distance
 from tendrilsim.scenario import scenario_from_dict

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from tendrilsim.behaviour import simulate
+from tendrilsim.behaviour.simulator import simulate
 from tendrilsim.errors import InputError
 from tendrilsim.geometry import chain_self_distance
 from tendrilsim.scenario import scenario_from_dict

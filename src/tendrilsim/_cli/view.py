@@ -34,7 +34,7 @@ def register(sub: Any) -> None:
         default="inline",
         help="plotly.js inside the page (inline: the file works alone) or written once beside it "
         "as plotly-VERSION.min.js (beside: pages in one folder share it, each is 4.6 MB smaller "
-        "and opens faster)",
+        "and opens faster); (default inline)",
     )
     p.add_argument("--open", action="store_true", help="open it in the web browser")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
