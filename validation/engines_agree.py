@@ -507,7 +507,16 @@ SCENES: dict[str, Scene] = {
             ref_none,
         ),
         Scene("three_d", "3D module hanging, pulled sideways, 1 g", _three_d, ref_balance),
-        Scene("pole_0g", "robot_pole.toml, 0 g (60 s)", lambda: _pole("0 m/s^2", "60 s"), ref_none),
+        Scene(
+            "pole_0g",
+            "robot_pole.toml, 0 g",
+            lambda: _pole("0 m/s^2", "300 s"),
+            ref_none,
+            sample="end",
+            why_differ="a swing: module 4's turn sets the 17 cold distal hinges swinging, and "
+            "MuJoCo's pin damping has not stilled them after 300 s (no verdict), where the "
+            "statics ends at rest",
+        ),
         Scene(
             "pole_1g",
             "robot_pole.toml, 1 g (30 s)",
@@ -648,7 +657,9 @@ def _angles(a: np.ndarray | None, limit: int = 3) -> str:
 def _forces(f: np.ndarray | None) -> str:
     if f is None or not np.any(np.abs(f) > 1e-6):
         return ""
-    return "; N " + ", ".join(f"{x:.4g}" for x in np.ravel(f) if abs(x) > 1e-6) + " N"
+    v = [x for x in np.ravel(f) if abs(x) > 1e-6]
+    more = f", ... ({len(v)} contacts)" if len(v) > 3 else ""
+    return "; N " + ", ".join(f"{x:.4g}" for x in v[:3]) + more + " N"
 
 
 def table(rows: list[Row]) -> str:
