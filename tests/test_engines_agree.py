@@ -144,3 +144,19 @@ def test_the_hand_references_are_the_documented_values() -> None:
     assert abs(float(r.reference["angles"][1, 0])) == pytest.approx(1.55, abs=0.01)
     # the buckling load of the upright module: 20.8 g (docs/robot.md)
     assert (ea.K_COLD / ea.G - ea.M_UP * 0.024) / 0.048 == pytest.approx(0.0208, rel=0.01)
+
+
+def test_an_independent_mujoco_chain_on_the_table_agrees_with_the_hand_and_the_engines() -> None:
+    # a MuJoCo model written by hand (not tendrilsim's export), each lumped mass on the table
+    # under its own weight: hinge 1 turns against hinge 0 by the hand's 1.553 deg (measured: to
+    # 1e-4 deg); hinge 0 stops 0.16 deg past the hand's band (9.643 against 9.480 deg: MuJoCo's
+    # soft friction creeps), within the tolerance
+    t0, t1 = ea.independent_table_chain(0.05)
+    r = row("table2")
+    ref = r.reference["angles"][:, 0]
+    assert t1 == pytest.approx(-abs(ref[1]), abs=0.03)
+    assert t0 == pytest.approx(abs(ref[0]), abs=ea.ANGLE_TOL)
+    for e in ea.ENGINES:
+        got = r.readings[e].angles[:, 0]
+        assert abs(got[0]) == pytest.approx(t0, abs=ea.ANGLE_TOL)
+        assert abs(got[1]) == pytest.approx(abs(t1), abs=0.03)

@@ -564,6 +564,60 @@ def run(scene: Scene, engine: str) -> tuple[Any, Any, Reading]:
     return sc, r, reading
 
 
+# -------------------------------------------------------------------------------------------------
+# a second reference: a hand-written MuJoCo chain (not tendrilsim's export)
+
+
+def independent_table_chain(
+    mu: float = 0.05, ramp: float = 10.0, total: float = 30.0, dt: float = 5e-4
+) -> tuple[float, float]:
+    """Two paper modules flat on a table in a MuJoCo model written here (not
+    :mod:`tendrilsim.export`): each hinge a joint spring (the pair's linear torque, ``a^2 (k_p +
+    k_n)`` about ``s (k_p - k_n) / (a (k_p + k_n))``), hinge 0's hot rest angle ramped in over
+    ``ramp`` s (quasi-static), hinge 1 cold; each lumped mass a sphere of the link's radius on
+    its own slide joint normal to the table, so that the table carries each mass's weight where
+    the hand calculation puts it. Returns ``(|theta_0|, theta_1 / sign)`` at the end, deg, with
+    hinge 1's sign relative to hinge 0's (negative: it lags, as in :func:`ref_table_two`)."""
+    import mujoco
+
+    a, s = ARM, STROKE
+    k0 = a * a * (K_A + K_M)
+    ref0 = s * (K_A - K_M) / (a * (K_A + K_M))
+
+    def point(z: float, m: float) -> str:
+        slide = '<joint type="slide" axis="0 1 0" range="-0.012 0.012" limited="true"/>'
+        return f'<body pos="0 0 {z}">{slide}<geom type="sphere" size="0.012" mass="{m}"/></body>'
+
+    xml = f"""<mujoco>
+  <option timestep="{dt}" gravity="0 -9.80665 0" cone="elliptic" impratio="10"
+          integrator="implicitfast" noslip_iterations="20"/>
+  <default><geom condim="3" friction="{mu} 0 0" solref="0.004 1" contype="1" conaffinity="0"/>
+  </default>
+  <worldbody>
+    <geom type="plane" pos="0 -0.012 0" zaxis="0 1 0" size="1 1 0.1" contype="0"
+          conaffinity="1"/>
+    <body pos="0 0 {HINGE}">
+      <joint name="h0" type="hinge" axis="0 1 0" stiffness="{k0}" damping="0.01"/>
+      <geom type="sphere" size="0.001" mass="1e-6" contype="0"/>
+      {point(0.024, M_UP)} {point(0.063, M_BASE)}
+      <body pos="0 0 {LENGTH}">
+        <joint name="h1" type="hinge" axis="0 1 0" stiffness="{K_COLD}" damping="0.01"/>
+        <geom type="sphere" size="0.001" mass="1e-6" contype="0"/>
+        {point(0.024, M_UP)}
+      </body>
+    </body>
+  </worldbody>
+</mujoco>"""
+    m = mujoco.MjModel.from_xml_string(xml)
+    d = mujoco.MjData(m)
+    h0, h1 = int(m.joint("h0").qposadr[0]), int(m.joint("h1").qposadr[0])
+    for i in range(round(total / dt)):
+        m.qpos_spring[h0] = ref0 * min(1.0, i * dt / ramp)
+        mujoco.mj_step(m, d)
+    t0, t1 = float(d.qpos[h0]), float(d.qpos[h1])
+    return math.degrees(abs(t0)), math.degrees(t1) * (1.0 if t0 >= 0 else -1.0)
+
+
 #: scenes whose normal forces are not compared, and why
 NO_NORMAL = {
     "table1": "the statics' contact_force has no table normal force (its table carries the "
@@ -715,16 +769,20 @@ def main(argv: list[str] | None = None) -> int:
     unknown = [n for n in names if n not in SCENES]
     if unknown:
         p.error(f"unknown scene(s) {', '.join(unknown)}; known: {', '.join(SCENES)}")
-    t0 = time.perf_counter()
+    start = time.perf_counter()
     rows = []
     for n in names:
         rows.append(compare(n))
         print(f"{n}: {rows[-1].checks}", file=sys.stderr)
     print(table(rows))
-    print(f"\n{len(rows)} scenes in {time.perf_counter() - t0:.0f} s "
+    if "table2" in names:
+        a0, a1 = independent_table_chain(0.05)
+        print(f"\nA hand-written MuJoCo chain on the table (mu 0.05, not tendrilsim's export): "
+              f"hinge 0 {a0:.3f} deg, hinge 1 {a1:.4f} deg (against hinge 0's way)")  # fmt: skip
+    print(f"\n{len(rows)} scenes in {time.perf_counter() - start:.0f} s "
           f"(hold force: neither engine's summary has grasp.hold_force yet)"
           if all(r.checks["hold"] is None for r in rows) else
-          f"\n{len(rows)} scenes in {time.perf_counter() - t0:.0f} s")  # fmt: skip
+          f"\n{len(rows)} scenes in {time.perf_counter() - start:.0f} s")  # fmt: skip
     if args.json:
         from tendrilsim._io import write_text
 
