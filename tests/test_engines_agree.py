@@ -54,6 +54,10 @@ OUTCOME_FAILS = {
         mj="wrap_not_closed, the angles the same to 1e-13 deg",
         why="module 0 cannot turn to where module 1 would touch",
     ),
+    "three_d": NO_UNDERPOWERED.format(
+        mj="wrap_not_closed, the four angles the same to 1e-12 deg",
+        why="module 0 cannot turn to where module 1 would touch",
+    ),
     "table2": NO_UNDERPOWERED.format(
         mj="wrap_not_closed; angles within 0.11 deg", why="the table's band holds module 0"
     ),

@@ -155,8 +155,8 @@ def chain_balance(
 
 
 def _base_scene(modules: int = 1, **robot: Any) -> dict[str, Any]:
-    """Paper modules; a thin post touches module 0's basal element on its -x side, its timer
-    heats the spring that turns the hinge toward +x, away from the post, for 40 s."""
+    """Paper modules; a thin post touches module 0's basal element on its -x side, and its
+    timer heats the spring of that side for 40 s (the hinge turns toward -x)."""
     return {
         "name": "engines agree",
         "robot": {"modules": modules, "controller": {"name": "timer", "on_time": "40 s"},
@@ -403,9 +403,9 @@ def _hanging(modules: int, payload: str = "0 kg") -> dict[str, Any]:
 
 
 def _three_d() -> dict[str, Any]:
-    data = _base_scene(1)
+    data = _base_scene(2)
     data["robot"]["module"] = {"dof": "3d"}
-    return _gravity_along(data, (0.0, 0.5, 1.0))  # hanging, pulled toward +y too
+    return _gravity_along(data, (0.0, 0.15, 1.0))  # hanging, pulled toward +y too
 
 
 def _pole(gravity: str | None, duration: str) -> dict[str, Any]:
@@ -506,7 +506,7 @@ SCENES: dict[str, Scene] = {
             lambda: _pressing(0.5, "15 s"),
             ref_none,
         ),
-        Scene("three_d", "3D module hanging, pulled sideways, 1 g", _three_d, ref_balance),
+        Scene("three_d", "two 3D modules hanging, pulled sideways, 1 g", _three_d, ref_balance),
         Scene(
             "pole_0g",
             "robot_pole.toml, 0 g",
