@@ -1,7 +1,7 @@
 """The engines compared: the statics with Coulomb friction against MuJoCo, scene by scene, each
 against a reference derived by hand (docs/robot.md, "Engines compared").
 
-    python validation/engines_agree.py              # every scene, a Markdown table (about 1 min)
+    python validation/engines_agree.py              # every scene, a Markdown table (about 2 min)
     python validation/engines_agree.py free table2  # some scenes only
     python validation/engines_agree.py --json FILE  # also the rows as JSON
 
