@@ -11,7 +11,6 @@ from typing import Any
 import numpy as np
 import pytest
 
-from tendrilsim.behaviour.simulator import simulate
 from tendrilsim.behaviour.control import (
     CONTROLLERS,
     Command,
@@ -20,6 +19,7 @@ from tendrilsim.behaviour.control import (
     Heat,
     UnitState,
 )
+from tendrilsim.behaviour.simulator import simulate
 from tendrilsim.cli import main
 from tendrilsim.errors import InputError
 from tendrilsim.mechanics.sma import SMAStepper, evaluate_device, get_device, simulate_sma
