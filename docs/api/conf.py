@@ -37,10 +37,13 @@ def _has_attribute(cls: object, name: str) -> bool:
 
     if hasattr(cls, name) or name in getattr(cls, "__annotations__", {}):
         return True
+    import re
+
     try:
-        return f"self.{name} =" in inspect.getsource(cls)  # type: ignore[arg-type]
+        source = inspect.getsource(cls)  # type: ignore[arg-type]
     except (OSError, TypeError):
         return False
+    return re.search(rf"self\.{re.escape(name)}\s*[:=]", source) is not None
 
 
 def _resolve(name: str) -> bool:
@@ -68,9 +71,9 @@ def _resolve(name: str) -> bool:
 def _missing_reference(app, env, node, contnode):  # type: ignore[no-untyped-def]
     if node.get("refdomain") != "py":
         return None
-    target = node["reftarget"].lstrip("~.")
+    target = "".join(node["reftarget"].split()).lstrip("~.")
     module, cls = node.get("py:module"), node.get("py:class")
-    candidates = [target, f"tendrilsim.{target}"]
+    candidates = [target, f"tendrilsim.{target}", f"builtins.{target}"]
     if module:
         candidates += [f"{module}.{target}"]
         parent = module.rsplit(".", 1)[0]
@@ -80,6 +83,7 @@ def _missing_reference(app, env, node, contnode):  # type: ignore[no-untyped-def
     source = str(getattr(node, "source", "") or "")
     if "docstring of " in source:  # the object whose docstring holds the reference
         owner = source.rsplit("docstring of ", 1)[1].strip()
+        candidates.append(f"{owner}.{target}")  # a class's docstring names its own members
         while "." in owner:
             owner = owner.rsplit(".", 1)[0]
             candidates.append(f"{owner}.{target}")
@@ -87,6 +91,22 @@ def _missing_reference(app, env, node, contnode):  # type: ignore[no-untyped-def
         import sys
 
         candidates += [f"{m}.{target}" for m in list(sys.modules) if m.startswith(module + ".")]
+    if any(_resolve(c) for c in candidates):
+        return contnode
+    # a name given without its module (``StaticsHinge.loads`` in a sibling module, a method named
+    # in its module's docstring): kept if it exists in the same package; a name that exists
+    # nowhere there is still a broken reference
+    import inspect
+    import sys
+
+    if module:
+        package = module.rsplit(".", 1)[0] if "." in module else module
+        near = [m for m in list(sys.modules) if m == package or m.startswith(package + ".")]
+        candidates = [f"{m}.{target}" for m in near]
+        mod = sys.modules.get(module)
+        for name, obj in vars(mod).items() if mod is not None else ():
+            if inspect.isclass(obj) and getattr(obj, "__module__", "") == module:
+                candidates.append(f"{module}.{name}.{target}")
     if any(_resolve(c) for c in candidates):
         return contnode
     return None

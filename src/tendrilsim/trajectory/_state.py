@@ -333,7 +333,8 @@ def _tips_general(
 ) -> None:  # pragma: no cover - compiled
     """:func:`tips_into` for any times and bending history.
 
-    Incremental, and exactly :func:`chain_frames_into` on the whole chain, to the last bit. That
+    Incremental, and exactly :func:`~tendrilsim.kinematics._kernels.chain_frames_into` on the
+    whole chain, to the last bit. That
     kernel computes frame ``i + 1`` as rotation ``R_{i+1} = R_i A_i`` and position
     ``T_{i+1} = c_i + T_i`` with the increment ``c_i = R_i a_i`` (``a_i`` the section's chord);
     this one keeps, from the previous sample, the frames and increments up to its last bent
