@@ -15,8 +15,8 @@ number (the principle of virtual work)::
 
 minus the same of the earlier link's point for a self contact (a hinge that turns both links
 turns them together, and their gap does not change). The statics hinge
-(:class:`~tendrilsim.robot.engines.kinematic.StaticsHinge`) solves the hinges and the contact
-forces together with it: ``torque_contact = G^T lambda``.
+(:class:`~.kinematic.StaticsHinge`) solves the hinges and the contact forces
+together with it: ``torque_contact = G^T lambda``.
 """
 
 from __future__ import annotations

@@ -1,8 +1,8 @@
 """Compiled (numba) kernels of the statics hinge's contact solve.
 
-The statics hinge (:class:`~tendrilsim.robot.engines.kinematic.StaticsHinge`) evaluates, several
-times per control period, the chain's hinge axes, its gravity, payload and table-friction
-torques, the contacts of a set with the shapes and with itself, and their hinge Jacobian. Each is a few dozen
+The statics hinge (:class:`~.kinematic.StaticsHinge`) evaluates, several times per
+control period, the chain's hinge axes, its gravity, payload and table-friction torques, the
+contacts of a set with the shapes and with itself, and their hinge Jacobian. Each is a few dozen
 small NumPy operations on arrays of 22 modules: the overhead of the calls, not the arithmetic, is
 their cost. These kernels do the same arithmetic in one compiled call each. They take plain
 float64 and int64 arrays and write into ``out`` arrays.
