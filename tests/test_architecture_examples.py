@@ -36,9 +36,9 @@ def run_example(heading: str, monkeypatch: pytest.MonkeyPatch) -> dict[str, Any]
 
 @pytest.fixture(scope="module")
 def case1() -> tendrilsim.result.Result:
-    return tendrilsim.simulate(
-        tendrilsim.load_scenario(ROOT / "examples" / "paper_case1_ideal.toml")
-    )
+    # the scenario the examples start from (case 1 with its body, radius 0.75 mm), so each
+    # example differs from it only in what it registers
+    return tendrilsim.simulate(tendrilsim.load_scenario(ROOT / "examples" / "paper_case1.toml"))
 
 
 def test_how_to_add_a_shape(monkeypatch: pytest.MonkeyPatch, case1: Any, tmp_path: Path) -> None:
@@ -83,11 +83,14 @@ def test_how_to_add_a_search_mode(monkeypatch: pytest.MonkeyPatch) -> None:
     assert law.name == "ellipse"
     fc = r.summary["first_contact"]
     assert fc is not None
-    # reference: brute-force sweep of the straight tendril along the law's directions
+    # reference: brute-force sweep of the straight tendril along the law's directions; its body
+    # (radius 0.75 mm, examples/paper_case1.toml) touches when its axis comes that close
     c = Cylinder([10e-3, 10e-3, 0], [0, 0, 1], 1e-3, 0.2)
     t = np.linspace(0.0, fc["time"] * 1.01, 40_001)
     d = np.array([law.direction(float(ti)) for ti in t])
-    t_ref = t[np.argmax(c.clearance(np.zeros_like(d), 50e-3 * d) <= 0)]
+    touching = c.clearance(np.zeros_like(d), 50e-3 * d) <= 0.75e-3
+    assert touching.any()
+    t_ref = t[np.argmax(touching)]
     assert fc["time"] == pytest.approx(t_ref, abs=2 * (t[1] - t[0]))
     # the saved law loads back by name, and rebuilds the same chain
     assert tendrilsim.trajectory.SearchLaw.from_dict(law.to_dict()) == law

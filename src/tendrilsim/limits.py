@@ -12,6 +12,7 @@ from typing import Any
 from tendrilsim.errors import InputError
 
 __all__ = [
+    "DEFAULT_FRICTION",
     "MAX_FILE_BYTES",
     "MAX_SHAPES",
     "MEMORY_BUDGET",
@@ -23,6 +24,13 @@ __all__ = [
     "estimate",
     "show",
 ]
+
+#: the Coulomb coefficient of a support, an obstacle or the robot's chain when the file gives
+#: none (dimensionless): a dry contact of printed plastic on plastic or wood (PLA, ABS on
+#: themselves or on wood: 0.3-0.6), the paper's modules on their poles. Kept here, not in
+#: ``tendrilsim.mechanics``, so that reading a scenario imports no kernel module (``--jit auto``
+#: decides the mode after the scenario is read)
+DEFAULT_FRICTION = 0.5
 
 #: the largest scenario file read, bytes (a scenario is a few kB)
 MAX_FILE_BYTES = 1_000_000

@@ -31,6 +31,7 @@ from pydantic import (
 from tendrilsim import _toml
 from tendrilsim.errors import InputError
 from tendrilsim.limits import (
+    DEFAULT_FRICTION,
     MAX_FILE_BYTES,
     MAX_SHAPES,
     RANGES,
@@ -39,7 +40,6 @@ from tendrilsim.limits import (
     quoted,
     show,
 )
-from tendrilsim.mechanics._friction import DEFAULT_FRICTION
 from tendrilsim.units import to_si
 
 __all__ = [

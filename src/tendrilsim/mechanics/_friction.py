@@ -23,14 +23,10 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from tendrilsim._validation import check_nonnegative
+from tendrilsim.limits import DEFAULT_FRICTION
 from tendrilsim.mechanics._common import FloatOrArray, scalar_or_array
 
 __all__ = ["DEFAULT_FRICTION", "combine_friction"]
-
-#: the coefficient of a support, an obstacle or the robot's chain when the file gives none
-#: (dimensionless): a dry contact of printed plastic on plastic or wood (PLA, ABS on themselves
-#: or on wood: 0.3-0.6), the paper's modules on their poles
-DEFAULT_FRICTION = 0.5
 
 
 def combine_friction(mu_a: ArrayLike, mu_b: ArrayLike) -> FloatOrArray:
