@@ -322,10 +322,6 @@ FIELD_SCENARIOS: dict[str, tuple[bytes, list[str]]] = {
         edit(POLE_TEXT, robot_field('payload = "10000 kg"\nhinge = "kinematic"')),
         ["robot.payload", "'10000 kg'", "kinematic hinge", "ignore"],
     ),
-    "robot-mujoco-ideal": (
-        edit(POLE_TEXT, IDEAL, robot_field('engine = "mujoco"')),
-        ["robot.module.actuator.model", "'ideal' has no force for the mujoco engine"],
-    ),
     "robot-tendril-controller": (
         edit(POLE_TEXT, ('name = "timer"\non_time = "10 s"\ncurrent = "2 A"', 'name = "reflex"')),
         ["robot.controller.name", "'reflex' drives a tendril's sections", "'timer'"],

@@ -95,9 +95,14 @@ def _hinge(example: str, table: bool) -> StaticsHinge:
     data = tomllib.loads((EXAMPLES / example).read_text(encoding="utf-8"))
     data["robot"]["payload"] = "7 g"
     if table:  # gravity along the table's normal, plus a component in its plane
+        # the table where the straight chain's search never passes into it (a chain that does
+        # is refused): the pole's planar chain lies on it (its 24 mm width: 12 mm below the
+        # axis); the 3D chain's tip swings 202.9 mm off its axis in its 25 deg cone, its surface
+        # 5 mm more: y = -207.9 mm
+        below = {"robot_pole.toml": "-12 mm", "robot_3d.toml": "-210 mm"}[example]
         data["world"] = {
             "gravity": ["1 m/s^2", "-9.80665 m/s^2", "0.5 m/s^2"],
-            "table": {"normal": [0, 1, 0], "point": ["0 m", "-12 mm", "0 m"], "friction": 0.3},
+            "table": {"normal": [0, 1, 0], "point": ["0 m", below, "0 m"], "friction": 0.3},
         }
     sim = RobotSimulator(robot_scenario_from_dict(data, example))
     return StaticsHinge(sim)

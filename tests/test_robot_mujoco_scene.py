@@ -88,11 +88,13 @@ def test_a_table_carries_the_chain_and_its_friction_loads_the_hinge() -> None:
 
 
 def _small(table: bool) -> dict[str, Any]:
-    """Ten 10 mm modules in microgravity around a 30 mm pole (optionally a table through the
-    chain): the file that crashed the engine (a switch pressed by the table had no shape)."""
+    """Ten 10 mm modules in microgravity around a 30 mm pole (optionally on a table): the file
+    that crashed the engine (a switch pressed by the table had no shape). The table was through
+    the chain; a chain that starts inside its table is now refused before any work, so the table
+    is where the chain lies on it (its axis half the 4 mm width above the plane)."""
     world: dict[str, Any] = {"gravity": "0 m/s^2"}
     if table:
-        world["table"] = {"normal": [0, 1, 0], "point": ["0 mm", "0 mm", "0 mm"],
+        world["table"] = {"normal": [0, 1, 0], "point": ["0 mm", "-2 mm", "0 mm"],
                           "friction": 0.3}  # fmt: skip
     return {
         "name": "ten small modules",

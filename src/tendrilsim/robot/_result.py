@@ -582,13 +582,13 @@ def build_result(
     after = n - (first["module"] if first is not None else 0)
     notes = []
     summary_engine = _engine_summary(st.engine)
-    if rb.supply_limit is not None and st.supply_peak > rb.supply_limit + 1e-12:
+    if rb.supply_current is not None and st.supply_peak > rb.supply_current + 1e-12:
         notes.append(
             f"peak supply current {st.supply_peak:.4g} A exceeds the supply's "
-            f"{rb.supply_limit:.4g} A ([robot] supply_current): the run assumes every module got "
+            f"{rb.supply_current:.4g} A ([robot] supply_current): the run assumes every module got "
             "its current; a real supply would have sagged"
         )
-    elif rb.supply_limit is None and st.supply_peak > 1e-12 + max(
+    elif rb.supply_current is None and st.supply_peak > 1e-12 + max(
         [m.actuator.current for m in sim.mods] + [float(rb.controller_params.get("current", 0))]
     ):
         notes.append(

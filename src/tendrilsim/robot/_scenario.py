@@ -181,7 +181,7 @@ class RobotSpec(_Frozen):
     min_free_length: float
     max_support_diameter: float | None
     grasp_wrap: float
-    supply_limit: float | None
+    supply_current: float | None
     engine: str = "kinematic"
     hinge: str = "statics"
     payload: float = 0.0
@@ -741,7 +741,7 @@ def robot_scenario_from_dict(
     spec = RobotSpec(
         modules=mods, controller=ctrl, controller_params=params, control_period=period,
         duration=duration, tail=tail, ambient=ambient, min_free_length=mfl,
-        max_support_diameter=dmax, grasp_wrap=wrap, supply_limit=supply, engine=engine,
+        max_support_diameter=dmax, grasp_wrap=wrap, supply_current=supply, engine=engine,
         hinge=hinge_model, payload=payload,
     )  # fmt: skip
     assert shared is not None
@@ -775,9 +775,9 @@ def engine_problems(
     The checks a run would otherwise make only once it has started; ``tendrilsim validate`` and
     ``tendrilsim run`` make the same ones, also after ``--engine`` or ``--hinge``:
 
-    - the ``mujoco`` engine needs MuJoCo installed, and it applies the springs' forces: an
-      ``ideal`` actuator has none, and a massless module has no inertia for its integrator (the
-      run never settles);
+    - the ``mujoco`` engine needs MuJoCo installed, and it integrates the chain's dynamics: a
+      massless module has no inertia for its integrator (the run never settles); an ``ideal``
+      actuator it drives through a joint equality, as the kinematic engine turns it;
     - the ``kinematic`` hinge has no forces at all: a payload would be ignored without a word.
 
     Parameters
@@ -803,16 +803,6 @@ def engine_problems(
                     "(or choose engine = 'kinematic')",
                 )
             )
-        ideal = [j for j, m in enumerate(modules) if m.actuator.model != "sma"]
-        if ideal:
-            out.append(
-                (
-                    f"robot.module[{ideal[0]}].actuator.model" if listed
-                    else "robot.module.actuator.model",
-                    "'ideal' has no force for the mujoco engine to apply; use model = 'sma' or "
-                    "engine = 'kinematic'",
-                )
-            )  # fmt: skip
         massless = [j for j, m in enumerate(modules) if m.mass <= 0.0]
         if massless:
             j = massless[0]

@@ -174,7 +174,7 @@ def robot_field_tree(base: dict[str, Any], source: str) -> dict[str, Any]:
         "modules": len(mods), "control_period": rb.control_period, "duration": rb.duration,
         "tail": rb.tail, "ambient": rb.ambient, "min_free_length": rb.min_free_length,
         "max_support_diameter": rb.max_support_diameter, "grasp_wrap": rb.grasp_wrap,
-        "supply_limit": rb.supply_limit,
+        "supply_current": rb.supply_current,
         "controller": {"name": rb.controller, **rb.controller_params},
         "module": module,
     }  # fmt: skip
