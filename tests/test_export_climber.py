@@ -46,8 +46,8 @@ def test_the_scene_is_the_results_sample(climb, at: str, tmp_path: Path) -> None
     t = 150.0 if at == "150 s" else float(r.time[-1])
     assert k == int(np.argmin(np.abs(r.time - t)))
     m = mujoco.MjModel.from_xml_path(str(tmp_path / "c.xml"))
-    stem = r.stem_points[k]
-    stem = stem[np.all(np.isfinite(stem), axis=1)]  # base, the nodes born by then, the top
+    stem = r.stem_shape[k]  # the stem's body: its rod's balance, base to top
+    assert np.all(np.isfinite(stem))
     assert len(spec.stem) == stem.shape[0] - 1  # one capsule between consecutive points
     r_stem = r.summary["stem"]["radius"]
     for name in spec.stem:
@@ -61,6 +61,11 @@ def test_the_scene_is_the_results_sample(climb, at: str, tmp_path: Path) -> None
     started = {c for c in range(r.cycle_node.shape[0])
                if np.isfinite(r.tendril_points[k, c]).all(axis=1).sum() >= 2}  # fmt: skip
     assert set(spec.tendrils) == started
+    for c, names in spec.tendrils.items():  # each drawn from its node
+        a, b, _ = _capsule_ends(m, names[0])
+        node = r.stem_points[k, r.cycle_node[c]]
+        start = min((a, b), key=lambda p: float(np.linalg.norm(p - node)))
+        np.testing.assert_allclose(start, node, atol=1e-12)
     if at == "150 s":
         assert 0 < len(started) < r.cycle_node.shape[0]  # the climb is under way
     assert m.site("top").id >= 0

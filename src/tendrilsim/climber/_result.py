@@ -245,6 +245,54 @@ def _kept(n: int, stride: int) -> NDArray[np.int64]:
     return k
 
 
+def _outside(points: NDArray[np.float64], solids: list[Any], radius: float) -> NDArray[np.float64]:
+    """The drawn points, those within ``radius`` of a support moved out to that clearance.
+
+    The tendril's run is outside every support in its node's frame; moving it with its node
+    (the stem's balance) can carry a point of its free part into a support. A point closer than
+    ``radius`` (the tendril's, m) to a support goes to the support's surface plus ``radius``
+    along the signed distance's gradient (central differences; for the cylinder, sphere and plane
+    the outward normal, so one step lands on the surface, a second corrects a corner).
+
+    Parameters
+    ----------
+    points : (p, 3) array
+        The centre line, m.
+    solids : list of shapes
+        The supports (with ``signed_distance``).
+    radius : float
+        The clearance, m.
+
+    Returns
+    -------
+    (p, 3) array
+    """
+    out = np.array(points, dtype=float)
+    h = 1e-7
+    eye = h * np.eye(3)
+    for solid in solids:
+        for _ in range(2):
+            d = np.asarray(solid.signed_distance(out), dtype=float)
+            inside = np.isfinite(d) & (d < radius)
+            if not inside.any():
+                break
+            q = out[inside]
+            grad = np.stack(
+                [
+                    (solid.signed_distance(q + eye[j]) - solid.signed_distance(q - eye[j]))
+                    / (2.0 * h)
+                    for j in range(3)
+                ],
+                axis=1,
+            )
+            norm = np.linalg.norm(grad, axis=1)
+            ok = norm > 0.0
+            step = np.zeros_like(q)
+            step[ok] = ((radius - d[inside][ok]) / norm[ok] ** 2)[:, None] * grad[ok]
+            out[inside] = q + step
+    return out
+
+
 def build_result(
     sim: ClimberSimulator, outcome: str, reason: str, t_end: float, run_time: float
 ) -> ClimberResult:
@@ -285,6 +333,7 @@ def build_result(
     stride = max(1, math.ceil(M * C * (n_max + 1) * 24 / HISTORY_BYTES))
     keep = _kept(n_max, stride)
     tpts = np.full((M, C, keep.shape[0], 3), np.nan)
+    r_tendril = float(sim.sc.tendril.tendril.radius)
     for ci, cy in enumerate(sim.cycles):
         r = cy.result
         if r is None:
@@ -315,7 +364,9 @@ def build_result(
             p = F[k, :3, 3] @ T[:3, :3].T + T[:3, 3]
             shift = stem[i, cy.node] - p[0] if cy.node <= K else np.zeros(3)
             w = fade if cy.anchored and ti >= cy.grasp else np.ones(k.shape[0])
-            tpts[i, ci, : k.shape[0]] = p + w[:, None] * shift[None, :]
+            tpts[i, ci, : k.shape[0]] = _outside(
+                p + w[:, None] * shift[None, :], sim.solids, r_tendril
+            )
     res = ClimberResult(
         time=t, top=top, anchor_height=anchor_h, stem_points=stem, stem_shape=body,
         tendril_points=tpts,

@@ -3,11 +3,13 @@
 The scene is static, a snapshot of a :class:`~tendrilsim.climber.ClimberResult` at one of its
 samples (``docs/export.md``, *A climb to MJCF*):
 
-- the stem: capsules ``stem{i}`` from point ``i`` to point ``i + 1`` of the result's stem
-  polyline at that sample (base, the nodes born by then, the top), of the stem's radius; a site
-  ``node{k}`` at each node born (``k`` from 1, as the result's nodes) and ``top`` at the top;
+- the stem: capsules ``stem{i}`` from point ``i`` to point ``i + 1`` of the stem's body at that
+  sample (the result's ``stem_shape``: its rod's balance, evenly spaced from the base to the
+  top), of the stem's radius; a site ``node{k}`` at each node born (``k`` from 1, as the
+  result's nodes, on the body) and ``top`` at the top;
 - tendril ``c`` (the result's cycle ``c``, at node ``cycle_node[c]``): capsules ``t{c}_{i}``
-  along its centre line at that sample (the result's section ends), of the tendril's radius; a
+  along its centre line at that sample (the result's section ends, from its node), of the
+  tendril's radius; a
   site ``t{c}_tip`` at its tip. A tendril the result holds no line of then (NaN) has none; a
   tendril of radius 0 is drawn :data:`FALLBACK_TENDRIL_RADIUS` thick;
 - the supports and trellis bars: static geoms ``support{j}`` / ``obstacle{j}`` of the same shapes
@@ -159,9 +161,9 @@ def climber_mjcf(
     Parameters
     ----------
     result : ClimberResult
-        Read by its arrays (``time``, ``stem_points``, ``tendril_points``, ``cycle_node``,
-        ``node_birth``) and ``summary`` (``stem.radius``, ``tendril_radius``, ``supports``,
-        ``gravity``).
+        Read by its arrays (``time``, ``stem_points``, ``stem_shape``, ``tendril_points``,
+        ``cycle_node``, ``node_birth``) and ``summary`` (``stem.radius``, ``tendril_radius``,
+        ``supports``, ``gravity``).
     at : {"initial", "final"} or float or str
         The sample: :func:`climber_sample`.
     comment : str, optional
@@ -174,11 +176,12 @@ def climber_mjcf(
     k = climber_sample(result, at)
     s = result.summary
     t = float(result.time[k])
-    stem = np.asarray(result.stem_points[k], dtype=float)
+    stem = np.asarray(result.stem_points[k], dtype=float)  # base, nodes, top
+    body = np.asarray(result.stem_shape[k], dtype=float)  # the stem's body, base to top
     tendrils = np.asarray(result.tendril_points[k], dtype=float)
     r_stem = float((s.get("stem") or {}).get("radius", 2e-3))
     r_tendril = float(s.get("tendril_radius") or FALLBACK_TENDRIL_RADIUS)
-    finite = np.concatenate([stem.reshape(-1, 3), tendrils.reshape(-1, 3)])
+    finite = np.concatenate([body.reshape(-1, 3), stem.reshape(-1, 3), tendrils.reshape(-1, 3)])
     finite = finite[np.all(np.isfinite(finite), axis=1)]
     if finite.shape[0] == 0:
         raise InputError(f"MJCF of a climb: nothing is born at t = {t:.6g} s")
@@ -200,7 +203,7 @@ def climber_mjcf(
     )
     for j, sup in enumerate(s.get("supports", [])):
         _support(world, j, sup, center, L)
-    stem_names = _capsules(world, "stem", stem, r_stem, "stem")
+    stem_names = _capsules(world, "stem", body, r_stem, "stem")
     born = np.asarray(result.node_birth, dtype=float) <= t + 1e-12
     for i in range(1, stem.shape[0] - 1):
         if i - 1 < born.shape[0] and born[i - 1] and np.all(np.isfinite(stem[i])):
