@@ -336,6 +336,16 @@ def check_output_file(path: str | os.PathLike[str], *, flag: str = "") -> None:
     check_output_folder(p.parent, [p.name], flag=flag)
 
 
+#: how many :func:`staged` writes are under way in this process (the CLI's Ctrl-C watchdog,
+#: ``tendrilsim.cli``, never ends the process while one is)
+_WRITING = [0]
+
+
+def writing() -> bool:
+    """Whether a :func:`staged` write is under way in this process."""
+    return _WRITING[0] > 0
+
+
 @contextlib.contextmanager
 def staged(
     folder: str | os.PathLike[str], names: Sequence[str], *, flag: str = ""
@@ -354,6 +364,17 @@ def staged(
     d = Path(folder)
     if d.exists() and not d.is_dir():
         raise InputError(f"{flag}{d}: exists and is not a folder; not overwriting it")
+    _WRITING[0] += 1
+    try:
+        with _staged_locked(d, names, flag) as stage:
+            yield stage
+    finally:
+        _WRITING[0] -= 1
+
+
+@contextlib.contextmanager
+def _staged_locked(d: Path, names: list[str], flag: str) -> Iterator[Stage]:
+    """:func:`staged`'s work under the folder's lock."""
     with locked_folder(d, flag=flag) as d:
         manifest = _Manifest(d)
         problems = [m for n in names if (m := _foreign(d, n, manifest, flag))]

@@ -86,14 +86,69 @@ def main(argv: Sequence[str] | None = None) -> int:
     machine, is skipped.
     """
     words = sys.argv[1:] if argv is None else list(argv)
+    if argv is None and _command(words) not in _OWN_SHUTDOWN:
+        _watch_interrupts()
     try:
         code = _main(words)
     except KeyboardInterrupt:  # while the parser or the command's module was imported
         print("tendrilsim: interrupted; no output written", file=sys.stderr)
         code = 130
-    if argv is None and code == 130 and _command(words) not in ("sweep",):
+    if argv is None and code == 130 and _command(words) not in _OWN_SHUTDOWN:
         exit_now(code)
     return code
+
+
+#: commands that close a cluster of their own after a Ctrl-C (their workers must be told)
+_OWN_SHUTDOWN = ("sweep", "optimize")
+#: how long a Ctrl-C may wait for the main thread before the watchdog answers it, s
+INTERRUPT_GRACE = 1.0
+#: how long the watchdog waits at most for a staged write to finish before it answers, s
+WRITE_GRACE = 30.0
+
+
+def _watch_interrupts() -> None:
+    """Answer a Ctrl-C within :data:`INTERRUPT_GRACE` s even where the main thread cannot.
+
+    Python raises ``KeyboardInterrupt`` in the main thread only between its bytecodes; inside a
+    long call into a library (numba's LLVM compilation of a kernel takes tens of seconds of CPU
+    on an empty cache) it would come only when the call returns. The signal's C handler writes
+    its number to a pipe (:func:`signal.set_wakeup_fd`); a daemon thread blocked on that pipe
+    wakes, waits :data:`INTERRUPT_GRACE` s for the main thread to answer (it normally does, and
+    ends the process with :func:`exit_now`), and otherwise prints the interrupt line and ends the
+    process with 130 itself. It never ends it while a staged write (``tendrilsim._io.staged``)
+    is under way, so no result is left half-written; staging folders of a run stopped before it
+    wrote anything do not exist yet.
+    """
+    import os
+    import signal
+    import threading
+    import time
+
+    from tendrilsim import _io
+
+    try:
+        r, w = os.pipe()
+        os.set_blocking(w, False)
+        signal.set_wakeup_fd(w, warn_on_full_buffer=False)
+    except (OSError, ValueError):  # not the main thread, or no pipes: Python's own handling
+        return
+
+    def watch() -> None:
+        while True:
+            try:
+                data = os.read(r, 64)
+            except OSError:
+                return
+            if signal.SIGINT not in data:
+                continue
+            time.sleep(INTERRUPT_GRACE)
+            t0 = time.monotonic()
+            while _io.writing() and time.monotonic() - t0 < WRITE_GRACE:
+                time.sleep(0.05)
+            print("tendrilsim: interrupted; no output written", file=sys.stderr)
+            exit_now(130)
+
+    threading.Thread(target=watch, name="tendrilsim-ctrl-c", daemon=True).start()
 
 
 def exit_now(code: int) -> None:

@@ -89,7 +89,7 @@ class HingeModel:
         self.rate = np.array([m.actuator.rate for m in mods])
         self.block_dir = np.zeros((n, H))
         self.sweeps = 0
-        #: the contact forces of the last period (:meth:`_consistent`)
+        #: the contact forces of the last period (:meth:`.ActiveSetHinge._consistent`)
         self.contacts: list[ContactForce] = []
         #: whether the last contact solve converged
         self.contact_converged = True
@@ -103,7 +103,7 @@ class HingeModel:
         #: the last period's inputs and solution, where it ended at rest where it started
         self._repeat: tuple[Any, ...] | None = None
         #: per-contact geometric stiffness, reused while the pose, the set and the moving
-        #: hinges stay (:meth:`_contact_stiffness`)
+        #: hinges stay (:meth:`.ActiveSetHinge._contact_stiffness`)
         self._stiff: tuple[Any, ...] | None = None
         #: the keys of recent contact sets as arrays (support, segment, other)
         self._set_arrays: dict[tuple[Any, ...], tuple[NDArray[np.int64], ...]] = {}

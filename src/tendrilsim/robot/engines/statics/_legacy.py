@@ -69,16 +69,16 @@ CONTACT_REVISITS = 3
 CONTACT_HALVINGS = 12
 #: largest turn of a hinge in one Newton step of the contact solve, rad
 CONTACT_MAX_STEP = 0.3
-#: linear programs of the balance with the statuses held (:meth:`StaticsHinge._polish`)
+#: linear programs of the balance with the statuses held (:meth:`ActiveSetHinge._polish`)
 POLISH_ITERATIONS = 30
 #: how far inside a stick band or a stop's bound its forces are put, at least, N m
 POLISH_MARGIN = 1e-12
 #: a hinge the energy minimum turned by at most this has not moved (it sticks), rad: the
-#: statuses :meth:`StaticsHinge._polish` tries in turn
+#: statuses :meth:`ActiveSetHinge._polish` tries in turn
 POLISH_STILL = (1e-11, 1e-9, 1e-7)
-#: status changes of :meth:`StaticsHinge._polish`, at most
+#: status changes of :meth:`ActiveSetHinge._polish`, at most
 POLISH_CHANGES = 20
-#: below this residual (N m) :meth:`StaticsHinge._polish` closes the balance by Newton steps
+#: below this residual (N m) :meth:`ActiveSetHinge._polish` closes the balance by Newton steps
 #: on its equations alone, at most this many in a row
 POLISH_NEAR = 1e-7
 POLISH_FIXES = 4
