@@ -809,8 +809,9 @@ def check_size(sweep: Sweep, yes: bool) -> None:
 
 def _robot_sweep_work(sweep_source: str, prepared: dict[str, Any], count: int) -> None:
     """Refuse a robot sweep whose runs together exceed :data:`SWEEP_ROBOT_WORK_BUDGET` hinge
-    updates (the base scenario's estimate, :func:`tendrilsim.robot._scenario.estimate_robot_work`, times
-    the number of scenarios), before any work and whatever ``--yes`` says."""
+    updates (the base scenario's estimate,
+    :func:`tendrilsim.robot._scenario.estimate_robot_work`, times the number of scenarios),
+    before any work and whatever ``--yes`` says."""
     from tendrilsim.robot._scenario import estimate_robot_work
 
     try:
