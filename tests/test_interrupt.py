@@ -28,6 +28,14 @@ ENV = {**os.environ, "PYTHONPATH": str(ROOT / "src"), "MPLBACKEND": "Agg"}
 ANSWER = 2.0
 
 
+def _default_sigint() -> None:
+    """In the child, before it runs: SIGINT at its default, as a terminal's foreground process
+    has it. A process started with SIGINT ignored (a background job of a non-interactive shell,
+    ``nohup``) inherits the ignore, and Python then rightly keeps ignoring Ctrl-C; the tests must
+    not depend on how the suite itself was started."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _cpu_seconds(pid: int) -> float | None:
     """CPU time (user + system) a live process has used, s; None where /proc cannot tell."""
     try:
@@ -56,6 +64,7 @@ def _interrupt(
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        preexec_fn=_default_sigint,
     )
     lines: list[tuple[float, str]] = []
 
@@ -203,7 +212,7 @@ def test_a_ctrl_c_inside_a_compiled_kernel_is_an_interrupt(tmp_path: Path) -> No
     flag_file.write_bytes(bytes(8))
     p = subprocess.Popen(
         [sys.executable, "-c", KERNEL_CTRL_C, str(flag_file)], cwd=tmp_path, env=ENV,
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=_default_sigint,
     )  # fmt: skip
     lines = []
     try:

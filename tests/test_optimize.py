@@ -278,7 +278,9 @@ def test_run_resumes_after_kill_9_and_ctrl_c_to_the_same_designs(tmp_path: Path)
     for sig, code in ((signal.SIGKILL, -9), (signal.SIGINT, 130)):
         out = tmp_path / f"cut{int(sig)}"
         proc = subprocess.Popen(_cmd(spec, out), env=ENV, stdout=subprocess.PIPE,
-                                stderr=subprocess.PIPE)  # fmt: skip
+                                stderr=subprocess.PIPE,  # SIGINT at its default in the child
+                                preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+                                )  # fmt: skip
         children: list[Any] = []
         try:
             deadline = time.monotonic() + 200
