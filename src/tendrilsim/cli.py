@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+from typing import Any
 
 from tendrilsim._jit import interrupted
 from tendrilsim.errors import InputError
@@ -106,6 +107,24 @@ INTERRUPT_GRACE = 1.0
 WRITE_GRACE = 30.0
 
 
+#: modules inside which a Ctrl-C is not raised as ``KeyboardInterrupt`` (numba's and llvmlite's
+#: compiler: raised in one of llvmlite's ctypes callbacks it would be printed as an ignored
+#: exception with its traceback, and compilation would go on); the watchdog answers it instead
+_COMPILER_MODULES = ("llvmlite", "numba.core")
+
+
+def _on_sigint(signum: int, frame: Any) -> None:
+    """SIGINT's handler in the CLI: ``KeyboardInterrupt``, as Python's own, except inside the
+    compiler (:data:`_COMPILER_MODULES`), where the watchdog of :func:`_watch_interrupts` ends
+    the process within :data:`INTERRUPT_GRACE` s."""
+    f = frame
+    while f is not None:
+        if str(f.f_globals.get("__name__", "")).startswith(_COMPILER_MODULES):
+            return
+        f = f.f_back
+    raise KeyboardInterrupt
+
+
 def _watch_interrupts() -> None:
     """Answer a Ctrl-C within :data:`INTERRUPT_GRACE` s even where the main thread cannot.
 
@@ -126,12 +145,15 @@ def _watch_interrupts() -> None:
 
     from tendrilsim import _io
 
+    if signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
+        return  # ignored (a background job, nohup) or handled by the caller: left as it is
     try:
         r, w = os.pipe()
         os.set_blocking(w, False)
         signal.set_wakeup_fd(w, warn_on_full_buffer=False)
     except (OSError, ValueError):  # not the main thread, or no pipes: Python's own handling
         return
+    signal.signal(signal.SIGINT, _on_sigint)
 
     def watch() -> None:
         while True:
